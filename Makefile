@@ -1,0 +1,20 @@
+# One command each: `make run` sets up and runs the main job, `make test` sets up and tests.
+.PHONY: setup run test lint sweep bench
+
+setup:
+	bash scripts/setup.sh
+
+run: setup
+	.venv/bin/python -m swarm_abm --steps 20000
+
+test:
+	bash scripts/setup.sh --browser
+	.venv/bin/ruff check .
+	.venv/bin/ruff format --check .
+	.venv/bin/python -m pytest -q
+
+sweep: setup
+	.venv/bin/python batch/phase_sweep.py
+
+bench: setup
+	.venv/bin/python batch/bench.py

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Set up the project's environment in .venv from scratch: a Python >= 3.12, the package and
+# its test tools, and (for the browser tests) Debian's Chromium. Safe to run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+find_python() {
+    # .python-version selects 3.12 under pyenv; otherwise look for any suitable interpreter.
+    for candidate in python3 python3.12 python3.13 "$HOME/.pyenv/versions/3.12.1/bin/python3"; do
+        if command -v "$candidate" >/dev/null 2>&1 &&
+            "$candidate" -c 'import sys; sys.exit(not (3, 12) <= sys.version_info[:2] < (3, 14))' 2>/dev/null; then
+            command -v "$candidate"
+            return 0
+        fi
+    done
+    return 1
+}
+
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c 'import sys; sys.exit(sys.version_info < (3, 12))'; then
+    if ! PYTHON=$(find_python); then
+        echo "setup: no Python 3.12 or 3.13 found (Mesa 3.5 needs >= 3.12)." >&2
+        echo "setup: install one (e.g. 'pyenv install 3.12', or 'uv python install 3.12') and run again." >&2
+        exit 1
+    fi
+    echo "setup: creating .venv with $("$PYTHON" --version)"
+    rm -rf .venv
+    "$PYTHON" -m venv .venv
+fi
+.venv/bin/python -m pip install --quiet --upgrade pip
+.venv/bin/python -m pip install --quiet -e ".[test]"
+
+if [ "${1:-}" = "--browser" ] && ! command -v chromium >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ]; then
+        echo "setup: installing Debian's chromium for the browser tests"
+        apt-get update -qq && apt-get install -y -qq chromium >/dev/null
+    else
+        echo "setup: the browser tests need Chromium: sudo apt-get install -y chromium" >&2
+        exit 1
+    fi
+fi

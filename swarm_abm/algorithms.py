@@ -1,0 +1,314 @@
+"""The paper's algorithms, one tracker or the target at a time, compiled by numba.
+
+These functions are the model's behaviour. Both engines call them: the Mesa engine from
+the agents' methods, one agent at a time in Python (:mod:`swarm_abm.agents`), and the fast
+engine from one compiled loop (:mod:`swarm_abm.kernel`). So the floating-point operations
+and the random draws are the same in both, in the same order, by construction.
+
+State lives in arrays, one row per tracker (:class:`Swarm`), so that the compiled engine can
+update it in place and Mesa agents can read it.
+
+Order of the random draws (all from the model's one ``numpy.random.Generator``):
+
+1. at set-up (:func:`swarm_abm.model.initial_state`): tracker positions (N x 2, row by row),
+   target position (2), target heading (1), first waypoint (2);
+2. in each step: the target's new waypoint (x then y) when it renews it (step 1), then
+   one r ~ U(0, 1) for each tracker that has an attraction point, in index order (step 5).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from .metrics import local_density
+from .params import Params
+
+
+class Swarm(NamedTuple):
+    """The trackers' state; row i belongs to tracker i.
+
+    Attributes:
+        x: positions (N, 2), a view of the Mesa space's position array.
+        v: velocities (N, 2), speed-limited, as kept for the next step.
+        tracking: mode (N,): True for ``track``, False for ``explore``.
+        R: adaptive repulsion radius (N,).
+        seen_t: time of the tracker's own sighting (N,), -1 for none.
+        seen_p: position of the target at that sighting (N, 2).
+        attraction: attraction point in use this step (N, 2), NaN for none.
+        density: local density of this step (N,), -1 where undefined.
+    """
+
+    x: np.ndarray
+    v: np.ndarray
+    tracking: np.ndarray
+    R: np.ndarray
+    seen_t: np.ndarray
+    seen_p: np.ndarray
+    attraction: np.ndarray
+    density: np.ndarray
+
+
+class TargetState(NamedTuple):
+    """The target's state: position (2,), unit heading (2,), waypoint (2,), timer (1,)."""
+
+    position: np.ndarray
+    heading: np.ndarray
+    waypoint: np.ndarray
+    timer: np.ndarray
+
+
+class KernelParams(NamedTuple):
+    """:class:`~swarm_abm.params.Params` as plain numbers, for compiled code."""
+
+    N: int
+    k: int
+    half_width: float
+    wall: float
+    v_max: float
+    v_target: float
+    r_detect: float
+    memory: int
+    w: float
+    c: float
+    R_min: float
+    R_max: float
+    dR_explore: float
+    dR_track: float
+    d: int
+    n_local: int
+    waypoint_reach: float
+    waypoint_timeout: int
+    adaptive_repulsion: bool
+
+    @classmethod
+    def of(cls, p: Params) -> KernelParams:
+        """The compiled-code view of ``p``."""
+        return cls(
+            N=p.N,
+            k=p.k,
+            half_width=p.L / 2,
+            wall=p.L / 2 - p.wall_margin,
+            v_max=float(p.v_max),
+            v_target=float(p.v_target),
+            r_detect=float(p.r_detect),
+            memory=p.memory_steps,
+            w=float(p.w),
+            c=float(p.c),
+            R_min=float(p.R_min),
+            R_max=float(p.R_max),
+            dR_explore=float(p.dR_explore),
+            dR_track=float(p.dR_track),
+            d=p.d,
+            n_local=p.n_local_used,
+            waypoint_reach=float(p.waypoint_reach),
+            waypoint_timeout=p.waypoint_timeout,
+            adaptive_repulsion=p.strategy != "baseline",
+        )
+
+
+@njit(cache=True)
+def move_target(target, p, rng):
+    """Step 1 of SPEC: the non-evasive target heads for a random waypoint.
+
+    The heading is the direction to the waypoint as it is at the start of the step, so
+    on the step it renews its waypoint the target still heads for the old one. A target
+    that leaves the square is put back on the wall it crossed and its heading mirrored.
+    """
+    pos, heading, waypoint = target.position, target.heading, target.waypoint
+    dx = waypoint[0] - pos[0]
+    dy = waypoint[1] - pos[1]
+    distance = math.sqrt(dx * dx + dy * dy)
+    if distance > 0.0:
+        heading[0] = dx / distance
+        heading[1] = dy / distance
+    if distance <= p.waypoint_reach or target.timer[0] >= p.waypoint_timeout:
+        waypoint[0] = rng.uniform(-p.half_width, p.half_width)
+        waypoint[1] = rng.uniform(-p.half_width, p.half_width)
+        target.timer[0] = 0
+    else:
+        target.timer[0] += 1
+    for axis in range(2):
+        pos[axis] += p.v_target * heading[axis]
+        if pos[axis] > p.half_width:
+            pos[axis] = p.half_width
+            heading[axis] = -heading[axis]
+        elif pos[axis] < -p.half_width:
+            pos[axis] = -p.half_width
+            heading[axis] = -heading[axis]
+
+
+@njit(cache=True)
+def sense(i, t, s, target_position, p):
+    """Step 3 of SPEC, the detection part of Algorithm 1, for tracker i at time t.
+
+    A tracker within r_detect of the target records its own sighting; otherwise a
+    sighting older than ``memory`` steps is forgotten (usable for memory + 1 steps).
+    """
+    dx = s.x[i, 0] - target_position[0]
+    dy = s.x[i, 1] - target_position[1]
+    if dx * dx + dy * dy <= p.r_detect * p.r_detect:
+        s.seen_t[i] = t
+        s.seen_p[i, 0] = target_position[0]
+        s.seen_p[i, 1] = target_position[1]
+    elif s.seen_t[i] >= 0 and t > s.seen_t[i] + p.memory:
+        s.seen_t[i] = -1
+
+
+@njit(cache=True)
+def nearest(x, i, m, idx, d2):
+    """The m nearest other trackers of tracker i by Euclidean distance (brute force).
+
+    Fills ``idx[:m]`` and ``d2[:m]`` (squared distances) in ascending order of distance,
+    ties broken by the lower index. This order is the one both engines use.
+    """
+    count = 0
+    for j in range(x.shape[0]):
+        if j == i:
+            continue
+        dx = x[i, 0] - x[j, 0]
+        dy = x[i, 1] - x[j, 1]
+        dd = dx * dx + dy * dy
+        if count < m:
+            slot = count
+            count += 1
+        elif dd < d2[m - 1]:
+            slot = m - 1
+        else:
+            continue
+        while slot > 0 and d2[slot - 1] > dd:
+            d2[slot] = d2[slot - 1]
+            idx[slot] = idx[slot - 1]
+            slot -= 1
+        d2[slot] = dd
+        idx[slot] = j
+
+
+@njit(cache=True)
+def point_of_attraction(i, neighbours, s):
+    """Algorithm 1 of the paper as the published data pin it down (SPEC step 4).
+
+    Among its k neighbours, tracker i finds the most recent **own** sighting t_n (0 where
+    a neighbour has none; neighbours pass on only what they saw themselves, so information
+    travels one hop). If t_n > t_own, i forgets its own sighting and attracts to the
+    neighbour's; else it attracts to its own sighting if it has one; else it explores.
+    Nothing taken from a neighbour is remembered. Neighbours earlier in the index order
+    have already done this step (sequential update), so one that has just dropped its
+    own sighting for a neighbour's passes nothing on.
+
+    Writes ``s.attraction[i]`` (NaN for none) and ``s.tracking[i]``.
+    """
+    t_own = max(s.seen_t[i], 0)
+    t_n = 0
+    source = -1
+    for j in neighbours:
+        t_j = max(s.seen_t[j], 0)
+        if t_j > t_n:
+            t_n = t_j
+            source = j
+    if t_n > t_own:
+        s.seen_t[i] = -1
+    elif s.seen_t[i] >= 0:
+        source = i
+    else:
+        source = -1
+    if source >= 0:
+        s.attraction[i, 0] = s.seen_p[source, 0]
+        s.attraction[i, 1] = s.seen_p[source, 1]
+        s.tracking[i] = True
+    else:
+        s.attraction[i, 0] = np.nan
+        s.attraction[i, 1] = np.nan
+        s.tracking[i] = False
+
+
+@njit(cache=True)
+def attraction_velocity(i, s, p, rng):
+    """Paper Eq. 10: v_att = omega v + c r (p - x), r ~ U(0, 1); omega v without a point.
+
+    One draw of r, made only when the tracker has an attraction point.
+    """
+    vx = p.w * s.v[i, 0]
+    vy = p.w * s.v[i, 1]
+    if not math.isnan(s.attraction[i, 0]):
+        r = rng.random()
+        vx += p.c * r * (s.attraction[i, 0] - s.x[i, 0])
+        vy += p.c * r * (s.attraction[i, 1] - s.x[i, 1])
+    return vx, vy
+
+
+@njit(cache=True)
+def adapt_repulsion_radius(i, s, p):
+    """Algorithm 2 of the paper (the radius update): grow while exploring, shrink while tracking.
+
+    The bound is tested before the change, so R can end up to dR_track below R_min or
+    just above R_max. The baseline strategy keeps R where it is (R_max).
+    """
+    if not p.adaptive_repulsion:
+        return
+    if s.tracking[i]:
+        if s.R[i] > p.R_min:
+            s.R[i] -= p.dR_track
+    elif s.R[i] < p.R_max:
+        s.R[i] += p.dR_explore
+
+
+@njit(cache=True)
+def repulsion_velocity(i, neighbours, s, p):
+    """Paper Eq. 11 with a_R = sqrt(pi R^2 / k): sum over the k neighbours of (a/r)^d r_hat.
+
+    ``neighbours`` must be in ascending index order: that is the summation order. A
+    neighbour at distance 0 (two trackers on one point) contributes nothing.
+    """
+    a = math.sqrt(math.pi * s.R[i] * s.R[i] / p.k)
+    vx = 0.0
+    vy = 0.0
+    for j in neighbours:
+        dx = s.x[i, 0] - s.x[j, 0]
+        dy = s.x[i, 1] - s.x[j, 1]
+        r = math.sqrt(dx * dx + dy * dy)
+        if r > 0.0:
+            strength = (a / r) ** p.d
+            vx += strength * dx / r
+            vy += strength * dy / r
+    return vx, vy
+
+
+@njit(cache=True)
+def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
+    """Steps 4 and 5 of SPEC for tracker i, given its nearest others in distance order.
+
+    Local density from the n_local nearest, the point of attraction (Algorithm 1) from
+    the k nearest, then the velocity: attraction (Eq. 10) plus adaptive repulsion
+    (Algorithm 2, Eq. 11), limited to v_max. The new velocity is stored; positions move
+    only after every tracker has steered (:func:`move_tracker`).
+    """
+    s.density[i] = local_density(nearest_d2, p.n_local)
+    neighbours = np.sort(nearest_idx[: p.k])
+    point_of_attraction(i, neighbours, s)
+    vx, vy = attraction_velocity(i, s, p, rng)
+    adapt_repulsion_radius(i, s, p)
+    rx, ry = repulsion_velocity(i, neighbours, s, p)
+    vx += rx
+    vy += ry
+    speed = math.sqrt(vx * vx + vy * vy)
+    if speed > p.v_max:
+        scale = p.v_max / speed
+        vx *= scale
+        vy *= scale
+    s.v[i, 0] = vx
+    s.v[i, 1] = vy
+
+
+@njit(cache=True)
+def move_tracker(i, s, p):
+    """Step 6 of SPEC: x += v, each coordinate clamped to the wall margin.
+
+    The velocity kept is the speed-limited one, not the displacement after the clamp.
+    """
+    for axis in range(2):
+        value = s.x[i, axis] + s.v[i, axis]
+        s.x[i, axis] = min(max(value, -p.wall), p.wall)

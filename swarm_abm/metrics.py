@@ -1,0 +1,110 @@
+"""The paper's metrics (Sect. 3.4): one definition each, used by both engines and the sweeps.
+
+Per step the model records the coverage cov(t), the fraction of trackers exploring and the
+local density of every tracker; it keeps their running sums in a small ``totals`` array
+that the compiled engine updates in place. :func:`summary` turns the sums into the paper's
+Xi, Theta, rho_L and Delta rho.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# Layout of the ``totals`` array both engines accumulate into.
+STEPS, COVERED, EXPLORING, LOCAL_DENSITY_SUM, LOCAL_DENSITY_COUNT = range(5)
+# Layout of the ``last`` array: the values of the most recent step, for the DataCollector.
+LAST_COVERED, LAST_EXPLORE_FRACTION, LAST_LOCAL_DENSITY = range(3)
+
+
+@njit(cache=True)
+def coverage(x, target, r_detect):
+    """cov(o, t) of paper Eq. 3: 1 if any tracker is within r_detect of the target, else 0."""
+    r2 = r_detect * r_detect
+    for i in range(x.shape[0]):
+        dx = x[i, 0] - target[0]
+        dy = x[i, 1] - target[1]
+        if dx * dx + dy * dy <= r2:
+            return 1
+    return 0
+
+
+@njit(cache=True)
+def explore_fraction(tracking):
+    """The fraction of trackers in the exploratory state, S_exp = 1 (inner sum of Eq. 5)."""
+    n_track = 0
+    for i in range(tracking.shape[0]):
+        if tracking[i]:
+            n_track += 1
+    return (tracking.shape[0] - n_track) / tracking.shape[0]
+
+
+@njit(cache=True)
+def local_density(nearest_d2, n_local):
+    """One tracker's local density (n_local + 1) / (pi Lbar^2) of paper Eq. 7.
+
+    Lbar is the mean distance to the n_local nearest other trackers, given as squared
+    distances in ascending order (they are summed in that order).
+
+    Zero distances: when every one of the n_local nearest sits on the tracker's own
+    point (Lbar = 0), the density is undefined; this returns -1.0 and the tracker is left
+    out of that step's mean (see :func:`record_step`), so rho_L stays finite.
+    """
+    total = 0.0
+    for m in range(n_local):
+        total += math.sqrt(nearest_d2[m])
+    mean_distance = total / n_local
+    if mean_distance == 0.0:
+        return -1.0
+    return (n_local + 1) / (math.pi * mean_distance * mean_distance)
+
+
+@njit(cache=True)
+def record_step(totals, last, covered, exploring, density):
+    """Add one step's cov, explore fraction and local densities to the running sums.
+
+    ``density`` holds each tracker's local density, -1 where it is undefined; those are
+    left out. The densities are summed in tracker order.
+    """
+    density_sum = 0.0
+    density_count = 0
+    for i in range(density.shape[0]):
+        if density[i] >= 0.0:
+            density_sum += density[i]
+            density_count += 1
+    totals[STEPS] += 1.0
+    totals[COVERED] += covered
+    totals[EXPLORING] += exploring
+    totals[LOCAL_DENSITY_SUM] += density_sum
+    totals[LOCAL_DENSITY_COUNT] += density_count
+    last[LAST_COVERED] = covered
+    last[LAST_EXPLORE_FRACTION] = exploring
+    last[LAST_LOCAL_DENSITY] = density_sum / density_count if density_count > 0 else np.nan
+
+
+def running(totals: np.ndarray, rho: float) -> dict[str, float]:
+    """Xi (Eq. 4), Theta (Eq. 5), rho_L (Eq. 7) and Delta rho so far, from the running sums.
+
+    All are NaN before the first step.
+    """
+    steps = totals[STEPS]
+    count = totals[LOCAL_DENSITY_COUNT]
+    xi = totals[COVERED] / steps if steps else math.nan
+    theta = totals[EXPLORING] / steps if steps else math.nan
+    rho_local = totals[LOCAL_DENSITY_SUM] / count if count else math.nan
+    return {"xi": xi, "theta": theta, "rho_local": rho_local, "delta_rho": rho_local - rho}
+
+
+def summary(totals: np.ndarray, rho: float) -> dict[str, float]:
+    """The summary of a run: xi, theta, rho, rho_local, delta_rho and steps."""
+    metrics = running(totals, rho)
+    return {
+        "xi": float(metrics["xi"]),
+        "theta": float(metrics["theta"]),
+        "rho": float(rho),
+        "rho_local": float(metrics["rho_local"]),
+        "delta_rho": float(metrics["delta_rho"]),
+        "steps": int(totals[STEPS]),
+    }

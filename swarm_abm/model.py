@@ -1,0 +1,274 @@
+"""The Mesa model: N trackers and one target in a square arena (SPEC, the paper's Sect. 3)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import mesa
+import numpy as np
+from mesa.experimental.continuous_space import ContinuousSpace
+
+from . import kernel
+from .agents import Target, Tracker
+from .algorithms import KernelParams, Swarm, TargetState
+from .metrics import (
+    LAST_COVERED,
+    LAST_EXPLORE_FRACTION,
+    LAST_LOCAL_DENSITY,
+    STEPS,
+    coverage,
+    explore_fraction,
+    record_step,
+    running,
+    summary,
+)
+from .params import Params, check_count, check_engine
+
+REPORTERS = (
+    "covered",
+    "explore_fraction",
+    "local_density",
+    "xi",
+    "theta",
+    "rho_local",
+    "delta_rho",
+)
+"""The DataCollector's columns: the last step's values, then the running metrics."""
+
+_D = Params  # the defaults of every parameter live on Params
+
+
+def initial_state(p: Params, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """SPEC's seeded initial state, drawn in this order from ``rng``.
+
+    Tracker positions uniform in the square (N x 2, row by row), the target's position
+    uniform in the square, its heading uniform in (-180, 180) degrees, its first waypoint
+    uniform in the square.
+    """
+    half = p.L / 2
+    trackers = rng.uniform(-half, half, size=(p.N, 2))
+    target = rng.uniform(-half, half, size=2)
+    angle = rng.uniform(-math.pi, math.pi)
+    waypoint = rng.uniform(-half, half, size=2)
+    heading = np.array([math.cos(angle), math.sin(angle)])
+    return {"trackers": trackers, "target": target, "heading": heading, "waypoint": waypoint}
+
+
+class SwarmModel(mesa.Model):
+    """Search and track: a swarm of slow trackers against one fast target.
+
+    Each step runs SPEC's steps 1-6 (the paper's Algorithm 3), either agent by agent in
+    Python (``engine="mesa"``) or in one compiled loop (``engine="fast"``); both update the
+    same arrays, draw the same random numbers and give the same run for the same seed.
+
+    Args:
+        N: trackers (default 50). L: arena width (30). k: connectivity (10).
+        v_max, v_target, r_detect, memory, w, c, R_min, R_max, dR_explore, dR_track, d,
+            n_local, waypoint_reach, waypoint_timeout, wall_margin, strategy: see
+            :class:`~swarm_abm.params.Params`, whose defaults (SPEC's reference preset)
+            these are.
+        steps: stop (``running = False``) after this many steps; None runs on.
+        engine: ``"mesa"`` (default) or ``"fast"``.
+        collect_every: model steps per call of :meth:`step`; the DataCollector records
+            once per call. Large values let the fast engine run at compiled speed under
+            ``mesa.batch_run``; ``model.steps`` always counts model steps.
+        seed: seed of the model's numpy Generator, the only source of randomness.
+
+    Raises:
+        ValueError: for any invalid parameter (see :class:`~swarm_abm.params.Params`).
+    """
+
+    def __init__(
+        self,
+        N: int = _D.N,
+        L: float = _D.L,
+        k: int = _D.k,
+        v_max: float = _D.v_max,
+        v_target: float = _D.v_target,
+        r_detect: float = _D.r_detect,
+        memory: int = _D.memory,
+        w: float = _D.w,
+        c: float = _D.c,
+        R_min: float = _D.R_min,
+        R_max: float = _D.R_max,
+        dR_explore: float = _D.dR_explore,
+        dR_track: float = _D.dR_track,
+        d: int = _D.d,
+        n_local: int = _D.n_local,
+        waypoint_reach: float = _D.waypoint_reach,
+        waypoint_timeout: int = _D.waypoint_timeout,
+        wall_margin: float = _D.wall_margin,
+        strategy: str = _D.strategy,
+        steps: int | None = None,
+        engine: str = "mesa",
+        collect_every: int = 1,
+        seed: int | None = None,
+    ) -> None:
+        params = Params(
+            N=N,
+            L=L,
+            k=k,
+            v_max=v_max,
+            v_target=v_target,
+            r_detect=r_detect,
+            memory=memory,
+            w=w,
+            c=c,
+            R_min=R_min,
+            R_max=R_max,
+            dR_explore=dR_explore,
+            dR_track=dR_track,
+            d=d,
+            n_local=n_local,
+            waypoint_reach=waypoint_reach,
+            waypoint_timeout=waypoint_timeout,
+            wall_margin=wall_margin,
+            strategy=strategy,
+        )
+        self.engine = check_engine(engine)
+        check_count("steps", steps, allow_none=True, minimum=0)
+        check_count("collect_every", collect_every, minimum=1)
+        super().__init__(rng=seed)
+        self.params = params
+        self.kernel_params = KernelParams.of(params)
+        self.run_steps = steps
+        self.collect_every = collect_every
+
+        init = initial_state(params, self.rng)
+        half = params.L / 2
+        self.space = ContinuousSpace(
+            [[-half, half], [-half, half]], torus=False, random=self.random, n_agents=N + 1
+        )
+        for i in range(N):
+            Tracker(self, self.space, i, init["trackers"][i])
+        self.trackers = self.agents_by_type[Tracker]  # in creation order: the update order
+        self.target = Target(self, self.space, init["target"])
+        positions = self.space._agent_positions  # never reallocated: sized N + 1 above
+        self.swarm = Swarm(
+            x=positions[:N],
+            v=np.zeros((N, 2)),
+            tracking=np.zeros(N, dtype=np.bool_),
+            R=np.full(N, params.R_min if params.strategy != "baseline" else params.R_max),
+            seen_t=np.full(N, -1, dtype=np.int64),
+            seen_p=np.zeros((N, 2)),
+            attraction=np.full((N, 2), np.nan),
+            density=np.full(N, -1.0),
+        )
+        self.target_state = TargetState(
+            position=positions[N],
+            heading=init["heading"],
+            waypoint=init["waypoint"],
+            timer=np.zeros(1, dtype=np.int64),
+        )
+        self.totals = np.zeros(5)
+        self.last = np.full(3, np.nan)
+        self.n_nearest = max(params.k, params.n_local_used)
+        self._nearest_all = kernel.scratch(N, self.n_nearest)
+        self.nearest_idx, self.nearest_d2 = self._nearest_all[0][0], self._nearest_all[1][0]
+
+        self.datacollector = mesa.DataCollector(model_reporters={r: r for r in REPORTERS})
+        self.running = steps is None or steps > 0
+        self.datacollector.collect(self)
+
+    @classmethod
+    def from_params(cls, params: Params, seed: int | None = None, **options: Any) -> SwarmModel:
+        """A model of ``params``; ``options`` are steps, engine and collect_every."""
+        return cls(**vars(params), **options, seed=seed)
+
+    # -- the step -------------------------------------------------------------------------
+
+    def step(self) -> None:
+        """Advance ``collect_every`` model steps (fewer if ``steps`` ends the run), then collect."""
+        n = self.collect_every
+        if self.run_steps is not None:
+            n = min(n, self.run_steps - self.t)
+        self.advance(n)
+        self.datacollector.collect(self)
+        if self.run_steps is not None and self.t >= self.run_steps:
+            self.running = False
+
+    def advance(self, n: int = 1) -> None:
+        """Advance n model steps without collecting data."""
+        if self.engine == "fast":
+            idx, d2 = self._nearest_all
+            kernel.run(
+                self.swarm,
+                self.target_state,
+                self.totals,
+                self.last,
+                n,
+                self.kernel_params,
+                self.rng,
+                idx,
+                d2,
+            )
+        else:
+            for _ in range(n):
+                self._mesa_step()
+        self.steps = self.t
+
+    def _mesa_step(self) -> None:
+        """SPEC's step (the paper's Algorithm 3), agent by agent."""
+        t = self.t
+        covered = coverage(self.swarm.x, self.target_state.position, self.params.r_detect)
+        self.target.move()
+        exploring = explore_fraction(self.swarm.tracking)
+        for tracker in self.trackers:
+            tracker.sense(t)
+        for tracker in self.trackers:  # sequential: each reads the others' state as it is now
+            tracker.share_and_steer(t)
+        for tracker in self.trackers:
+            tracker.move()
+        record_step(self.totals, self.last, covered, exploring, self.swarm.density)
+
+    # -- what the model reports -----------------------------------------------------------
+
+    @property
+    def t(self) -> int:
+        """Model steps run so far (the time t of the next step)."""
+        return int(self.totals[STEPS])
+
+    @property
+    def rho(self) -> float:
+        """Swarm density N / L^2."""
+        return self.params.rho
+
+    @property
+    def covered(self) -> float:
+        """cov(t) of the last step (NaN before the first)."""
+        return float(self.last[LAST_COVERED])
+
+    @property
+    def explore_fraction(self) -> float:
+        """Fraction of trackers exploring in the last step."""
+        return float(self.last[LAST_EXPLORE_FRACTION])
+
+    @property
+    def local_density(self) -> float:
+        """Mean local density over the trackers in the last step."""
+        return float(self.last[LAST_LOCAL_DENSITY])
+
+    @property
+    def xi(self) -> float:
+        """Running tracking performance Xi."""
+        return running(self.totals, self.rho)["xi"]
+
+    @property
+    def theta(self) -> float:
+        """Running exploration ratio Theta."""
+        return running(self.totals, self.rho)["theta"]
+
+    @property
+    def rho_local(self) -> float:
+        """Running mean local density rho_L."""
+        return running(self.totals, self.rho)["rho_local"]
+
+    @property
+    def delta_rho(self) -> float:
+        """Running density difference rho_L - rho."""
+        return running(self.totals, self.rho)["delta_rho"]
+
+    def summary(self) -> dict[str, float]:
+        """xi, theta, rho, rho_local, delta_rho and steps of the run so far."""
+        return summary(self.totals, self.rho)

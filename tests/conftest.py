@@ -1,0 +1,26 @@
+import numpy as np
+import pytest
+
+from swarm_abm import Params, SwarmModel
+
+
+@pytest.fixture(autouse=True)
+def strict_numerics():
+    """Fail on any floating-point error instead of carrying a NaN along."""
+    with np.errstate(all="raise"):
+        yield
+
+
+def hand_built(positions, k, L=20.0, **changes):
+    """A model whose trackers sit where the test puts them, the target far away."""
+    positions = np.asarray(positions, dtype=float)
+    model = SwarmModel(N=len(positions), k=k, L=L, seed=0, **changes)
+    model.swarm.x[:] = positions
+    model.target_state.position[:] = (-L / 2, -L / 2)
+    model.target_state.waypoint[:] = (-L / 2, -L / 2 + 0.1)
+    return model
+
+
+@pytest.fixture
+def params():
+    return Params(N=20, L=12.0, k=5)

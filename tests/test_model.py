@@ -1,0 +1,239 @@
+import math
+
+import numpy as np
+import pytest
+from conftest import hand_built
+
+from swarm_abm import REPORTERS, Params, SwarmModel, simulate, trajectory
+from swarm_abm import algorithms as alg
+from swarm_abm.metrics import local_density
+
+
+@pytest.fixture(scope="module")
+def run():
+    p = Params(N=20, L=8.0, k=5)
+    return p, trajectory(p, steps=600, seed=3, engine="fast")
+
+
+def test_speeds_never_exceed_v_max(run):
+    p, tr = run
+    # From step 1 on, a displacement is the speed-limited velocity, or less where a wall
+    # clamps it (the first move also clamps the initial positions into the margin).
+    steps = np.diff(tr["tracker_positions"][1:], axis=0)
+    assert np.linalg.norm(steps, axis=2).max() <= p.v_max * (1 + 1e-12)
+    assert np.linalg.norm(steps, axis=2).max() > 0.9 * p.v_max
+
+
+def test_trackers_stay_inside_the_wall_margin_after_moving(run):
+    p, tr = run
+    wall = p.L / 2 - p.wall_margin
+    assert np.abs(tr["tracker_positions"][1:]).max() <= wall
+
+
+def test_target_stays_in_the_square(run):
+    p, tr = run
+    assert np.abs(tr["target_positions"]).max() <= p.L / 2
+
+
+def test_metrics_are_fractions_and_rho_is_n_over_l2(run):
+    p, tr = run
+    s = tr["summary"]
+    assert 0 <= s["xi"] <= 1 and 0 <= s["theta"] <= 1
+    assert s["rho"] == pytest.approx(p.N / p.L**2)
+    assert s["delta_rho"] == pytest.approx(s["rho_local"] - s["rho"])
+    assert s["steps"] == 600
+
+
+def test_local_density_of_a_hexagonal_lattice_is_seven_over_pi_a_squared():
+    a = 1.7
+    rows, cols = 9, 9
+    points = np.array(
+        [
+            ((c + 0.5 * (r % 2)) * a, r * a * math.sqrt(3) / 2)
+            for r in range(rows)
+            for c in range(cols)
+        ]
+    )
+    centre = int(np.argmin(np.linalg.norm(points - points.mean(axis=0), axis=1)))
+    idx, d2 = np.zeros(6, dtype=np.int64), np.zeros(6)
+    alg.nearest(points, centre, 6, idx, d2)
+    assert local_density(d2, 6) == pytest.approx(7 / (math.pi * a**2), rel=1e-12)
+
+
+def test_local_density_of_coincident_neighbours_is_left_out():
+    assert local_density(np.zeros(6), 6) == -1.0
+
+
+@pytest.mark.parametrize("m", [1, 6, 15, 29])
+def test_nearest_equals_brute_force_ties_broken_by_index(m):
+    rng = np.random.default_rng(m)
+    # Points on a coarse grid give many exactly equal distances.
+    x = rng.integers(0, 6, size=(30, 2)).astype(float)
+    idx, d2 = np.zeros(m, dtype=np.int64), np.zeros(m)
+    for i in range(len(x)):
+        alg.nearest(x, i, m, idx, d2)
+        dist2 = ((x - x[i]) ** 2).sum(axis=1)
+        others = np.array([j for j in range(len(x)) if j != i])
+        order = others[np.lexsort((others, dist2[others]))][:m]
+        assert idx.tolist() == order.tolist()
+        assert np.array_equal(d2, dist2[order])
+
+
+def test_a_sighting_is_usable_for_memory_plus_one_steps():
+    memory = 4
+    model = hand_built([(0.0, 0.0), (5.0, 5.0)], k=1, memory=memory)
+    p, s = model.kernel_params, model.swarm
+    alg.sense(0, 7, s, np.array([0.5, 0.0]), p)  # seen at t = 7
+    assert s.seen_t[0] == 7
+    far = np.array([-9.0, -9.0])
+    for t in range(8, 7 + memory + 1):
+        alg.sense(0, t, s, far, p)
+        assert s.seen_t[0] == 7, f"forgotten too early, at t = {t}"
+    alg.sense(0, 7 + memory + 1, s, far, p)
+    assert s.seen_t[0] == -1
+
+
+def test_a_sighting_keeps_a_lone_tracker_tracking_for_memory_plus_one_steps():
+    memory = 5
+    model = hand_built([(0.0, 0.0), (8.0, 8.0)], k=1, memory=memory)
+    model.swarm.seen_t[0] = 0  # pretend it saw the target before the run (t = 0)
+    model.swarm.seen_p[0] = (1.0, 1.0)
+    modes = []
+    for _ in range(memory + 3):
+        model.advance(1)
+        modes.append(bool(model.swarm.tracking[0]))
+    assert modes == [True] * (memory + 1) + [False] * 2
+
+
+def test_repulsion_radius_moves_by_the_spec_steps_within_its_bounds(run):
+    p, tr = run
+    R = tr["repulsion_radius"]
+    changes = np.round(np.diff(R, axis=0), 9)
+    assert set(np.unique(changes)) <= {0.0, round(p.dR_explore, 9), round(-p.dR_track, 9)}
+    assert {round(p.dR_explore, 9), round(-p.dR_track, 9)} <= set(np.unique(changes))
+    assert R.min() >= p.R_min - p.dR_track - 1e-12
+    assert R.max() <= p.R_max + p.dR_explore + 1e-12
+    # The bound is tested before the change: R stops at the first value past a bound.
+    explore = ~tr["modes"][1:]
+    grew = changes > 0
+    assert not np.any(grew & (R[:-1] >= p.R_max))
+    assert np.all(grew[explore & (R[:-1] < p.R_max)])
+
+
+def test_baseline_keeps_r_at_r_max_and_forgets_at_once():
+    p = Params(N=20, L=8.0, k=5, strategy="baseline")
+    tr = trajectory(p, steps=300, seed=3, engine="fast")
+    assert np.all(tr["repulsion_radius"] == p.R_max)
+    assert p.memory_steps == 0
+
+
+def test_information_travels_one_hop_only():
+    # A -- B ---- C on a line, k = 1: A and B are each other's nearest, C's nearest is B.
+    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.5, 0.0)], k=1)
+    model.totals[0] = 10  # it is t = 10
+    model.swarm.seen_t[0] = 9
+    model.swarm.seen_p[0] = (0.5, 0.5)
+    model.advance(1)
+    assert model.swarm.tracking.tolist() == [True, True, False]
+    assert np.array_equal(model.swarm.attraction[1], (0.5, 0.5))
+    assert np.isnan(model.swarm.attraction[2]).all()
+    assert model.swarm.seen_t[1] == -1, "B does not keep what it heard"
+
+
+def test_a_newer_neighbour_sighting_replaces_the_own_one():
+    model = hand_built([(0.0, 0.0), (1.0, 0.0)], k=1)
+    model.totals[0] = 10
+    model.swarm.seen_t[:] = (8, 9)
+    model.swarm.seen_p[:] = ((3.0, 3.0), (4.0, 4.0))
+    model.advance(1)
+    assert model.swarm.seen_t[0] == -1, "0 drops its older sighting for its neighbour's"
+    assert np.array_equal(model.swarm.attraction[0], (4.0, 4.0))
+    assert np.array_equal(model.swarm.attraction[1], (4.0, 4.0))
+
+
+def test_update_is_sequential_in_index_order():
+    # Nearest (k = 1): 0 -> 1, 1 -> 0, 2 -> 1. Own sightings at t = 10, 9, 8.
+    # 1 takes 0's newer sighting and drops its own before 2 asks it, so 2 hears nothing
+    # newer and keeps its own. Had everyone read the state from the start of the step,
+    # 2 would have taken 1's sighting of t = 9.
+    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.2, 0.0)], k=1)
+    model.totals[0] = 11
+    model.swarm.seen_t[:] = (10, 9, 8)
+    model.swarm.seen_p[:] = ((1.0, 1.0), (2.0, 2.0), (3.0, 3.0))
+    model.advance(1)
+    assert model.swarm.seen_t.tolist() == [10, -1, 8]
+    assert np.array_equal(model.swarm.attraction[1], (1.0, 1.0))
+    assert np.array_equal(model.swarm.attraction[2], (3.0, 3.0))
+
+
+def test_same_seed_same_trajectory_other_seed_another():
+    p = Params(N=15, L=10.0, k=4)
+    a = trajectory(p, 200, seed=11)
+    b = trajectory(p, 200, seed=11)
+    c = trajectory(p, 200, seed=12)
+    assert np.array_equal(a["tracker_positions"], b["tracker_positions"])
+    assert np.array_equal(a["target_positions"], b["target_positions"])
+    assert not np.allclose(a["tracker_positions"], c["tracker_positions"])
+
+
+def test_dense_swarm_tracks_almost_always():
+    assert simulate(Params(N=50, L=4.0, k=10), steps=3000, seed=1)["xi"] > 0.95
+
+
+def test_sparse_swarm_almost_never_tracks():
+    assert simulate(Params(N=50, L=400.0, k=10), steps=20000, seed=1)["xi"] < 0.02
+
+
+def test_theta_is_one_while_no_one_has_seen_the_target():
+    p = Params(N=50, L=200.0, k=10)
+    tr = trajectory(p, 3000, seed=2)
+    model = SwarmModel.from_params(p, seed=2, engine="fast")
+    first_sighting = None
+    for t in range(3000):
+        model.advance(1)
+        if (model.swarm.seen_t >= 0).any():
+            first_sighting = t
+            break
+    limit = 3000 if first_sighting is None else first_sighting
+    assert not tr["modes"][: limit + 1].any()
+    model = SwarmModel.from_params(p, seed=2, engine="fast", steps=limit)
+    model.advance(limit)
+    assert model.theta == 1.0
+
+
+def test_datacollector_logs_the_named_columns_every_step():
+    model = SwarmModel(N=10, L=6.0, k=3, steps=25, seed=1, engine="fast")
+    while model.running:
+        model.step()
+    frame = model.datacollector.get_model_vars_dataframe()
+    assert list(frame.columns) == list(REPORTERS)
+    assert len(frame) == 26  # step 0, then every step
+    assert model.steps == 25
+    assert set(frame["covered"].dropna()) <= {0.0, 1.0}
+    assert frame["xi"].iloc[-1] == pytest.approx(frame["covered"].iloc[1:].mean())
+    assert frame["theta"].iloc[-1] == pytest.approx(frame["explore_fraction"].iloc[1:].mean())
+    assert set(model.summary()) == {"xi", "theta", "rho", "rho_local", "delta_rho", "steps"}
+
+
+def test_collect_every_advances_that_many_steps_per_call():
+    model = SwarmModel(N=10, L=6.0, k=3, steps=250, collect_every=100, seed=1, engine="fast")
+    calls = 0
+    while model.running:
+        model.step()
+        calls += 1
+    assert (calls, model.steps) == (3, 250)
+    reference = SwarmModel(N=10, L=6.0, k=3, steps=250, seed=1, engine="fast")
+    while reference.running:
+        reference.step()
+    assert model.summary() == reference.summary()
+
+
+def test_agents_are_mesa_agents_on_the_continuous_space():
+    model = SwarmModel(N=12, L=6.0, k=3, seed=4)
+    model.step()
+    assert len(model.trackers) == 12
+    tracker = list(model.trackers)[3]
+    assert np.array_equal(tracker.position, model.swarm.x[3])
+    assert tracker.mode in ("explore", "track")
+    assert np.array_equal(model.target.position, model.target_state.position)
+    assert model.space.agent_positions.shape == (13, 2)

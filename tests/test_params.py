@@ -1,0 +1,86 @@
+import math
+
+import pytest
+
+from swarm_abm import Params, SwarmModel
+
+
+def test_defaults_are_specs_reference_preset():
+    p = Params()
+    assert (p.v_max, p.v_target, p.r_detect, p.memory) == (0.1, 0.15, 1.0, 20)
+    assert (p.w, p.c, p.R_min, p.R_max, p.dR_explore, p.dR_track) == (2, 2, 2, 6, 0.1, 0.75)
+    assert (p.d, p.n_local, p.waypoint_reach, p.waypoint_timeout, p.wall_margin) == (
+        6,
+        6,
+        1.5,
+        200,
+        0.5,
+    )
+    assert p.strategy == "adaptive"
+
+
+def test_paper_preset_has_the_printed_weights():
+    p = Params.paper(k=7)
+    assert (p.w, p.c, p.k) == (1.0, 0.5, 7)
+    assert Params.preset("reference") == Params()
+
+
+def test_rho_is_n_over_l_squared():
+    assert Params(N=40, L=20.0).rho == pytest.approx(40 / 400)
+
+
+def test_params_are_frozen():
+    with pytest.raises(AttributeError):
+        Params().N = 3
+
+
+BAD = [
+    ({"N": 1}, "N", "1"),
+    ({"N": 50.5}, "N", "50.5"),
+    ({"N": True}, "N", "True"),
+    ({"k": 0}, "k", "0"),
+    ({"k": 50}, "k", "50"),
+    ({"k": 2.5}, "k", "2.5"),
+    ({"L": 1.0}, "L", "1.0"),
+    ({"L": -3.0}, "L", "-3.0"),
+    ({"v_max": -0.1}, "v_max", "-0.1"),
+    ({"v_target": -1.0}, "v_target", "-1.0"),
+    ({"memory": -1}, "memory", "-1"),
+    ({"L": math.nan}, "L", "nan"),
+    ({"w": math.inf}, "w", "inf"),
+    ({"c": -math.inf}, "c", "-inf"),
+    ({"r_detect": math.nan}, "r_detect", "nan"),
+    ({"strategy": "greedy"}, "strategy", "greedy"),
+    ({"R_max": 1.0}, "R_max", "1.0"),
+    ({"n_local": 0}, "n_local", "0"),
+    ({"d": 0}, "d", "0"),
+    ({"L": "ten"}, "L", "ten"),
+]
+
+
+@pytest.mark.parametrize(("changes", "name", "shown"), BAD, ids=[b[1] + "=" + b[2] for b in BAD])
+def test_bad_parameter_raises_a_clear_value_error(changes, name, shown):
+    with pytest.raises(ValueError) as info:
+        Params(**changes)
+    message = str(info.value)
+    assert message.startswith(f"{name}: got ")
+    assert shown in message
+    assert "expected" in message
+
+
+def test_model_validates_through_params():
+    with pytest.raises(ValueError, match=r"^k: got 20, expected an integer in 1..N-1 = 1..19"):
+        SwarmModel(N=20, k=20)
+
+
+@pytest.mark.parametrize(
+    ("options", "name"),
+    [
+        ({"engine": "gpu"}, "engine"),
+        ({"steps": -1}, "steps"),
+        ({"collect_every": 0}, "collect_every"),
+    ],
+)
+def test_model_run_options_are_validated(options, name):
+    with pytest.raises(ValueError, match=rf"^{name}: got "):
+        SwarmModel(**options)
