@@ -1,0 +1,207 @@
+"""Phase diagrams of the swarm: the paper's figures, or any grid of runs.
+
+    python batch/phase_sweep.py                  # every figure at the paper's scale
+    python batch/phase_sweep.py --quick --figure fig4 --reference published_n50.csv
+    python batch/phase_sweep.py grid --N 20 50 --k 10 15 --L 10 20 40 --seeds 3 --out runs.csv
+
+Finished runs go to an SQLite store (``OUT/runs.sqlite``, or beside the grid's CSV); started
+again with the same command, a sweep skips them. ``--scheduler ADDRESS`` runs on a Dask
+cluster. Bad input: one line on stderr, exit status 2. See docs/sweeps.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from swarm_abm import sweep
+from swarm_abm.params import ENGINES, PRESETS, STRATEGIES, Params
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr, exit status 2."""
+
+    def error(self, message: str) -> None:  # noqa: D102
+        fail(message)
+
+
+def fail(message: str) -> None:
+    """Print ``phase_sweep: error: MESSAGE`` on stderr and exit with status 2."""
+    print(f"phase_sweep: error: {message}", file=sys.stderr)
+    raise SystemExit(2)
+
+
+def integers(text: str) -> list[int]:
+    """``5`` or an inclusive range ``1..49``."""
+    low, sep, high = text.partition("..")
+    try:
+        values = list(range(int(low), int(high) + 1)) if sep else [int(text)]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected an integer or A..B") from None
+    if not values:
+        raise argparse.ArgumentTypeError(f"got {text!r}: an empty range (A..B needs A <= B)")
+    return values
+
+
+def numbers(text: str) -> list[float]:
+    """``10`` or ``A:B:COUNT``, COUNT values log-spaced from A to B (0 < A <= B)."""
+    parts = text.split(":")
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected a number or A:B:COUNT") from None
+    if not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected finite numbers")
+    if len(values) == 1:
+        return values
+    if len(values) != 3 or values[2] != int(values[2]) or values[2] < 1:
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected A:B:COUNT with COUNT >= 1")
+    low, high, count = values[0], values[1], int(values[2])
+    if not 0 < low <= high or (count == 1 and low != high):
+        raise argparse.ArgumentTypeError(f"got {text!r}: an empty or reversed range")
+    return [sweep.canonical(low * (high / low) ** (i / max(count - 1, 1))) for i in range(count)]
+
+
+def positive(text: str) -> int:
+    """An integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected an integer >= 1") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"got {text!r}, expected an integer >= 1")
+    return value
+
+
+def common(parser: argparse.ArgumentParser) -> None:
+    """Options of both commands."""
+    parser.add_argument("--engine", choices=ENGINES, default="fast", help="default: fast")
+    parser.add_argument("--preset", choices=PRESETS, default="reference", help="default: reference")
+    parser.add_argument("--seeds", type=positive, help="replicates per point")
+    parser.add_argument("--steps", type=positive, help="T of every run")
+    parser.add_argument("--base-seed", type=int, default=0, help="the sweep's base seed (0)")
+    parser.add_argument("--processes", type=positive, help="local processes (default: all cores)")
+    parser.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask scheduler")
+    parser.add_argument("--connect-timeout", type=float, default=5.0, help="seconds (5)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    """The command line: ``grid ...`` or the figure options."""
+    if argv[:1] == ["grid"]:
+        parser = Parser(prog="phase_sweep.py grid", description="Run a cartesian grid of runs.")
+        common(parser)
+        parser.add_argument("--N", type=integers, nargs="+", help="e.g. 20 50 or 20..50")
+        parser.add_argument("--k", type=integers, nargs="+", help="e.g. 10 15 or 1..49")
+        width = parser.add_mutually_exclusive_group()
+        width.add_argument("--L", type=numbers, nargs="+", help="widths, e.g. 10 20 or 4:400:25")
+        width.add_argument("--rho", type=numbers, nargs="+", help="densities: L = sqrt(N / rho)")
+        parser.add_argument("--strategy", choices=STRATEGIES, nargs="+")
+        parser.add_argument("--memory", type=integers, nargs="+")
+        parser.add_argument("--n_local", type=integers, nargs="+")
+        parser.add_argument("--out", type=Path, default=Path("runs.csv"), help="(runs.csv)")
+        parser.add_argument("--store", type=Path, help="default: OUT with suffix .sqlite")
+        args = parser.parse_args(argv[1:])
+        args.command = "grid"
+    else:
+        parser = Parser(prog="phase_sweep.py", description=__doc__.split("\n")[0])
+        common(parser)
+        parser.add_argument(
+            "--figure", action="extend", nargs="+", choices=list(sweep.FIGURES), metavar="NAME"
+        )
+        parser.add_argument("--quick", action="store_true", help="a reduced sweep (~2 minutes)")
+        parser.add_argument("--reference", type=Path, metavar="FILE", help="published curves")
+        parser.add_argument("--out", type=Path, default=Path("phase_diagrams"), help="a folder")
+        args = parser.parse_args(argv)
+        args.command = "figures"
+    return args
+
+
+def plan(args: argparse.Namespace) -> list[sweep.Run]:
+    """The runs the command asks for."""
+    base = Params.preset(args.preset)
+    if args.command == "figures":
+        return sweep.figure_runs(
+            args.figure or list(sweep.FIGURES),
+            args.quick,
+            args.seeds,
+            args.steps,
+            args.engine,
+            args.base_seed,
+            base,
+        )
+    grid = {}
+    for name in ("N", "k", "L", "rho", "strategy", "memory", "n_local"):
+        values = getattr(args, name)
+        if values:
+            # Ranges and single values mix (--k 1..5 3): keep each value once, in order.
+            flat = [v for group in values for v in (group if isinstance(group, list) else [group])]
+            grid[name] = list(dict.fromkeys(flat))
+    points = sweep.expand(grid, base, skip_invalid_k=False)
+    return sweep.make_runs(
+        points, args.seeds or 3, args.steps or sweep.PAPER_STEPS, args.engine, args.base_seed
+    )
+
+
+def main(argv: list[str]) -> int:
+    """Run the command; returns the exit status."""
+    args = parse(argv)
+    try:
+        runs = plan(args)
+        reference = None
+        if args.command == "figures" and args.reference:
+            from swarm_abm import figures
+
+            reference = figures.load_reference(args.reference)
+    except ValueError as error:
+        fail(str(error))
+    if args.command == "grid":
+        if args.out.is_dir():
+            fail(f"--out: {args.out} is a folder, expected a CSV file name")
+        store_path = args.store or args.out.with_suffix(".sqlite")
+    else:
+        store_path = args.out / "runs.sqlite"
+    try:
+        store = sweep.Store(store_path)
+        client = sweep.connect(args.scheduler, args.connect_timeout) if args.scheduler else None
+    except OSError as error:
+        fail(str(error))
+    try:
+        table = sweep.sweep(runs, store, args.processes, client, not args.no_progress)
+    except KeyboardInterrupt:
+        print("phase_sweep: interrupted; finished runs are stored", file=sys.stderr)
+        return 130
+    finally:
+        if client is not None:
+            client.close()
+    if args.command == "grid":
+        table.drop(columns="key").to_csv(args.out, index=False)
+        print(f"wrote {args.out} ({len(table)} rows)")
+        return 0
+    from swarm_abm import figures
+
+    names = args.figure or list(sweep.FIGURES)
+    results = {
+        name: figures.draw(name, table, args.out, reference, args.quick, Params.preset(args.preset))
+        for name in dict.fromkeys(names)
+    }
+    scale = sweep.QUICK if args.quick else sweep.FULL
+    settings = {
+        "command": "python batch/phase_sweep.py " + " ".join(argv),
+        "T (steps)": args.steps or scale["steps"],
+        "replicates per point": args.seeds or scale["seeds"],
+        "densities per curve": scale.get("widths", len(sweep.PAPER_WIDTHS)),
+        "engine": args.engine,
+        "preset": args.preset,
+        "base seed": args.base_seed,
+        "runs": len(runs),
+    }
+    report = figures.write_report(args.out, results, settings, args.reference)
+    print(f"wrote {len(results)} figures (PNG, SVG, CSV) and {report}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,335 @@
+"""The paper's figures from a sweep's tidy table, and a Markdown reproduction report.
+
+Each figure of :data:`swarm_abm.sweep.FIGURES` is written as PNG and SVG with a tidy CSV of
+the points it plots (replicate means, their standard error and count). Given the published
+curves (a tidy CSV like ``../shared/reference/published_n50.csv``), they are drawn beside
+ours and the report gives, per curve, the mean absolute difference from them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only: never needs a display
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from . import phases
+from .params import Params
+from .sweep import FIELDS, FIGURES, Panel
+
+TOLERANCE = {"xi": 0.03, "theta": 0.04}
+"""Issue 4's bar for a reproduced curve: mean absolute difference at most this."""
+
+LABELS = {
+    "rho": r"swarm density $\rho$",
+    "xi": r"tracking performance $\Xi$",
+    "theta": r"exploration ratio $\Theta$",
+    "delta_rho": r"density difference $\Delta\rho$",
+    "rho_local": r"local density $\rho_L$",
+    "k": "connectivity $k$",
+    "k_over_N": "$k/N$",
+}
+REFERENCE_COLUMNS = ("N", "k", "strategy", "rho", "metric", "value")
+_METRICS = list(phases.METRICS)
+
+
+def load_reference(path: str | Path) -> pd.DataFrame:
+    """Published curves: a tidy CSV with columns N, k, strategy, rho, metric, value.
+
+    Raises:
+        ValueError: if the file cannot be read or lacks a column.
+    """
+    try:
+        frame = pd.read_csv(path)
+    except (OSError, ValueError) as error:
+        raise ValueError(f"reference: cannot read {path}: {error}") from error
+    missing = [c for c in REFERENCE_COLUMNS if c not in frame.columns]
+    if missing:
+        raise ValueError(f"reference: {path} lacks the columns {', '.join(missing)}")
+    # Files naming the same curve are averaged: the reference README says they differ a little.
+    return frame.groupby(["N", "k", "strategy", "metric", "rho"], as_index=False)["value"].mean()
+
+
+def _reference_setup(p: Params) -> bool:
+    """Whether published curves can be of ``p``: the reference preset but N, k, L, strategy."""
+    d = Params()
+    return dataclasses.replace(p, N=d.N, k=d.k, L=d.L, strategy=d.strategy) == d
+
+
+def panel_points(
+    name: str, index: int, panel: Panel, table: pd.DataFrame, quick: bool, base: Params | None
+) -> pd.DataFrame:
+    """The points a panel plots: one row per point of each curve that has runs."""
+    by_point = {key: rows for key, rows in table.groupby(list(FIELDS), sort=False)}
+    rows = []
+    for label, points in panel.curve_points(quick, base):
+        curve = ", ".join(f"{k}={v}" for k, v in label.items())
+        for p in points:
+            runs = by_point.get(tuple(dataclasses.asdict(p).values()))
+            if runs is None:
+                continue
+            means = runs[_METRICS].mean()
+            x = {"rho": p.rho, "k": p.k, "k_over_N": p.k / p.N}.get(panel.x)
+            rows.append(
+                {
+                    "figure": name,
+                    "panel": index,
+                    "curve": curve,
+                    **{f: getattr(p, f) for f in ("N", "k", "L", "strategy", "n_local", "memory")},
+                    "rho": p.rho,
+                    "reference_setup": _reference_setup(p),
+                    **{m: means[m] for m in _METRICS},
+                    "x_name": panel.x,
+                    "x": means["theta"] if x is None else x,
+                    "y_name": panel.y,
+                    "y": means[panel.y],
+                    "y_sem": runs[panel.y].sem() if len(runs) > 1 else math.nan,
+                    "n": len(runs),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def _reference_curve(
+    reference: pd.DataFrame | None, curve: pd.DataFrame, metric: str
+) -> pd.DataFrame | None:
+    """The published curve of one of our density curves, if the reference has it."""
+    if reference is None or curve.empty or not curve["reference_setup"].all():
+        return None
+    first = curve.iloc[0]
+    ref = reference[
+        (reference["N"] == first["N"])
+        & (reference["k"] == first["k"])
+        & (reference["strategy"] == first["strategy"])
+        & (reference["metric"] == metric)
+    ].sort_values("rho")
+    return ref if not ref.empty else None
+
+
+def mean_abs_difference(curve: pd.DataFrame, ref: pd.DataFrame, metric: str) -> tuple[float, int]:
+    """Mean |ours - published| over our densities in the published range, and their count.
+
+    The published curve is interpolated linearly in log rho (at the paper's widths both
+    curves have the same densities and nothing is interpolated).
+    """
+    ref = ref.dropna(subset=["value"])
+    log_ref = np.log(ref["rho"].to_numpy())
+    log_ours = np.log(curve["rho"].to_numpy())
+    inside = (log_ours >= log_ref.min() - 1e-9) & (log_ours <= log_ref.max() + 1e-9)
+    if not inside.any():
+        return math.nan, 0
+    published = np.interp(log_ours[inside], log_ref, ref["value"].to_numpy())
+    return float(np.mean(np.abs(curve[metric].to_numpy()[inside] - published))), int(inside.sum())
+
+
+def draw(
+    name: str,
+    table: pd.DataFrame,
+    out: str | Path,
+    reference: pd.DataFrame | None = None,
+    quick: bool = False,
+    base: Params | None = None,
+) -> dict[str, Any]:
+    """Draw figure ``name`` from a sweep's table; write ``out/NAME.png``, ``.svg``, ``.csv``.
+
+    Args:
+        name: a key of :data:`swarm_abm.sweep.FIGURES`.
+        table: the sweep's tidy table (rows of runs this figure does not use are ignored).
+        out: the output folder.
+        reference: published curves (see :func:`load_reference`), drawn dashed beside ours.
+        quick: the figure's reduced grid (as the sweep was run).
+        base: the parameters the figure does not set (default: the reference preset).
+
+    Returns:
+        ``points`` (the CSV's table), ``analysis`` (Markdown lines for the report) and
+        ``comparisons`` (one row per curve and metric compared with the reference).
+    """
+    base = base or Params()
+    figure = FIGURES[name]
+    out = Path(out)
+    n = len(figure.panels)
+    fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.8), squeeze=False)
+    all_points, analysis, comparisons = [], [], []
+    for index, (panel, ax) in enumerate(zip(figure.panels, axes[0], strict=True)):
+        points = panel_points(name, index, panel, table, quick, base)
+        all_points.append(points)
+        tag = f"({'abc'[index]}) {LABELS[panel.y].split('$')[0].strip()} vs {panel.x}"
+        if points.empty:
+            ax.set_title(f"({'abc'[index]}) no runs")
+            continue
+        curves = list(dict.fromkeys(points["curve"]))
+        colours = plt.cm.viridis(np.linspace(0.0, 0.85, len(curves)))
+        labelled_reference = False
+        for colour, curve_name in zip(colours, curves, strict=True):
+            curve = points[points["curve"] == curve_name].sort_values("x")
+            ax.plot(curve["x"], curve["y"], "o-", ms=2.5, lw=1.2, color=colour, label=curve_name)
+            if curve["y_sem"].notna().any():
+                ax.fill_between(
+                    curve["x"],
+                    curve["y"] - curve["y_sem"],
+                    curve["y"] + curve["y_sem"],
+                    color=colour,
+                    alpha=0.2,
+                    lw=0,
+                )
+            if panel.x != "rho":
+                continue
+            for metric in sorted({panel.y, *TOLERANCE}):
+                ref = _reference_curve(reference, curve, metric)
+                if ref is None:
+                    continue
+                mad, count = mean_abs_difference(curve, ref, metric)
+                comparisons.append(
+                    {"figure": name, "curve": f"N={curve['N'].iloc[0]}, k={curve['k'].iloc[0]}"}
+                    | {"strategy": curve["strategy"].iloc[0], "metric": metric}
+                    | {"mad": mad, "points": count, "tolerance": TOLERANCE.get(metric, math.nan)}
+                )
+                if metric == panel.y:
+                    ax.plot(
+                        ref["rho"],
+                        ref["value"],
+                        "--",
+                        lw=1.0,
+                        color=colour,
+                        label=None if labelled_reference else "published (dashed)",
+                    )
+                    labelled_reference = True
+        analysis += _marks(ax, panel, points, table, tag)
+        if panel.x == "rho":
+            ax.set_xscale("log")
+        if panel.y == "rho_local":
+            ax.set_yscale("log")
+        ax.set_xlabel(LABELS.get(panel.x, LABELS["theta"]))
+        ax.set_ylabel(LABELS[panel.y])
+        ax.set_title(f"({'abc'[index]}) " + ", ".join(f"{k}={v}" for k, v in panel.fixed.items()))
+        ax.legend(fontsize=7)
+    fig.suptitle(figure.title, fontsize=10)
+    fig.tight_layout()
+    out.mkdir(parents=True, exist_ok=True)
+    for suffix in ("png", "svg"):
+        fig.savefig(out / f"{name}.{suffix}", dpi=130)
+    plt.close(fig)
+    points = pd.concat(all_points, ignore_index=True)
+    points.to_csv(out / f"{name}.csv", index=False)
+    return {"points": points, "analysis": analysis, "comparisons": pd.DataFrame(comparisons)}
+
+
+def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str) -> list[str]:
+    """Draw a panel's marks (phases, crossover, optimum, diagonal); Markdown lines about them."""
+    lines = []
+    if panel.x == "rho" and panel.y == "xi":
+        bounds = phases.curve_boundaries(points, ["curve"])
+        lines.append(f"Phase boundaries, {tag} (Xi = {phases.XI_LOW} and Xi = {phases.XI_HIGH}):")
+        lines.append("")
+        lines.append("| curve | rho, start of transition | rho, start of high phase |")
+        lines.append("|---|---|---|")
+        lines += [
+            f"| {b.curve} | {b.rho_transition:.4g} | {b.rho_high:.4g} |"
+            for b in bounds.itertuples()
+        ]
+        lines.append("")
+        if "phases" in panel.marks:
+            low, high = bounds["rho_transition"].min(), bounds["rho_high"].max()
+            left, right = points["x"].min(), points["x"].max()
+            if math.isfinite(low):
+                ax.axvspan(left, low, color="tab:red", alpha=0.08, lw=0)
+            if math.isfinite(high):
+                ax.axvspan(high, right, color="tab:green", alpha=0.08, lw=0)
+    if "crossover" in panel.marks:
+        lo, hi = phases.crossover_region(points, ["N"])
+        lines.append(f"Crossover region, {tag}: rho = {lo:.4g} .. {hi:.4g}")
+        lines.append("")
+        if math.isfinite(lo):
+            ax.axvspan(lo, hi, color="grey", alpha=0.25, lw=0, label="crossover")
+        optima = phases.optimal_k(points, ["N", "rho"])
+        lines += _k_star_segments(optima)
+    if "optimum" in panel.marks:
+        by = ["N"] if panel.x == "k" else ["curve"]
+        optima = phases.optimal_k(points, by)
+        lines.append(f"Optimal connectivity, {tag}:")
+        lines.append("")
+        lines.append(f"| {by[0]} | k* | Xi* | Theta* |")
+        lines.append("|---|---|---|---|")
+        for row in optima.itertuples():
+            lines.append(
+                f"| {getattr(row, by[0])} | {row.k_star} | {row.xi_star:.3f} | "
+                f"{row.theta_star:.3f} |"
+            )
+            star = points[(points[by[0]] == getattr(row, by[0])) & (points["k"] == row.k_star)]
+            if panel.x == "theta":
+                ax.axvline(row.theta_star, ls=":", color="k", lw=0.8)
+            else:
+                ax.plot(star["x"], star["y"], "*", ms=10, color="k")
+        lines.append("")
+    if "diagonal" in panel.marks:
+        rho = np.sort(points["rho"].unique())
+        ax.plot(rho, rho, "k--", lw=0.8, label=r"$\rho$")
+    return lines
+
+
+def _k_star_segments(optima: pd.DataFrame) -> list[str]:
+    """k* along the densities, as ranges of equal k*: Markdown lines."""
+    lines = ["Optimal k* per density (runs of equal k*):", ""]
+    lines += ["| rho from | rho to | k* | Xi* | Theta* (mean) |", "|---|---|---|---|---|"]
+    optima = optima.sort_values("rho")
+    segment = (optima["k_star"] != optima["k_star"].shift()).cumsum()
+    for _, part in optima.groupby(segment):
+        lines.append(
+            f"| {part['rho'].iloc[0]:.4g} | {part['rho'].iloc[-1]:.4g} | "
+            f"{part['k_star'].iloc[0]} | {part['xi_star'].mean():.3f} | "
+            f"{part['theta_star'].mean():.3f} |"
+        )
+    return [*lines, ""]
+
+
+def write_report(
+    out: str | Path,
+    results: Mapping[str, Mapping[str, Any]],
+    settings: Mapping[str, Any],
+    reference_path: str | None = None,
+) -> Path:
+    """Write ``out/report.md``: settings, reproduction table, then each figure and its analysis.
+
+    Args:
+        out: the output folder (where the figures are).
+        results: figure name -> what :func:`draw` returned.
+        settings: what the sweep ran (T, seeds, densities, ...), listed at the top.
+        reference_path: the published curves compared, if any.
+
+    Returns:
+        The report's path.
+    """
+    lines = ["# Phase diagrams: reproduction report", ""]
+    lines += [f"- {key}: {value}" for key, value in settings.items()]
+    lines.append("")
+    comparisons = [r["comparisons"] for r in results.values() if not r["comparisons"].empty]
+    if comparisons:
+        table = pd.concat(comparisons).drop_duplicates(["curve", "strategy", "metric"])
+        lines += [
+            f"## Reproduction: mean absolute difference from {reference_path}",
+            "",
+            "| curve | strategy | metric | mean abs. difference | densities | bar | within |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for row in table.sort_values(["metric", "curve"]).itertuples():
+            within = "yes" if row.mad <= row.tolerance else ("no" if row.tolerance > 0 else "-")
+            lines.append(
+                f"| {row.curve} | {row.strategy} | {row.metric} | {row.mad:.4f} | {row.points} "
+                f"| {row.tolerance:g} | {within} |"
+            )
+        lines += ["", "rho_local is a diagnostic, not a target (see the reference README).", ""]
+    for name, result in results.items():
+        lines += [f"## {name}: {FIGURES[name].title}", "", f"![{name}]({name}.png)", ""]
+        lines += [f"Points: [{name}.csv]({name}.csv)", "", *result["analysis"]]
+    path = Path(out) / "report.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path

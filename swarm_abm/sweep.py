@@ -1,0 +1,548 @@
+"""Sweeps: grids of runs, their seeds, a durable results store, local and Dask execution.
+
+A sweep is a list of :class:`Run` s. Each run's seed is derived from a base seed and the
+run's parameters and replicate number (:func:`run_seed`), so the same run gets the same seed
+in any order, process or machine, and its key (:attr:`Run.key`) names it in the results
+store. Runs of one point (same parameters, steps and engine; different replicates) form a
+chunk that one call of ``mesa.batch_run`` runs (:func:`run_chunk`); the local path runs the
+chunks on a pool of worker processes, the Dask path submits the same function to a cluster.
+Each finished chunk is written to the :class:`Store` at once, in one transaction, so a sweep
+killed at any moment and started again ends with exactly the rows of an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import itertools
+import json
+import math
+import multiprocessing
+import os
+import sqlite3
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import mesa
+import numpy as np
+import pandas as pd
+from tqdm.auto import tqdm
+
+from .model import SwarmModel
+from .params import Params, check_engine
+
+PAPER_STEPS = 100_000
+"""T of the paper's runs."""
+
+PAPER_WIDTHS = tuple(float(f"{w:.12g}") for w in 10 ** np.linspace(0.6, 2.65, 125))
+"""The paper's arena widths L = 10^0.6 ... 10^2.65 in 125 log steps. Rounded to 12
+significant digits so that every machine builds the same floats (and so the same seeds)."""
+
+RESULT_COLUMNS = ("xi", "theta", "rho", "rho_local", "delta_rho")
+FIELDS = tuple(f.name for f in dataclasses.fields(Params))
+COLUMNS = (*FIELDS, "replicate", "seed", *RESULT_COLUMNS, "steps", "engine")
+"""Columns of a sweep's tidy table, one row per run."""
+
+
+def canonical(value: float) -> float:
+    """A float rounded to 12 significant digits.
+
+    Grid values that are equal on paper are then equal here, whatever arithmetic produced them.
+    """
+    return float(f"{value:.12g}")
+
+
+def _params_json(params: Params) -> str:
+    return json.dumps(dataclasses.asdict(params), sort_keys=True)
+
+
+def run_seed(params: Params, replicate: int, base_seed: int) -> int:
+    """The seed of replicate ``replicate`` of ``params`` in a sweep with ``base_seed``.
+
+    A 63-bit integer from the SHA-256 of the canonical JSON of all three: stable across
+    processes, machines and Python versions (unlike ``hash``), independent of the order of
+    runs in the sweep, and independent of the engine and T, so the fast and the Mesa engine
+    and a quick and a full run of the same point share their initial state.
+    """
+    text = json.dumps([base_seed, _params_json(params), replicate])
+    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "big") >> 1
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of a sweep.
+
+    Args:
+        params: the model's parameters.
+        replicate: the replicate number of this point (0, 1, ...).
+        seed: the run's seed (see :func:`run_seed`).
+        steps: T.
+        engine: ``"fast"`` or ``"mesa"``.
+    """
+
+    params: Params
+    replicate: int
+    seed: int
+    steps: int
+    engine: str
+
+    @property
+    def key(self) -> str:
+        """The run's name in the results store: a hash of what determines its result."""
+        text = json.dumps([_params_json(self.params), self.seed, self.steps, self.engine])
+        return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+    @property
+    def point(self) -> tuple[Params, int, str]:
+        """What the replicates of one point share."""
+        return self.params, self.steps, self.engine
+
+
+def expand(
+    grid: Mapping[str, Any],
+    base: Params | None = None,
+    skip_invalid_k: bool = True,
+) -> list[Params]:
+    """The cartesian product of a grid of parameter values, as Params.
+
+    Args:
+        grid: parameter name -> one value or a list of values. Besides the fields of
+            :class:`Params`, ``rho`` fixes the density: L = sqrt(N / rho).
+        base: the values of every parameter the grid does not name (default: ``Params()``,
+            the reference preset).
+        skip_invalid_k: leave out combinations with k > N - 1 (paper Fig. 1 has k = 25 for
+            N = 20..50; Fig. 6 has k = 1..N-1), so one k list serves several N.
+
+    Returns:
+        One Params per combination, in the grid's order.
+
+    Raises:
+        ValueError: naming a parameter with an invalid value, or an empty list.
+    """
+    base = base or Params()
+    names = list(grid)
+    lists = []
+    for name in names:
+        values = grid[name]
+        values = list(values) if isinstance(values, list | tuple | range) else [values]
+        if not values:
+            raise ValueError(f"{name}: got an empty list, expected at least one value")
+        if name != "rho" and name not in FIELDS:
+            raise ValueError(f"{name}: not a parameter; expected one of rho, {', '.join(FIELDS)}")
+        lists.append(values)
+    out = []
+    for combo in itertools.product(*lists):
+        changes = dict(zip(names, combo, strict=True))
+        n = changes.get("N", base.N)
+        if skip_invalid_k and isinstance(n, int) and changes.get("k", base.k) > n - 1:
+            continue
+        rho = changes.pop("rho", None)
+        if rho is not None:
+            if not (isinstance(rho, int | float) and rho > 0 and math.isfinite(rho)):
+                raise ValueError(f"rho: got {rho!r}, expected a number > 0")
+            changes["L"] = canonical(math.sqrt(n / rho))
+        if isinstance(changes.get("L"), int | float):
+            changes["L"] = canonical(float(changes["L"]))
+        out.append(base.replace(**changes))
+    return out
+
+
+def make_runs(
+    points: Iterable[Params], seeds: int, steps: int, engine: str = "fast", base_seed: int = 0
+) -> list[Run]:
+    """``seeds`` replicates of every point (duplicates dropped), T = ``steps``."""
+    check_engine(engine)
+    if seeds < 1 or steps < 1:
+        raise ValueError(f"seeds and steps: got {seeds} and {steps}, expected integers >= 1")
+    runs = {}
+    for params in points:
+        for r in range(seeds):
+            run = Run(params, r, run_seed(params, r, base_seed), steps, engine)
+            runs.setdefault(run.key, run)
+    return list(runs.values())
+
+
+def chunks(runs: Iterable[Run]) -> list[list[Run]]:
+    """The runs grouped by point, in the order their points first appear."""
+    groups: dict[Any, list[Run]] = {}
+    for run in runs:
+        groups.setdefault(run.point, []).append(run)
+    return list(groups.values())
+
+
+def run_chunk(chunk: Sequence[Run]) -> list[dict[str, Any]]:
+    """Run the replicates of one point with ``mesa.batch_run`` and return their tidy rows.
+
+    This is the call a Mesa user would write for one point and a list of seeds; the fast
+    engine collects once, at the end (``collect_every = steps``), so it runs at kernel speed.
+    The same function runs chunks locally and on a Dask cluster.
+    """
+    params, steps, engine = chunk[0].point
+    by_seed = {run.seed: run for run in chunk}
+    results = mesa.batch_run(
+        SwarmModel,
+        {**dataclasses.asdict(params), "engine": engine, "steps": steps, "collect_every": steps},
+        rng=list(by_seed),
+        max_steps=steps,
+        number_processes=1,
+        display_progress=False,
+    )
+    rows = []
+    for result in results:
+        run = by_seed[result["seed"]]
+        rows.append(
+            {
+                **dataclasses.asdict(params),
+                "replicate": run.replicate,
+                "seed": run.seed,
+                **{name: float(result[name]) for name in RESULT_COLUMNS if name != "rho"},
+                "rho": params.rho,
+                "steps": steps,
+                "engine": engine,
+                "key": run.key,
+            }
+        )
+    return rows
+
+
+class Store:
+    """The results store: an SQLite database, one row per finished run, keyed by run key.
+
+    Append-only: rows are only ever inserted, each chunk in one transaction, so a process
+    killed at any moment leaves the rows of the chunks it finished and nothing else (SQLite's
+    journal rolls a half-written transaction back on the next open).
+
+    Args:
+        path: the database file; its folder is created if needed.
+
+    Raises:
+        OSError: if the file cannot be created or written.
+    """
+
+    def __init__(self, path: str | os.PathLike) -> None:
+        self.path = Path(path)
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self.db = sqlite3.connect(self.path, timeout=60)
+            with self.db:
+                self.db.execute(
+                    "CREATE TABLE IF NOT EXISTS runs (key TEXT PRIMARY KEY, row TEXT NOT NULL)"
+                )
+        except (OSError, sqlite3.Error) as error:
+            raise OSError(f"cannot write the results store {self.path}: {error}") from error
+
+    def keys(self) -> set[str]:
+        """The keys of every stored run."""
+        return {key for (key,) in self.db.execute("SELECT key FROM runs")}
+
+    def add(self, rows: Iterable[Mapping[str, Any]]) -> None:
+        """Store rows (with their ``key``) in one transaction; rows already there are kept."""
+        with self.db:
+            self.db.executemany(
+                "INSERT OR IGNORE INTO runs (key, row) VALUES (?, ?)",
+                [(row["key"], json.dumps(row)) for row in rows],
+            )
+
+    def table(self, keys: Iterable[str] | None = None) -> pd.DataFrame:
+        """The stored rows (of ``keys`` only, if given) as a tidy DataFrame, sorted by key."""
+        rows = [json.loads(row) for (row,) in self.db.execute("SELECT row FROM runs")]
+        frame = pd.DataFrame(rows, columns=[*COLUMNS, "key"])
+        if keys is not None:
+            frame = frame[frame["key"].isin(set(keys))]
+        return frame.sort_values("key", ignore_index=True)
+
+    def close(self) -> None:
+        """Close the database."""
+        self.db.close()
+
+
+def connect(address: str, timeout: float = 5.0):
+    """A ``dask.distributed`` client of the scheduler at ``address``.
+
+    Raises:
+        OSError: if the scheduler cannot be reached within ``timeout`` seconds.
+    """
+    from distributed import Client  # only the Dask path pays for importing distributed
+
+    try:
+        return Client(address, timeout=timeout)
+    except (OSError, TimeoutError, ValueError, TypeError) as error:
+        raise OSError(f"cannot reach the Dask scheduler at {address}: {error}") from error
+
+
+def execute(
+    runs: Sequence[Run],
+    store: Store,
+    processes: int | None = None,
+    client: Any = None,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Run every run not yet in ``store``, storing each chunk as soon as it finishes.
+
+    Args:
+        runs: the sweep.
+        store: where finished runs go (and which runs are already done).
+        processes: local worker processes (default: every core; 1 runs in this process).
+        client: a ``dask.distributed`` Client; if given, chunks run on its cluster, one task
+            per chunk (a task lost with a killed worker is rerun by the scheduler).
+        progress: show a progress bar (runs done, runs left, ETA).
+
+    Returns:
+        ``total``, ``done_before``, ``ran`` (runs) and ``seconds``.
+    """
+    start = time.perf_counter()
+    stored = store.keys()
+    todo = [run for run in runs if run.key not in stored]
+    done_before = len(runs) - len(todo)
+    bar = tqdm(
+        total=len(runs),
+        initial=done_before,
+        disable=not progress,
+        unit="run",
+        dynamic_ncols=True,
+        bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} runs done{postfix} "
+        "[{elapsed}<{remaining}, {rate_fmt}]",
+    )
+
+    def finish(rows: list[dict[str, Any]]) -> None:
+        store.add(rows)
+        bar.update(len(rows))
+        bar.set_postfix_str(f"{bar.total - bar.n} left", refresh=True)
+
+    bar.set_postfix_str(f"{len(todo)} left", refresh=False)
+    work = chunks(todo)
+    for rows in _results(work, processes, client):
+        finish(rows)
+    bar.close()
+    return {
+        "total": len(runs),
+        "done_before": done_before,
+        "ran": len(todo),
+        "seconds": time.perf_counter() - start,
+    }
+
+
+def _results(work: list[list[Run]], processes: int | None, client: Any) -> Iterable[list[dict]]:
+    """The rows of each chunk, in the order the chunks finish."""
+    if not work:
+        return
+    if client is not None:
+        from distributed import as_completed as dask_completed
+
+        futures = [
+            client.submit(run_chunk, chunk, key=f"swarm-run-{chunk[0].key}", pure=False)
+            for chunk in work
+        ]
+        for future in dask_completed(futures):
+            yield future.result()
+        return
+    processes = processes or os.cpu_count() or 1
+    if processes == 1 or len(work) == 1:
+        for chunk in work:
+            yield run_chunk(chunk)
+        return
+    # spawn: batch_run forces it anyway, and it is the one start method safe with threads.
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(min(processes, len(work)), mp_context=context) as pool:
+        futures = [pool.submit(run_chunk, chunk) for chunk in work]
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+
+
+def sweep(
+    runs: Sequence[Run],
+    store: Store,
+    processes: int | None = None,
+    client: Any = None,
+    progress: bool = True,
+    say: Callable[[str], None] | None = print,
+) -> pd.DataFrame:
+    """Run a sweep (see :func:`execute`), print a summary line and return its tidy table."""
+    stats = execute(runs, store, processes, client, progress)
+    if say:
+        say(
+            f"{stats['total']} runs: {stats['ran']} run now, {stats['done_before']} already "
+            f"stored; {stats['seconds']:.1f} s; store {store.path}"
+        )
+    return store.table(run.key for run in runs)
+
+
+# -- the paper's figures, as data -----------------------------------------------------------
+
+DENSITY_SWEEP = {"L": PAPER_WIDTHS}
+"""Along a density curve: the paper's 125 widths."""
+
+
+@dataclass(frozen=True)
+class Panel:
+    """One panel of a figure: curves of ``y`` against ``x``.
+
+    Args:
+        x: ``rho``, ``k``, ``k_over_N`` or ``theta`` (then each point is one run's mean
+            Theta and Xi: paper Fig. 4c).
+        y: a metric: ``xi``, ``theta``, ``delta_rho`` or ``rho_local``.
+        fixed: parameters fixed in the panel (``rho`` fixes L = sqrt(N / rho)).
+        curves: parameter -> values; each combination is one curve.
+        along: parameter -> values along each curve.
+        marks: any of ``phases`` (the three density phases shaded), ``crossover`` (the
+            densities where the best k changes, shaded), ``optimum`` (k* or Theta* marked),
+            ``diagonal`` (the line y = rho).
+    """
+
+    x: str
+    y: str
+    fixed: Mapping[str, Any]
+    curves: Mapping[str, Sequence[Any]]
+    along: Mapping[str, Sequence[Any]] = dataclasses.field(default_factory=lambda: DENSITY_SWEEP)
+    marks: tuple[str, ...] = ()
+
+    def curve_points(
+        self, quick: bool = False, base: Params | None = None
+    ) -> list[tuple[dict[str, Any], list[Params]]]:
+        """Each curve's parameters (its label) and the points along it (see :func:`expand`)."""
+        along = {name: thin(values, quick) for name, values in self.along.items()}
+        out = []
+        for combo in itertools.product(*self.curves.values()):
+            label = dict(zip(self.curves, combo, strict=True))
+            points = expand({**self.fixed, **label, **along}, base)
+            if points:
+                out.append((label, points))
+        return out
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure of the paper: a title and its panels, drawn side by side."""
+
+    title: str
+    panels: tuple[Panel, ...]
+
+
+QUICK = {"steps": 5_000, "seeds": 1, "widths": 17, "k_values": 13}
+"""The reduced sweep of ``--quick``: T, seeds per point, densities per curve, k per curve."""
+
+FULL = {"steps": PAPER_STEPS, "seeds": 3}
+"""The paper's scale (with 3 seeds per point where the paper has one)."""
+
+
+def thin(values: Sequence[Any], quick: bool) -> list[Any]:
+    """All values, or under ``quick`` a few of them, evenly spaced, both ends kept.
+
+    A few: ``QUICK['widths']`` of the paper's widths, ``QUICK['k_values']`` of anything else.
+    """
+    values = list(values)
+    if not quick:
+        return values
+    n = QUICK["widths"] if values == list(PAPER_WIDTHS) else QUICK["k_values"]
+    if len(values) <= n:
+        return values
+    return [values[i] for i in sorted(set(np.linspace(0, len(values) - 1, n).round().astype(int)))]
+
+
+_K1 = range(1, 50)  # k = 1..N-1: expand drops k > N - 1 for the smaller swarms
+_NS = (20, 30, 40, 50)
+
+
+def _density(y: str, fixed: dict, curves: dict, marks: tuple[str, ...] = ()) -> Panel:
+    return Panel("rho", y, fixed, curves, DENSITY_SWEEP, marks)
+
+
+def _at_rho(x: str, y: str, rho: float, marks: tuple[str, ...] = ()) -> Panel:
+    return Panel(x, y, {"rho": rho}, {"N": _NS}, {"k": _K1}, marks)
+
+
+FIGURES: dict[str, Figure] = {
+    "fig1": Figure(
+        "Tracking performance vs density, N = 20..50",
+        tuple(_density("xi", {"k": k}, {"N": _NS}, ("phases",)) for k in (10, 15, 25)),
+    ),
+    "fig2": Figure(
+        "Tracking performance and density difference vs density, N = 50",
+        tuple(_density(y, {"N": 50}, {"k": (5, 15, 20, 35)}) for y in ("xi", "delta_rho")),
+    ),
+    "fig3": Figure(
+        "Tracking performance and exploration ratio vs density, N = 50",
+        tuple(_density(y, {"N": 50}, {"k": (5, 15, 20, 35)}, ("phases",)) for y in ("xi", "theta")),
+    ),
+    "fig4": Figure(
+        "Crossover in k and the optimal exploration ratio, N = 50",
+        (
+            _density("xi", {"N": 50}, {"k": (5, 10, 20, 30, 40)}, ("crossover",)),
+            _density("theta", {"N": 50}, {"k": (5, 10, 20, 30, 40)}),
+            Panel(
+                "theta",
+                "xi",
+                {"N": 50},
+                {"rho": (0.080, 0.056, 0.041)},
+                {"k": range(2, 41)},
+                ("optimum",),
+            ),
+        ),
+    ),
+    "fig5": Figure(
+        "Exploration ratio vs density, N = 20..50",
+        tuple(_density("theta", {"k": k}, {"N": _NS}) for k in (10, 15, 25)),
+    ),
+    "fig6": Figure(
+        "Exploration ratio vs k/N at rho = 0.0444", (_at_rho("k_over_N", "theta", 0.0444),)
+    ),
+    "fig7": Figure(
+        "Tracking performance vs k and k/N at rho = 0.0444",
+        (_at_rho("k", "xi", 0.0444, ("optimum",)), _at_rho("k_over_N", "xi", 0.0444)),
+    ),
+    "fig8": Figure(
+        "Tracking performance vs k and k/N at rho = 0.02",
+        (_at_rho("k", "xi", 0.02, ("optimum",)), _at_rho("k_over_N", "xi", 0.02)),
+    ),
+    "fig9": Figure(
+        "Adaptive search-and-track strategy vs the rudimentary baseline, N = 50, k = 10",
+        (_density("xi", {"N": 50, "k": 10}, {"strategy": ("adaptive", "baseline")}),),
+    ),
+    "figA1": Figure(
+        "Local density from 3..16 neighbours, N = 50, k = 20",
+        (_density("rho_local", {"N": 50, "k": 20}, {"n_local": (3, 4, 6, 10, 16)}, ("diagonal",)),),
+    ),
+}
+"""Every figure of the paper (issue 4's list); ``python batch/phase_sweep.py`` draws them."""
+
+
+def figure_runs(
+    names: Iterable[str],
+    quick: bool = False,
+    seeds: int | None = None,
+    steps: int | None = None,
+    engine: str = "fast",
+    base_seed: int = 0,
+    base: Params | None = None,
+) -> list[Run]:
+    """The runs that figures ``names`` need (each run once, however many figures share it).
+
+    Args:
+        names: keys of :data:`FIGURES`.
+        quick: the reduced sweep (:data:`QUICK`) instead of the paper's scale (:data:`FULL`).
+        seeds: replicates per point (default 3, or 1 under ``quick``).
+        steps: T (default 100,000, or :data:`QUICK`'s under ``quick``).
+        engine: ``"fast"`` or ``"mesa"``.
+        base_seed: the sweep's base seed.
+        base: the parameters the figures do not set (default: the reference preset).
+
+    Raises:
+        ValueError: for an unknown figure name.
+    """
+    scale = QUICK if quick else FULL
+    points = []
+    for name in names:
+        if name not in FIGURES:
+            raise ValueError(f"figure: got {name!r}, expected one of {', '.join(FIGURES)}")
+        for panel in FIGURES[name].panels:
+            for _, curve in panel.curve_points(quick, base):
+                points.extend(curve)
+    return make_runs(points, seeds or scale["seeds"], steps or scale["steps"], engine, base_seed)
