@@ -66,18 +66,20 @@ class Tracker(ContinuousSpaceAgent):
     def sense(self, t: int) -> None:
         """SPEC step 3: look for the target; forget a sighting that is too old."""
         m = self.model
-        alg.sense(self.index, t, m.swarm, m.target_state.position, m.kernel_params)
+        s = m.swarm
+        alg.sense(self.index, t, s.x, s.seen_t, s.seen_p, m.target_state.position, m.kernel_params)
 
     def share_and_steer(self, t: int) -> None:
         """SPEC steps 4-5: ask the k nearest for sightings (Algorithm 1) and steer."""
-        m = self.model
-        p = m.kernel_params
-        alg.nearest(m.swarm.x, self.index, m.n_nearest, m.nearest_idx, m.nearest_d2)
-        alg.share_and_steer(self.index, t, m.nearest_idx, m.nearest_d2, m.swarm, p, m.rng)
+        m, i = self.model, self.index
+        idx, d2 = m.scratch.nearest_idx[i], m.scratch.nearest_d2[i]
+        alg.nearest(m.swarm.x, i, idx.shape[0], idx, d2)
+        alg.share_and_steer(i, t, idx, d2, m.swarm, m.kernel_params, m.rng)
 
     def move(self) -> None:
         """SPEC step 6: move by the velocity, stay inside the wall margin."""
-        alg.move_tracker(self.index, self.model.swarm, self.model.kernel_params)
+        s = self.model.swarm
+        alg.move_tracker(self.index, s.x, s.v, self.model.kernel_params)
 
 
 class Target(ContinuousSpaceAgent):

@@ -110,7 +110,7 @@ class KernelParams(NamedTuple):
         )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def move_target(target, p, rng):
     """Step 1 of SPEC: the non-evasive target heads for a random waypoint.
 
@@ -141,54 +141,64 @@ def move_target(target, p, rng):
             heading[axis] = -heading[axis]
 
 
-@njit(cache=True)
-def sense(i, t, s, target_position, p):
+@njit(cache=True, inline="always")
+def sense(i, t, x, seen_t, seen_p, target_position, p):
     """Step 3 of SPEC, the detection part of Algorithm 1, for tracker i at time t.
 
     A tracker within r_detect of the target records its own sighting; otherwise a
     sighting older than ``memory`` steps is forgotten (usable for memory + 1 steps).
     """
-    dx = s.x[i, 0] - target_position[0]
-    dy = s.x[i, 1] - target_position[1]
+    dx = x[i, 0] - target_position[0]
+    dy = x[i, 1] - target_position[1]
     if dx * dx + dy * dy <= p.r_detect * p.r_detect:
-        s.seen_t[i] = t
-        s.seen_p[i, 0] = target_position[0]
-        s.seen_p[i, 1] = target_position[1]
-    elif s.seen_t[i] >= 0 and t > s.seen_t[i] + p.memory:
-        s.seen_t[i] = -1
+        seen_t[i] = t
+        seen_p[i, 0] = target_position[0]
+        seen_p[i, 1] = target_position[1]
+    elif seen_t[i] >= 0 and t > seen_t[i] + p.memory:
+        seen_t[i] = -1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def insert_nearest(j, dd, count, m, idx, d2):
+    """Insert candidate j at squared distance dd into the sorted lists of the m nearest.
+
+    The lists are kept in ascending order of (distance, index): ties go to the lower
+    index, whatever order the candidates come in. Returns the new count (at most m).
+    """
+    if count < m:
+        slot = count
+        count += 1
+    elif dd < d2[m - 1] or (dd == d2[m - 1] and j < idx[m - 1]):
+        slot = m - 1
+    else:
+        return count
+    while slot > 0 and (d2[slot - 1] > dd or (d2[slot - 1] == dd and idx[slot - 1] > j)):
+        d2[slot] = d2[slot - 1]
+        idx[slot] = idx[slot - 1]
+        slot -= 1
+    d2[slot] = dd
+    idx[slot] = j
+    return count
+
+
+@njit(cache=True, inline="always")
 def nearest(x, i, m, idx, d2):
     """The m nearest other trackers of tracker i by Euclidean distance (brute force).
 
     Fills ``idx[:m]`` and ``d2[:m]`` (squared distances) in ascending order of distance,
-    ties broken by the lower index. This order is the one both engines use.
+    ties broken by the lower index. The fast engine finds the same lists faster
+    (:mod:`swarm_abm.neighbours`); this is the definition.
     """
     count = 0
     for j in range(x.shape[0]):
-        if j == i:
-            continue
-        dx = x[i, 0] - x[j, 0]
-        dy = x[i, 1] - x[j, 1]
-        dd = dx * dx + dy * dy
-        if count < m:
-            slot = count
-            count += 1
-        elif dd < d2[m - 1]:
-            slot = m - 1
-        else:
-            continue
-        while slot > 0 and d2[slot - 1] > dd:
-            d2[slot] = d2[slot - 1]
-            idx[slot] = idx[slot - 1]
-            slot -= 1
-        d2[slot] = dd
-        idx[slot] = j
+        if j != i:
+            dx = x[i, 0] - x[j, 0]
+            dy = x[i, 1] - x[j, 1]
+            count = insert_nearest(j, dx * dx + dy * dy, count, m, idx, d2)
 
 
-@njit(cache=True)
-def point_of_attraction(i, neighbours, s):
+@njit(cache=True, inline="always")
+def point_of_attraction(i, neighbours, seen_t, seen_p, attraction, tracking):
     """Algorithm 1 of the paper as the published data pin it down (SPEC step 4).
 
     Among its k neighbours, tracker i finds the most recent **own** sighting t_n (0 where
@@ -199,49 +209,49 @@ def point_of_attraction(i, neighbours, s):
     have already done this step (sequential update), so one that has just dropped its
     own sighting for a neighbour's passes nothing on.
 
-    Writes ``s.attraction[i]`` (NaN for none) and ``s.tracking[i]``.
+    Writes ``attraction[i]`` (NaN for none) and ``tracking[i]``.
     """
-    t_own = max(s.seen_t[i], 0)
+    t_own = max(seen_t[i], 0)
     t_n = 0
     source = -1
     for j in neighbours:
-        t_j = max(s.seen_t[j], 0)
+        t_j = max(seen_t[j], 0)
         if t_j > t_n:
             t_n = t_j
             source = j
     if t_n > t_own:
-        s.seen_t[i] = -1
-    elif s.seen_t[i] >= 0:
+        seen_t[i] = -1
+    elif seen_t[i] >= 0:
         source = i
     else:
         source = -1
     if source >= 0:
-        s.attraction[i, 0] = s.seen_p[source, 0]
-        s.attraction[i, 1] = s.seen_p[source, 1]
-        s.tracking[i] = True
+        attraction[i, 0] = seen_p[source, 0]
+        attraction[i, 1] = seen_p[source, 1]
+        tracking[i] = True
     else:
-        s.attraction[i, 0] = np.nan
-        s.attraction[i, 1] = np.nan
-        s.tracking[i] = False
+        attraction[i, 0] = np.nan
+        attraction[i, 1] = np.nan
+        tracking[i] = False
 
 
-@njit(cache=True)
-def attraction_velocity(i, s, p, rng):
+@njit(cache=True, inline="always")
+def attraction_velocity(i, x, v, attraction, p, rng):
     """Paper Eq. 10: v_att = omega v + c r (p - x), r ~ U(0, 1); omega v without a point.
 
     One draw of r, made only when the tracker has an attraction point.
     """
-    vx = p.w * s.v[i, 0]
-    vy = p.w * s.v[i, 1]
-    if not math.isnan(s.attraction[i, 0]):
+    vx = p.w * v[i, 0]
+    vy = p.w * v[i, 1]
+    if not math.isnan(attraction[i, 0]):
         r = rng.random()
-        vx += p.c * r * (s.attraction[i, 0] - s.x[i, 0])
-        vy += p.c * r * (s.attraction[i, 1] - s.x[i, 1])
+        vx += p.c * r * (attraction[i, 0] - x[i, 0])
+        vy += p.c * r * (attraction[i, 1] - x[i, 1])
     return vx, vy
 
 
-@njit(cache=True)
-def adapt_repulsion_radius(i, s, p):
+@njit(cache=True, inline="always")
+def adapt_repulsion_radius(i, tracking, R, p):
     """Algorithm 2 of the paper (the radius update): grow while exploring, shrink while tracking.
 
     The bound is tested before the change, so R can end up to dR_track below R_min or
@@ -249,35 +259,49 @@ def adapt_repulsion_radius(i, s, p):
     """
     if not p.adaptive_repulsion:
         return
-    if s.tracking[i]:
-        if s.R[i] > p.R_min:
-            s.R[i] -= p.dR_track
-    elif s.R[i] < p.R_max:
-        s.R[i] += p.dR_explore
+    if tracking[i]:
+        if R[i] > p.R_min:
+            R[i] -= p.dR_track
+    elif R[i] < p.R_max:
+        R[i] += p.dR_explore
 
 
-@njit(cache=True)
-def repulsion_velocity(i, neighbours, s, p):
+@njit(cache=True, inline="always")
+def power(q, d):
+    """q^d for a whole d >= 1, by multiplication (pow() costs more; d = 6 by squaring)."""
+    if d == 6:
+        q2 = q * q
+        return q2 * q2 * q2
+    result = q
+    for _ in range(d - 1):
+        result *= q
+    return result
+
+
+@njit(cache=True, inline="always")
+def repulsion_velocity(i, neighbours, x, R, p):
     """Paper Eq. 11 with a_R = sqrt(pi R^2 / k): sum over the k neighbours of (a/r)^d r_hat.
 
-    ``neighbours`` must be in ascending index order: that is the summation order. A
-    neighbour at distance 0 (two trackers on one point) contributes nothing.
+    The terms are summed in the order of ``neighbours`` (nearest first, as
+    :func:`nearest` lists them). A neighbour at distance 0 (two trackers on one point)
+    contributes nothing.
     """
-    a = math.sqrt(math.pi * s.R[i] * s.R[i] / p.k)
+    a = math.sqrt(math.pi * R[i] * R[i] / p.k)
     vx = 0.0
     vy = 0.0
     for j in neighbours:
-        dx = s.x[i, 0] - s.x[j, 0]
-        dy = s.x[i, 1] - s.x[j, 1]
+        dx = x[i, 0] - x[j, 0]
+        dy = x[i, 1] - x[j, 1]
         r = math.sqrt(dx * dx + dy * dy)
         if r > 0.0:
-            strength = (a / r) ** p.d
-            vx += strength * dx / r
-            vy += strength * dy / r
+            inverse_r = 1.0 / r
+            strength = power(a * inverse_r, p.d) * inverse_r
+            vx += strength * dx
+            vy += strength * dy
     return vx, vy
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
     """Steps 4 and 5 of SPEC for tracker i, given its nearest others in distance order.
 
@@ -287,11 +311,11 @@ def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
     only after every tracker has steered (:func:`move_tracker`).
     """
     s.density[i] = local_density(nearest_d2, p.n_local)
-    neighbours = np.sort(nearest_idx[: p.k])
-    point_of_attraction(i, neighbours, s)
-    vx, vy = attraction_velocity(i, s, p, rng)
-    adapt_repulsion_radius(i, s, p)
-    rx, ry = repulsion_velocity(i, neighbours, s, p)
+    neighbours = nearest_idx[: p.k]
+    point_of_attraction(i, neighbours, s.seen_t, s.seen_p, s.attraction, s.tracking)
+    vx, vy = attraction_velocity(i, s.x, s.v, s.attraction, p, rng)
+    adapt_repulsion_radius(i, s.tracking, s.R, p)
+    rx, ry = repulsion_velocity(i, neighbours, s.x, s.R, p)
     vx += rx
     vy += ry
     speed = math.sqrt(vx * vx + vy * vy)
@@ -303,12 +327,12 @@ def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
     s.v[i, 1] = vy
 
 
-@njit(cache=True)
-def move_tracker(i, s, p):
+@njit(cache=True, inline="always")
+def move_tracker(i, x, v, p):
     """Step 6 of SPEC: x += v, each coordinate clamped to the wall margin.
 
     The velocity kept is the speed-limited one, not the displacement after the clamp.
     """
     for axis in range(2):
-        value = s.x[i, axis] + s.v[i, axis]
-        s.x[i, axis] = min(max(value, -p.wall), p.wall)
+        value = x[i, axis] + v[i, axis]
+        x[i, axis] = min(max(value, -p.wall), p.wall)

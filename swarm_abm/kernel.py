@@ -9,15 +9,15 @@ of all N^2 distances. Both give exactly the brute-force answer, ties included.
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 from . import algorithms as alg
 from .metrics import coverage, explore_fraction, record_step
+from .neighbours import CELL_LIST_FROM, cell_list, nearest_cached, nearest_in_cells
 
 
 @njit(cache=True)
-def run(s, target, totals, last, n_steps, p, rng, nearest_idx, nearest_d2):
+def run(s, target, totals, last, n_steps, p, rng, scratch):
     """Advance the model ``n_steps`` steps in place (SPEC steps 1-6 each step).
 
     Args:
@@ -28,27 +28,26 @@ def run(s, target, totals, last, n_steps, p, rng, nearest_idx, nearest_d2):
         n_steps: how many steps to run.
         p: :class:`~swarm_abm.algorithms.KernelParams`.
         rng: the model's numpy Generator; it is advanced exactly as the Mesa engine would.
-        nearest_idx: scratch (N, m) int array, m = max(k, n_local): each tracker's nearest
-            others, kept between calls.
-        nearest_d2: scratch (N, m) float array: their squared distances.
+        scratch: :class:`~swarm_abm.neighbours.Scratch`; its neighbour lists carry over.
     """
     n = s.x.shape[0]
-    m = nearest_idx.shape[1]
+    m = scratch.nearest_idx.shape[1]
     t0 = int(totals[0])
     for t in range(t0, t0 + n_steps):
         covered = coverage(s.x, target.position, p.r_detect)
         alg.move_target(target, p, rng)
         exploring = explore_fraction(s.tracking)
         for i in range(n):
-            alg.sense(i, t, s, target.position, p)
+            alg.sense(i, t, s.x, s.seen_t, s.seen_p, target.position, p)
+        if n >= CELL_LIST_FROM:
+            cells = cell_list(s.x)
         for i in range(n):
-            alg.nearest(s.x, i, m, nearest_idx[i], nearest_d2[i])
-            alg.share_and_steer(i, t, nearest_idx[i], nearest_d2[i], s, p, rng)
+            idx, d2 = scratch.nearest_idx[i], scratch.nearest_d2[i]
+            if n >= CELL_LIST_FROM:
+                nearest_in_cells(s.x, i, m, idx, d2, cells)
+            else:
+                nearest_cached(s.x, i, m, idx, d2, scratch.row, scratch.member)
+            alg.share_and_steer(i, t, idx, d2, s, p, rng)
         for i in range(n):
-            alg.move_tracker(i, s, p)
+            alg.move_tracker(i, s.x, s.v, p)
         record_step(totals, last, covered, exploring, s.density)
-
-
-def scratch(n: int, m: int) -> tuple[np.ndarray, np.ndarray]:
-    """Scratch arrays for :func:`run`: nearest indices and squared distances, (n, m) each."""
-    return np.zeros((n, m), dtype=np.int64), np.zeros((n, m), dtype=np.float64)

@@ -19,7 +19,7 @@ STEPS, COVERED, EXPLORING, LOCAL_DENSITY_SUM, LOCAL_DENSITY_COUNT = range(5)
 LAST_COVERED, LAST_EXPLORE_FRACTION, LAST_LOCAL_DENSITY = range(3)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def coverage(x, target, r_detect):
     """cov(o, t) of paper Eq. 3: 1 if any tracker is within r_detect of the target, else 0."""
     r2 = r_detect * r_detect
@@ -31,7 +31,7 @@ def coverage(x, target, r_detect):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def explore_fraction(tracking):
     """The fraction of trackers in the exploratory state, S_exp = 1 (inner sum of Eq. 5)."""
     n_track = 0
@@ -41,7 +41,7 @@ def explore_fraction(tracking):
     return (tracking.shape[0] - n_track) / tracking.shape[0]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def local_density(nearest_d2, n_local):
     """One tracker's local density (n_local + 1) / (pi Lbar^2) of paper Eq. 7.
 
@@ -61,7 +61,7 @@ def local_density(nearest_d2, n_local):
     return (n_local + 1) / (math.pi * mean_distance * mean_distance)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def record_step(totals, last, covered, exploring, density):
     """Add one step's cov, explore fraction and local densities to the running sums.
 

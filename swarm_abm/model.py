@@ -23,6 +23,7 @@ from .metrics import (
     running,
     summary,
 )
+from .neighbours import Scratch
 from .params import Params, check_count, check_engine
 
 REPORTERS = (
@@ -163,9 +164,7 @@ class SwarmModel(mesa.Model):
         )
         self.totals = np.zeros(5)
         self.last = np.full(3, np.nan)
-        self.n_nearest = max(params.k, params.n_local_used)
-        self._nearest_all = kernel.scratch(N, self.n_nearest)
-        self.nearest_idx, self.nearest_d2 = self._nearest_all[0][0], self._nearest_all[1][0]
+        self.scratch = Scratch.new(N, max(params.k, params.n_local_used))
 
         self.datacollector = mesa.DataCollector(model_reporters={r: r for r in REPORTERS})
         self.running = steps is None or steps > 0
@@ -191,7 +190,6 @@ class SwarmModel(mesa.Model):
     def advance(self, n: int = 1) -> None:
         """Advance n model steps without collecting data."""
         if self.engine == "fast":
-            idx, d2 = self._nearest_all
             kernel.run(
                 self.swarm,
                 self.target_state,
@@ -200,8 +198,7 @@ class SwarmModel(mesa.Model):
                 n,
                 self.kernel_params,
                 self.rng,
-                idx,
-                d2,
+                self.scratch,
             )
         else:
             for _ in range(n):

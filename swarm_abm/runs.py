@@ -7,6 +7,7 @@ either engine.
 from __future__ import annotations
 
 import dataclasses
+import multiprocessing
 import os
 import time
 from collections.abc import Iterable
@@ -117,7 +118,9 @@ def simulate_many(
             rows[i] = run_row(params, seed, steps, engine)
             bar.update()
     else:
-        with ProcessPoolExecutor(max_workers=min(processes, len(runs))) as pool:
+        # forkserver: forking this (multi-threaded) process could deadlock a child.
+        context = multiprocessing.get_context("forkserver")
+        with ProcessPoolExecutor(min(processes, len(runs)), mp_context=context) as pool:
             futures = {
                 pool.submit(run_row, params, seed, steps, engine): i
                 for i, (params, seed) in enumerate(runs)

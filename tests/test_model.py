@@ -83,13 +83,13 @@ def test_a_sighting_is_usable_for_memory_plus_one_steps():
     memory = 4
     model = hand_built([(0.0, 0.0), (5.0, 5.0)], k=1, memory=memory)
     p, s = model.kernel_params, model.swarm
-    alg.sense(0, 7, s, np.array([0.5, 0.0]), p)  # seen at t = 7
+    alg.sense(0, 7, s.x, s.seen_t, s.seen_p, np.array([0.5, 0.0]), p)  # seen at t = 7
     assert s.seen_t[0] == 7
     far = np.array([-9.0, -9.0])
     for t in range(8, 7 + memory + 1):
-        alg.sense(0, t, s, far, p)
+        alg.sense(0, t, s.x, s.seen_t, s.seen_p, far, p)
         assert s.seen_t[0] == 7, f"forgotten too early, at t = {t}"
-    alg.sense(0, 7 + memory + 1, s, far, p)
+    alg.sense(0, 7 + memory + 1, s.x, s.seen_t, s.seen_p, far, p)
     assert s.seen_t[0] == -1
 
 

@@ -1,0 +1,141 @@
+"""The fast engine is the Mesa model: same seed, same run, step for step."""
+
+import mesa
+import numpy as np
+import pytest
+
+from swarm_abm import Params, SwarmModel, simulate, simulate_many, trajectory
+from swarm_abm.neighbours import CELL_LIST_FROM, cell_list, nearest_cached, nearest_in_cells
+
+CASES = {
+    "adaptive-N20-mid": Params(N=20, L=10.0, k=5),
+    "baseline-N20-mid": Params(N=20, L=10.0, k=5, strategy="baseline"),
+    "k1": Params(N=15, L=8.0, k=1),
+    "k=N-1": Params(N=15, L=8.0, k=14),
+    "dense-N50": Params(N=50, L=4.0, k=15),
+    "sparse-N30": Params(N=30, L=50.0, k=10),
+    "paper-preset-N50": Params.paper(N=50, L=20.0, k=20),
+    "small-k-below-n_local": Params(N=25, L=6.0, k=3),
+}
+
+
+@pytest.mark.parametrize("params", CASES.values(), ids=CASES.keys())
+def test_fast_engine_reproduces_the_mesa_model_step_for_step(params):
+    steps = 2000
+    mesa_run = trajectory(params, steps, seed=7, engine="mesa")
+    fast_run = trajectory(params, steps, seed=7, engine="fast")
+    for key in ("tracker_positions", "target_positions"):
+        error = np.abs(mesa_run[key] - fast_run[key]).max(axis=tuple(range(1, mesa_run[key].ndim)))
+        worst = int(np.argmax(error))
+        assert error[worst] <= 1e-9, f"{key} differ by {error[worst]:.3g} at step {worst}"
+    assert np.array_equal(mesa_run["modes"], fast_run["modes"])
+    assert mesa_run["summary"] == pytest.approx(fast_run["summary"], abs=1e-12)
+    assert fast_run["modes"].any(), "the case should see the target at least once"
+
+
+def test_summaries_of_many_seeds_agree_between_engines():
+    # The engines share every floating-point operation, so the runs do not drift apart
+    # and the summaries agree seed by seed (which implies equal distributions).
+    # batch/engine_agreement.py runs the 20 seeds x 20,000 steps version at N = 50.
+    params = Params(N=12, L=12.0, k=4)
+    for seed in range(20):
+        fast = simulate(params, 1500, seed, engine="fast")
+        slow = simulate(params, 1500, seed, engine="mesa")
+        assert fast == pytest.approx(slow, abs=1e-12), f"seed {seed}"
+
+
+def _brute(x, i, m):
+    d2 = ((x - x[i]) ** 2).sum(axis=1)
+    others = np.array([j for j in range(len(x)) if j != i])
+    order = others[np.lexsort((others, d2[others]))][:m]
+    return order, d2[order]
+
+
+def test_cached_search_equals_brute_force_as_trackers_move():
+    rng = np.random.default_rng(5)
+    n, m = 40, 12
+    x = rng.integers(0, 8, size=(n, 2)).astype(float)  # a grid: many ties
+    idx = np.full((n, m), -1, dtype=np.int64)
+    d2 = np.zeros((n, m))
+    row, member = np.zeros(n), np.zeros(n, dtype=bool)
+    for step in range(30):
+        for i in range(n):
+            nearest_cached(x, i, m, idx[i], d2[i], row, member)
+            order, dist = _brute(x, i, m)
+            assert idx[i].tolist() == order.tolist(), f"step {step}, tracker {i}"
+            assert np.array_equal(d2[i], dist)
+        moved = rng.random(n) < 0.3
+        x[moved] += rng.integers(-1, 2, size=(moved.sum(), 2))
+
+
+@pytest.mark.parametrize("layout", ["uniform", "clustered", "grid-ties", "line"])
+@pytest.mark.parametrize("m", [1, 6, 20])
+def test_cell_list_search_equals_brute_force(layout, m):
+    rng = np.random.default_rng(len(layout) + m)
+    n = 600
+    if layout == "uniform":
+        x = rng.uniform(-50, 50, size=(n, 2))
+    elif layout == "clustered":
+        x = np.concatenate([rng.normal(0, 0.2, (n - 20, 2)), rng.uniform(-80, 80, (20, 2))])
+    elif layout == "grid-ties":
+        x = rng.integers(-6, 7, size=(n, 2)).astype(float)
+    else:
+        x = np.column_stack([rng.uniform(-30, 30, n), np.zeros(n)])
+    cells = cell_list(x)
+    idx, d2 = np.zeros(m, dtype=np.int64), np.zeros(m)
+    for i in range(0, n, 7):
+        nearest_in_cells(x, i, m, idx, d2, cells)
+        order, dist = _brute(x, i, m)
+        assert idx.tolist() == order.tolist(), f"tracker {i}"
+        assert np.array_equal(d2, dist)
+
+
+def test_large_swarm_through_the_cell_list_equals_the_mesa_model():
+    params = Params(N=CELL_LIST_FROM + 50, L=60.0, k=8)
+    mesa_run = trajectory(params, 15, seed=2, engine="mesa")
+    fast_run = trajectory(params, 15, seed=2, engine="fast")
+    assert np.abs(mesa_run["tracker_positions"] - fast_run["tracker_positions"]).max() <= 1e-9
+
+
+def test_ten_thousand_trackers_run():
+    result = simulate(Params(N=10_000, L=500.0, k=15), steps=3, seed=1)
+    assert result["steps"] == 3 and 0 <= result["theta"] <= 1
+
+
+def test_simulate_many_gives_one_tidy_row_per_run_in_order():
+    runs = [(Params(N=10, L=L, k=3), seed) for L in (5.0, 20.0) for seed in (1, 2)]
+    frame = simulate_many(runs, steps=300, processes=2, progress=False)
+    assert len(frame) == 4
+    expected = {"N", "L", "k", "seed", "xi", "theta", "rho", "rho_local", "delta_rho"}
+    assert expected | {"steps", "engine", "wall_time", "strategy"} <= set(frame.columns)
+    assert frame["L"].tolist() == [5.0, 5.0, 20.0, 20.0]
+    assert frame["seed"].tolist() == [1, 2, 1, 2]
+    serial = simulate_many(runs, steps=300, processes=1, progress=False)
+    for column in ("xi", "theta", "rho_local"):
+        assert frame[column].tolist() == serial[column].tolist()
+    assert frame.loc[0, "xi"] == simulate(runs[0][0], 300, 1)["xi"]
+
+
+def test_mesa_batch_run_of_the_fast_engine_gives_the_summary():
+    results = mesa.batch_run(
+        SwarmModel,
+        {"N": 10, "k": 3, "L": [5.0, 20.0], "engine": "fast", "collect_every": 250, "steps": 1000},
+        rng=[3],
+        max_steps=1000,
+        display_progress=False,
+    )
+    assert len(results) == 2
+    for row in results:
+        expected = simulate(Params(N=10, k=3, L=row["L"]), 1000, 3)
+        assert row["xi"] == pytest.approx(expected["xi"])
+        assert row["theta"] == pytest.approx(expected["theta"])
+
+
+def test_kernel_state_is_what_the_mesa_agents_show():
+    model = SwarmModel(N=10, L=6.0, k=3, seed=1, engine="fast", collect_every=50)
+    model.step()
+    for tracker in model.trackers:
+        assert np.array_equal(tracker.position, model.swarm.x[tracker.index])
+        assert tracker.mode == ("track" if model.swarm.tracking[tracker.index] else "explore")
+        assert np.array_equal(tracker.velocity, model.swarm.v[tracker.index])
+    assert model.steps == 50
