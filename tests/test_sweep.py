@@ -1,0 +1,327 @@
+import math
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from swarm_abm import Params, simulate, sweep
+
+SCRIPT = Path(__file__).resolve().parents[1] / "batch" / "phase_sweep.py"
+# A grid whose runs take long enough under the Mesa engine to be killed in the middle.
+SLOW_GRID = ["--N", "10", "--k", "3", "--L", "5", "6", "7", "8", "9", "10"]
+SLOW_GRID += ["--steps", "400", "--seeds", "1", "--engine", "mesa"]
+SMALL_GRID = ["--N", "10", "16", "--k", "3", "5", "--L", "5", "9", "--steps", "300", "--seeds", "2"]
+
+
+def cli(*args, **options):
+    return subprocess.run(
+        [sys.executable, str(SCRIPT), *args], capture_output=True, text=True, **options
+    )
+
+
+def start(*args):
+    return subprocess.Popen(
+        [sys.executable, str(SCRIPT), *args],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+
+
+def stored_rows(path):
+    if not path.exists():
+        return 0
+    try:
+        with sqlite3.connect(path, timeout=10) as db:
+            return db.execute("SELECT count(*) FROM runs").fetchone()[0]
+    except sqlite3.OperationalError:  # the table is not created yet
+        return 0
+
+
+def wait_for_rows(path, minimum, process, timeout=120):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        rows = stored_rows(path)
+        if rows >= minimum:
+            return rows
+        assert process is None or process.poll() is None, "the sweep ended too early"
+        time.sleep(0.02)
+    raise AssertionError(f"fewer than {minimum} rows after {timeout} s")
+
+
+def grid_table(folder, *grid, processes="2", extra=()):
+    out = folder / "runs.csv"
+    result = cli("grid", *grid, "--out", str(out), "--processes", processes, *extra)
+    assert result.returncode == 0, result.stderr
+    return pd.read_csv(out)
+
+
+# -- seeds, grids, runs -----------------------------------------------------------------
+
+
+def test_run_seed_is_a_fixed_function_of_base_seed_params_and_replicate():
+    p = Params(N=20, L=10.0, k=5)
+    seed = sweep.run_seed(p, 0, 0)
+    assert seed == 9144816292859172338  # the same on every machine and Python version
+    assert sweep.run_seed(p, 1, 0) != seed
+    assert sweep.run_seed(p, 0, 1) != seed
+    assert sweep.run_seed(p.replace(k=6), 0, 0) != seed
+    assert 0 <= seed < 2**63
+
+
+def test_seeds_do_not_depend_on_the_order_of_the_runs():
+    points = sweep.expand({"N": 20, "k": [3, 5], "L": [5.0, 8.0]})
+    forward = {run.key: run.seed for run in sweep.make_runs(points, 2, 100)}
+    backward = {run.key: run.seed for run in sweep.make_runs(points[::-1], 2, 100)}
+    assert forward == backward
+    assert len(set(forward.values())) == 8
+
+
+def test_expand_takes_rho_as_a_width_and_skips_k_beyond_n_minus_1():
+    points = sweep.expand({"N": [20, 50], "k": [10, 25], "rho": 0.02})
+    assert [(p.N, p.k) for p in points] == [(20, 10), (50, 10), (50, 25)]
+    assert points[0].L == pytest.approx(math.sqrt(20 / 0.02))
+    assert points[0].rho == pytest.approx(0.02)
+
+
+@pytest.mark.parametrize(
+    ("grid", "message"),
+    [({"k": []}, "k: got an empty list"), ({"speed": 1}, "speed: not a parameter")],
+)
+def test_expand_rejects_empty_lists_and_unknown_names(grid, message):
+    with pytest.raises(ValueError, match=message):
+        sweep.expand(grid)
+
+
+def test_run_chunk_gives_the_result_of_simulate_for_each_seed():
+    runs = sweep.make_runs([Params(N=12, L=6.0, k=4)], seeds=2, steps=500)
+    rows = sweep.run_chunk(runs)
+    assert len(rows) == 2
+    for run, row in zip(runs, rows, strict=True):
+        expected = simulate(run.params, 500, run.seed)
+        assert row["seed"] == run.seed and row["key"] == run.key
+        assert row["xi"] == expected["xi"] and row["theta"] == expected["theta"]
+        assert row["rho_local"] == expected["rho_local"]
+        assert row["steps"] == 500
+
+
+def test_store_keeps_each_run_once(tmp_path):
+    store = sweep.Store(tmp_path / "runs.sqlite")
+    rows = sweep.run_chunk(sweep.make_runs([Params(N=10, L=5.0, k=3)], 2, 200))
+    store.add(rows)
+    store.add(rows[:1])
+    table = store.table()
+    assert len(table) == 2
+    assert set(table.columns) == {*sweep.COLUMNS, "key"}
+    assert store.keys() == {row["key"] for row in rows}
+
+
+# -- the paper's figures ------------------------------------------------------------------
+
+
+def test_every_figure_of_the_issue_is_defined():
+    assert set(sweep.FIGURES) == {f"fig{i}" for i in range(1, 10)} | {"figA1"}
+
+
+def test_figure_grids_follow_the_paper():
+    figa1 = sweep.FIGURES["figA1"].panels[0]
+    assert figa1.curves == {"n_local": (3, 4, 6, 10, 16)}
+    fig4c = sweep.FIGURES["fig4"].panels[2]
+    curves = fig4c.curve_points()
+    assert [label["rho"] for label, _ in curves] == [0.080, 0.056, 0.041]
+    assert [p.k for p in curves[0][1]] == list(range(2, 41))
+    fig6 = sweep.FIGURES["fig6"].panels[0].curve_points()
+    assert {label["N"]: max(p.k for p in points) for label, points in fig6} == {
+        20: 19,
+        30: 29,
+        40: 39,
+        50: 49,
+    }
+    assert all(p.rho == pytest.approx(0.0444) for _, points in fig6 for p in points)
+    widths = sweep.FIGURES["fig1"].panels[0].curve_points()[0][1]
+    assert len(widths) == 125
+    assert widths[0].L == pytest.approx(10**0.6) and widths[-1].L == pytest.approx(10**2.65)
+
+
+def test_full_scale_has_three_replicates_of_paper_length_and_quick_is_smaller():
+    full = sweep.figure_runs(["fig9"])
+    assert {run.steps for run in full} == {100_000}
+    assert len(full) == 2 * 125 * 3
+    quick = sweep.figure_runs(["fig9"], quick=True)
+    assert len(quick) < len(full) / 10
+
+
+def test_figure_runs_rejects_unknown_names():
+    with pytest.raises(ValueError, match="figure: got 'fig10'"):
+        sweep.figure_runs(["fig10"])
+
+
+# -- the command line ---------------------------------------------------------------------
+
+
+def test_grid_writes_one_row_per_run_and_a_rerun_runs_nothing(tmp_path):
+    table = grid_table(tmp_path, *SMALL_GRID)
+    assert len(table) == 2 * 2 * 2 * 2
+    assert {"N", "k", "L", "seed", "xi", "theta", "rho", "rho_local", "delta_rho"} <= set(
+        table.columns
+    )
+    assert set(table["engine"]) == {"fast"} and set(table["steps"]) == {300}
+    again = cli("grid", *SMALL_GRID, "--out", str(tmp_path / "runs.csv"))
+    assert again.returncode == 0
+    assert "16 runs: 0 run now, 16 already stored" in again.stdout
+    pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "runs.csv"), table)
+
+
+def test_engines_give_the_same_table(tmp_path):
+    grid = ["--N", "10", "--k", "3", "--L", "5", "8", "--steps", "200", "--seeds", "1"]
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    fast = grid_table(tmp_path / "a", *grid, extra=("--engine", "fast"))
+    mesa = grid_table(tmp_path / "b", *grid, extra=("--engine", "mesa"))
+    columns = ["xi", "theta", "rho_local", "seed"]
+    pd.testing.assert_frame_equal(
+        fast.sort_values("seed")[columns].reset_index(drop=True),
+        mesa.sort_values("seed")[columns].reset_index(drop=True),
+    )
+
+
+def test_a_sweep_killed_and_restarted_ends_with_the_rows_of_an_uninterrupted_one(tmp_path):
+    (tmp_path / "whole").mkdir()
+    whole = grid_table(tmp_path / "whole", *SLOW_GRID)
+    out = tmp_path / "killed" / "runs.csv"
+    process = start("grid", *SLOW_GRID, "--out", str(out), "--processes", "1")
+    rows = wait_for_rows(out.with_suffix(".sqlite"), 1, process)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    assert process.returncode == -signal.SIGKILL
+    kept = stored_rows(out.with_suffix(".sqlite"))
+    assert rows <= kept < len(whole)
+    assert not out.exists()
+    restarted = cli("grid", *SLOW_GRID, "--out", str(out))
+    assert restarted.returncode == 0, restarted.stderr
+    assert f"{len(whole) - kept} run now, {kept} already stored" in restarted.stdout
+    pd.testing.assert_frame_equal(pd.read_csv(out), whole)
+
+
+def test_quick_figures_write_png_svg_csv_and_a_report(tmp_path):
+    out = tmp_path / "figs"
+    reference = tmp_path / "published.csv"
+    pd.DataFrame(
+        {
+            "N": 50,
+            "k": 10,
+            "strategy": "adaptive",
+            "rho": [0.001, 1.0],
+            "metric": "xi",
+            "value": [0.0, 1.0],
+        }
+    ).to_csv(reference, index=False)
+    result = cli(
+        "--figure", "fig9", "--quick", "--steps", "200", "--out", str(out),
+        "--reference", str(reference),
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    for suffix in ("png", "svg", "csv"):
+        assert (out / f"fig9.{suffix}").stat().st_size > 0
+    points = pd.read_csv(out / "fig9.csv")
+    assert set(points["curve"]) == {"strategy=adaptive", "strategy=baseline"}
+    report = (out / "report.md").read_text()
+    assert "![fig9](fig9.png)" in report
+    assert "| N=50, k=10 | adaptive | xi |" in report
+    assert "Phase boundaries" in report
+
+
+# -- bad input ------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def stored(tmp_path_factory):
+    """A finished small sweep, whose store bad commands must leave as it is."""
+    folder = tmp_path_factory.mktemp("stored")
+    table = grid_table(folder, *SMALL_GRID)
+    return folder, table
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--figure", "fig10"], "invalid choice: 'fig10'"),
+        (["grid", "--N", "ten"], "got 'ten', expected an integer"),
+        (["grid", "--k", "5..3"], "empty range"),
+        (["grid", "--L", "40:10:3"], "empty or reversed range"),
+        (["grid", "--L", "10", "--rho", "0.1"], "not allowed with argument"),
+        (["grid", "--N", "20", "--k", "30"], "k: got 30, expected an integer in 1..N-1"),
+        (["grid", "--L", "0.5"], "L: got 0.5, expected a number > 2 * wall_margin"),
+        (["grid", "--steps", "0"], "--steps: got '0', expected an integer >= 1"),
+        (["grid", "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1"], "cannot reach"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2_and_leaves_the_store_alone(stored, args, message):
+    folder, table = stored
+    before = (folder / "runs.sqlite").read_bytes()
+    if args[0] == "grid":
+        args = [*args, "--out", str(folder / "runs.csv")]
+    else:
+        args = [*args, "--out", str(folder)]
+    result = cli(*args)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("phase_sweep: error:")
+    assert message in result.stderr
+    assert (folder / "runs.sqlite").read_bytes() == before
+    pd.testing.assert_frame_equal(pd.read_csv(folder / "runs.csv"), table)
+
+
+def test_an_output_folder_that_cannot_be_written_is_one_line_exit_2(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    result = cli("grid", *SMALL_GRID, "--out", str(blocker / "sub" / "runs.csv"))
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "cannot write the results store" in result.stderr
+    assert blocker.read_text() == "not a folder"
+
+
+# -- Dask -----------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        yield cluster, client
+
+
+def test_a_dask_cluster_gives_the_table_of_the_local_run(tmp_path, stored, cluster):
+    _, local = stored
+    table = grid_table(tmp_path, *SMALL_GRID, extra=("--scheduler", cluster[0].scheduler_address))
+    pd.testing.assert_frame_equal(table, local)
+
+
+def test_a_worker_killed_mid_sweep_loses_no_runs(tmp_path, cluster):
+    (tmp_path / "local").mkdir()
+    local = grid_table(tmp_path / "local", *SLOW_GRID)
+    dask_cluster, client = cluster
+    pids = list(client.run(os.getpid).values())
+    out = tmp_path / "dask" / "runs.csv"
+    process = start("grid", *SLOW_GRID, "--out", str(out), "--scheduler",
+                    dask_cluster.scheduler_address)  # fmt: skip
+    rows = wait_for_rows(out.with_suffix(".sqlite"), 1, process)
+    os.kill(pids[0], signal.SIGKILL)
+    assert process.wait(timeout=180) == 0
+    assert rows < len(local)
+    pd.testing.assert_frame_equal(pd.read_csv(out), local)
+    assert len(client.run(os.getpid)) >= 1  # the cluster lives on
