@@ -1,0 +1,66 @@
+"""Precompute the dashboard's phase-diagram curves for the default settings.
+
+Writes ``swarm_abm/data/phase_curve.csv``: Xi(rho) for the reference preset's defaults
+(N = 50, k = 10, memory = 20, v_target = 0.15), adaptive and baseline strategies, at the
+paper's widths L = 10^0.6 ... 10^2.65. The runs are the ones ``app.py`` would compute for
+the same settings (its ``curve_runs``), only more densities and longer.
+
+Usage::
+
+    python batch/make_phase_data.py [--densities 40] [--steps 20000] [--processes N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+
+from swarm_abm import STRATEGIES, Params, simulate_many
+
+ROOT = Path(__file__).resolve().parent.parent
+OUT = ROOT / "swarm_abm" / "data" / "phase_curve.csv"
+
+
+def load_app():
+    """The dashboard module (``app.py`` is a script at the top of the repository)."""
+    spec = importlib.util.spec_from_file_location("app", ROOT / "app.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["app"] = module  # dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
+def main() -> None:
+    """Run the curves and write the CSV."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--densities", type=int, default=40)
+    parser.add_argument("--steps", type=int, default=20_000)
+    parser.add_argument("--processes", type=int, default=None)
+    parser.add_argument("--out", type=Path, default=OUT)
+    args = parser.parse_args()
+
+    app = load_app()
+    runs = []
+    for strategy in STRATEGIES:
+        params = Params.preset(app.DEFAULTS["preset"], strategy=strategy)
+        runs += app.curve_runs(params, args.densities)
+    start = time.perf_counter()
+    frame = simulate_many(runs, args.steps, engine="fast", processes=args.processes)
+    wall = time.perf_counter() - start
+    # The wall time of each run differs from machine to machine: keep it out of the data.
+    frame = frame.drop(columns=["wall_time"]).sort_values(["strategy", "rho"])
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    frame.to_csv(args.out, index=False)
+    print(f"{len(runs)} runs x {args.steps:,} steps in {wall:.1f} s -> {args.out}")
+    summary = frame.pivot_table(index="L", columns="strategy", values="xi")
+    with pd.option_context("display.width", 120, "display.max_rows", 100):
+        print(summary.round(3))
+
+
+if __name__ == "__main__":
+    main()
