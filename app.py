@@ -26,6 +26,7 @@ import functools
 import html
 import importlib.resources
 import math
+import os
 import secrets
 import threading
 from collections.abc import Callable
@@ -35,12 +36,18 @@ import ipyvue
 import numpy as np
 import pandas as pd
 import solara
+import solara.server.settings
 import traitlets
 
 from swarm_abm import STRATEGIES, Params, SwarmModel, run_row
 from swarm_abm.algorithms import nearest
 from swarm_abm.params import PRESETS
 from swarm_abm.phases import PHASES, XI_HIGH, XI_LOW, phase_boundaries, phase_of_xi
+
+# A classroom server should not report its use to a third party: solara's default sends
+# usage statistics to Mixpanel. SOLARA_TELEMETRY_MIXPANEL_ENABLE=True turns it back on.
+if "SOLARA_TELEMETRY_MIXPANEL_ENABLE" not in os.environ:
+    solara.server.settings.telemetry.mixpanel_enable = False
 
 N_MAX = 1000
 """Largest swarm the page accepts: bounded so that no input can freeze a shared server."""

@@ -21,7 +21,7 @@ import pytest
 from playwright.sync_api import expect
 
 ROOT = Path(__file__).resolve().parent.parent
-CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+CHROMIUM = os.environ.get("CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 CHROMIUM_ARGS = [
     "--headless",
     "--no-sandbox",
@@ -92,7 +92,7 @@ def server(tmp_path_factory):
 def browser():
     from playwright.sync_api import sync_playwright
 
-    if not Path(CHROMIUM).exists() and shutil.which("chromium") is None:
+    if not Path(CHROMIUM).exists():
         pytest.fail(f"Chromium not found at {CHROMIUM}: apt-get install -y chromium")
     with sync_playwright() as playwright:
         launched = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
@@ -116,11 +116,25 @@ def page(server, browser):
             request_route.abort()
 
     tab.route("**/*", route)
+    tab.page_errors = []
+    tab.on("pageerror", lambda error: tab.page_errors.append(str(error)))
+    tab.failed = []
+    tab.on("response", lambda r: tab.failed.append(r.url) if r.status >= 400 else None)
     tab.goto(server)
     tab.wait_for_selector("svg#arena circle.tracker")
     tab.blocked = blocked
     yield tab
     context.close()
+
+
+def open_tab(server, browser):
+    context = browser.new_context()
+    tab = context.new_page()
+    tab.set_default_timeout(TIMEOUT_MS)
+    tab.route("**/*", lambda r: r.continue_() if is_local(r.request.url) else r.abort())
+    tab.goto(server)
+    tab.wait_for_selector("svg#arena circle.tracker")
+    return context, tab
 
 
 def step_count(tab) -> int:
@@ -148,6 +162,8 @@ def test_page_renders_arena_plots_metrics_and_phase_diagram_offline(page, tmp_pa
     assert page.inner_text("#phase") in ("low", "transition", "high")
     assert step_count(page) == 0
     assert page.blocked == [], "the page asked for something off this machine"
+    assert page.failed == [], "the page asked for files the server does not have"
+    assert page.page_errors == []
     page.screenshot(path=str(tmp_path / "dashboard.png"), full_page=True)
     assert (tmp_path / "dashboard.png").stat().st_size > 0
 
@@ -219,3 +235,23 @@ def test_teaching_preset_sets_the_controls(page):
         .count("v-item--active")
     )
     page.wait_for_selector("svg#phase-diagram", state="attached")
+
+
+def test_each_tab_has_its_own_model(page, server, browser):
+    other_context, other = open_tab(server, browser)
+    try:
+        page.get_by_role("button", name="Step", exact=True).click()
+        page.wait_for_function("document.querySelector('#step-count').innerText !== '0'")
+        other.wait_for_timeout(300)
+        assert step_count(other) == 0
+        assert step_count(page) > 0
+    finally:
+        other_context.close()
+
+
+def test_phase_diagram_is_computed_for_new_settings_with_a_spinner(page):
+    set_input(page, "N, trackers (2..1000)", "10")
+    page.locator(".curve-computing").wait_for()  # no shipped curve for N = 10
+    page.wait_for_selector("svg#phase-diagram #rho-marker", state="attached", timeout=120_000)
+    assert page.locator("svg#phase-diagram circle.curve-point").count() == 20
+    assert page.inner_text("#phase") in ("low", "transition", "high")
