@@ -106,10 +106,19 @@ def parse(argv: list[str]) -> argparse.Namespace:
         args = parser.parse_args(argv[1:])
         args.command = "grid"
     else:
-        parser = Parser(prog="phase_sweep.py", description=__doc__.split("\n")[0])
+        parser = Parser(
+            prog="phase_sweep.py",
+            description=__doc__.split("\n")[0],
+            epilog="Any other grid: phase_sweep.py grid --help",
+        )
         common(parser)
         parser.add_argument(
-            "--figure", action="extend", nargs="+", choices=list(sweep.FIGURES), metavar="NAME"
+            "--figure",
+            action="extend",
+            nargs="+",
+            choices=list(sweep.FIGURES),
+            metavar="NAME",
+            help=f"figures to draw (default: all): {', '.join(sweep.FIGURES)}",
         )
         parser.add_argument("--quick", action="store_true", help="a reduced sweep (~2 minutes)")
         parser.add_argument("--reference", type=Path, metavar="FILE", help="published curves")

@@ -226,24 +226,28 @@ def draw(
 def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str) -> list[str]:
     """Draw a panel's marks (phases, crossover, optimum, diagonal); Markdown lines about them."""
     lines = []
-    if panel.x == "rho" and panel.y == "xi":
+    if panel.x == "rho":
+        # Every point carries its mean Xi, so a Theta panel is shaded by the same phases.
         bounds = phases.curve_boundaries(points, ["curve"])
-        lines.append(f"Phase boundaries, {tag} (Xi = {phases.XI_LOW} and Xi = {phases.XI_HIGH}):")
-        lines.append("")
-        lines.append("| curve | rho, start of transition | rho, start of high phase |")
-        lines.append("|---|---|---|")
-        lines += [
-            f"| {b.curve} | {b.rho_transition:.4g} | {b.rho_high:.4g} |"
-            for b in bounds.itertuples()
-        ]
-        lines.append("")
+        if panel.y == "xi":
+            lines += [
+                f"Phase boundaries, {tag} (Xi = {phases.XI_LOW} and Xi = {phases.XI_HIGH}):",
+                "",
+                "| curve | rho, start of transition | rho, start of high phase |",
+                "|---|---|---|",
+            ]
+            lines += [
+                f"| {b.curve} | {b.rho_transition:.4g} | {b.rho_high:.4g} |"
+                for b in bounds.itertuples()
+            ]
+            lines.append("")
         if "phases" in panel.marks:
             low, high = bounds["rho_transition"].min(), bounds["rho_high"].max()
             left, right = points["x"].min(), points["x"].max()
             if math.isfinite(low):
-                ax.axvspan(left, low, color="tab:red", alpha=0.08, lw=0)
+                ax.axvspan(left, low, color="tab:red", alpha=0.08, lw=0, label="low phase")
             if math.isfinite(high):
-                ax.axvspan(high, right, color="tab:green", alpha=0.08, lw=0)
+                ax.axvspan(high, right, color="tab:green", alpha=0.08, lw=0, label="high phase")
     if "crossover" in panel.marks:
         lo, hi = phases.crossover_region(points, ["N"])
         lines.append(f"Crossover region, {tag}: rho = {lo:.4g} .. {hi:.4g}")
@@ -321,10 +325,12 @@ def write_report(
             "|---|---|---|---|---|---|---|",
         ]
         for row in table.sort_values(["metric", "curve"]).itertuples():
-            within = "yes" if row.mad <= row.tolerance else ("no" if row.tolerance > 0 else "-")
+            bar, within = "-", "-"  # rho_local has no bar
+            if math.isfinite(row.tolerance):
+                bar, within = f"{row.tolerance:g}", "yes" if row.mad <= row.tolerance else "no"
             lines.append(
                 f"| {row.curve} | {row.strategy} | {row.metric} | {row.mad:.4f} | {row.points} "
-                f"| {row.tolerance:g} | {within} |"
+                f"| {bar} | {within} |"
             )
         lines += ["", "rho_local is a diagnostic, not a target (see the reference README).", ""]
     for name, result in results.items():

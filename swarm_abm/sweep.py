@@ -20,6 +20,7 @@ import math
 import multiprocessing
 import os
 import sqlite3
+import threading
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -310,8 +311,8 @@ def execute(
 
     def finish(rows: list[dict[str, Any]]) -> None:
         store.add(rows)
+        bar.set_postfix_str(f"{bar.total - bar.n - len(rows)} left", refresh=False)
         bar.update(len(rows))
-        bar.set_postfix_str(f"{bar.total - bar.n} left", refresh=True)
 
     bar.set_postfix_str(f"{len(todo)} left", refresh=False)
     work = chunks(todo)
@@ -347,7 +348,13 @@ def _results(work: list[list[Run]], processes: int | None, client: Any) -> Itera
         return
     # spawn: batch_run forces it anyway, and it is the one start method safe with threads.
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(min(processes, len(work)), mp_context=context) as pool:
+    pool = ProcessPoolExecutor(
+        min(processes, len(work)),
+        mp_context=context,
+        initializer=_exit_with_parent,
+        initargs=(os.getpid(),),
+    )
+    with pool:
         futures = [pool.submit(run_chunk, chunk) for chunk in work]
         try:
             for future in as_completed(futures):
@@ -355,6 +362,21 @@ def _results(work: list[list[Run]], processes: int | None, client: Any) -> Itera
         except BaseException:
             pool.shutdown(wait=False, cancel_futures=True)
             raise
+
+
+def _exit_with_parent(parent: int) -> None:
+    """In a worker: exit as soon as the sweep's process is gone.
+
+    A sweep killed with ``kill -9`` cannot stop its workers, and they would otherwise wait
+    for work forever.
+    """
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
 
 
 def sweep(

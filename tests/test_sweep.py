@@ -55,6 +55,23 @@ def wait_for_rows(path, minimum, process, timeout=120):
     raise AssertionError(f"fewer than {minimum} rows after {timeout} s")
 
 
+def group_alive(pgid):
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def wait_for_group_exit(pgid, timeout=20):
+    deadline = time.monotonic() + timeout
+    while group_alive(pgid):
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.1)
+    return True
+
+
 def grid_table(folder, *grid, processes="2", extra=()):
     out = folder / "runs.csv"
     result = cli("grid", *grid, "--out", str(out), "--processes", processes, *extra)
@@ -109,6 +126,16 @@ def test_run_chunk_gives_the_result_of_simulate_for_each_seed():
         assert row["xi"] == expected["xi"] and row["theta"] == expected["theta"]
         assert row["rho_local"] == expected["rho_local"]
         assert row["steps"] == 500
+
+
+def test_mean_abs_difference_interpolates_the_published_curve_in_log_rho():
+    from swarm_abm.figures import mean_abs_difference
+
+    published = pd.DataFrame({"rho": [0.01, 1.0], "value": [0.0, 1.0]})
+    ours = pd.DataFrame({"rho": [0.001, 0.01, 0.1, 1.0], "xi": [0.5, 0.1, 0.5, 0.9]})
+    mad, count = mean_abs_difference(ours, published, "xi")
+    assert count == 3  # 0.001 lies outside the published range
+    assert mad == pytest.approx((0.1 + 0.0 + 0.1) / 3)
 
 
 def test_store_keeps_each_run_once(tmp_path):
@@ -178,28 +205,33 @@ def test_grid_writes_one_row_per_run_and_a_rerun_runs_nothing(tmp_path):
     pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "runs.csv"), table)
 
 
-def test_engines_give_the_same_table(tmp_path):
-    grid = ["--N", "10", "--k", "3", "--L", "5", "8", "--steps", "200", "--seeds", "1"]
-    (tmp_path / "a").mkdir()
-    (tmp_path / "b").mkdir()
-    fast = grid_table(tmp_path / "a", *grid, extra=("--engine", "fast"))
-    mesa = grid_table(tmp_path / "b", *grid, extra=("--engine", "mesa"))
-    columns = ["xi", "theta", "rho_local", "seed"]
-    pd.testing.assert_frame_equal(
-        fast.sort_values("seed")[columns].reset_index(drop=True),
-        mesa.sort_values("seed")[columns].reset_index(drop=True),
-    )
+def test_engines_give_the_same_rows():
+    points = sweep.expand({"N": 10, "k": 3, "L": [5.0, 8.0]})
+    fast = [sweep.run_chunk(chunk) for chunk in sweep.chunks(sweep.make_runs(points, 1, 200))]
+    mesa = [
+        sweep.run_chunk(chunk)
+        for chunk in sweep.chunks(sweep.make_runs(points, 1, 200, engine="mesa"))
+    ]
+    for fast_rows, mesa_rows in zip(fast, mesa, strict=True):
+        for f, m in zip(fast_rows, mesa_rows, strict=True):
+            assert f.keys() == m.keys() and f["engine"] == "fast" and m["engine"] == "mesa"
+            assert f["seed"] == m["seed"] and f["key"] != m["key"]
+            assert [f[c] for c in sweep.RESULT_COLUMNS] == [m[c] for c in sweep.RESULT_COLUMNS]
 
 
 def test_a_sweep_killed_and_restarted_ends_with_the_rows_of_an_uninterrupted_one(tmp_path):
     (tmp_path / "whole").mkdir()
     whole = grid_table(tmp_path / "whole", *SLOW_GRID)
     out = tmp_path / "killed" / "runs.csv"
-    process = start("grid", *SLOW_GRID, "--out", str(out), "--processes", "1")
-    rows = wait_for_rows(out.with_suffix(".sqlite"), 1, process)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
-    assert process.returncode == -signal.SIGKILL
+    process = start("grid", *SLOW_GRID, "--out", str(out), "--processes", "2")
+    try:
+        rows = wait_for_rows(out.with_suffix(".sqlite"), 1, process)
+        os.kill(process.pid, signal.SIGKILL)  # the sweep's process only, as kill -9 PID does
+        assert process.wait() == -signal.SIGKILL
+        assert wait_for_group_exit(process.pid), "worker processes outlived the sweep"
+    finally:
+        if group_alive(process.pid):
+            os.killpg(process.pid, signal.SIGKILL)
     kept = stored_rows(out.with_suffix(".sqlite"))
     assert rows <= kept < len(whole)
     assert not out.exists()
