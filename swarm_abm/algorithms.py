@@ -214,7 +214,8 @@ def point_of_attraction(i, neighbours, seen_t, seen_p, attraction, tracking):
     t_own = max(seen_t[i], 0)
     t_n = 0
     source = -1
-    for j in neighbours:
+    for a in range(neighbours.shape[0]):
+        j = neighbours[a]
         t_j = max(seen_t[j], 0)
         if t_j > t_n:
             t_n = t_j
@@ -289,7 +290,8 @@ def repulsion_velocity(i, neighbours, x, R, p):
     a = math.sqrt(math.pi * R[i] * R[i] / p.k)
     vx = 0.0
     vy = 0.0
-    for j in neighbours:
+    for a in range(neighbours.shape[0]):
+        j = neighbours[a]
         dx = x[i, 0] - x[j, 0]
         dy = x[i, 1] - x[j, 1]
         r = math.sqrt(dx * dx + dy * dy)
