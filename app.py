@@ -48,6 +48,9 @@ from swarm_abm.phases import PHASES, XI_HIGH, XI_LOW, phase_boundaries, phase_of
 # usage statistics to Mixpanel. SOLARA_TELEMETRY_MIXPANEL_ENABLE=True turns it back on.
 if "SOLARA_TELEMETRY_MIXPANEL_ENABLE" not in os.environ:
     solara.server.settings.telemetry.mixpanel_enable = False
+# The "runs on Solara" badge would cover the phase diagram's caption.
+if "SOLARA_THEME_SHOW_BANNER" not in os.environ:
+    solara.server.settings.theme.show_banner = False
 
 N_MAX = 1000
 """Largest swarm the page accepts: bounded so that no input can freeze a shared server."""

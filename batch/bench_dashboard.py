@@ -25,6 +25,7 @@ import time
 import urllib.request
 from pathlib import Path
 
+from PIL import Image
 from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -141,8 +142,11 @@ def screenshots(page, folder: Path) -> None:
             page.wait_for_selector("svg#arena line.link", state="detached")
         play_until(page, steps)
         page.wait_for_selector("svg#phase-diagram", state="attached", timeout=120_000)
-        page.screenshot(path=str(folder / name), full_page=True)
-        print(f"wrote {folder / name}")
+        path = folder / name
+        page.screenshot(path=str(path), full_page=True)
+        # 128 colours keep the pictures sharp at a third of the size in git
+        Image.open(path).convert("RGB").quantize(128).save(path, optimize=True)
+        print(f"wrote {path}")
 
 
 def bench(page, args) -> None:
