@@ -39,6 +39,11 @@ class Tracker(ContinuousSpaceAgent):
         return "track" if self.model.swarm.tracking[self.index] else "explore"
 
     @property
+    def connectivity(self) -> int:
+        """The tracker's k (its own under ``adaptive_k``)."""
+        return int(self.model.swarm.k[self.index])
+
+    @property
     def repulsion_radius(self) -> float:
         """The adaptive repulsion radius R."""
         return float(self.model.swarm.R[self.index])

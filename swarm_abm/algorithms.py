@@ -40,6 +40,8 @@ class Swarm(NamedTuple):
         seen_p: position of the target at that sighting (N, 2).
         attraction: attraction point in use this step (N, 2), NaN for none.
         density: local density of this step (N,), -1 where undefined.
+        k: each tracker's connectivity (N,); all equal to Params.k but under ``adaptive_k``.
+        k_drive: ``adaptive_k``'s running error (N,) that moves k by one when it reaches +-1.
     """
 
     x: np.ndarray
@@ -50,6 +52,8 @@ class Swarm(NamedTuple):
     seen_p: np.ndarray
     attraction: np.ndarray
     density: np.ndarray
+    k: np.ndarray
+    k_drive: np.ndarray
 
 
 class TargetState(NamedTuple):
@@ -83,6 +87,9 @@ class KernelParams(NamedTuple):
     waypoint_reach: float
     waypoint_timeout: int
     adaptive_repulsion: bool
+    adaptive_k: bool
+    theta_target: float
+    k_rate: float
 
     @classmethod
     def of(cls, p: Params) -> KernelParams:
@@ -107,6 +114,9 @@ class KernelParams(NamedTuple):
             waypoint_reach=float(p.waypoint_reach),
             waypoint_timeout=p.waypoint_timeout,
             adaptive_repulsion=p.strategy != "baseline",
+            adaptive_k=p.strategy == "adaptive_k",
+            theta_target=float(p.theta_target),
+            k_rate=float(p.k_rate),
         )
 
 
@@ -283,21 +293,23 @@ def power(q, d):
 def repulsion_velocity(i, neighbours, x, R, p):
     """Paper Eq. 11 with a_R = sqrt(pi R^2 / k): sum over the k neighbours of (a/r)^d r_hat.
 
+    k is the number of ``neighbours`` (the tracker's own k under ``adaptive_k``).
+
     The terms are summed in the order of ``neighbours`` (nearest first, as
     :func:`nearest` lists them). A neighbour at distance 0 (two trackers on one point)
     contributes nothing.
     """
-    a = math.sqrt(math.pi * R[i] * R[i] / p.k)
+    a_R = math.sqrt(math.pi * R[i] * R[i] / neighbours.shape[0])
     vx = 0.0
     vy = 0.0
-    for a in range(neighbours.shape[0]):
-        j = neighbours[a]
+    for n in range(neighbours.shape[0]):
+        j = neighbours[n]
         dx = x[i, 0] - x[j, 0]
         dy = x[i, 1] - x[j, 1]
         r = math.sqrt(dx * dx + dy * dy)
         if r > 0.0:
             inverse_r = 1.0 / r
-            strength = power(a * inverse_r, p.d) * inverse_r
+            strength = power(a_R * inverse_r, p.d) * inverse_r
             vx += strength * dx
             vy += strength * dy
     return vx, vy
@@ -313,7 +325,7 @@ def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
     only after every tracker has steered (:func:`move_tracker`).
     """
     s.density[i] = local_density(nearest_d2, p.n_local)
-    neighbours = nearest_idx[: p.k]
+    neighbours = nearest_idx[: s.k[i]]
     point_of_attraction(i, neighbours, s.seen_t, s.seen_p, s.attraction, s.tracking)
     vx, vy = attraction_velocity(i, s.x, s.v, s.attraction, p, rng)
     adapt_repulsion_radius(i, s.tracking, s.R, p)
@@ -327,6 +339,34 @@ def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
         vy *= scale
     s.v[i, 0] = vx
     s.v[i, 1] = vy
+    if p.adaptive_k:
+        adapt_connectivity(i, neighbours, s.tracking, s.k, s.k_drive, p)
+
+
+@njit(cache=True, inline="always")
+def adapt_connectivity(i, neighbours, tracking, k, k_drive, p):
+    """The ``adaptive_k`` rule (beyond the paper): steer the local exploring fraction to Theta*.
+
+    The paper finds that the best k changes with density while the exploration ratio at the
+    best k, Theta*, stays about the same. So each tracker compares the exploring fraction
+    of itself and its k neighbours (their modes as it hears them this step) with
+    ``theta_target``: too many exploring, nobody is told where the target is, so it listens
+    to more neighbours; too few exploring, the swarm over-exploits, so it listens to fewer.
+    The error is integrated (gain ``k_rate``) and k moves by one each time the integral
+    reaches +-1, within 1..N-1 (a tracker cannot hear more trackers than there are). It uses
+    no global quantity: no N, L or swarm-wide Theta.
+    """
+    exploring = 0 if tracking[i] else 1
+    for a in range(neighbours.shape[0]):
+        if not tracking[neighbours[a]]:
+            exploring += 1
+    k_drive[i] += p.k_rate * (exploring / (neighbours.shape[0] + 1) - p.theta_target)
+    if k_drive[i] >= 1.0:
+        k[i] = min(k[i] + 1, p.N - 1)
+        k_drive[i] = 0.0
+    elif k_drive[i] <= -1.0:
+        k[i] = max(k[i] - 1, 1)
+        k_drive[i] = 0.0
 
 
 @njit(cache=True, inline="always")

@@ -66,7 +66,8 @@ class SwarmModel(mesa.Model):
     Args:
         N: trackers (default 50). L: arena width (30). k: connectivity (10).
         v_max, v_target, r_detect, memory, w, c, R_min, R_max, dR_explore, dR_track, d,
-            n_local, waypoint_reach, waypoint_timeout, wall_margin, strategy: see
+            n_local, waypoint_reach, waypoint_timeout, wall_margin, strategy, theta_target,
+            k_rate: see
             :class:`~swarm_abm.params.Params`, whose defaults (SPEC's reference preset)
             these are.
         steps: stop (``running = False``) after this many steps; None runs on.
@@ -101,6 +102,8 @@ class SwarmModel(mesa.Model):
         waypoint_timeout: int = _D.waypoint_timeout,
         wall_margin: float = _D.wall_margin,
         strategy: str = _D.strategy,
+        theta_target: float = _D.theta_target,
+        k_rate: float = _D.k_rate,
         steps: int | None = None,
         engine: str = "mesa",
         collect_every: int = 1,
@@ -126,6 +129,8 @@ class SwarmModel(mesa.Model):
             waypoint_timeout=waypoint_timeout,
             wall_margin=wall_margin,
             strategy=strategy,
+            theta_target=theta_target,
+            k_rate=k_rate,
         )
         self.engine = check_engine(engine)
         check_count("steps", steps, allow_none=True, minimum=0)
@@ -155,6 +160,8 @@ class SwarmModel(mesa.Model):
             seen_p=np.zeros((N, 2)),
             attraction=np.full((N, 2), np.nan),
             density=np.full(N, -1.0),
+            k=np.full(N, params.k, dtype=np.int64),
+            k_drive=np.zeros(N),
         )
         self.target_state = TargetState(
             position=positions[N],
@@ -164,7 +171,9 @@ class SwarmModel(mesa.Model):
         )
         self.totals = np.zeros(5)
         self.last = np.full(3, np.nan)
-        self.scratch = Scratch.new(N, max(params.k, params.n_local_used))
+        # Under adaptive_k a tracker may come to listen to all the others.
+        k_most = N - 1 if params.strategy == "adaptive_k" else params.k
+        self.scratch = Scratch.new(N, max(k_most, params.n_local_used))
 
         self.datacollector = mesa.DataCollector(model_reporters={r: r for r in REPORTERS})
         self.running = steps is None or steps > 0

@@ -13,9 +13,11 @@ import numbers
 from dataclasses import dataclass
 from typing import Any
 
-STRATEGIES = ("adaptive", "baseline")
+STRATEGIES = ("adaptive", "baseline", "adaptive_k")
 """``adaptive``: the paper's search-and-track strategy (memory and adaptive repulsion).
-``baseline``: the rudimentary strategy of the paper's Fig. 9 (memoryless, R fixed at R_max)."""
+``baseline``: the rudimentary strategy of the paper's Fig. 9 (memoryless, R fixed at R_max).
+``adaptive_k``: ``adaptive``, with each tracker choosing its own k as it goes (beyond the
+paper; see :func:`swarm_abm.algorithms.adapt_connectivity`)."""
 
 ENGINES = ("mesa", "fast")
 """``mesa``: the step run agent by agent in Python. ``fast``: the same step compiled by numba."""
@@ -46,8 +48,13 @@ class Params:
         waypoint_reach: the target renews its waypoint within this distance of it.
         waypoint_timeout: ... or after this many steps.
         wall_margin: trackers are kept this far inside the walls.
-        strategy: ``"adaptive"`` or ``"baseline"`` (memoryless, constant R = R_max: paper
-            Fig. 9). Under ``baseline`` the fields memory, dR_explore and dR_track are unused.
+        strategy: ``"adaptive"``, ``"baseline"`` (memoryless, constant R = R_max: paper
+            Fig. 9) or ``"adaptive_k"`` (each tracker adapts its own k; ``k`` is then every
+            tracker's starting value). Under ``baseline`` the fields memory, dR_explore and
+            dR_track are unused.
+        theta_target: ``adaptive_k`` only: the exploring fraction a tracker steers its
+            neighbourhood towards (the paper's Theta* at the optimum k*).
+        k_rate: ``adaptive_k`` only: how fast k follows (per step, per unit of error).
 
     Raises:
         ValueError: naming the parameter, the value given and what is allowed.
@@ -72,6 +79,8 @@ class Params:
     waypoint_timeout: int = 200
     wall_margin: float = 0.5
     strategy: str = "adaptive"
+    theta_target: float = 0.55
+    k_rate: float = 0.05
 
     @classmethod
     def paper(cls, **changes: Any) -> Params:
@@ -119,7 +128,8 @@ class Params:
         _check_range("k", self.k, 1, self.N - 1, f"an integer in 1..N-1 = 1..{self.N - 1}")
         for name in ("v_max", "v_target", "r_detect", "w", "c", "dR_explore", "dR_track"):
             _check_range(name, getattr(self, name), 0, None, "a number >= 0")
-        for name in ("memory", "waypoint_reach", "wall_margin"):
+        _check_range("theta_target", self.theta_target, 0, 1, "a number in 0..1")
+        for name in ("memory", "waypoint_reach", "wall_margin", "k_rate"):
             _check_range(name, getattr(self, name), 0, None, "a number >= 0")
         for name in ("d", "n_local", "waypoint_timeout"):
             _check_range(name, getattr(self, name), 1, None, "an integer >= 1")

@@ -16,6 +16,7 @@ CASES = {
     "sparse-N30": Params(N=30, L=50.0, k=10),
     "paper-preset-N50": Params.paper(N=50, L=20.0, k=20),
     "small-k-below-n_local": Params(N=25, L=6.0, k=3),
+    "adaptive_k-N30": Params(N=30, L=20.0, k=5, strategy="adaptive_k", k_rate=0.2),
 }
 
 

@@ -237,3 +237,33 @@ def test_agents_are_mesa_agents_on_the_continuous_space():
     assert tracker.mode in ("explore", "track")
     assert np.array_equal(model.target.position, model.target_state.position)
     assert model.space.agent_positions.shape == (13, 2)
+
+
+def _connectivity_after(tracking, steps, k=3, **changes):
+    p = alg.KernelParams.of(Params(N=6, k=k, L=10.0, strategy="adaptive_k", **changes))
+    k_of = np.full(6, k, dtype=np.int64)
+    drive = np.zeros(6)
+    tracking = np.array(tracking)
+    history = []
+    for _ in range(steps):
+        alg.adapt_connectivity(0, np.arange(1, k_of[0] + 1), tracking, k_of, drive, p)
+        history.append(int(k_of[0]))
+    return history
+
+
+def test_adaptive_k_listens_to_more_neighbours_while_everyone_explores():
+    history = _connectivity_after([False] * 6, steps=200, theta_target=0.5, k_rate=0.1)
+    # error 0.5 a step at gain 0.1: one more neighbour every 20 steps, up to N - 1 = 5
+    assert history[18] == 3 and history[19] == 4
+    assert history[-1] == 5 and max(history) == 5
+
+
+def test_adaptive_k_listens_to_fewer_while_everyone_tracks():
+    history = _connectivity_after([True] * 6, steps=200, theta_target=0.5, k_rate=0.1)
+    assert history[19] == 2 and history[-1] == 1 and min(history) == 1
+
+
+def test_adaptive_k_holds_k_when_the_exploring_fraction_is_on_target():
+    # self and neighbours 1..3: two of four exploring = 0.5
+    history = _connectivity_after([False, False, True, True, False, False], 300, theta_target=0.5)
+    assert set(history) == {3}
