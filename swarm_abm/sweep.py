@@ -18,6 +18,7 @@ import itertools
 import json
 import math
 import multiprocessing
+import numbers
 import os
 import sqlite3
 import threading
@@ -45,6 +46,7 @@ significant digits so that every machine builds the same floats (and so the same
 
 RESULT_COLUMNS = ("xi", "theta", "rho", "rho_local", "delta_rho")
 FIELDS = tuple(f.name for f in dataclasses.fields(Params))
+_FLOAT_FIELDS = {f.name for f in dataclasses.fields(Params) if f.type == "float"}
 COLUMNS = (*FIELDS, "replicate", "seed", *RESULT_COLUMNS, "steps", "engine")
 """Columns of a sweep's tidy table, one row per run."""
 
@@ -138,18 +140,24 @@ def expand(
     out = []
     for combo in itertools.product(*lists):
         changes = dict(zip(names, combo, strict=True))
-        n = changes.get("N", base.N)
-        if skip_invalid_k and isinstance(n, int) and changes.get("k", base.k) > n - 1:
+        n, k = changes.get("N", base.N), changes.get("k", base.k)
+        if skip_invalid_k and isinstance(n, int) and isinstance(k, int) and k > n - 1:
             continue
         rho = changes.pop("rho", None)
         if rho is not None:
             if not (isinstance(rho, int | float) and rho > 0 and math.isfinite(rho)):
                 raise ValueError(f"rho: got {rho!r}, expected a number > 0")
-            changes["L"] = canonical(math.sqrt(n / rho))
-        if isinstance(changes.get("L"), int | float):
-            changes["L"] = canonical(float(changes["L"]))
+            changes["L"] = math.sqrt(n / rho)
+        for name, value in changes.items():
+            # 30 and 30.0 are one run: float fields are stored (and hashed) as floats.
+            if name in _FLOAT_FIELDS and _is_number(value):
+                changes[name] = canonical(float(value))
         out.append(base.replace(**changes))
     return out
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
 def make_runs(

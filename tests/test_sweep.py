@@ -105,6 +105,9 @@ def test_expand_takes_rho_as_a_width_and_skips_k_beyond_n_minus_1():
     assert [(p.N, p.k) for p in points] == [(20, 10), (50, 10), (50, 25)]
     assert points[0].L == pytest.approx(math.sqrt(20 / 0.02))
     assert points[0].rho == pytest.approx(0.02)
+    (as_ints,) = sweep.expand({"L": 30, "w": 1})
+    (as_floats,) = sweep.expand({"L": 30.0, "w": 1.0})
+    assert sweep.run_seed(as_ints, 0, 0) == sweep.run_seed(as_floats, 0, 0)
 
 
 @pytest.mark.parametrize(
@@ -291,6 +294,7 @@ def stored(tmp_path_factory):
         (["grid", "--N", "20", "--k", "30"], "k: got 30, expected an integer in 1..N-1"),
         (["grid", "--L", "0.5"], "L: got 0.5, expected a number > 2 * wall_margin"),
         (["grid", "--steps", "0"], "--steps: got '0', expected an integer >= 1"),
+        (["--reference", "/nonexistent/published.csv"], "reference: cannot read"),
         (["grid", "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1"], "cannot reach"),
     ],
 )
