@@ -287,17 +287,17 @@ def repulsion_velocity(i, neighbours, x, R, p):
     :func:`nearest` lists them). A neighbour at distance 0 (two trackers on one point)
     contributes nothing.
     """
-    a = math.sqrt(math.pi * R[i] * R[i] / p.k)
+    a_R = math.sqrt(math.pi * R[i] * R[i] / p.k)
     vx = 0.0
     vy = 0.0
-    for a in range(neighbours.shape[0]):
-        j = neighbours[a]
+    for n in range(neighbours.shape[0]):
+        j = neighbours[n]
         dx = x[i, 0] - x[j, 0]
         dy = x[i, 1] - x[j, 1]
         r = math.sqrt(dx * dx + dy * dy)
         if r > 0.0:
             inverse_r = 1.0 / r
-            strength = power(a * inverse_r, p.d) * inverse_r
+            strength = power(a_R * inverse_r, p.d) * inverse_r
             vx += strength * dx
             vy += strength * dy
     return vx, vy

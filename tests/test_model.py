@@ -237,3 +237,25 @@ def test_agents_are_mesa_agents_on_the_continuous_space():
     assert tracker.mode in ("explore", "track")
     assert np.array_equal(model.target.position, model.target_state.position)
     assert model.space.agent_positions.shape == (13, 2)
+
+
+def test_repulsion_is_eq_11_summed_over_the_neighbours():
+    rng = np.random.default_rng(9)
+    x = rng.uniform(-3, 3, size=(8, 2))
+    R = np.full(8, 2.5)
+    p = alg.KernelParams.of(Params(N=8, k=4, L=10.0))
+    neighbours = np.array([3, 1, 6, 2])
+    a = math.sqrt(math.pi * 2.5**2 / 4)
+    expected = np.zeros(2)
+    for j in neighbours:
+        r_ij = x[j] - x[0]
+        r = np.linalg.norm(r_ij)
+        expected -= (a / r) ** 6 * r_ij / r
+    assert np.allclose(alg.repulsion_velocity(0, neighbours, x, R, p), expected, rtol=1e-12)
+
+
+def test_a_dense_transition_swarm_tracks_as_published():
+    # N = 50, k = 15, L = 9.93: the published Xi is 1.00 and Theta 0.36 (T = 100,000).
+    result = simulate(Params(N=50, L=9.93, k=15), steps=8000, seed=1)
+    assert result["xi"] > 0.97
+    assert 0.3 < result["theta"] < 0.45
