@@ -39,7 +39,7 @@ import solara
 import solara.server.settings
 import traitlets
 
-from swarm_abm import STRATEGIES, Params, SwarmModel, run_row
+from swarm_abm import STRATEGIES, Params, SwarmModel
 from swarm_abm.algorithms import nearest
 from swarm_abm.params import PRESETS
 from swarm_abm.phases import PHASES, XI_HIGH, XI_LOW, phase_boundaries, phase_of_xi
@@ -158,6 +158,20 @@ _curves: dict[Params, pd.DataFrame] = {}
 _curve_lock = threading.Lock()  # one curve computed at a time: the server stays responsive
 
 
+def curve_run(params: Params, seed: int, steps: int) -> dict[str, Any]:
+    """One run of a curve: the row :func:`swarm_abm.run_row` gives, less its wall time.
+
+    Advanced in short chunks: a compiled call holds the GIL for its whole length, and a
+    run of many seconds in one call would freeze every session's play meanwhile. The
+    chunking does not change the run (the engine carries its state from call to call).
+    """
+    model = SwarmModel.from_params(params, seed=seed, engine="fast", steps=steps)
+    chunk = max(1, 20_000 // params.N)  # some tens of milliseconds of compiled work
+    while model.t < steps:
+        model.advance(min(chunk, steps - model.t))
+    return {**dataclasses.asdict(params), "seed": seed, **model.summary(), "engine": "fast"}
+
+
 def density_curve(
     params: Params, cancel: threading.Event | None = None
 ) -> tuple[pd.DataFrame, str] | None:
@@ -180,7 +194,7 @@ def density_curve(
             for run_params, seed in curve_runs(key, PAGE_CURVE_DENSITIES):
                 if cancel is not None and cancel.is_set():
                     return None
-                rows.append(run_row(run_params, seed, steps, engine="fast"))
+                rows.append(curve_run(run_params, seed, steps))
             _curves[key] = pd.DataFrame(rows).sort_values("rho").reset_index(drop=True)
     return _curves[key], source
 
