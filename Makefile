@@ -5,7 +5,7 @@ setup:
 	bash scripts/setup.sh
 
 run: setup
-	.venv/bin/python -m swarm_abm --steps 20000
+	.venv/bin/solara run app.py
 
 test:
 	bash scripts/setup.sh --browser
