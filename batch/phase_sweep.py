@@ -84,7 +84,7 @@ def common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--base-seed", type=int, default=0, help="the sweep's base seed (0)")
     parser.add_argument("--processes", type=positive, help="local processes (default: all cores)")
     parser.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask scheduler")
-    parser.add_argument("--connect-timeout", type=float, default=5.0, help="seconds (5)")
+    parser.add_argument("--connect-timeout", type=float, default=10.0, help="seconds (10)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 

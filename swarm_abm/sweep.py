@@ -269,7 +269,7 @@ class Store:
         self.db.close()
 
 
-def connect(address: str, timeout: float = 5.0):
+def connect(address: str, timeout: float = 10.0):
     """A ``dask.distributed`` client of the scheduler at ``address``.
 
     Raises:

@@ -16,6 +16,7 @@ SCRIPT = Path(__file__).resolve().parents[1] / "batch" / "phase_sweep.py"
 # A grid whose runs take long enough under the Mesa engine to be killed in the middle.
 SLOW_GRID = ["--N", "10", "--k", "3", "--L", "5", "6", "7", "8", "9", "10"]
 SLOW_GRID += ["--steps", "400", "--seeds", "1", "--engine", "mesa"]
+PATIENT = ("--connect-timeout", "60")
 SMALL_GRID = ["--N", "10", "16", "--k", "3", "5", "--L", "5", "9", "--steps", "300", "--seeds", "2"]
 
 
@@ -343,7 +344,9 @@ def cluster():
 
 def test_a_dask_cluster_gives_the_table_of_the_local_run(tmp_path, stored, cluster):
     _, local = stored
-    table = grid_table(tmp_path, *SMALL_GRID, extra=("--scheduler", cluster[0].scheduler_address))
+    address = cluster[0].scheduler_address
+    # A generous timeout: on a loaded machine the handshake alone can take seconds.
+    table = grid_table(tmp_path, *SMALL_GRID, extra=("--scheduler", address, *PATIENT))
     pd.testing.assert_frame_equal(table, local)
 
 
@@ -353,11 +356,11 @@ def test_a_worker_killed_mid_sweep_loses_no_runs(tmp_path, cluster):
     dask_cluster, client = cluster
     pids = list(client.run(os.getpid).values())
     out = tmp_path / "dask" / "runs.csv"
-    process = start("grid", *SLOW_GRID, "--out", str(out), "--scheduler",
-                    dask_cluster.scheduler_address)  # fmt: skip
+    address = dask_cluster.scheduler_address
+    process = start("grid", *SLOW_GRID, "--out", str(out), "--scheduler", address, *PATIENT)
     rows = wait_for_rows(out.with_suffix(".sqlite"), 1, process)
     os.kill(pids[0], signal.SIGKILL)
     assert process.wait(timeout=180) == 0
     assert rows < len(local)
     pd.testing.assert_frame_equal(pd.read_csv(out), local)
-    assert len(client.run(os.getpid)) >= 1  # the cluster lives on
+    assert pids[0] not in client.run(os.getpid).values()  # that worker did die
