@@ -540,8 +540,14 @@ FIGURES: dict[str, Figure] = {
         "Local density from 3..16 neighbours, N = 50, k = 20",
         (_density("rho_local", {"N": 50, "k": 20}, {"n_local": (3, 4, 6, 10, 16)}, ("diagonal",)),),
     ),
+    "published": Figure(
+        "The curves the authors published (N = 50, k = 5, 10, 15, 20), reproduced",
+        tuple(_density(y, {"N": 50}, {"k": (5, 10, 15, 20)}, ("phases",)) for y in ("xi", "theta")),
+    ),
 }
-"""Every figure of the paper (issue 4's list); ``python batch/phase_sweep.py`` draws them."""
+"""Every figure of the paper (issue 4's list), and ``published``: the curves of
+../shared/reference/published_n50.csv, whose runs the paper's figures share;
+``python batch/phase_sweep.py`` draws them all."""
 
 
 def figure_runs(

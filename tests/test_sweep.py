@@ -157,7 +157,13 @@ def test_store_keeps_each_run_once(tmp_path):
 
 
 def test_every_figure_of_the_issue_is_defined():
-    assert set(sweep.FIGURES) == {f"fig{i}" for i in range(1, 10)} | {"figA1"}
+    paper = {f"fig{i}" for i in range(1, 10)} | {"figA1"}
+    assert set(sweep.FIGURES) == paper | {"published"}
+
+
+def test_the_published_curves_need_no_runs_beyond_the_papers_figures():
+    papers = {run.key for run in sweep.figure_runs(["fig2", "fig3", "fig4"])}
+    assert {run.key for run in sweep.figure_runs(["published"])} <= papers
 
 
 def test_figure_grids_follow_the_paper():
