@@ -41,10 +41,15 @@ def main() -> None:
         for s in seeds
     ]
     frame = simulate_many(runs, args.steps)
-    mean = frame.groupby(["L", "strategy", "k", "theta_target", "k_rate"], as_index=False)["xi"].mean()
+    mean = frame.groupby(["L", "strategy", "k", "theta_target", "k_rate"], as_index=False)[
+        "xi"
+    ].mean()
     fixed = mean[mean.strategy == "adaptive"].pivot(index="L", columns="k", values="xi")
     envelope = fixed.max(axis=1)
-    print("best fixed k per L:", dict(zip(np.round(fixed.index, 1), fixed.idxmax(axis=1))))
+    print(
+        "best fixed k per L:",
+        dict(zip(np.round(fixed.index, 1), fixed.idxmax(axis=1), strict=True)),
+    )
     print("envelope:", np.round(envelope.values, 3).tolist())
     print("fixed k, mean Xi over the L:", np.round(fixed.mean().values, 3).tolist())
     best_single = fixed.mean().max()

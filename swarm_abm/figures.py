@@ -277,6 +277,38 @@ def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str
     if "diagonal" in panel.marks:
         rho = np.sort(points["rho"].unique())
         ax.plot(rho, rho, "k--", lw=0.8, label=r"$\rho$")
+    if "envelope" in panel.marks:
+        lines += _envelope(ax, points, tag)
+    return lines
+
+
+def _envelope(ax, points: pd.DataFrame, tag: str) -> list[str]:
+    """Draw the best fixed-k curve; Markdown lines comparing adaptive_k with it (issue 6)."""
+    fixed = points[points["strategy"] != "adaptive_k"]
+    adaptive = points[points["strategy"] == "adaptive_k"].groupby("rho")["y"].mean()
+    by_k = fixed.pivot_table(index="rho", columns="k", values="y")
+    envelope = by_k.max(axis=1)
+    ax.plot(envelope.index, envelope.to_numpy(), "k:", lw=1.6, label="best fixed k")
+    transition = envelope[(envelope >= phases.XI_LOW) & (envelope < phases.XI_HIGH)].index
+    transition = transition.intersection(adaptive.index)
+    n = points["N"].iloc[0]
+    if transition.empty or adaptive.empty:
+        return [f"adaptive_k, {tag}, N = {n}: no transition-phase densities with both curves.", ""]
+    shortfall = envelope[transition] - adaptive[transition]
+    fixed_means = by_k.loc[transition].mean()
+    span = f"rho = {transition.min():.4g}..{transition.max():.4g}"
+    lines = [
+        f"adaptive_k against fixed k, {tag}, N = {n}: transition phase of the envelope "
+        f"(Xi {phases.XI_LOW}..{phases.XI_HIGH}), {span} ({len(transition)} densities).",
+        "",
+        f"- shortfall from the best fixed k: mean {shortfall.mean():+.3f}, worst "
+        f"{shortfall.max():+.3f} (at rho = {shortfall.idxmax():.4g}); > 0: adaptive_k is lower",
+        f"- mean Xi over the transition: adaptive_k {adaptive[transition].mean():.3f}; fixed "
+        + ", ".join(f"k={k}: {v:.3f}" for k, v in fixed_means.items()),
+        f"- adaptive_k beats every single fixed k on average: "
+        f"{bool(adaptive[transition].mean() > fixed_means.max())}",
+        "",
+    ]
     return lines
 
 

@@ -98,6 +98,17 @@ class Params:
         """A copy with some fields changed, validated again."""
         return dataclasses.replace(self, **changes)
 
+    def identity(self) -> dict[str, Any]:
+        """The fields that determine a run: all but those of a strategy not in use.
+
+        ``adaptive_k``'s theta_target and k_rate do not change a run of another strategy,
+        so they do not name it (and runs stored before they existed keep their names).
+        """
+        fields = dataclasses.asdict(self)
+        if self.strategy != "adaptive_k":
+            del fields["theta_target"], fields["k_rate"]
+        return fields
+
     @property
     def rho(self) -> float:
         """Swarm density N / L^2 (paper Eq. 6)."""

@@ -60,7 +60,7 @@ def canonical(value: float) -> float:
 
 
 def _params_json(params: Params) -> str:
-    return json.dumps(dataclasses.asdict(params), sort_keys=True)
+    return json.dumps(params.identity(), sort_keys=True)
 
 
 def run_seed(params: Params, replicate: int, base_seed: int) -> int:
@@ -260,6 +260,8 @@ class Store:
         """The stored rows (of ``keys`` only, if given) as a tidy DataFrame, sorted by key."""
         rows = [json.loads(row) for (row,) in self.db.execute("SELECT row FROM runs")]
         frame = pd.DataFrame(rows, columns=[*COLUMNS, "key"])
+        # A row stored before a field existed ran as that field's default makes it run.
+        frame = frame.fillna({name: getattr(Params(), name) for name in FIELDS})
         if keys is not None:
             frame = frame[frame["key"].isin(set(keys))]
         return frame.sort_values("key", ignore_index=True)
@@ -420,17 +422,19 @@ class Panel:
             Theta and Xi: paper Fig. 4c).
         y: a metric: ``xi``, ``theta``, ``delta_rho`` or ``rho_local``.
         fixed: parameters fixed in the panel (``rho`` fixes L = sqrt(N / rho)).
-        curves: parameter -> values; each combination is one curve.
+        curves: parameter -> values; each combination is one curve. A tuple of such
+            mappings gives the union of their curves.
         along: parameter -> values along each curve.
         marks: any of ``phases`` (the three density phases shaded), ``crossover`` (the
             densities where the best k changes, shaded), ``optimum`` (k* or Theta* marked),
-            ``diagonal`` (the line y = rho).
+            ``diagonal`` (the line y = rho), ``envelope`` (the best fixed-k curve at each
+            density, and how the ``adaptive_k`` curve compares with it).
     """
 
     x: str
     y: str
     fixed: Mapping[str, Any]
-    curves: Mapping[str, Sequence[Any]]
+    curves: Mapping[str, Sequence[Any]] | tuple[Mapping[str, Sequence[Any]], ...]
     along: Mapping[str, Sequence[Any]] = dataclasses.field(default_factory=lambda: DENSITY_SWEEP)
     marks: tuple[str, ...] = ()
 
@@ -440,11 +444,13 @@ class Panel:
         """Each curve's parameters (its label) and the points along it (see :func:`expand`)."""
         along = {name: thin(values, quick) for name, values in self.along.items()}
         out = []
-        for combo in itertools.product(*self.curves.values()):
-            label = dict(zip(self.curves, combo, strict=True))
-            points = expand({**self.fixed, **label, **along}, base)
-            if points:
-                out.append((label, points))
+        sets = self.curves if isinstance(self.curves, tuple) else (self.curves,)
+        for curves in sets:
+            for combo in itertools.product(*curves.values()):
+                label = dict(zip(curves, combo, strict=True))
+                points = expand({**self.fixed, **label, **along}, base)
+                if points:
+                    out.append((label, points))
         return out
 
 
@@ -477,6 +483,8 @@ def thin(values: Sequence[Any], quick: bool) -> list[Any]:
     return [values[i] for i in sorted(set(np.linspace(0, len(values) - 1, n).round().astype(int)))]
 
 
+FIXED_K = (5, 10, 15, 20, 25, 30, 35, 40)
+"""The fixed connectivities adaptive_k is compared with (those above N - 1 are left out)."""
 _K1 = range(1, 50)  # k = 1..N-1: expand drops k > N - 1 for the smaller swarms
 _NS = (20, 30, 40, 50)
 
@@ -539,6 +547,18 @@ FIGURES: dict[str, Figure] = {
     "figA1": Figure(
         "Local density from 3..16 neighbours, N = 50, k = 20",
         (_density("rho_local", {"N": 50, "k": 20}, {"n_local": (3, 4, 6, 10, 16)}, ("diagonal",)),),
+    ),
+    "adaptive_k": Figure(
+        "adaptive_k (each tracker adapts its k) against fixed k and their envelope",
+        tuple(
+            _density(
+                "xi",
+                {"N": n},
+                ({"k": FIXED_K}, {"strategy": ("adaptive_k",), "k": (10,)}),
+                ("envelope",),
+            )
+            for n in (50, 30, 20)
+        ),
     ),
     "published": Figure(
         "The curves the authors published (N = 50, k = 5, 10, 15, 20), reproduced",

@@ -259,6 +259,8 @@ def test_a_dense_transition_swarm_tracks_as_published():
     result = simulate(Params(N=50, L=9.93, k=15), steps=8000, seed=1)
     assert result["xi"] > 0.97
     assert 0.3 < result["theta"] < 0.45
+
+
 def _connectivity_after(tracking, steps, k=3, **changes):
     p = alg.KernelParams.of(Params(N=6, k=k, L=10.0, strategy="adaptive_k", **changes))
     k_of = np.full(6, k, dtype=np.int64)
