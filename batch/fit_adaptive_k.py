@@ -20,8 +20,8 @@ from swarm_abm import Params, simulate_many
 
 WIDTHS = np.geomspace(22.0, 80.0, 8)
 FIXED_K = (5, 10, 15, 20, 25, 30, 35, 40)
-THETA_TARGETS = (0.5, 0.6, 0.7, 0.8)
-K_RATES = (0.02, 0.1)
+THETA_TARGETS = (0.5, 0.6, 0.65, 0.7, 0.8)
+K_RATES = (0.01, 0.02, 0.1)
 
 
 def main() -> None:

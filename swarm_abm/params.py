@@ -53,8 +53,12 @@ class Params:
             tracker's starting value). Under ``baseline`` the fields memory, dR_explore and
             dR_track are unused.
         theta_target: ``adaptive_k`` only: the exploring fraction a tracker steers its
-            neighbourhood towards (the paper's Theta* at the optimum k*).
+            neighbourhood towards (about the paper's Theta* at the optimum k*).
         k_rate: ``adaptive_k`` only: how fast k follows (per step, per unit of error).
+            Both were fitted on N = 50 only (``batch/fit_adaptive_k.py``, then a finer
+            look at theta_target 0.6..0.7 and k_rate 0.005..0.1 over six transition-phase
+            widths L = 22..75, 2 seeds x 30,000 steps): 0.65 and 0.01 gave the highest mean
+            Xi with the smallest worst shortfall from the best fixed k.
 
     Raises:
         ValueError: naming the parameter, the value given and what is allowed.
@@ -79,8 +83,8 @@ class Params:
     waypoint_timeout: int = 200
     wall_margin: float = 0.5
     strategy: str = "adaptive"
-    theta_target: float = 0.55
-    k_rate: float = 0.05
+    theta_target: float = 0.65
+    k_rate: float = 0.01
 
     @classmethod
     def paper(cls, **changes: Any) -> Params:
