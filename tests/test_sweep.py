@@ -14,8 +14,9 @@ from swarm_abm import Params, simulate, sweep
 
 SCRIPT = Path(__file__).resolve().parents[1] / "batch" / "phase_sweep.py"
 # A grid whose runs take long enough under the Mesa engine to be killed in the middle.
-SLOW_GRID = ["--N", "10", "--k", "3", "--L", "5", "6", "7", "8", "9", "10"]
-SLOW_GRID += ["--steps", "400", "--seeds", "1", "--engine", "mesa"]
+# Slow enough (a few seconds) that a kill after the first stored row lands mid-sweep.
+SLOW_GRID = ["--N", "10", "--k", "3", "--L", *map(str, range(5, 17))]
+SLOW_GRID += ["--steps", "2500", "--seeds", "1", "--engine", "mesa"]
 PATIENT = ("--connect-timeout", "60")
 SMALL_GRID = ["--N", "10", "16", "--k", "3", "5", "--L", "5", "9", "--steps", "300", "--seeds", "2"]
 
@@ -158,7 +159,7 @@ def test_store_keeps_each_run_once(tmp_path):
 
 def test_every_figure_of_the_issue_is_defined():
     paper = {f"fig{i}" for i in range(1, 10)} | {"figA1"}
-    assert set(sweep.FIGURES) == paper | {"published"}
+    assert set(sweep.FIGURES) == paper | {"published", "adaptive_k"}
 
 
 def test_the_published_curves_need_no_runs_beyond_the_papers_figures():
