@@ -69,7 +69,6 @@ class KernelParams(NamedTuple):
     """:class:`~swarm_abm.params.Params` as plain numbers, for compiled code."""
 
     N: int
-    k: int
     half_width: float
     wall: float
     v_max: float
@@ -96,7 +95,6 @@ class KernelParams(NamedTuple):
         """The compiled-code view of ``p``."""
         return cls(
             N=p.N,
-            k=p.k,
             half_width=p.L / 2,
             wall=p.L / 2 - p.wall_margin,
             v_max=float(p.v_max),
