@@ -250,8 +250,21 @@ def test_each_tab_has_its_own_model(page, server, browser):
 
 
 def test_phase_diagram_is_computed_for_new_settings_with_a_spinner(page):
-    set_input(page, "N, trackers (2..1000)", "10")
-    page.locator(".curve-computing").wait_for()  # no shipped curve for N = 10
+    # A curve computed in well under a second may show its spinner for less than a polling
+    # interval (CI once missed the one of N = 10), so: a curve of some seconds (N = 40, not
+    # shipped), and a MutationObserver set up before the input changes records the spinner.
+    page.wait_for_selector("svg#phase-diagram", state="attached")  # the shipped curve is up
+    page.evaluate(
+        """() => {
+            window.spinnerText = "";
+            new MutationObserver(() => {
+                const spinner = document.querySelector(".curve-computing");
+                if (spinner) window.spinnerText = spinner.innerText;
+            }).observe(document.body, {childList: true, subtree: true, characterData: true});
+        }"""
+    )
+    set_input(page, "N, trackers (2..1000)", "40")
+    page.wait_for_function("window.spinnerText.includes('N=40')")
     page.wait_for_selector("svg#phase-diagram #rho-marker", state="attached", timeout=120_000)
     assert page.locator("svg#phase-diagram circle.curve-point").count() == 20
     assert page.inner_text("#phase") in ("low", "transition", "high")
