@@ -601,6 +601,9 @@ def _metrics_html(model: SwarmModel, curve_phase: str | None) -> str:
         ("phase of these settings (curve)", f'<b id="phase">{curve_phase or "..."}</b>'),
         ("phase of the live Xi so far", live_phase),
     ]
+    if model.params.strategy == "adaptive_k":  # each tracker's own k: show where they went
+        ks = model.swarm.k
+        rows.append(("k, mean (min..max)", f"{ks.mean():.1f} ({ks.min()}..{ks.max()})"))
     cells = "".join(
         f'<tr><td style="padding:1px 10px 1px 0;color:#555">{a}</td><td>{b}</td></tr>'
         for a, b in rows

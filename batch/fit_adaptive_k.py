@@ -1,12 +1,14 @@
-"""Fit adaptive_k's two constants (theta_target, k_rate) on N = 50, in the transition phase.
+"""Fit adaptive_k's three constants (theta_target, k_gain, k_window) on N = 50, in the transition.
 
-    python batch/fit_adaptive_k.py [--steps 50000] [--seeds 2]
+    python batch/fit_adaptive_k.py [--theta-target 0.5 0.55] [--k-gain 25 50]
+        [--k-window 1000 3000] [--steps 100000] [--seeds 2] [--processes P]
 
-For 8 densities of the N = 50 transition phase (L = 22 ... 80), it runs the fixed k = 5, 10,
-..., 40 and adaptive_k for each candidate pair of constants, and prints, per candidate, the
-mean and the worst shortfall of Xi from the best fixed k at each density (the upper
-envelope), and how often it beats every single fixed k on average. The constants in
-swarm_abm/params.py were chosen from this table.
+At every third of the paper's widths inside the N = 50 transition phase (rho = 0.0083 ...
+0.065, 10 widths), it runs the fixed k = 5, 10, ..., 40 and adaptive_k (starting at k = 10)
+for each candidate triple, and prints, per candidate, the mean Xi over those widths, the
+mean and the worst shortfall from the best fixed k at each width (the upper envelope), and
+the best single fixed k's mean. The constants in swarm_abm/params.py were chosen from this
+table: the highest mean Xi (README, Beyond the paper, has the table of the run).
 """
 
 from __future__ import annotations
@@ -17,51 +19,56 @@ import itertools
 import numpy as np
 
 from swarm_abm import Params, simulate_many
+from swarm_abm.sweep import PAPER_WIDTHS
 
-WIDTHS = np.geomspace(22.0, 80.0, 8)
+N = 50
+TRANSITION = (0.0083, 0.065)
+"""The N = 50 transition phase of the fixed-k envelope (Xi from 0.1 to 0.95) at full scale."""
 FIXED_K = (5, 10, 15, 20, 25, 30, 35, 40)
-THETA_TARGETS = (0.5, 0.6, 0.65, 0.7, 0.8)
-K_RATES = (0.01, 0.02, 0.1)
 
 
 def main() -> None:
     """Run the fitting grid and print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=50_000)
+    parser.add_argument("--theta-target", type=float, nargs="+", default=[0.5, 0.55])
+    parser.add_argument("--k-gain", type=float, nargs="+", default=[25.0, 50.0])
+    parser.add_argument("--k-window", type=int, nargs="+", default=[1_000, 3_000])
+    parser.add_argument("--steps", type=int, default=100_000)
     parser.add_argument("--seeds", type=int, default=2)
-    parser.add_argument("--N", type=int, default=50)
+    parser.add_argument("--processes", type=int, default=None)
     args = parser.parse_args()
+    widths = [w for w in PAPER_WIDTHS if TRANSITION[0] <= N / w**2 <= TRANSITION[1]][::3]
     seeds = range(1000, 1000 + args.seeds)
-    runs = [(Params(N=args.N, L=float(L), k=k), s) for L in WIDTHS for k in FIXED_K for s in seeds]
-    candidates = list(itertools.product(THETA_TARGETS, K_RATES))
-    runs += [
-        (Params(N=args.N, L=float(L), k=10, strategy="adaptive_k", theta_target=t, k_rate=r), s)
-        for L in WIDTHS
-        for t, r in candidates
-        for s in seeds
-    ]
-    frame = simulate_many(runs, args.steps)
-    mean = frame.groupby(["L", "strategy", "k", "theta_target", "k_rate"], as_index=False)[
-        "xi"
-    ].mean()
-    fixed = mean[mean.strategy == "adaptive"].pivot(index="L", columns="k", values="xi")
+    runs = [(Params(N=N, L=L, k=k), s) for L in widths for k in FIXED_K for s in seeds]
+    candidates = list(itertools.product(args.theta_target, args.k_gain, args.k_window))
+    for theta, gain, window in candidates:
+        rule = {"theta_target": theta, "k_gain": gain, "k_window": window}
+        adaptive_k = Params(N=N, k=10, strategy="adaptive_k", **rule)
+        runs += [(adaptive_k.replace(L=L), s) for L in widths for s in seeds]
+    frame = simulate_many(runs, args.steps, processes=args.processes)
+    frame.loc[frame["strategy"] != "adaptive_k", ["theta_target", "k_gain", "k_window"]] = -1
+    mean = frame.groupby(["L", "strategy", "k", "theta_target", "k_gain", "k_window"]).xi.mean()
+    fixed = mean.xs("adaptive", level="strategy").droplevel([2, 3, 4]).unstack("k")
     envelope = fixed.max(axis=1)
-    print(
-        "best fixed k per L:",
-        dict(zip(np.round(fixed.index, 1), fixed.idxmax(axis=1), strict=True)),
-    )
-    print("envelope:", np.round(envelope.values, 3).tolist())
-    print("fixed k, mean Xi over the L:", np.round(fixed.mean().values, 3).tolist())
-    best_single = fixed.mean().max()
-    adaptive = mean[mean.strategy == "adaptive_k"]
-    for (t, r), group in adaptive.groupby(["theta_target", "k_rate"]):
-        xi = group.set_index("L")["xi"].reindex(fixed.index)
+    rho = np.round(N / fixed.index**2, 4).tolist()
+    print(f"N = {N}, T = {args.steps:,}, {args.seeds} seeds, rho = {rho}")
+    print("best fixed k per width:", fixed.idxmax(axis=1).tolist())
+    print("fixed k, mean Xi over the widths:", fixed.mean().round(3).to_dict())
+    print(f"best single k: {fixed.mean().max():.3f}")
+    adaptive = mean.xs("adaptive_k", level="strategy").droplevel("k")
+    rows = []
+    for (theta, gain, window), group in adaptive.groupby(level=[1, 2, 3]):
+        xi = group.droplevel([1, 2, 3]).reindex(fixed.index)
         gap = envelope - xi
-        print(
-            f"theta_target={t:.2f} k_rate={r:.2f}: mean Xi {xi.mean():.3f} "
-            f"(best single k {best_single:.3f}), shortfall mean {gap.mean():+.3f} "
-            f"worst {gap.max():+.3f}; per L {np.round(xi.values, 3).tolist()}"
+        rows.append(
+            (
+                xi.mean(),
+                f"theta_target={theta:.2f} k_gain={gain:g} k_window={window:g}: mean Xi "
+                f"{xi.mean():.3f}, shortfall mean {gap.mean():+.3f} worst {gap.max():+.3f}",
+            )
         )
+    for _, line in sorted(rows):
+        print(line)
 
 
 if __name__ == "__main__":

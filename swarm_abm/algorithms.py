@@ -41,7 +41,7 @@ class Swarm(NamedTuple):
         attraction: attraction point in use this step (N, 2), NaN for none.
         density: local density of this step (N,), -1 where undefined.
         k: each tracker's connectivity (N,); all equal to Params.k but under ``adaptive_k``.
-        k_drive: ``adaptive_k``'s running error (N,) that moves k by one when it reaches +-1.
+        k_level: ``adaptive_k``'s connectivity before rounding (N,); k is its nearest integer.
     """
 
     x: np.ndarray
@@ -53,7 +53,7 @@ class Swarm(NamedTuple):
     attraction: np.ndarray
     density: np.ndarray
     k: np.ndarray
-    k_drive: np.ndarray
+    k_level: np.ndarray
 
 
 class TargetState(NamedTuple):
@@ -87,8 +87,10 @@ class KernelParams(NamedTuple):
     waypoint_timeout: int
     adaptive_repulsion: bool
     adaptive_k: bool
+    k_start: int
     theta_target: float
-    k_rate: float
+    k_gain: float
+    k_window: int
 
     @classmethod
     def of(cls, p: Params) -> KernelParams:
@@ -113,8 +115,10 @@ class KernelParams(NamedTuple):
             waypoint_timeout=p.waypoint_timeout,
             adaptive_repulsion=p.strategy != "baseline",
             adaptive_k=p.strategy == "adaptive_k",
+            k_start=p.k,
             theta_target=float(p.theta_target),
-            k_rate=float(p.k_rate),
+            k_gain=float(p.k_gain),
+            k_window=p.k_window,
         )
 
 
@@ -338,33 +342,37 @@ def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
     s.v[i, 0] = vx
     s.v[i, 1] = vy
     if p.adaptive_k:
-        adapt_connectivity(i, neighbours, s.tracking, s.k, s.k_drive, p)
+        adapt_connectivity(i, neighbours, s.tracking, s.k, s.k_level, p)
 
 
 @njit(cache=True, inline="always")
-def adapt_connectivity(i, neighbours, tracking, k, k_drive, p):
-    """The ``adaptive_k`` rule (beyond the paper): steer the local exploring fraction to Theta*.
+def adapt_connectivity(i, neighbours, tracking, k, k_level, p):
+    """The ``adaptive_k`` rule (beyond the paper): more neighbours where the swarm explores more.
 
-    The paper finds that the best k changes with density while the exploration ratio at the
-    best k, Theta*, stays about the same. So each tracker compares the exploring fraction
-    of itself and its k neighbours (their modes as it hears them this step) with
-    ``theta_target``: too many exploring, nobody is told where the target is, so it listens
-    to more neighbours; too few exploring, the swarm over-exploits, so it listens to fewer.
-    The error is integrated (gain ``k_rate``) and k moves by one each time the integral
-    reaches +-1, within 1..N-1 (a tracker cannot hear more trackers than there are). It uses
-    no global quantity: no N, L or swarm-wide Theta.
+    The paper finds that the best k is high at low density and low at high density, and
+    that the exploration ratio at the best k stays about the same. The exploring fraction a
+    tracker hears, f (itself and its k neighbours, their modes this step), is the local sign
+    of where it is: f above ``theta_target`` says that too few around it know where the target
+    is, so it should listen further; below, that too many are drawn to the target. So its k
+    relaxes, over about ``k_window`` steps, towards k_start + k_gain (f - theta_target):
+
+        k_level += (k_start + k_gain (f - theta_target) - k_level) / k_window
+
+    and k is k_level rounded, within 1..N-1 (a tracker cannot hear more trackers than there
+    are). The slow relaxation averages f over many sightings and losses of the target;
+    anchoring on k_start (the parameter k) bounds k where f stays high whatever k is (at
+    the low-density end, where a pure integrator would run k up to N - 1). No global
+    quantity is used: no N, L or swarm-wide Theta (N - 1 is only the bound of any k).
     """
     exploring = 0 if tracking[i] else 1
     for a in range(neighbours.shape[0]):
         if not tracking[neighbours[a]]:
             exploring += 1
-    k_drive[i] += p.k_rate * (exploring / (neighbours.shape[0] + 1) - p.theta_target)
-    if k_drive[i] >= 1.0:
-        k[i] = min(k[i] + 1, p.N - 1)
-        k_drive[i] = 0.0
-    elif k_drive[i] <= -1.0:
-        k[i] = max(k[i] - 1, 1)
-        k_drive[i] = 0.0
+    f = exploring / (neighbours.shape[0] + 1)
+    goal = p.k_start + p.k_gain * (f - p.theta_target)
+    level = k_level[i] + (goal - k_level[i]) / p.k_window
+    k_level[i] = min(max(level, 1.0), p.N - 1.0)
+    k[i] = int(k_level[i] + 0.5)
 
 
 @njit(cache=True, inline="always")

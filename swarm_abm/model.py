@@ -67,7 +67,7 @@ class SwarmModel(mesa.Model):
         N: trackers (default 50). L: arena width (30). k: connectivity (10).
         v_max, v_target, r_detect, memory, w, c, R_min, R_max, dR_explore, dR_track, d,
             n_local, waypoint_reach, waypoint_timeout, wall_margin, strategy, theta_target,
-            k_rate: see
+            k_gain, k_window: see
             :class:`~swarm_abm.params.Params`, whose defaults (SPEC's reference preset)
             these are.
         steps: stop (``running = False``) after this many steps; None runs on.
@@ -103,7 +103,8 @@ class SwarmModel(mesa.Model):
         wall_margin: float = _D.wall_margin,
         strategy: str = _D.strategy,
         theta_target: float = _D.theta_target,
-        k_rate: float = _D.k_rate,
+        k_gain: float = _D.k_gain,
+        k_window: int = _D.k_window,
         steps: int | None = None,
         engine: str = "mesa",
         collect_every: int = 1,
@@ -130,7 +131,8 @@ class SwarmModel(mesa.Model):
             wall_margin=wall_margin,
             strategy=strategy,
             theta_target=theta_target,
-            k_rate=k_rate,
+            k_gain=k_gain,
+            k_window=k_window,
         )
         self.engine = check_engine(engine)
         check_count("steps", steps, allow_none=True, minimum=0)
@@ -161,7 +163,7 @@ class SwarmModel(mesa.Model):
             attraction=np.full((N, 2), np.nan),
             density=np.full(N, -1.0),
             k=np.full(N, params.k, dtype=np.int64),
-            k_drive=np.zeros(N),
+            k_level=np.full(N, float(params.k)),
         )
         self.target_state = TargetState(
             position=positions[N],

@@ -23,6 +23,8 @@ ENGINES = ("mesa", "fast")
 """``mesa``: the step run agent by agent in Python. ``fast``: the same step compiled by numba."""
 
 PRESETS = ("reference", "paper")
+ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window")
+"""The fields only ``adaptive_k`` uses."""
 
 
 @dataclass(frozen=True)
@@ -52,13 +54,13 @@ class Params:
             Fig. 9) or ``"adaptive_k"`` (each tracker adapts its own k; ``k`` is then every
             tracker's starting value). Under ``baseline`` the fields memory, dR_explore and
             dR_track are unused.
-        theta_target: ``adaptive_k`` only: the exploring fraction a tracker steers its
-            neighbourhood towards (about the paper's Theta* at the optimum k*).
-        k_rate: ``adaptive_k`` only: how fast k follows (per step, per unit of error).
-            Both were fitted on N = 50 only (``batch/fit_adaptive_k.py``, then a finer
-            look at theta_target 0.6..0.7 and k_rate 0.005..0.1 over six transition-phase
-            widths L = 22..75, 2 seeds x 30,000 steps): 0.65 and 0.01 gave the highest mean
-            Xi with the smallest worst shortfall from the best fixed k.
+        theta_target: ``adaptive_k`` only: the exploring fraction a tracker hears around
+            itself at which it keeps its starting k (about the paper's Theta*).
+        k_gain: ``adaptive_k`` only: neighbours added per unit of exploring fraction above
+            theta_target (and removed below it).
+        k_window: ``adaptive_k`` only: steps over which k relaxes to its goal (the time
+            constant of the running average). The three were fitted on N = 50 only, in
+            the transition phase (``batch/fit_adaptive_k.py``; README, Beyond the paper).
 
     Raises:
         ValueError: naming the parameter, the value given and what is allowed.
@@ -83,8 +85,9 @@ class Params:
     waypoint_timeout: int = 200
     wall_margin: float = 0.5
     strategy: str = "adaptive"
-    theta_target: float = 0.65
-    k_rate: float = 0.01
+    theta_target: float = 0.6
+    k_gain: float = 100.0
+    k_window: int = 10_000
 
     @classmethod
     def paper(cls, **changes: Any) -> Params:
@@ -105,12 +108,13 @@ class Params:
     def identity(self) -> dict[str, Any]:
         """The fields that determine a run: all but those of a strategy not in use.
 
-        ``adaptive_k``'s theta_target and k_rate do not change a run of another strategy,
+        ``adaptive_k``'s theta_target, k_gain and k_window do not change a run of another strategy,
         so they do not name it (and runs stored before they existed keep their names).
         """
         fields = dataclasses.asdict(self)
         if self.strategy != "adaptive_k":
-            del fields["theta_target"], fields["k_rate"]
+            for name in ADAPTIVE_K_FIELDS:
+                del fields[name]
         return fields
 
     @property
@@ -144,9 +148,9 @@ class Params:
         for name in ("v_max", "v_target", "r_detect", "w", "c", "dR_explore", "dR_track"):
             _check_range(name, getattr(self, name), 0, None, "a number >= 0")
         _check_range("theta_target", self.theta_target, 0, 1, "a number in 0..1")
-        for name in ("memory", "waypoint_reach", "wall_margin", "k_rate"):
+        for name in ("memory", "waypoint_reach", "wall_margin", "k_gain"):
             _check_range(name, getattr(self, name), 0, None, "a number >= 0")
-        for name in ("d", "n_local", "waypoint_timeout"):
+        for name in ("d", "n_local", "waypoint_timeout", "k_window"):
             _check_range(name, getattr(self, name), 1, None, "an integer >= 1")
         _check_range("R_min", self.R_min, 0, None, "a number > 0", strict=True)
         _check_range("R_max", self.R_max, self.R_min, None, f"a number >= R_min = {self.R_min}")

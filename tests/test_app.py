@@ -9,6 +9,7 @@ works offline.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -229,10 +230,9 @@ def test_teaching_preset_sets_the_controls(page):
         "document.querySelector('svg#arena').getAttribute('viewBox').startsWith('-10.4 ')"
     )
     expect(page.get_by_label("L, arena width")).to_have_value("20.0")
-    assert (
-        page.get_by_role("button", name="baseline", exact=True)
-        .get_attribute("class")
-        .count("v-item--active")
+    # expect() retries: the toggle may be redrawn after the arena (it failed once under load)
+    expect(page.get_by_role("button", name="baseline", exact=True)).to_have_class(
+        re.compile(r"\bv-item--active\b")
     )
     page.wait_for_selector("svg#phase-diagram", state="attached")
 
@@ -268,3 +268,11 @@ def test_phase_diagram_is_computed_for_new_settings_with_a_spinner(page):
     page.wait_for_selector("svg#phase-diagram #rho-marker", state="attached", timeout=120_000)
     assert page.locator("svg#phase-diagram circle.curve-point").count() == 20
     assert page.inner_text("#phase") in ("low", "transition", "high")
+
+
+def test_adaptive_k_shows_where_the_trackers_k_went(page):
+    assert "k, mean" not in page.inner_text("#metrics")  # one k for all: nothing to show
+    page.get_by_role("button", name="adaptive_k", exact=True).click()
+    page.get_by_role("button", name="Reset", exact=True).click()
+    page.wait_for_function("document.querySelector('#metrics').innerText.includes('k, mean')")
+    assert "10.0 (10..10)" in page.inner_text("#metrics")  # every tracker starts at k = 10

@@ -16,7 +16,7 @@ CASES = {
     "sparse-N30": Params(N=30, L=50.0, k=10),
     "paper-preset-N50": Params.paper(N=50, L=20.0, k=20),
     "small-k-below-n_local": Params(N=25, L=6.0, k=3),
-    "adaptive_k-N30": Params(N=30, L=20.0, k=5, strategy="adaptive_k", k_rate=0.2),
+    "adaptive_k-N30": Params(N=30, L=20.0, k=5, strategy="adaptive_k", k_gain=40.0, k_window=50),
 }
 
 
@@ -32,6 +32,12 @@ def test_fast_engine_reproduces_the_mesa_model_step_for_step(params):
     assert np.array_equal(mesa_run["modes"], fast_run["modes"])
     assert mesa_run["summary"] == pytest.approx(fast_run["summary"], abs=1e-12)
     assert fast_run["modes"].any(), "the case should see the target at least once"
+
+
+def test_the_adaptive_k_case_changes_k_within_the_compared_steps():
+    model = SwarmModel.from_params(CASES["adaptive_k-N30"], seed=7, engine="fast")
+    model.advance(2000)
+    assert (model.swarm.k != 5).any(), "the equality test would not cover a changing k"
 
 
 def test_summaries_of_many_seeds_agree_between_engines():

@@ -261,31 +261,45 @@ def test_a_dense_transition_swarm_tracks_as_published():
     assert 0.3 < result["theta"] < 0.45
 
 
-def _connectivity_after(tracking, steps, k=3, **changes):
-    p = alg.KernelParams.of(Params(N=6, k=k, L=10.0, strategy="adaptive_k", **changes))
-    k_of = np.full(6, k, dtype=np.int64)
-    drive = np.zeros(6)
+def _connectivity_after(tracking, steps, N=6, k=3, **changes):
+    p = alg.KernelParams.of(Params(N=N, k=k, L=10.0, strategy="adaptive_k", **changes))
+    k_of = np.full(N, k, dtype=np.int64)
+    level = np.full(N, float(k))
     tracking = np.array(tracking)
     history = []
     for _ in range(steps):
-        alg.adapt_connectivity(0, np.arange(1, k_of[0] + 1), tracking, k_of, drive, p)
+        alg.adapt_connectivity(0, np.arange(1, k_of[0] + 1), tracking, k_of, level, p)
         history.append(int(k_of[0]))
-    return history
+    return history, level[0]
 
 
-def test_adaptive_k_listens_to_more_neighbours_while_everyone_explores():
-    history = _connectivity_after([False] * 6, steps=200, theta_target=0.5, k_rate=0.1)
-    # error 0.5 a step at gain 0.1: one more neighbour every 20 steps, up to N - 1 = 5
-    assert history[18] == 3 and history[19] == 4
-    assert history[-1] == 5 and max(history) == 5
+def test_adaptive_k_relaxes_towards_its_goal_over_k_window_steps():
+    # Everyone explores (f = 1): goal = 10 + 20 * (1 - 0.5) = 20; after 10 steps of window
+    # 10 the level is 20 - 10 * 0.9^10 = 16.51, so k = 17; it then settles on 20.
+    rule = {"theta_target": 0.5, "k_gain": 20.0, "k_window": 10}
+    history, _ = _connectivity_after([False] * 60, 10, N=60, k=10, **rule)
+    assert history[0] == 11 and history[-1] == 17
+    history, level = _connectivity_after([False] * 60, 400, N=60, k=10, **rule)
+    assert history[-1] == 20 and abs(level - 20.0) < 1e-9
 
 
-def test_adaptive_k_listens_to_fewer_while_everyone_tracks():
-    history = _connectivity_after([True] * 6, steps=200, theta_target=0.5, k_rate=0.1)
-    assert history[19] == 2 and history[-1] == 1 and min(history) == 1
+def test_adaptive_k_listens_to_more_neighbours_while_everyone_explores_up_to_n_minus_1():
+    # goal 3 + 10 * 0.5 = 8 is more than there are others (N - 1 = 5)
+    history, level = _connectivity_after(
+        [False] * 6, 200, theta_target=0.5, k_gain=10.0, k_window=10
+    )
+    assert history[-1] == 5 and max(history) == 5 and level == 5.0
+
+
+def test_adaptive_k_listens_to_fewer_while_everyone_tracks_down_to_1():
+    history, level = _connectivity_after(
+        [True] * 6, 200, theta_target=0.5, k_gain=10.0, k_window=10
+    )
+    assert history[-1] == 1 and min(history) == 1 and level == 1.0
 
 
 def test_adaptive_k_holds_k_when_the_exploring_fraction_is_on_target():
     # self and neighbours 1..3: two of four exploring = 0.5
-    history = _connectivity_after([False, False, True, True, False, False], 300, theta_target=0.5)
+    tracking = [False, False, True, True, False, False]
+    history, _ = _connectivity_after(tracking, 300, theta_target=0.5, k_window=10)
     assert set(history) == {3}
