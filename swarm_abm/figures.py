@@ -167,7 +167,12 @@ def draw(
             ax.set_title(f"({'abc'[index]}) no runs")
             continue
         curves = list(dict.fromkeys(points["curve"]))
-        colours = plt.cm.viridis(np.linspace(0.0, 0.85, len(curves)))
+        colours = list(plt.cm.viridis(np.linspace(0.0, 0.85, len(curves))))
+        if "envelope" in panel.marks:  # the strategy under test stands out from the fixed k
+            colours = [
+                "tab:red" if name.startswith("strategy=adaptive_k") else colour
+                for colour, name in zip(colours, curves, strict=True)
+            ]
         labelled_reference = False
         for colour, curve_name in zip(colours, curves, strict=True):
             curve = points[points["curve"] == curve_name].sort_values("x")
@@ -286,6 +291,7 @@ def _envelope(ax, points: pd.DataFrame, tag: str) -> list[str]:
     """Draw the best fixed-k curve; Markdown lines comparing adaptive_k with it (issue 6)."""
     fixed = points[points["strategy"] != "adaptive_k"]
     adaptive = points[points["strategy"] == "adaptive_k"].groupby("rho")["y"].mean()
+    sem = points[points["strategy"] == "adaptive_k"].groupby("rho")["y_sem"].mean()
     by_k = fixed.pivot_table(index="rho", columns="k", values="y")
     envelope = by_k.max(axis=1)
     ax.plot(envelope.index, envelope.to_numpy(), "k:", lw=1.6, label="best fixed k")
@@ -303,6 +309,9 @@ def _envelope(ax, points: pd.DataFrame, tag: str) -> list[str]:
         "",
         f"- shortfall from the best fixed k: mean {shortfall.mean():+.3f}, worst "
         f"{shortfall.max():+.3f} (at rho = {shortfall.idxmax():.4g}); > 0: adaptive_k is lower",
+        f"- densities where it is lower by more than 0.02: {(shortfall > 0.02).sum()}, by more "
+        f"than 0.04: {(shortfall > 0.04).sum()} (of {len(transition)}); the standard error of "
+        f"a point (median over these densities): adaptive_k {sem[transition].median():.3f}",
         f"- mean Xi over the transition: adaptive_k {adaptive[transition].mean():.3f}; fixed "
         + ", ".join(f"k={k}: {v:.3f}" for k, v in fixed_means.items()),
         f"- adaptive_k beats every single fixed k on average: "

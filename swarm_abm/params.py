@@ -60,7 +60,10 @@ class Params:
             theta_target (and removed below it).
         k_window: ``adaptive_k`` only: steps over which k relaxes to its goal (the time
             constant of the running average). The three were fitted on N = 50 only, in
-            the transition phase (``batch/fit_adaptive_k.py``; README, Beyond the paper).
+            its transition phase, by ``batch/fit_adaptive_k.py`` (T = 100,000, 2 seeds,
+            10 widths): of theta_target 0.5..0.65, k_gain 25..200 and k_window
+            1,000..10,000, 0.55, 50 and 3,000 gave about the highest mean Xi (README,
+            Beyond the paper).
 
     Raises:
         ValueError: naming the parameter, the value given and what is allowed.
@@ -85,9 +88,9 @@ class Params:
     waypoint_timeout: int = 200
     wall_margin: float = 0.5
     strategy: str = "adaptive"
-    theta_target: float = 0.6
-    k_gain: float = 100.0
-    k_window: int = 10_000
+    theta_target: float = 0.55
+    k_gain: float = 50.0
+    k_window: int = 3_000
 
     @classmethod
     def paper(cls, **changes: Any) -> Params:

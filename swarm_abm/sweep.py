@@ -35,7 +35,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from .model import SwarmModel
-from .params import Params, check_engine
+from .params import ADAPTIVE_K_FIELDS, Params, check_engine
 
 PAPER_STEPS = 100_000
 """T of the paper's runs."""
@@ -262,6 +262,12 @@ class Store:
         frame = pd.DataFrame(rows, columns=[*COLUMNS, "key"])
         # A row stored before a field existed ran as that field's default makes it run.
         frame = frame.fillna({name: getattr(Params(), name) for name in FIELDS})
+        # adaptive_k's fields do not name a run of another strategy (Params.identity), so
+        # such a row, stored while they had other defaults, shows today's: it then still
+        # matches its point.
+        other = frame["strategy"] != "adaptive_k"
+        for name in ADAPTIVE_K_FIELDS:
+            frame.loc[other, name] = getattr(Params(), name)
         if keys is not None:
             frame = frame[frame["key"].isin(set(keys))]
         return frame.sort_values("key", ignore_index=True)

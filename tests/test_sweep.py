@@ -10,7 +10,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from swarm_abm import Params, simulate, sweep
+from swarm_abm import Params, figures, simulate, sweep
 
 SCRIPT = Path(__file__).resolve().parents[1] / "batch" / "phase_sweep.py"
 # A grid whose runs take long enough under the Mesa engine to be killed in the middle.
@@ -152,6 +152,20 @@ def test_store_keeps_each_run_once(tmp_path):
     assert len(table) == 2
     assert set(table.columns) == {*sweep.COLUMNS, "key"}
     assert store.keys() == {row["key"] for row in rows}
+
+
+def test_a_row_stored_under_other_adaptive_k_defaults_still_matches_its_point(tmp_path):
+    # Runs of the adaptive strategy do not depend on adaptive_k's constants; a store written
+    # while those had other defaults must still give its rows to the points that draw them.
+    store = sweep.Store(tmp_path / "runs.sqlite")
+    rows = sweep.run_chunk(sweep.make_runs([Params(N=10, L=5.0, k=3)], 1, 200))
+    store.add([{**row, "theta_target": 0.123, "k_gain": 7.0} for row in rows])
+    table = store.table()
+    assert table.loc[0, "theta_target"] == Params().theta_target
+    assert table.loc[0, "k_gain"] == Params().k_gain
+    panel = sweep.Panel("rho", "xi", {"N": 10, "k": 3}, {"strategy": ("adaptive",)}, {"L": (5.0,)})
+    points = figures.panel_points("fig", 0, panel, table, False, None)
+    assert len(points) == 1 and points.loc[0, "n"] == 1
 
 
 # -- the paper's figures ------------------------------------------------------------------
@@ -371,3 +385,33 @@ def test_a_worker_killed_mid_sweep_loses_no_runs(tmp_path, cluster):
     assert rows < len(local)
     pd.testing.assert_frame_equal(pd.read_csv(out), local)
     assert pids[0] not in client.run(os.getpid).values()  # that worker did die
+
+
+def test_the_adaptive_k_report_compares_with_the_best_fixed_k_in_the_transition():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot
+
+    rho = [0.01, 0.02, 0.03, 0.04]
+    curves = {
+        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
+        ("adaptive", 10): [0.08, 0.40, 0.50, 0.90],
+        ("adaptive_k", 10): [0.07, 0.39, 0.55, 0.96],
+    }
+    points = pd.DataFrame(
+        [
+            {"N": 50, "strategy": s, "k": k, "rho": r, "y": y, "y_sem": 0.01}
+            for (s, k), ys in curves.items()
+            for r, y in zip(rho, ys, strict=True)
+        ]
+    )
+    figure, ax = pyplot.subplots()
+    text = "\n".join(figures._envelope(ax, points, "(a)"))
+    pyplot.close(figure)
+    # envelope 0.08, 0.40, 0.60, 0.97: the transition (0.1 <= Xi < 0.95) is rho = 0.02, 0.03
+    assert "(2 densities)" in text
+    assert "mean +0.030, worst +0.050 (at rho = 0.03)" in text
+    assert "more than 0.02: 1, by more than 0.04: 1 (of 2)" in text
+    assert "adaptive_k 0.470; fixed k=5: 0.450, k=10: 0.450" in text
+    assert "beats every single fixed k on average: True" in text
