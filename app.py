@@ -141,11 +141,12 @@ def shipped_curve(params: Params) -> pd.DataFrame | None:
     if frame.empty:
         return None
     mask = np.ones(len(frame), dtype=bool)
-    for field in dataclasses.fields(Params):
-        if field.name == "L" or field.name not in frame:
+    # Only the fields that name a run (Params.identity): adaptive_k's constants do not
+    # change a curve of another strategy, whatever defaults it was shipped with.
+    for name, value in params.identity().items():
+        if name == "L" or name not in frame:
             continue
-        value = getattr(params, field.name)
-        column = frame[field.name]
+        column = frame[name]
         if isinstance(value, str):
             mask &= (column == value).to_numpy()
         else:

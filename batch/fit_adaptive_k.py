@@ -19,6 +19,7 @@ import itertools
 import numpy as np
 
 from swarm_abm import Params, simulate_many
+from swarm_abm.params import ADAPTIVE_K_FIELDS
 from swarm_abm.sweep import PAPER_WIDTHS
 
 N = 50
@@ -46,9 +47,10 @@ def main() -> None:
         adaptive_k = Params(N=N, k=10, strategy="adaptive_k", **rule)
         runs += [(adaptive_k.replace(L=L), s) for L in widths for s in seeds]
     frame = simulate_many(runs, args.steps, processes=args.processes)
-    frame.loc[frame["strategy"] != "adaptive_k", ["theta_target", "k_gain", "k_window"]] = -1
-    mean = frame.groupby(["L", "strategy", "k", "theta_target", "k_gain", "k_window"]).xi.mean()
-    fixed = mean.xs("adaptive", level="strategy").droplevel([2, 3, 4]).unstack("k")
+    rule_fields = list(ADAPTIVE_K_FIELDS)
+    frame.loc[frame["strategy"] != "adaptive_k", rule_fields] = -1
+    mean = frame.groupby(["L", "strategy", "k", *rule_fields]).xi.mean()
+    fixed = mean.xs("adaptive", level="strategy").droplevel(rule_fields).unstack("k")
     envelope = fixed.max(axis=1)
     rho = np.round(N / fixed.index**2, 4).tolist()
     print(f"N = {N}, T = {args.steps:,}, {args.seeds} seeds, rho = {rho}")
@@ -57,8 +59,8 @@ def main() -> None:
     print(f"best single k: {fixed.mean().max():.3f}")
     adaptive = mean.xs("adaptive_k", level="strategy").droplevel("k")
     rows = []
-    for (theta, gain, window), group in adaptive.groupby(level=[1, 2, 3]):
-        xi = group.droplevel([1, 2, 3]).reindex(fixed.index)
+    for (theta, gain, window), group in adaptive.groupby(level=rule_fields):
+        xi = group.droplevel(rule_fields).reindex(fixed.index)
         gap = envelope - xi
         rows.append(
             (

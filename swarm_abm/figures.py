@@ -290,8 +290,8 @@ def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str
 def _envelope(ax, points: pd.DataFrame, tag: str) -> list[str]:
     """Draw the best fixed-k curve; Markdown lines comparing adaptive_k with it (issue 6)."""
     fixed = points[points["strategy"] != "adaptive_k"]
-    adaptive = points[points["strategy"] == "adaptive_k"].groupby("rho")["y"].mean()
-    sem = points[points["strategy"] == "adaptive_k"].groupby("rho")["y_sem"].mean()
+    by_rho = points[points["strategy"] == "adaptive_k"].groupby("rho")
+    adaptive, sem = by_rho["y"].mean(), by_rho["y_sem"].mean()
     by_k = fixed.pivot_table(index="rho", columns="k", values="y")
     envelope = by_k.max(axis=1)
     ax.plot(envelope.index, envelope.to_numpy(), "k:", lw=1.6, label="best fixed k")
