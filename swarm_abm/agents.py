@@ -77,7 +77,7 @@ class Tracker(ContinuousSpaceAgent):
     def share_and_steer(self, t: int) -> None:
         """SPEC steps 4-5: ask the k nearest for sightings (Algorithm 1) and steer."""
         m, i = self.model, self.index
-        idx, d2 = m.scratch.nearest_idx[i], m.scratch.nearest_d2[i]
+        idx, d2 = m.lists.nearest_idx[i], m.lists.nearest_d2[i]
         alg.nearest(m.swarm.x, i, idx.shape[0], idx, d2)
         alg.share_and_steer(i, t, idx, d2, m.swarm, m.kernel_params, m.rng)
 

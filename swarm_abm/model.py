@@ -23,7 +23,7 @@ from .metrics import (
     running,
     summary,
 )
-from .neighbours import Scratch
+from .neighbours import Lists
 from .params import Params, check_count, check_engine
 
 REPORTERS = (
@@ -175,7 +175,7 @@ class SwarmModel(mesa.Model):
         self.last = np.full(3, np.nan)
         # Under adaptive_k a tracker may come to listen to all the others.
         k_most = N - 1 if params.strategy == "adaptive_k" else params.k
-        self.scratch = Scratch.new(N, max(k_most, params.n_local_used))
+        self.lists = Lists.new(N, max(k_most, params.n_local_used), params.L)
 
         self.datacollector = mesa.DataCollector(model_reporters={r: r for r in REPORTERS})
         self.running = steps is None or steps > 0
@@ -209,7 +209,7 @@ class SwarmModel(mesa.Model):
                 n,
                 self.kernel_params,
                 self.rng,
-                self.scratch,
+                self.lists,
             )
         else:
             for _ in range(n):

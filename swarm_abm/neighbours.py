@@ -1,10 +1,22 @@
-"""Fast ways to find each tracker's nearest others, exactly as :func:`algorithms.nearest` does.
+"""The fast engine's neighbour search: exactly the lists :func:`algorithms.nearest` gives.
 
-The k-nearest-neighbour network changes slowly: most steps, a tracker's nearest others are
-the same as one step before. :func:`nearest_cached` proves that with one pass over the
-distances and then only re-sorts the short list; it falls back to the full selection when
-the list changed. For large swarms :func:`nearest_in_cells` avoids the N^2 distances with a
-cell list. Both return the lists of the definition, in the same order, ties included.
+The k-nearest-neighbour network changes slowly: trackers move at most v_max a step, and
+most steps a tracker's nearest others are the ones of the step before. So each
+tracker keeps a short list of *candidates* (its m nearest plus :data:`SKIN` more, as they
+were when the list was last rebuilt) and, each step, only re-measures and re-sorts them.
+The list is proved to still hold the m nearest by a bound, not assumed:
+
+    any non-candidate j was at least ``outside`` away at the rebuild (the distance of the
+    nearest one left out); since then tracker i has moved |x_i - anchor_i|, and j no more
+    than ``drift``, the sum over the steps since of the largest move any tracker made in
+    each; so j is now at least  outside - |x_i - anchor_i| - drift  away.
+
+If the m-th candidate is strictly closer than that, no non-candidate can be among the m
+nearest or tie with them, and the sorted candidates are the definition's list, ties
+included. Otherwise the list is rebuilt: from all N distances for small swarms, through a
+cell list (built at most once a step) for large ones. A few ulp of rounding are absorbed by
+a margin of 1e-9 of the arena's half width, far above any rounding error and far below
+anything that matters for how long a list lasts.
 """
 
 from __future__ import annotations
@@ -17,81 +29,186 @@ from numba import njit
 
 from .algorithms import insert_nearest, nearest
 
+SKIN = 8
+"""Candidates kept beyond the m needed: more last longer, fewer cost less each step."""
+
 CELL_LIST_FROM = 400
-"""Swarms of at least this many trackers use the cell list; smaller ones the cached search."""
+"""Swarms of at least this many trackers rebuild lists through a cell list."""
 
 _POINTS_PER_CELL = 2.0
-_MAX_CELLS_PER_AXIS = 4096
+_ROUNDING = 1e-9  # margin of the bound, in units of the arena's half width
+_UP = 1.0 + 1e-9  # rounds each step's largest move up, above the rounding of the sum
 
 
-class Scratch(NamedTuple):
-    """Working arrays of the neighbour search, allocated once per model.
+class Lists(NamedTuple):
+    """Each tracker's candidate list and what proves it, allocated once per model.
 
     Attributes:
-        nearest_idx: (N, m) each tracker's m nearest others, -1 before the first search.
-        nearest_d2: (N, m) their squared distances.
-        row: (N,) squared distances from the tracker at hand.
-        member: (N,) marks the tracker at hand's current list.
+        nearest_idx: (N, C) candidates in ascending (distance, index) order; the first m
+            are the tracker's m nearest others.
+        nearest_d2: (N, C) their squared distances this step.
+        count: (N,) candidates held (0: none yet).
+        outside: (N,) distance to the nearest tracker left out at the rebuild (inf if none).
+        anchor: (N, 2) the tracker's position at the rebuild.
+        drift_at: (N,) ``drift`` at the rebuild.
+        rebuilt: (N,) the step of the rebuild.
+        previous: (N, 2) positions at the last update, to measure the moves since.
+        drift: (1,) the sum, over all updates so far, of the largest move since the last.
+        row: (N,) squared distances from the tracker at hand (work space).
+        member: (N,) marks the tracker at hand's candidates (work space).
+        cell_start: (cells + 1,) cell c holds ``cell_order[cell_start[c]:cell_start[c + 1]]``.
+        cell_order: (N,) trackers sorted by cell.
+        cell_of: (N, 2) each tracker's cell column and row.
+        cell_state: (3,) cells per axis, cell width and the step the cells were built (-1).
     """
 
     nearest_idx: np.ndarray
     nearest_d2: np.ndarray
+    count: np.ndarray
+    outside: np.ndarray
+    anchor: np.ndarray
+    drift_at: np.ndarray
+    rebuilt: np.ndarray
+    previous: np.ndarray
+    drift: np.ndarray
     row: np.ndarray
     member: np.ndarray
+    cell_start: np.ndarray
+    cell_order: np.ndarray
+    cell_of: np.ndarray
+    cell_state: np.ndarray
 
     @classmethod
-    def new(cls, n: int, m: int) -> Scratch:
-        """Scratch arrays for n trackers and lists of the m nearest."""
+    def new(cls, n: int, m_most: int, width: float) -> Lists:
+        """Lists for n trackers needing at most their m_most nearest, in an arena this wide."""
+        capacity = max(1, min(n - 1, m_most + SKIN + 1))
+        side = max(1, int(math.sqrt(n / _POINTS_PER_CELL))) if n >= CELL_LIST_FROM else 1
         return cls(
-            nearest_idx=np.full((n, m), -1, dtype=np.int64),
-            nearest_d2=np.zeros((n, m)),
+            nearest_idx=np.full((n, capacity), -1, dtype=np.int64),
+            nearest_d2=np.zeros((n, capacity)),
+            count=np.zeros(n, dtype=np.int64),
+            outside=np.zeros(n),
+            anchor=np.zeros((n, 2)),
+            drift_at=np.zeros(n),
+            rebuilt=np.zeros(n, dtype=np.int64),
+            previous=np.zeros((n, 2)),
+            drift=np.zeros(1),
             row=np.zeros(n),
             member=np.zeros(n, dtype=np.bool_),
+            cell_start=np.zeros(side * side + 1, dtype=np.int64),
+            cell_order=np.zeros(n, dtype=np.int64),
+            cell_of=np.zeros((n, 2), dtype=np.int64),
+            cell_state=np.array([side, width / side, -1.0]),
         )
 
 
-@njit(cache=True)
-def nearest_cached(x, i, m, idx, d2, row, member):
-    """:func:`algorithms.nearest`, reusing the list of the step before in ``idx``.
+@njit(cache=True, inline="always")
+def update(x, k, t, p, lists):
+    """Bring every tracker's list up to date for step t (the lists of the definition).
 
-    The old list still holds when every tracker outside it is strictly farther than its
-    farthest member; then only its order is redone. Otherwise the old members go in
-    first, so that nearly every other tracker is turned away by one comparison; the
-    result is the same whatever order the candidates come in
+    Afterwards the first max(k_i, n_local) entries of row i are tracker i's nearest
+    others, as :func:`algorithms.nearest` orders them. The moves since the last update
+    are measured here, whatever made them (a step, the wall clamp of the first step, an
+    edit of the positions).
+
+    Args:
+        x: positions (N, 2), as they are for the whole of step t's search.
+        k: each tracker's connectivity (N,).
+        t: the step.
+        p: :class:`~swarm_abm.algorithms.KernelParams` (n_local, half_width).
+        lists: :class:`Lists`, updated in place.
+    """
+    n = x.shape[0]
+    margin = _ROUNDING * p.half_width
+    largest = 0.0
+    for i in range(n):
+        dx = x[i, 0] - lists.previous[i, 0]
+        dy = x[i, 1] - lists.previous[i, 1]
+        largest = max(largest, dx * dx + dy * dy)
+        lists.previous[i, 0] = x[i, 0]
+        lists.previous[i, 1] = x[i, 1]
+    lists.drift[0] += math.sqrt(largest) * _UP
+    drift = lists.drift[0]
+    for i in range(n):
+        m = max(k[i], p.n_local)
+        count = lists.count[i]
+        idx, d2 = lists.nearest_idx[i], lists.nearest_d2[i]
+        if count >= m:
+            for a in range(count):
+                j = idx[a]
+                dx = x[i, 0] - x[j, 0]
+                dy = x[i, 1] - x[j, 1]
+                d2[a] = dx * dx + dy * dy
+            sort_candidates(idx, d2, count)
+            sx = x[i, 0] - lists.anchor[i, 0]
+            sy = x[i, 1] - lists.anchor[i, 1]
+            shift = math.sqrt(sx * sx + sy * sy)
+            bound = lists.outside[i] - shift - (drift - lists.drift_at[i]) - margin
+            if bound > 0.0 and d2[m - 1] < bound * bound:
+                continue
+        rebuild(x, i, m, t, p, lists)
+
+
+@njit(cache=True, inline="always")
+def sort_candidates(idx, d2, count):
+    """Insertion sort of the first ``count`` candidates by (distance, index).
+
+    Last step's order is nearly right, so this costs little more than one pass.
+    """
+    for a in range(1, count):
+        j, dd = idx[a], d2[a]
+        b = a
+        while b > 0 and (d2[b - 1] > dd or (d2[b - 1] == dd and idx[b - 1] > j)):
+            d2[b] = d2[b - 1]
+            idx[b] = idx[b - 1]
+            b -= 1
+        d2[b] = dd
+        idx[b] = j
+
+
+@njit(cache=True, inline="always")
+def rebuild(x, i, m, t, p, lists):
+    """A new list for tracker i: its m + SKIN nearest, and the distance of the next one."""
+    n = x.shape[0]
+    size = min(n - 1, m + SKIN)
+    found = min(n - 1, size + 1)  # one more than kept: the nearest left out
+    idx, d2 = lists.nearest_idx[i], lists.nearest_d2[i]
+    if n >= CELL_LIST_FROM:
+        if lists.cell_state[2] != t:
+            build_cells(x, p, lists)
+            lists.cell_state[2] = t
+        nearest_in_cells(x, i, found, idx, d2, lists)
+    elif lists.count[i] == 0:
+        nearest(x, i, found, idx, d2)
+    else:
+        nearest_seeded(x, i, found, lists.count[i], idx, d2, lists.row, lists.member)
+    lists.count[i] = size
+    lists.outside[i] = math.sqrt(d2[size]) if found > size else np.inf
+    lists.anchor[i, 0] = x[i, 0]
+    lists.anchor[i, 1] = x[i, 1]
+    lists.drift_at[i] = lists.drift[0]
+    lists.rebuilt[i] = t
+
+
+@njit(cache=True, inline="always")
+def nearest_seeded(x, i, m, old, idx, d2, row, member):
+    """:func:`algorithms.nearest` of m, the ``old`` candidates in ``idx`` tried first.
+
+    They are likely still near, so nearly every other tracker is turned away by one
+    comparison; the result is the same whatever order the candidates come in
     (:func:`algorithms.insert_nearest`).
     """
     n = x.shape[0]
-    if idx[0] < 0:
-        nearest(x, i, m, idx, d2)
-        return
     for j in range(n):
         dx = x[i, 0] - x[j, 0]
         dy = x[i, 1] - x[j, 1]
         row[j] = dx * dx + dy * dy
-    worst = 0.0
-    for a in range(m):
-        d2[a] = row[idx[a]]
-        worst = max(worst, d2[a])
-        row[idx[a]] = np.inf
-    row[i] = np.inf
-    if row.min() > worst:
-        # The old order is nearly right: a plain insertion sort (measured ~20% faster per
-        # step at N = 50 than re-inserting through insert_nearest).
-        for a in range(1, m):
-            j, dd = idx[a], d2[a]
-            b = a
-            while b > 0 and (d2[b - 1] > dd or (d2[b - 1] == dd and idx[b - 1] > j)):
-                d2[b] = d2[b - 1]
-                idx[b] = idx[b - 1]
-                b -= 1
-            d2[b] = dd
-            idx[b] = j
-        return
+    old = min(old, m)
     count = 0
-    for a in range(m):
+    for a in range(old):
         j = idx[a]
         member[j] = True
-        count = insert_nearest(j, d2[a], count, m, idx, d2)
+        count = insert_nearest(j, row[j], count, m, idx, d2)
     for j in range(n):
         if member[j]:
             member[j] = False
@@ -99,55 +216,37 @@ def nearest_cached(x, i, m, idx, d2, row, member):
             count = insert_nearest(j, row[j], count, m, idx, d2)
 
 
-class CellList(NamedTuple):
-    """Trackers sorted into square cells of width h over their bounding box."""
-
-    x0: float
-    y0: float
-    h: float
-    nx: int
-    ny: int
-    start: np.ndarray  # cell c holds order[start[c]:start[c + 1]]
-    order: np.ndarray
-    cell_x: np.ndarray
-    cell_y: np.ndarray
-
-
-@njit(cache=True)
-def cell_list(x):
-    """Sort the trackers into cells of about two trackers each (a counting sort)."""
+@njit(cache=True, inline="always")
+def build_cells(x, p, lists):
+    """Sort the trackers into square cells over the arena (a counting sort)."""
     n = x.shape[0]
-    x0, x1 = x[:, 0].min(), x[:, 0].max()
-    y0, y1 = x[:, 1].min(), x[:, 1].max()
-    width = max(x1 - x0, 1e-12)
-    height = max(y1 - y0, 1e-12)
-    h = math.sqrt(width * height * _POINTS_PER_CELL / n)
-    h = max(h, width / (_MAX_CELLS_PER_AXIS - 1), height / (_MAX_CELLS_PER_AXIS - 1))
-    nx = int(width / h) + 1
-    ny = int(height / h) + 1
-    cell_x = np.empty(n, dtype=np.int64)
-    cell_y = np.empty(n, dtype=np.int64)
-    start = np.zeros(nx * ny + 1, dtype=np.int64)
+    side = int(lists.cell_state[0])
+    h = lists.cell_state[1]
+    start, order, cell_of = lists.cell_start, lists.cell_order, lists.cell_of
+    start[:] = 0
     for j in range(n):
-        cell_x[j] = min(int((x[j, 0] - x0) / h), nx - 1)
-        cell_y[j] = min(int((x[j, 1] - y0) / h), ny - 1)
-        start[cell_y[j] * nx + cell_x[j] + 1] += 1
-    for c in range(nx * ny):
+        cx = min(max(int((x[j, 0] + p.half_width) / h), 0), side - 1)
+        cy = min(max(int((x[j, 1] + p.half_width) / h), 0), side - 1)
+        cell_of[j, 0] = cx
+        cell_of[j, 1] = cy
+        start[cy * side + cx + 1] += 1
+    for c in range(side * side):
         start[c + 1] += start[c]
-    fill = start[:-1].copy()
-    order = np.empty(n, dtype=np.int64)
     for j in range(n):
-        c = cell_y[j] * nx + cell_x[j]
-        order[fill[c]] = j
-        fill[c] += 1
-    return CellList(x0, y0, h, nx, ny, start, order, cell_x, cell_y)
+        c = cell_of[j, 1] * side + cell_of[j, 0]
+        order[start[c]] = j
+        start[c] += 1
+    # Filling moved each start to the next cell's; shift them back.
+    for c in range(side * side, 0, -1):
+        start[c] = start[c - 1]
+    start[0] = 0
 
 
-@njit(cache=True)
-def _visit_cell(x, i, gx, gy, cells, count, m, idx, d2):
-    c = gy * cells.nx + gx
-    for a in range(cells.start[c], cells.start[c + 1]):
-        j = cells.order[a]
+@njit(cache=True, inline="always")
+def _visit_cell(x, i, gx, gy, side, lists, count, m, idx, d2):
+    c = gy * side + gx
+    for a in range(lists.cell_start[c], lists.cell_start[c + 1]):
+        j = lists.cell_order[a]
         if j != i:
             dx = x[i, 0] - x[j, 0]
             dy = x[i, 1] - x[j, 1]
@@ -155,32 +254,34 @@ def _visit_cell(x, i, gx, gy, cells, count, m, idx, d2):
     return count
 
 
-@njit(cache=True)
-def nearest_in_cells(x, i, m, idx, d2, cells):
-    """:func:`algorithms.nearest` through a cell list: rings of cells around tracker i.
+@njit(cache=True, inline="always")
+def nearest_in_cells(x, i, m, idx, d2, lists):
+    """:func:`algorithms.nearest` through the cell list: rings of cells around tracker i.
 
     After ring r, every tracker closer than r h has been seen (tracker i lies inside its
     own cell); the search stops once the m-th nearest found is closer than that.
     """
-    cx, cy = cells.cell_x[i], cells.cell_y[i]
+    side = int(lists.cell_state[0])
+    h = lists.cell_state[1]
+    cx, cy = lists.cell_of[i, 0], lists.cell_of[i, 1]
     count = 0
     r = 0
     while True:
-        for gx in range(max(cx - r, 0), min(cx + r, cells.nx - 1) + 1):
+        for gx in range(max(cx - r, 0), min(cx + r, side - 1) + 1):
             for gy in (cy - r, cy + r):
-                if 0 <= gy < cells.ny:
-                    count = _visit_cell(x, i, gx, gy, cells, count, m, idx, d2)
+                if 0 <= gy < side:
+                    count = _visit_cell(x, i, gx, gy, side, lists, count, m, idx, d2)
                 if r == 0:
                     break
         if r > 0:
-            for gy in range(max(cy - r + 1, 0), min(cy + r - 1, cells.ny - 1) + 1):
+            for gy in range(max(cy - r + 1, 0), min(cy + r - 1, side - 1) + 1):
                 for gx in (cx - r, cx + r):
-                    if 0 <= gx < cells.nx:
-                        count = _visit_cell(x, i, gx, gy, cells, count, m, idx, d2)
+                    if 0 <= gx < side:
+                        count = _visit_cell(x, i, gx, gy, side, lists, count, m, idx, d2)
         # 1 - 1e-9: a coordinate on a cell edge may be floored into either cell.
-        reach = r * cells.h * (1.0 - 1e-9)
+        reach = r * h * (1.0 - 1e-9)
         if count == m and d2[m - 1] < reach * reach:
             return
-        if r > cells.nx and r > cells.ny:
+        if r >= side:
             return
         r += 1

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from swarm_abm import Params, SwarmModel, simulate, simulate_many, trajectory
-from swarm_abm.neighbours import CELL_LIST_FROM, cell_list, nearest_cached, nearest_in_cells
+from swarm_abm.algorithms import KernelParams
+from swarm_abm.neighbours import CELL_LIST_FROM, Lists, update
 
 CASES = {
     "adaptive-N20-mid": Params(N=20, L=10.0, k=5),
@@ -25,12 +26,11 @@ def test_fast_engine_reproduces_the_mesa_model_step_for_step(params):
     steps = 2000
     mesa_run = trajectory(params, steps, seed=7, engine="mesa")
     fast_run = trajectory(params, steps, seed=7, engine="fast")
-    for key in ("tracker_positions", "target_positions"):
-        error = np.abs(mesa_run[key] - fast_run[key]).max(axis=tuple(range(1, mesa_run[key].ndim)))
-        worst = int(np.argmax(error))
-        assert error[worst] <= 1e-9, f"{key} differ by {error[worst]:.3g} at step {worst}"
-    assert np.array_equal(mesa_run["modes"], fast_run["modes"])
-    assert mesa_run["summary"] == pytest.approx(fast_run["summary"], abs=1e-12)
+    for key in ("tracker_positions", "target_positions", "modes", "repulsion_radius"):
+        differ = mesa_run[key] != fast_run[key]
+        steps_differing = np.flatnonzero(differ.reshape(steps + 1, -1).any(axis=1))
+        assert not steps_differing.size, f"{key} differ from step {steps_differing[:1]}"
+    assert mesa_run["summary"] == fast_run["summary"]
     assert fast_run["modes"].any(), "the case should see the target at least once"
 
 
@@ -58,50 +58,63 @@ def _brute(x, i, m):
     return order, d2[order]
 
 
-def test_cached_search_equals_brute_force_as_trackers_move():
-    rng = np.random.default_rng(5)
-    n, m = 40, 12
-    x = rng.integers(0, 8, size=(n, 2)).astype(float)  # a grid: many ties
-    idx = np.full((n, m), -1, dtype=np.int64)
-    d2 = np.zeros((n, m))
-    row, member = np.zeros(n), np.zeros(n, dtype=bool)
-    for step in range(30):
-        for i in range(n):
-            nearest_cached(x, i, m, idx[i], d2[i], row, member)
-            order, dist = _brute(x, i, m)
-            assert idx[i].tolist() == order.tolist(), f"step {step}, tracker {i}"
-            assert np.array_equal(d2[i], dist)
-        moved = rng.random(n) < 0.3
-        x[moved] += rng.integers(-1, 2, size=(moved.sum(), 2))
+def _layout(name, n, rng):
+    if name == "uniform":
+        return rng.uniform(-40, 40, size=(n, 2))
+    if name == "clustered":
+        return np.concatenate([rng.normal(0, 0.2, (n - 20, 2)), rng.uniform(-40, 40, (20, 2))])
+    if name == "grid-ties":  # a lattice of spacing 0.05: many equal distances
+        return rng.integers(-60, 61, size=(n, 2)) * 0.05
+    return np.column_stack([rng.uniform(-30, 30, n), np.zeros(n)])  # a line
 
 
+@pytest.mark.parametrize("n", [40, CELL_LIST_FROM + 100], ids=["cached", "cell-list"])
 @pytest.mark.parametrize("layout", ["uniform", "clustered", "grid-ties", "line"])
-@pytest.mark.parametrize("m", [1, 6, 20])
-def test_cell_list_search_equals_brute_force(layout, m):
-    rng = np.random.default_rng(len(layout) + m)
-    n = 600
-    if layout == "uniform":
-        x = rng.uniform(-50, 50, size=(n, 2))
-    elif layout == "clustered":
-        x = np.concatenate([rng.normal(0, 0.2, (n - 20, 2)), rng.uniform(-80, 80, (20, 2))])
-    elif layout == "grid-ties":
-        x = rng.integers(-6, 7, size=(n, 2)).astype(float)
-    else:
-        x = np.column_stack([rng.uniform(-30, 30, n), np.zeros(n)])
-    cells = cell_list(x)
-    idx, d2 = np.zeros(m, dtype=np.int64), np.zeros(m)
-    for i in range(0, n, 7):
-        nearest_in_cells(x, i, m, idx, d2, cells)
-        order, dist = _brute(x, i, m)
-        assert idx.tolist() == order.tolist(), f"tracker {i}"
-        assert np.array_equal(d2, dist)
+def test_neighbour_lists_equal_brute_force_as_trackers_move(n, layout):
+    # Trackers move on a lattice of 0.05 (so that the grid's ties stay ties), some far,
+    # one now and then jumps across the arena; k differs from tracker to tracker.
+    rng = np.random.default_rng(n + len(layout))
+    params = Params(N=n, L=100.0, k=min(12, n - 1))
+    p = KernelParams.of(params)
+    x = _layout(layout, n, rng)
+    k = rng.integers(1, 13, size=n)
+    lists = Lists.new(n, 12, params.L)
+    checked = rebuilt_some = 0
+    for t in range(40):
+        before = lists.rebuilt.copy()
+        update(x, k, t, p, lists)
+        rebuilt_some += t > 0 and bool((lists.rebuilt != before).any())
+        for i in range(0, n, 1 if n < 100 else 7):
+            m = max(k[i], p.n_local)
+            order, dist = _brute(x, i, m)
+            assert lists.nearest_idx[i, :m].tolist() == order.tolist(), f"step {t}, tracker {i}"
+            assert np.array_equal(lists.nearest_d2[i, :m], dist)
+            checked += 1
+        step = rng.integers(-4, 5, size=(n, 2)) * 0.05
+        x = np.clip(x + step * (rng.random((n, 1)) < 0.5), -49.5, 49.5)
+        if t % 10 == 9:
+            x[rng.integers(n)] = rng.integers(-60, 61, size=2) * 0.05
+    assert checked and rebuilt_some, "the lists should be both reused and rebuilt"
+
+
+def test_neighbour_lists_are_reused_on_most_steps():
+    # Not a timing: a count of how often the proof holds, the reason the lists exist.
+    model = SwarmModel(N=50, L=31.6, k=15, engine="fast", seed=3)
+    model.advance(3000)
+    rebuilt = model.lists.rebuilt.copy()
+    rebuilds = 0
+    for _ in range(200):
+        model.advance(1)
+        rebuilds += int((model.lists.rebuilt != rebuilt).sum())
+        rebuilt = model.lists.rebuilt.copy()
+    assert rebuilds < 0.5 * 200 * 50
 
 
 def test_large_swarm_through_the_cell_list_equals_the_mesa_model():
     params = Params(N=CELL_LIST_FROM + 50, L=60.0, k=8)
     mesa_run = trajectory(params, 15, seed=2, engine="mesa")
     fast_run = trajectory(params, 15, seed=2, engine="fast")
-    assert np.abs(mesa_run["tracker_positions"] - fast_run["tracker_positions"]).max() <= 1e-9
+    assert np.array_equal(mesa_run["tracker_positions"], fast_run["tracker_positions"])
 
 
 def test_ten_thousand_trackers_run():
