@@ -55,7 +55,6 @@ class Lists(NamedTuple):
         previous: (N, 2) positions at the last update, to measure the moves since.
         drift: (1,) the sum, over all updates so far, of the largest move since the last.
         row: (N,) squared distances from the tracker at hand (work space).
-        member: (N,) marks the tracker at hand's candidates (work space).
         cell_start: (cells + 1,) cell c holds ``cell_order[cell_start[c]:cell_start[c + 1]]``.
         cell_order: (N,) trackers sorted by cell.
         cell_of: (N, 2) each tracker's cell column and row.
@@ -72,7 +71,6 @@ class Lists(NamedTuple):
     previous: np.ndarray
     drift: np.ndarray
     row: np.ndarray
-    member: np.ndarray
     cell_start: np.ndarray
     cell_order: np.ndarray
     cell_of: np.ndarray
@@ -94,7 +92,6 @@ class Lists(NamedTuple):
             previous=np.zeros((n, 2)),
             drift=np.zeros(1),
             row=np.zeros(n),
-            member=np.zeros(n, dtype=np.bool_),
             cell_start=np.zeros(side * side + 1, dtype=np.int64),
             cell_order=np.zeros(n, dtype=np.int64),
             cell_of=np.zeros((n, 2), dtype=np.int64),
@@ -102,7 +99,7 @@ class Lists(NamedTuple):
         )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def update(x, k, t, p, lists):
     """Bring every tracker's list up to date for step t (the lists of the definition).
 
@@ -150,18 +147,30 @@ def update(x, k, t, p, lists):
 
 
 @njit(cache=True, inline="always")
+def before(d2_a, j_a, d2_b, j_b):
+    """Whether candidate a comes before b: the nearer first, ties by the lower index."""
+    return d2_a < d2_b or (d2_a == d2_b and j_a < j_b)
+
+
+@njit(cache=True, inline="always")
 def sort_candidates(idx, d2, count):
     """Insertion sort of the first ``count`` candidates by (distance, index).
 
-    Last step's order is nearly right, so this costs little more than one pass.
+    Last step's order is nearly right. A candidate already behind the one before it is
+    left where it is without a store, so the common case is a pass of loads and
+    compares (storing it back each time chained every step to the one before through
+    memory: measured 15-25% slower).
     """
     for a in range(1, count):
         j, dd = idx[a], d2[a]
-        b = a
-        while b > 0 and (d2[b - 1] > dd or (d2[b - 1] == dd and idx[b - 1] > j)):
-            d2[b] = d2[b - 1]
-            idx[b] = idx[b - 1]
+        if not before(dd, j, d2[a - 1], idx[a - 1]):
+            continue
+        b = a - 1
+        while b > 0 and before(dd, j, d2[b - 1], idx[b - 1]):
             b -= 1
+        for c in range(a, b, -1):
+            d2[c] = d2[c - 1]
+            idx[c] = idx[c - 1]
         d2[b] = dd
         idx[b] = j
 
@@ -181,7 +190,7 @@ def rebuild(x, i, m, t, p, lists):
     elif lists.count[i] == 0:
         nearest(x, i, found, idx, d2)
     else:
-        nearest_seeded(x, i, found, lists.count[i], idx, d2, lists.row, lists.member)
+        nearest_seeded(x, i, found, lists.count[i], idx, d2, lists.row)
     lists.count[i] = size
     lists.outside[i] = math.sqrt(d2[size]) if found > size else np.inf
     lists.anchor[i, 0] = x[i, 0]
@@ -191,28 +200,28 @@ def rebuild(x, i, m, t, p, lists):
 
 
 @njit(cache=True, inline="always")
-def nearest_seeded(x, i, m, old, idx, d2, row, member):
+def nearest_seeded(x, i, m, old, idx, d2, row):
     """:func:`algorithms.nearest` of m, the ``old`` candidates in ``idx`` tried first.
 
-    They are likely still near, so nearly every other tracker is turned away by one
+    They are likely still near, so nearly every other tracker is then turned away by one
     comparison; the result is the same whatever order the candidates come in
-    (:func:`algorithms.insert_nearest`).
+    (:func:`algorithms.insert_nearest`). Those tried are set to infinity in ``row``
+    rather than marked: a test of a mark per tracker is a branch the CPU mispredicts
+    for about half of them (measured: two thirds of a rebuild's time).
     """
     n = x.shape[0]
     for j in range(n):
         dx = x[i, 0] - x[j, 0]
         dy = x[i, 1] - x[j, 1]
         row[j] = dx * dx + dy * dy
-    old = min(old, m)
+    row[i] = np.inf
     count = 0
-    for a in range(old):
+    for a in range(min(old, m)):
         j = idx[a]
-        member[j] = True
         count = insert_nearest(j, row[j], count, m, idx, d2)
+        row[j] = np.inf
     for j in range(n):
-        if member[j]:
-            member[j] = False
-        elif j != i:
+        if row[j] < np.inf:
             count = insert_nearest(j, row[j], count, m, idx, d2)
 
 
