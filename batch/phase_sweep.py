@@ -189,7 +189,7 @@ def main(argv: list[str]) -> int:
         table.drop(columns="key").to_csv(args.out, index=False)
         print(f"wrote {args.out} ({len(table)} rows)")
         return 0
-    from swarm_abm import figures
+    from swarm_abm import claims, figures
 
     names = args.figure or list(sweep.FIGURES)
     results = {
@@ -207,7 +207,8 @@ def main(argv: list[str]) -> int:
         "base seed": args.base_seed,
         "runs": len(runs),
     }
-    report = figures.write_report(args.out, results, settings, args.reference)
+    checked = claims.check_all(table, Params.preset(args.preset))
+    report = figures.write_report(args.out, results, settings, args.reference, checked)
     print(f"wrote {len(results)} figures (PNG, SVG, CSV) and {report}")
     return 0
 

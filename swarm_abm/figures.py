@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +22,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from . import phases
+from . import claims, phases
+from .claims import Claim
 from .params import Params
 from .sweep import FIELDS, FIGURES, Panel
 
@@ -341,14 +342,17 @@ def write_report(
     results: Mapping[str, Mapping[str, Any]],
     settings: Mapping[str, Any],
     reference_path: str | None = None,
+    checked: Sequence[Claim] = (),
 ) -> Path:
-    """Write ``out/report.md``: settings, reproduction table, then each figure and its analysis.
+    """Write ``out/report.md``: settings, reproduction table, claims, then each figure.
 
     Args:
         out: the output folder (where the figures are).
         results: figure name -> what :func:`draw` returned.
         settings: what the sweep ran (T, seeds, densities, ...), listed at the top.
         reference_path: the published curves compared, if any.
+        checked: the paper's claims checked against the sweep (:func:`claims.check_all`);
+            the section is left out when none of them has runs.
 
     Returns:
         The report's path.
@@ -374,6 +378,8 @@ def write_report(
                 f"| {bar} | {within} |"
             )
         lines += ["", "rho_local is a diagnostic, not a target (see the reference README).", ""]
+    if any(c.verdict != claims.NO_DATA for c in checked):
+        lines += claims.report_lines(checked)
     for name, result in results.items():
         lines += [f"## {name}: {FIGURES[name].title}", "", f"![{name}]({name}.png)", ""]
         lines += [f"Points: [{name}.csv]({name}.csv)", "", *result["analysis"]]

@@ -130,7 +130,7 @@ def update(x, k, t, p, lists):
         m = max(k[i], p.n_local)
         count = lists.count[i]
         idx, d2 = lists.nearest_idx[i], lists.nearest_d2[i]
-        if count >= m:
+        if count > 0:
             for a in range(count):
                 j = idx[a]
                 dx = x[i, 0] - x[j, 0]
@@ -141,7 +141,7 @@ def update(x, k, t, p, lists):
             sy = x[i, 1] - lists.anchor[i, 1]
             shift = math.sqrt(sx * sx + sy * sy)
             bound = lists.outside[i] - shift - (drift - lists.drift_at[i]) - margin
-            if bound > 0.0 and d2[m - 1] < bound * bound:
+            if count >= m and bound > 0.0 and d2[m - 1] < bound * bound:
                 continue
         rebuild(x, i, m, t, p, lists)
 
@@ -152,7 +152,7 @@ def before(d2_a, j_a, d2_b, j_b):
     return d2_a < d2_b or (d2_a == d2_b and j_a < j_b)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def sort_candidates(idx, d2, count):
     """Insertion sort of the first ``count`` candidates by (distance, index).
 
@@ -201,13 +201,14 @@ def rebuild(x, i, m, t, p, lists):
 
 @njit(cache=True, inline="always")
 def nearest_seeded(x, i, m, old, idx, d2, row):
-    """:func:`algorithms.nearest` of m, the ``old`` candidates in ``idx`` tried first.
+    """:func:`algorithms.nearest` of m, starting from the ``old`` candidates in ``idx``.
 
-    They are likely still near, so nearly every other tracker is then turned away by one
-    comparison; the result is the same whatever order the candidates come in
-    (:func:`algorithms.insert_nearest`). Those tried are set to infinity in ``row``
-    rather than marked: a test of a mark per tracker is a branch the CPU mispredicts
-    for about half of them (measured: two thirds of a rebuild's time).
+    They come sorted, with this step's distances (:func:`update` has just sorted them),
+    so the nearest m of them stand as they are and every other tracker is turned away by
+    one comparison unless it is nearer than the m-th. Ties are settled as in
+    :func:`algorithms.insert_nearest`. Inserting the old candidates one by one instead,
+    and marking them with a flag tested for every tracker (a branch mispredicted for
+    about half of them), made a rebuild 3-6 times slower (measured at N = 50).
     """
     n = x.shape[0]
     for j in range(n):
@@ -215,14 +216,15 @@ def nearest_seeded(x, i, m, old, idx, d2, row):
         dy = x[i, 1] - x[j, 1]
         row[j] = dx * dx + dy * dy
     row[i] = np.inf
-    count = 0
-    for a in range(min(old, m)):
-        j = idx[a]
-        count = insert_nearest(j, row[j], count, m, idx, d2)
-        row[j] = np.inf
+    kept = min(old, m)
+    for a in range(kept):
+        row[idx[a]] = np.inf
+    for a in range(kept, m):  # empty places, behind any tracker (at least m exist)
+        d2[a] = np.inf
+        idx[a] = n
     for j in range(n):
-        if row[j] < np.inf:
-            count = insert_nearest(j, row[j], count, m, idx, d2)
+        if row[j] <= d2[m - 1] and row[j] < np.inf:
+            insert_nearest(j, row[j], m, m, idx, d2)
 
 
 @njit(cache=True, inline="always")

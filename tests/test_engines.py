@@ -159,3 +159,16 @@ def test_kernel_state_is_what_the_mesa_agents_show():
         assert tracker.mode == ("track" if model.swarm.tracking[tracker.index] else "explore")
         assert np.array_equal(tracker.velocity, model.swarm.v[tracker.index])
     assert model.steps == 50
+
+
+def test_two_threads_running_kernels_at_once_give_the_results_of_one_after_another():
+    from concurrent.futures import ThreadPoolExecutor
+
+    from swarm_abm import kernel
+
+    assert kernel.run.targetoptions.get("nogil"), "the kernel should release the GIL"
+    runs = [(Params(N=40, L=20.0, k=10), 3), (Params(N=30, L=12.0, k=5, strategy="adaptive_k"), 4)]
+    one_after_another = [simulate(p, 3000, seed) for p, seed in runs]
+    with ThreadPoolExecutor(2) as pool:
+        at_once = list(pool.map(lambda run: simulate(run[0], 3000, run[1]), runs))
+    assert at_once == one_after_another
