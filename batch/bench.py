@@ -112,13 +112,11 @@ def main() -> None:
     mesa = seconds_per_step(reference, "mesa", budget)
     plain = plain_python_seconds_per_step(reference, budget * 2)
     print(f"N = 50, k = 15, rho = {RHO} (L = {reference.L:.1f}):\n")
-    print("| engine | per step | fast engine is |")
+    print("| engine | per step | fast engine faster by |")
     print("|---|---|---|")
     print(f"| fast (compiled) | {fast * 1e6:.1f} us | 1x |")
-    print(
-        f"| plain Python (NUMBA_DISABLE_JIT=1) | {plain * 1e3:.2f} ms | {plain / fast:.0f}x faster |"
-    )
-    print(f"| mesa (agent by agent) | {mesa * 1e3:.2f} ms | {mesa / fast:.0f}x faster |")
+    print(f"| plain Python (NUMBA_DISABLE_JIT=1) | {plain * 1e3:.2f} ms | {plain / fast:.0f}x |")
+    print(f"| mesa (agent by agent) | {mesa * 1e3:.2f} ms | {mesa / fast:.0f}x |")
 
     print("\n| N | k | L | mesa (ms/step) | fast (us/step) | fast / mesa speed-up |")
     print("|---|---|---|---|---|---|")
