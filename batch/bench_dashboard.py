@@ -4,8 +4,8 @@ Starts ``solara run app.py`` on a free loopback port, opens it in Debian's Chrom
 (every off-machine request aborted), presses Play and, after a warm-up, counts for a
 while every arena the browser actually draws and the model step each one shows.
 
-Reports model steps per second while playing and frames drawn per second (issue 5's
-targets with the defaults, N = 50: >= 100 steps/s and >= 5 frames/s).
+Reports model steps per second while playing and frames drawn per second (the
+dashboard's targets with the defaults, N = 50: >= 100 steps/s and >= 5 frames/s).
 
 With ``--screenshots docs/img`` it takes the teaching guide's pictures instead.
 

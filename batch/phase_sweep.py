@@ -1,7 +1,7 @@
 """Phase diagrams of the swarm: the paper's figures, or any grid of runs.
 
     python batch/phase_sweep.py                  # every figure at the paper's scale
-    python batch/phase_sweep.py --quick --figure fig4 --reference published_n50.csv
+    python batch/phase_sweep.py --quick --figure fig4 --reference published
     python batch/phase_sweep.py grid --N 20 50 --k 10 15 --L 10 20 40 --seeds 3 --out runs.csv
 
 Finished runs go to an SQLite store (``OUT/runs.sqlite``, or beside the grid's CSV); started
@@ -121,7 +121,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
             help=f"figures to draw (default: all): {', '.join(sweep.FIGURES)}",
         )
         parser.add_argument("--quick", action="store_true", help="a reduced sweep (~2 minutes)")
-        parser.add_argument("--reference", type=Path, metavar="FILE", help="published curves")
+        parser.add_argument(
+            "--reference",
+            metavar="FILE",
+            help="published curves to compare with: 'published' (the authors' N = 50 curves, "
+            "shipped) or a tidy CSV",
+        )
         parser.add_argument("--out", type=Path, default=Path("phase_diagrams"), help="a folder")
         args = parser.parse_args(argv)
         args.command = "figures"

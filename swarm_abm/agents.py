@@ -69,20 +69,20 @@ class Tracker(ContinuousSpaceAgent):
         return value if value >= 0 else float("nan")
 
     def sense(self, t: int) -> None:
-        """SPEC step 3: look for the target; forget a sighting that is too old."""
+        """Step 3 (docs/model.md): look for the target; forget a sighting that is too old."""
         m = self.model
         s = m.swarm
         alg.sense(self.index, t, s.x, s.seen_t, s.seen_p, m.target_state.position, m.kernel_params)
 
     def share_and_steer(self, t: int) -> None:
-        """SPEC steps 4-5: ask the k nearest for sightings (Algorithm 1) and steer."""
+        """Steps 4-5 (docs/model.md): ask the k nearest for sightings (Algorithm 1) and steer."""
         m, i = self.model, self.index
         idx, d2 = m.lists.nearest_idx[i], m.lists.nearest_d2[i]
         alg.nearest(m.swarm.x, i, idx.shape[0], idx, d2)
         alg.share_and_steer(i, t, idx, d2, m.swarm, m.kernel_params, m.rng)
 
     def move(self) -> None:
-        """SPEC step 6: move by the velocity, stay inside the wall margin."""
+        """Step 6 (docs/model.md): move by the velocity, stay inside the wall margin."""
         s = self.model.swarm
         alg.move_tracker(self.index, s.x, s.v, self.model.kernel_params)
 
@@ -106,5 +106,5 @@ class Target(ContinuousSpaceAgent):
         return self.model.target_state.waypoint
 
     def move(self) -> None:
-        """SPEC step 1 (after coverage): head for the waypoint, renew it when due."""
+        """Step 1 (docs/model.md), after coverage: head for the waypoint, renew it when due."""
         alg.move_target(self.model.target_state, self.model.kernel_params, self.model.rng)

@@ -124,7 +124,7 @@ class KernelParams(NamedTuple):
 
 @njit(cache=True, inline="always")
 def move_target(target, p, rng):
-    """Step 1 of SPEC: the non-evasive target heads for a random waypoint.
+    """Step 1 of the model (docs/model.md): the non-evasive target heads for a random waypoint.
 
     The heading is the direction to the waypoint as it is at the start of the step, so
     on the step it renews its waypoint the target still heads for the old one. A target
@@ -155,7 +155,7 @@ def move_target(target, p, rng):
 
 @njit(cache=True, inline="always")
 def sense(i, t, x, seen_t, seen_p, target_position, p):
-    """Step 3 of SPEC, the detection part of Algorithm 1, for tracker i at time t.
+    """Step 3 of the model, the detection part of Algorithm 1, for tracker i at time t.
 
     A tracker within r_detect of the target records its own sighting; otherwise a
     sighting older than ``memory`` steps is forgotten (usable for memory + 1 steps).
@@ -211,7 +211,7 @@ def nearest(x, i, m, idx, d2):
 
 @njit(cache=True, inline="always")
 def point_of_attraction(i, neighbours, seen_t, seen_p, attraction, tracking):
-    """Algorithm 1 of the paper as the published data pin it down (SPEC step 4).
+    """Algorithm 1 of the paper as the published data pin it down (step 4 of docs/model.md).
 
     Among its k neighbours, tracker i finds the most recent **own** sighting t_n (0 where
     a neighbour has none; neighbours pass on only what they saw themselves, so information
@@ -319,7 +319,7 @@ def repulsion_velocity(i, neighbours, x, R, p):
 
 @njit(cache=True, inline="always")
 def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
-    """Steps 4 and 5 of SPEC for tracker i, given its nearest others in distance order.
+    """Steps 4 and 5 of the model for tracker i, given its nearest others in distance order.
 
     Local density from the n_local nearest, the point of attraction (Algorithm 1) from
     the k nearest, then the velocity: attraction (Eq. 10) plus adaptive repulsion
@@ -377,7 +377,7 @@ def adapt_connectivity(i, neighbours, tracking, k, k_level, p):
 
 @njit(cache=True, inline="always")
 def move_tracker(i, x, v, p):
-    """Step 6 of SPEC: x += v, each coordinate clamped to the wall margin.
+    """Step 6 of the model: x += v, each coordinate clamped to the wall margin.
 
     The velocity kept is the speed-limited one, not the displacement after the clamp.
     """

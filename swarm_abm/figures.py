@@ -1,9 +1,10 @@
 """The paper's figures from a sweep's tidy table, and a Markdown reproduction report.
 
 Each figure of :data:`swarm_abm.sweep.FIGURES` is written as PNG and SVG with a tidy CSV of
-the points it plots (replicate means, their standard error and count). Given the published
-curves (a tidy CSV like ``../shared/reference/published_n50.csv``), they are drawn beside
-ours and the report gives, per curve, the mean absolute difference from them.
+the points it plots (replicate means, their standard error and count). Given published
+curves (``published``, the authors' N = 50 curves shipped in ``swarm_abm/data``, or any tidy
+CSV like it), they are drawn beside ours and the report gives, per curve, the mean absolute
+difference from them.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from .params import Params
 from .sweep import FIELDS, FIGURES, Panel
 
 TOLERANCE = {"xi": 0.03, "theta": 0.04}
-"""Issue 4's bar for a reproduced curve: mean absolute difference at most this."""
+"""The bar for a reproduced curve: mean absolute difference at most this."""
 
 LABELS = {
     "rho": r"swarm density $\rho$",
@@ -43,12 +44,20 @@ REFERENCE_COLUMNS = ("N", "k", "strategy", "rho", "metric", "value")
 _METRICS = list(phases.METRICS)
 
 
+REFERENCES = {"published": Path(__file__).parent / "data" / "published_n50.csv"}
+"""Built-in reference curves by name: the authors' published N = 50 curves (data/README.md)."""
+
+
 def load_reference(path: str | Path) -> pd.DataFrame:
     """Published curves: a tidy CSV with columns N, k, strategy, rho, metric, value.
+
+    Args:
+        path: a file, or the name of a built-in set (:data:`REFERENCES`: ``published``).
 
     Raises:
         ValueError: if the file cannot be read or lacks a column.
     """
+    path = REFERENCES.get(str(path), path)
     try:
         frame = pd.read_csv(path)
     except (OSError, ValueError) as error:
@@ -289,7 +298,7 @@ def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str
 
 
 def _envelope(ax, points: pd.DataFrame, tag: str) -> list[str]:
-    """Draw the best fixed-k curve; Markdown lines comparing adaptive_k with it (issue 6)."""
+    """Draw the best fixed-k curve; Markdown lines comparing adaptive_k with it."""
     fixed = points[points["strategy"] != "adaptive_k"]
     by_rho = points[points["strategy"] == "adaptive_k"].groupby("rho")
     adaptive, sem = by_rho["y"].mean(), by_rho["y_sem"].mean()
@@ -337,6 +346,12 @@ def _k_star_segments(optima: pd.DataFrame) -> list[str]:
     return [*lines, ""]
 
 
+def _reference_label(reference: str | None) -> str:
+    if str(reference) in REFERENCES:
+        return f"the authors' published curves (`--reference {reference}`: swarm_abm/data)"
+    return str(reference)
+
+
 def write_report(
     out: str | Path,
     results: Mapping[str, Mapping[str, Any]],
@@ -364,7 +379,7 @@ def write_report(
     if comparisons:
         table = pd.concat(comparisons).drop_duplicates(["curve", "strategy", "metric"])
         lines += [
-            f"## Reproduction: mean absolute difference from {reference_path}",
+            f"## Reproduction: mean absolute difference from {_reference_label(reference_path)}",
             "",
             "| curve | strategy | metric | mean abs. difference | densities | bar | within |",
             "|---|---|---|---|---|---|---|",

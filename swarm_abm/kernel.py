@@ -1,4 +1,4 @@
-"""The fast engine: SPEC's step (the paper's Algorithm 3) as one compiled loop over arrays.
+"""The fast engine: the model's step (the paper's Algorithm 3) as one compiled loop over arrays.
 
 It calls the same functions of :mod:`swarm_abm.algorithms` as the Mesa agents do, in the
 same order, so a run is the same run in either engine. What it adds is speed in the one
@@ -23,7 +23,7 @@ from .metrics import coverage, explore_fraction, record_step
 
 @njit(cache=True, nogil=True, _nrt=False)
 def run(s, target, totals, last, n_steps, p, rng, lists):
-    """Advance the model ``n_steps`` steps in place (SPEC steps 1-6 each step).
+    """Advance the model ``n_steps`` steps in place (steps 1-6 of docs/model.md each step).
 
     Args:
         s: the trackers' state (:class:`~swarm_abm.algorithms.Swarm`).

@@ -1,4 +1,4 @@
-"""The Mesa model: N trackers and one target in a square arena (SPEC, the paper's Sect. 3)."""
+"""The Mesa model: N trackers and one target in a square arena (docs/model.md; paper Sect. 3)."""
 
 from __future__ import annotations
 
@@ -41,7 +41,7 @@ _D = Params  # the defaults of every parameter live on Params
 
 
 def initial_state(p: Params, rng: np.random.Generator) -> dict[str, np.ndarray]:
-    """SPEC's seeded initial state, drawn in this order from ``rng``.
+    """The seeded initial state (docs/model.md), drawn in this order from ``rng``.
 
     Tracker positions uniform in the square (N x 2, row by row), the target's position
     uniform in the square, its heading uniform in (-180, 180) degrees, its first waypoint
@@ -59,16 +59,17 @@ def initial_state(p: Params, rng: np.random.Generator) -> dict[str, np.ndarray]:
 class SwarmModel(mesa.Model):
     """Search and track: a swarm of slow trackers against one fast target.
 
-    Each step runs SPEC's steps 1-6 (the paper's Algorithm 3), either agent by agent in
-    Python (``engine="mesa"``) or in one compiled loop (``engine="fast"``); both update the
-    same arrays, draw the same random numbers and give the same run for the same seed.
+    Each step runs the model's steps 1-6 (docs/model.md; the paper's Algorithm 3), either
+    agent by agent in Python (``engine="mesa"``) or in one compiled loop
+    (``engine="fast"``); both update the same arrays, draw the same random numbers and
+    give the same run for the same seed.
 
     Args:
         N: trackers (default 50). L: arena width (30). k: connectivity (10).
         v_max, v_target, r_detect, memory, w, c, R_min, R_max, dR_explore, dR_track, d,
             n_local, waypoint_reach, waypoint_timeout, wall_margin, strategy, theta_target,
             k_gain, k_window: see
-            :class:`~swarm_abm.params.Params`, whose defaults (SPEC's reference preset)
+            :class:`~swarm_abm.params.Params`, whose defaults (the reference preset)
             these are.
         steps: stop (``running = False``) after this many steps; None runs on.
         engine: ``"mesa"`` (default) or ``"fast"``.
@@ -217,7 +218,7 @@ class SwarmModel(mesa.Model):
         self.steps = self.t
 
     def _mesa_step(self) -> None:
-        """SPEC's step (the paper's Algorithm 3), agent by agent."""
+        """One step (the paper's Algorithm 3), agent by agent."""
         t = self.t
         covered = coverage(self.swarm.x, self.target_state.position, self.params.r_detect)
         self.target.move()

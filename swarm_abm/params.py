@@ -1,6 +1,6 @@
 """The model's parameters and their validation: the one place where both live.
 
-Names and defaults follow ../shared/SPEC.md (the ``reference`` preset, which reproduces
+Names and defaults are those of docs/model.md (the ``reference`` preset, which reproduces
 the authors' published curves). :meth:`Params.paper` gives the values printed in the
 paper (omega = 1, c = 0.5).
 """

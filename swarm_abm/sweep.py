@@ -571,8 +571,8 @@ FIGURES: dict[str, Figure] = {
         tuple(_density(y, {"N": 50}, {"k": (5, 10, 15, 20)}, ("phases",)) for y in ("xi", "theta")),
     ),
 }
-"""Every figure of the paper (issue 4's list), and ``published``: the curves of
-../shared/reference/published_n50.csv, whose runs the paper's figures share;
+"""Every figure of the paper, and ``published``: the curves the authors published
+(``--reference published``, swarm_abm/data/published_n50.csv), whose runs the paper's figures share;
 ``python batch/phase_sweep.py`` draws them all."""
 
 

@@ -415,3 +415,13 @@ def test_the_adaptive_k_report_compares_with_the_best_fixed_k_in_the_transition(
     assert "more than 0.02: 1, by more than 0.04: 1 (of 2)" in text
     assert "adaptive_k 0.470; fixed k=5: 0.450, k=10: 0.450" in text
     assert "beats every single fixed k on average: True" in text
+
+
+def test_the_published_curves_ship_with_the_package_and_load_by_name():
+    from swarm_abm import figures
+
+    reference = figures.load_reference("published")
+    curves = reference.groupby(["N", "k", "metric"]).size()
+    assert set(reference["k"]) == {5, 10, 15, 20} and set(reference["N"]) == {50}
+    assert {"xi", "theta"} <= set(reference["metric"])
+    assert curves.loc[(50, 10, "xi")] == 125  # one value per width of the density sweep
