@@ -108,6 +108,7 @@ def main() -> None:
     print(f"# swarm_abm benchmark, {datetime.date.today()}, {os.cpu_count()} cores, {cpu}\n")
 
     reference = at_density(50)
+    seconds_per_step(reference, "fast", budget)  # warm up: the first timing runs slow
     fast = seconds_per_step(reference, "fast", budget)
     mesa = seconds_per_step(reference, "mesa", budget)
     plain = plain_python_seconds_per_step(reference, budget * 2)

@@ -78,7 +78,8 @@ class Tracker(ContinuousSpaceAgent):
         """Steps 4-5 (docs/model.md): ask the k nearest for sightings (Algorithm 1) and steer."""
         m, i = self.model, self.index
         idx, d2 = m.lists.nearest_idx[i], m.lists.nearest_d2[i]
-        alg.nearest(m.swarm.x, i, idx.shape[0], idx, d2)
+        needed = max(m.swarm.k[i], m.kernel_params.n_local)  # as many as the step reads
+        alg.nearest(m.swarm.x, i, needed, idx, d2)
         alg.share_and_steer(i, t, idx, d2, m.swarm, m.kernel_params, m.rng)
 
     def move(self) -> None:

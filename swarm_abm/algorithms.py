@@ -351,7 +351,8 @@ def adapt_connectivity(i, neighbours, tracking, k, k_level, p):
 
     The paper finds that the best k is high at low density and low at high density, and
     that the exploration ratio at the best k stays about the same. The exploring fraction a
-    tracker hears, f (itself and its k neighbours, their modes this step), is the local sign
+    tracker hears, f (itself and its k neighbours, their modes as it hears them: this step's
+    for those before it in the order, last step's for those after), is the local sign
     of where it is: f above ``theta_target`` says that too few around it know where the target
     is, so it should listen further; below, that too many are drawn to the target. So its k
     relaxes, over about ``k_window`` steps, towards k_start + k_gain (f - theta_target):
