@@ -117,9 +117,14 @@ def test_large_swarm_through_the_cell_list_equals_the_mesa_model():
     assert np.array_equal(mesa_run["tracker_positions"], fast_run["tracker_positions"])
 
 
-def test_ten_thousand_trackers_run():
-    result = simulate(Params(N=10_000, L=500.0, k=15), steps=3, seed=1)
-    assert result["steps"] == 3 and 0 <= result["theta"] <= 1
+def test_ten_thousand_trackers_run_as_the_mesa_model_does():
+    params = Params(N=10_000, L=500.0, k=15)
+    fast = SwarmModel.from_params(params, seed=1, engine="fast")
+    mesa_model = SwarmModel.from_params(params, seed=1, engine="mesa")
+    for model in (fast, mesa_model):
+        model.advance(2)
+    assert np.array_equal(fast.swarm.x, mesa_model.swarm.x)
+    assert fast.summary() == mesa_model.summary() and fast.summary()["steps"] == 2
 
 
 def test_simulate_many_gives_one_tidy_row_per_run_in_order():
