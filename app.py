@@ -41,6 +41,7 @@ import traitlets
 
 from swarm_abm import STRATEGIES, Params, SwarmModel
 from swarm_abm.algorithms import nearest
+from swarm_abm.paper import LOG10_WIDTHS
 from swarm_abm.params import PRESETS
 from swarm_abm.phases import PHASES, XI_HIGH, XI_LOW, phase_boundaries, phase_of_xi
 
@@ -99,7 +100,7 @@ tracks almost always (Xi ~ 1.0) and the baseline about a third of the time (Xi ~
 
 # -- the phase-diagram curve --------------------------------------------------------------
 
-CURVE_WIDTHS = (10**0.6, 10**2.65)
+CURVE_WIDTHS = tuple(10**e for e in LOG10_WIDTHS)
 """Arena widths of a curve: the paper's sweep, L = 10^0.6 ... 10^2.65, log-spaced."""
 CURVE_SEED = 1
 """Run i of a curve has seed CURVE_SEED + i."""

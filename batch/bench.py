@@ -26,7 +26,7 @@ import time
 import numpy as np
 
 from swarm_abm import Params, SwarmModel, simulate_many
-from swarm_abm.sweep import PAPER_WIDTHS
+from swarm_abm.paper import PAPER_WIDTHS
 
 RHO = 0.05  # the transition phase
 

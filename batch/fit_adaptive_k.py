@@ -19,13 +19,12 @@ import itertools
 import numpy as np
 
 from swarm_abm import Params, simulate_many
+from swarm_abm.paper import FIXED_K, PAPER_WIDTHS
 from swarm_abm.params import ADAPTIVE_K_FIELDS
-from swarm_abm.sweep import PAPER_WIDTHS
 
 N = 50
 TRANSITION = (0.0083, 0.065)
 """The N = 50 transition phase of the fixed-k envelope (Xi from 0.1 to 0.95) at full scale."""
-FIXED_K = (5, 10, 15, 20, 25, 30, 35, 40)
 
 
 def main() -> None:

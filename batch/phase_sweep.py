@@ -16,7 +16,7 @@ import math
 import sys
 from pathlib import Path
 
-from swarm_abm import sweep
+from swarm_abm import paper, sweep
 from swarm_abm.params import ENGINES, PRESETS, STRATEGIES, Params
 
 
@@ -116,9 +116,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
             "--figure",
             action="extend",
             nargs="+",
-            choices=list(sweep.FIGURES),
+            choices=list(paper.FIGURES),
             metavar="NAME",
-            help=f"figures to draw (default: all): {', '.join(sweep.FIGURES)}",
+            help=f"figures to draw (default: all): {', '.join(paper.FIGURES)}",
         )
         parser.add_argument("--quick", action="store_true", help="a reduced sweep (~2 minutes)")
         parser.add_argument(
@@ -137,8 +137,8 @@ def plan(args: argparse.Namespace) -> list[sweep.Run]:
     """The runs the command asks for."""
     base = Params.preset(args.preset)
     if args.command == "figures":
-        return sweep.figure_runs(
-            args.figure or list(sweep.FIGURES),
+        return paper.figure_runs(
+            args.figure or list(paper.FIGURES),
             args.quick,
             args.seeds,
             args.steps,
@@ -155,7 +155,7 @@ def plan(args: argparse.Namespace) -> list[sweep.Run]:
             grid[name] = list(dict.fromkeys(flat))
     points = sweep.expand(grid, base, skip_invalid_k=False)
     return sweep.make_runs(
-        points, args.seeds or 3, args.steps or sweep.PAPER_STEPS, args.engine, args.base_seed
+        points, args.seeds or 3, args.steps or paper.PAPER_STEPS, args.engine, args.base_seed
     )
 
 
@@ -196,17 +196,17 @@ def main(argv: list[str]) -> int:
         return 0
     from swarm_abm import claims, figures
 
-    names = args.figure or list(sweep.FIGURES)
+    names = args.figure or list(paper.FIGURES)
     results = {
         name: figures.draw(name, table, args.out, reference, args.quick, Params.preset(args.preset))
         for name in dict.fromkeys(names)
     }
-    scale = sweep.QUICK if args.quick else sweep.FULL
+    scale = paper.QUICK if args.quick else paper.FULL
     settings = {
         "command": "python batch/phase_sweep.py " + " ".join(argv),
         "T (steps)": args.steps or scale["steps"],
         "replicates per point": args.seeds or scale["seeds"],
-        "densities per curve": scale.get("widths", len(sweep.PAPER_WIDTHS)),
+        "densities per curve": scale.get("widths", len(paper.PAPER_WIDTHS)),
         "engine": args.engine,
         "preset": args.preset,
         "base seed": args.base_seed,

@@ -1,6 +1,6 @@
 """The paper's findings, each checked against a sweep's table: the claim, our numbers, a verdict.
 
-Each check reads the runs of the paper's figures (:data:`swarm_abm.sweep.FIGURES`) from a
+Each check reads the runs of the paper's figures (:data:`swarm_abm.paper.FIGURES`) from a
 sweep's tidy table and returns a :class:`Claim`: what the paper says (in our words, with its
 figure), what our runs give, and ``holds``, ``partly`` or ``does not hold``. The bars that
 turn a number into a verdict are stated in each claim's text, so a reader can disagree

@@ -1,6 +1,6 @@
 """The paper's figures from a sweep's tidy table, and a Markdown reproduction report.
 
-Each figure of :data:`swarm_abm.sweep.FIGURES` is written as PNG and SVG with a tidy CSV of
+Each figure of :data:`swarm_abm.paper.FIGURES` is written as PNG and SVG with a tidy CSV of
 the points it plots (replicate means, their standard error and count). Given published
 curves (``published``, the authors' N = 50 curves shipped in ``swarm_abm/data``, or any tidy
 CSV like it), they are drawn beside ours and the report gives, per curve, the mean absolute
@@ -25,8 +25,9 @@ import pandas as pd
 
 from . import claims, phases
 from .claims import Claim
+from .paper import FIGURES, Panel
 from .params import Params
-from .sweep import FIELDS, FIGURES, Panel
+from .sweep import FIELDS
 
 TOLERANCE = {"xi": 0.03, "theta": 0.04}
 """The bar for a reproduced curve: mean absolute difference at most this."""
@@ -152,7 +153,7 @@ def draw(
     """Draw figure ``name`` from a sweep's table; write ``out/NAME.png``, ``.svg``, ``.csv``.
 
     Args:
-        name: a key of :data:`swarm_abm.sweep.FIGURES`.
+        name: a key of :data:`swarm_abm.paper.FIGURES`.
         table: the sweep's tidy table (rows of runs this figure does not use are ignored).
         out: the output folder.
         reference: published curves (see :func:`load_reference`), drawn dashed beside ours.

@@ -7,8 +7,8 @@ import numpy as np
 import pandas as pd
 
 from swarm_abm import claims
+from swarm_abm.paper import PAPER_WIDTHS
 from swarm_abm.params import Params
-from swarm_abm.sweep import PAPER_WIDTHS
 
 
 def table_of(points):

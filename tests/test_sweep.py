@@ -10,7 +10,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from swarm_abm import Params, figures, simulate, sweep
+from swarm_abm import Params, figures, paper, simulate, sweep
 
 SCRIPT = Path(__file__).resolve().parents[1] / "batch" / "phase_sweep.py"
 # A grid whose runs take long enough under the Mesa engine to be killed in the middle.
@@ -163,7 +163,7 @@ def test_a_row_stored_under_other_adaptive_k_defaults_still_matches_its_point(tm
     table = store.table()
     assert table.loc[0, "theta_target"] == Params().theta_target
     assert table.loc[0, "k_gain"] == Params().k_gain
-    panel = sweep.Panel("rho", "xi", {"N": 10, "k": 3}, {"strategy": ("adaptive",)}, {"L": (5.0,)})
+    panel = paper.Panel("rho", "xi", {"N": 10, "k": 3}, {"strategy": ("adaptive",)}, {"L": (5.0,)})
     points = figures.panel_points("fig", 0, panel, table, False, None)
     assert len(points) == 1 and points.loc[0, "n"] == 1
 
@@ -171,24 +171,24 @@ def test_a_row_stored_under_other_adaptive_k_defaults_still_matches_its_point(tm
 # -- the paper's figures ------------------------------------------------------------------
 
 
-def test_every_figure_of_the_issue_is_defined():
-    paper = {f"fig{i}" for i in range(1, 10)} | {"figA1"}
-    assert set(sweep.FIGURES) == paper | {"published", "adaptive_k"}
+def test_every_figure_of_the_paper_is_defined():
+    papers = {f"fig{i}" for i in range(1, 10)} | {"figA1"}
+    assert set(paper.FIGURES) == papers | {"published", "adaptive_k"}
 
 
 def test_the_published_curves_need_no_runs_beyond_the_papers_figures():
-    papers = {run.key for run in sweep.figure_runs(["fig2", "fig3", "fig4"])}
-    assert {run.key for run in sweep.figure_runs(["published"])} <= papers
+    papers = {run.key for run in paper.figure_runs(["fig2", "fig3", "fig4"])}
+    assert {run.key for run in paper.figure_runs(["published"])} <= papers
 
 
 def test_figure_grids_follow_the_paper():
-    figa1 = sweep.FIGURES["figA1"].panels[0]
+    figa1 = paper.FIGURES["figA1"].panels[0]
     assert figa1.curves == {"n_local": (3, 4, 6, 10, 16)}
-    fig4c = sweep.FIGURES["fig4"].panels[2]
+    fig4c = paper.FIGURES["fig4"].panels[2]
     curves = fig4c.curve_points()
     assert [label["rho"] for label, _ in curves] == [0.080, 0.056, 0.041]
     assert [p.k for p in curves[0][1]] == list(range(2, 41))
-    fig6 = sweep.FIGURES["fig6"].panels[0].curve_points()
+    fig6 = paper.FIGURES["fig6"].panels[0].curve_points()
     assert {label["N"]: max(p.k for p in points) for label, points in fig6} == {
         20: 19,
         30: 29,
@@ -196,22 +196,22 @@ def test_figure_grids_follow_the_paper():
         50: 49,
     }
     assert all(p.rho == pytest.approx(0.0444) for _, points in fig6 for p in points)
-    widths = sweep.FIGURES["fig1"].panels[0].curve_points()[0][1]
+    widths = paper.FIGURES["fig1"].panels[0].curve_points()[0][1]
     assert len(widths) == 125
     assert widths[0].L == pytest.approx(10**0.6) and widths[-1].L == pytest.approx(10**2.65)
 
 
 def test_full_scale_has_three_replicates_of_paper_length_and_quick_is_smaller():
-    full = sweep.figure_runs(["fig9"])
+    full = paper.figure_runs(["fig9"])
     assert {run.steps for run in full} == {100_000}
     assert len(full) == 2 * 125 * 3
-    quick = sweep.figure_runs(["fig9"], quick=True)
+    quick = paper.figure_runs(["fig9"], quick=True)
     assert len(quick) < len(full) / 10
 
 
 def test_figure_runs_rejects_unknown_names():
     with pytest.raises(ValueError, match="figure: got 'fig10'"):
-        sweep.figure_runs(["fig10"])
+        paper.figure_runs(["fig10"])
 
 
 # -- the command line ---------------------------------------------------------------------

@@ -1,0 +1,225 @@
+"""The paper's constants and its figures, as data: what ``phase_sweep.py`` runs and draws.
+
+T, the arena widths of the density sweeps, the fixed connectivities adaptive_k is compared
+with, the figure catalogue (each figure a list of panels, each panel curves of one metric
+against density or k), and the quick and full scales. :func:`figure_runs` turns figures into
+the runs of a sweep (:mod:`swarm_abm.sweep` executes and stores them; :mod:`swarm_abm.figures`
+draws them).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .params import Params
+from .sweep import Run, expand, make_runs
+
+PAPER_STEPS = 100_000
+"""T of the paper's runs."""
+
+LOG10_WIDTHS = (0.6, 2.65)
+"""The paper's density sweeps run L from 10^0.6 to 10^2.65, log-spaced."""
+
+PAPER_WIDTHS = tuple(float(f"{w:.12g}") for w in 10 ** np.linspace(*LOG10_WIDTHS, 125))
+"""The paper's arena widths L = 10^0.6 ... 10^2.65 in 125 log steps. Rounded to 12
+significant digits so that every machine builds the same floats (and so the same seeds)."""
+
+DENSITY_SWEEP = {"L": PAPER_WIDTHS}
+"""Along a density curve: the paper's 125 widths."""
+
+
+@dataclass(frozen=True)
+class Panel:
+    """One panel of a figure: curves of ``y`` against ``x``.
+
+    Args:
+        x: ``rho``, ``k``, ``k_over_N`` or ``theta`` (then each point is one run's mean
+            Theta and Xi: paper Fig. 4c).
+        y: a metric: ``xi``, ``theta``, ``delta_rho`` or ``rho_local``.
+        fixed: parameters fixed in the panel (``rho`` fixes L = sqrt(N / rho)).
+        curves: parameter -> values; each combination is one curve. A tuple of such
+            mappings gives the union of their curves.
+        along: parameter -> values along each curve.
+        marks: any of ``phases`` (the three density phases shaded), ``crossover`` (the
+            densities where the best k changes, shaded), ``optimum`` (k* or Theta* marked),
+            ``diagonal`` (the line y = rho), ``envelope`` (the best fixed-k curve at each
+            density, and how the ``adaptive_k`` curve compares with it).
+    """
+
+    x: str
+    y: str
+    fixed: Mapping[str, Any]
+    curves: Mapping[str, Sequence[Any]] | tuple[Mapping[str, Sequence[Any]], ...]
+    along: Mapping[str, Sequence[Any]] = dataclasses.field(default_factory=lambda: DENSITY_SWEEP)
+    marks: tuple[str, ...] = ()
+
+    def curve_points(
+        self, quick: bool = False, base: Params | None = None
+    ) -> list[tuple[dict[str, Any], list[Params]]]:
+        """Each curve's parameters (its label) and the points along it (see :func:`expand`)."""
+        along = {name: thin(values, quick) for name, values in self.along.items()}
+        out = []
+        sets = self.curves if isinstance(self.curves, tuple) else (self.curves,)
+        for curves in sets:
+            for combo in itertools.product(*curves.values()):
+                label = dict(zip(curves, combo, strict=True))
+                points = expand({**self.fixed, **label, **along}, base)
+                if points:
+                    out.append((label, points))
+        return out
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure of the paper: a title and its panels, drawn side by side."""
+
+    title: str
+    panels: tuple[Panel, ...]
+
+
+QUICK = {"steps": 5_000, "seeds": 1, "widths": 17, "k_values": 13}
+"""The reduced sweep of ``--quick``: T, seeds per point, densities per curve, k per curve."""
+
+FULL = {"steps": PAPER_STEPS, "seeds": 3}
+"""The paper's scale (with 3 seeds per point where the paper has one)."""
+
+
+def thin(values: Sequence[Any], quick: bool) -> list[Any]:
+    """All values, or under ``quick`` a few of them, evenly spaced, both ends kept.
+
+    A few: ``QUICK['widths']`` of the paper's widths, ``QUICK['k_values']`` of anything else.
+    """
+    values = list(values)
+    if not quick:
+        return values
+    n = QUICK["widths"] if values == list(PAPER_WIDTHS) else QUICK["k_values"]
+    if len(values) <= n:
+        return values
+    return [values[i] for i in sorted(set(np.linspace(0, len(values) - 1, n).round().astype(int)))]
+
+
+FIXED_K = (5, 10, 15, 20, 25, 30, 35, 40)
+"""The fixed connectivities adaptive_k is compared with (those above N - 1 are left out)."""
+_K1 = range(1, 50)  # k = 1..N-1: expand drops k > N - 1 for the smaller swarms
+_NS = (20, 30, 40, 50)
+
+
+def _density(y: str, fixed: dict, curves: dict, marks: tuple[str, ...] = ()) -> Panel:
+    return Panel("rho", y, fixed, curves, DENSITY_SWEEP, marks)
+
+
+def _at_rho(x: str, y: str, rho: float, marks: tuple[str, ...] = ()) -> Panel:
+    return Panel(x, y, {"rho": rho}, {"N": _NS}, {"k": _K1}, marks)
+
+
+FIGURES: dict[str, Figure] = {
+    "fig1": Figure(
+        "Tracking performance vs density, N = 20..50",
+        tuple(_density("xi", {"k": k}, {"N": _NS}, ("phases",)) for k in (10, 15, 25)),
+    ),
+    "fig2": Figure(
+        "Tracking performance and density difference vs density, N = 50",
+        tuple(_density(y, {"N": 50}, {"k": (5, 15, 20, 35)}) for y in ("xi", "delta_rho")),
+    ),
+    "fig3": Figure(
+        "Tracking performance and exploration ratio vs density, N = 50",
+        tuple(_density(y, {"N": 50}, {"k": (5, 15, 20, 35)}, ("phases",)) for y in ("xi", "theta")),
+    ),
+    "fig4": Figure(
+        "Crossover in k and the optimal exploration ratio, N = 50",
+        (
+            _density("xi", {"N": 50}, {"k": (5, 10, 20, 30, 40)}, ("crossover",)),
+            _density("theta", {"N": 50}, {"k": (5, 10, 20, 30, 40)}),
+            Panel(
+                "theta",
+                "xi",
+                {"N": 50},
+                {"rho": (0.080, 0.056, 0.041)},
+                {"k": range(2, 41)},
+                ("optimum",),
+            ),
+        ),
+    ),
+    "fig5": Figure(
+        "Exploration ratio vs density, N = 20..50",
+        tuple(_density("theta", {"k": k}, {"N": _NS}) for k in (10, 15, 25)),
+    ),
+    "fig6": Figure(
+        "Exploration ratio vs k/N at rho = 0.0444", (_at_rho("k_over_N", "theta", 0.0444),)
+    ),
+    "fig7": Figure(
+        "Tracking performance vs k and k/N at rho = 0.0444",
+        (_at_rho("k", "xi", 0.0444, ("optimum",)), _at_rho("k_over_N", "xi", 0.0444)),
+    ),
+    "fig8": Figure(
+        "Tracking performance vs k and k/N at rho = 0.02",
+        (_at_rho("k", "xi", 0.02, ("optimum",)), _at_rho("k_over_N", "xi", 0.02)),
+    ),
+    "fig9": Figure(
+        "Adaptive search-and-track strategy vs the rudimentary baseline, N = 50, k = 10",
+        (_density("xi", {"N": 50, "k": 10}, {"strategy": ("adaptive", "baseline")}),),
+    ),
+    "figA1": Figure(
+        "Local density from 3..16 neighbours, N = 50, k = 20",
+        (_density("rho_local", {"N": 50, "k": 20}, {"n_local": (3, 4, 6, 10, 16)}, ("diagonal",)),),
+    ),
+    "adaptive_k": Figure(
+        "adaptive_k (each tracker adapts its k) against fixed k and their envelope",
+        tuple(
+            _density(
+                "xi",
+                {"N": n},
+                ({"k": FIXED_K}, {"strategy": ("adaptive_k",), "k": (10,)}),
+                ("envelope",),
+            )
+            for n in (50, 30, 20)
+        ),
+    ),
+    "published": Figure(
+        "The curves the authors published (N = 50, k = 5, 10, 15, 20), reproduced",
+        tuple(_density(y, {"N": 50}, {"k": (5, 10, 15, 20)}, ("phases",)) for y in ("xi", "theta")),
+    ),
+}
+"""Every figure of the paper, and ``published``: the curves the authors published
+(``--reference published``, swarm_abm/data/published_n50.csv), whose runs the paper's figures share;
+``python batch/phase_sweep.py`` draws them all."""
+
+
+def figure_runs(
+    names: Iterable[str],
+    quick: bool = False,
+    seeds: int | None = None,
+    steps: int | None = None,
+    engine: str = "fast",
+    base_seed: int = 0,
+    base: Params | None = None,
+) -> list[Run]:
+    """The runs that figures ``names`` need (each run once, however many figures share it).
+
+    Args:
+        names: keys of :data:`FIGURES`.
+        quick: the reduced sweep (:data:`QUICK`) instead of the paper's scale (:data:`FULL`).
+        seeds: replicates per point (default 3, or 1 under ``quick``).
+        steps: T (default 100,000, or :data:`QUICK`'s under ``quick``).
+        engine: ``"fast"`` or ``"mesa"``.
+        base_seed: the sweep's base seed.
+        base: the parameters the figures do not set (default: the reference preset).
+
+    Raises:
+        ValueError: for an unknown figure name.
+    """
+    scale = QUICK if quick else FULL
+    points = []
+    for name in names:
+        if name not in FIGURES:
+            raise ValueError(f"figure: got {name!r}, expected one of {', '.join(FIGURES)}")
+        for panel in FIGURES[name].panels:
+            for _, curve in panel.curve_points(quick, base):
+                points.extend(curve)
+    return make_runs(points, seeds or scale["seeds"], steps or scale["steps"], engine, base_seed)
