@@ -244,6 +244,7 @@ def test_engines_give_the_same_rows():
             assert [f[c] for c in sweep.RESULT_COLUMNS] == [m[c] for c in sweep.RESULT_COLUMNS]
 
 
+@pytest.mark.slow
 def test_a_sweep_killed_and_restarted_ends_with_the_rows_of_an_uninterrupted_one(tmp_path):
     (tmp_path / "whole").mkdir()
     whole = grid_table(tmp_path / "whole", *SLOW_GRID)
@@ -363,6 +364,7 @@ def cluster():
         yield cluster, client
 
 
+@pytest.mark.slow
 def test_a_dask_cluster_gives_the_table_of_the_local_run(tmp_path, stored, cluster):
     _, local = stored
     address = cluster[0].scheduler_address
@@ -371,6 +373,7 @@ def test_a_dask_cluster_gives_the_table_of_the_local_run(tmp_path, stored, clust
     pd.testing.assert_frame_equal(table, local)
 
 
+@pytest.mark.slow
 def test_a_worker_killed_mid_sweep_loses_no_runs(tmp_path, cluster):
     (tmp_path / "local").mkdir()
     local = grid_table(tmp_path / "local", *SLOW_GRID)
