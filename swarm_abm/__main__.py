@@ -6,7 +6,7 @@ import argparse
 import dataclasses
 import sys
 
-from .params import Params
+from .params import ENGINES, PRESETS, Params
 from .runs import simulate
 
 
@@ -19,19 +19,18 @@ def main(argv: list[str] | None = None) -> int:
         parser.add_argument(
             f"--{field.name}",
             type=kind,
-            default=getattr(defaults, field.name),
+            default=argparse.SUPPRESS,  # given values change the preset; the rest keep it
             metavar=kind.__name__.upper(),
+            help=f"default: {getattr(defaults, field.name)!r} (reference preset)",
         )
-    parser.add_argument("--preset", choices=("reference", "paper"), default="reference")
+    parser.add_argument("--preset", choices=PRESETS, default=PRESETS[0])
     parser.add_argument("--steps", type=int, default=20_000)
     parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--engine", choices=("fast", "mesa"), default="fast")
+    parser.add_argument("--engine", choices=ENGINES, default="fast")
     args = vars(parser.parse_args(argv))
     preset, steps, seed, engine = (args.pop(key) for key in ("preset", "steps", "seed", "engine"))
-    if preset == "paper":
-        args.update(w=Params.paper().w, c=Params.paper().c)
     try:
-        params = Params(**args)
+        params = dataclasses.replace(Params.preset(preset), **args)
         if steps < 1:
             raise ValueError(f"steps: got {steps}, expected an integer >= 1")
     except ValueError as error:

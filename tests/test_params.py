@@ -84,3 +84,23 @@ def test_model_validates_through_params():
 def test_model_run_options_are_validated(options, name):
     with pytest.raises(ValueError, match=rf"^{name}: got "):
         SwarmModel(**options)
+
+
+def test_command_line_values_change_the_preset_and_keep_the_rest(capsys):
+    from swarm_abm import simulate
+    from swarm_abm.__main__ import main
+
+    argv = ["--preset", "paper", "--c", "1.5", "--L", "6", "--steps", "300", "--seed", "2"]
+    assert main(argv) == 0
+    printed = capsys.readouterr().out
+    summaries = {
+        name: simulate(p, 300, 2)
+        for name, p in {
+            "paper preset, c given": Params.paper(c=1.5, L=6.0),  # what the command asks for
+            "paper preset": Params.paper(L=6.0),
+            "reference preset, c given": Params(c=1.5, L=6.0),
+        }.items()
+    }
+    theta = {name: f"theta      {s['theta']:.6g}" for name, s in summaries.items()}
+    assert len(set(theta.values())) == 3, "the three settings should give three runs"
+    assert [name for name, line in theta.items() if line in printed] == ["paper preset, c given"]
