@@ -6,7 +6,8 @@
 
 Finished runs go to an SQLite store (``OUT/runs.sqlite``, or beside the grid's CSV); started
 again with the same command, a sweep skips them. ``--scheduler ADDRESS`` runs on a Dask
-cluster. Bad input: one line on stderr, exit status 2. See docs/sweeps.md.
+cluster. Bad input: one line on stderr, exit status 2. See the README, "Phase diagrams
+and sweeps".
 """
 
 from __future__ import annotations
@@ -128,6 +129,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
             "shipped) or a tidy CSV",
         )
         parser.add_argument("--out", type=Path, default=Path("phase_diagrams"), help="a folder")
+        parser.add_argument(
+            "--draw-only",
+            action="store_true",
+            help="run nothing: draw the figures and the report from the runs already stored "
+            "(a sweep stopped part-way; started again without this, it resumes)",
+        )
         args = parser.parse_args(argv)
         args.command = "figures"
     return args
@@ -183,7 +190,10 @@ def main(argv: list[str]) -> int:
     except OSError as error:
         fail(str(error))
     try:
-        table = sweep.sweep(runs, store, args.processes, client, not args.no_progress)
+        if getattr(args, "draw_only", False):
+            table = store.table(run.key for run in runs)
+        else:
+            table = sweep.sweep(runs, store, args.processes, client, not args.no_progress)
     except KeyboardInterrupt:
         print("phase_sweep: interrupted; finished runs are stored", file=sys.stderr)
         return 130
@@ -212,6 +222,11 @@ def main(argv: list[str]) -> int:
         "base seed": args.base_seed,
         "runs": len(runs),
     }
+    if len(table) < len(runs):
+        settings["runs"] = (
+            f"{len(runs)}, of which {len(table)} are stored and drawn here: the sweep was "
+            "stopped part-way (the same command without --draw-only resumes it)"
+        )
     checked = claims.check_all(table, Params.preset(args.preset))
     report = figures.write_report(args.out, results, settings, args.reference, checked)
     print(f"wrote {len(results)} figures (PNG, SVG, CSV) and {report}")

@@ -393,7 +393,7 @@ def write_report(
                 f"| {row.curve} | {row.strategy} | {row.metric} | {row.mad:.4f} | {row.points} "
                 f"| {bar} | {within} |"
             )
-        lines += ["", "rho_local is a diagnostic, not a target (see the reference README).", ""]
+        lines += ["", "rho_local is a diagnostic, not a target (see swarm_abm/data/README.md).", ""]
     if any(c.verdict != claims.NO_DATA for c in checked):
         lines += claims.report_lines(checked)
     for name, result in results.items():

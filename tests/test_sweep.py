@@ -428,3 +428,16 @@ def test_the_published_curves_ship_with_the_package_and_load_by_name():
     assert set(reference["k"]) == {5, 10, 15, 20} and set(reference["N"]) == {50}
     assert {"xi", "theta"} <= set(reference["metric"])
     assert curves.loc[(50, 10, "xi")] == 125  # one value per width of the density sweep
+
+
+def test_draw_only_runs_nothing_and_says_how_much_of_the_sweep_it_drew(tmp_path):
+    out = tmp_path / "figs"
+    quick = ["--figure", "fig9", "--quick", "--steps", "200", "--out", str(out), "--no-progress"]
+    drawn = cli(*quick, "--draw-only")
+    assert drawn.returncode == 0, drawn.stderr
+    assert stored_rows(out / "runs.sqlite") == 0
+    assert "of which 0 are stored and drawn here" in (out / "report.md").read_text()
+    ran = cli(*quick)
+    assert ran.returncode == 0, ran.stderr
+    assert stored_rows(out / "runs.sqlite") == 34  # 2 curves x 17 widths x 1 seed
+    assert "stopped part-way" not in (out / "report.md").read_text()
