@@ -66,7 +66,7 @@ def load_reference(path: str | Path) -> pd.DataFrame:
     missing = [c for c in REFERENCE_COLUMNS if c not in frame.columns]
     if missing:
         raise ValueError(f"reference: {path} lacks the columns {', '.join(missing)}")
-    # Files naming the same curve are averaged: the reference README says they differ a little.
+    # Files naming the same curve are averaged: swarm_abm/data/README.md says they differ a little.
     return frame.groupby(["N", "k", "strategy", "metric", "rho"], as_index=False)["value"].mean()
 
 

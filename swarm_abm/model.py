@@ -153,7 +153,9 @@ class SwarmModel(mesa.Model):
             Tracker(self, self.space, i, init["trackers"][i])
         self.trackers = self.agents_by_type[Tracker]  # in creation order: the update order
         self.target = Target(self, self.space, init["target"])
-        positions = self.space._agent_positions  # never reallocated: sized N + 1 above
+        # A view of the space's own array (sized N + 1 above, so never reallocated): the
+        # agents' positions and the engines' state are one memory.
+        positions = self.space.agent_positions
         self.swarm = Swarm(
             x=positions[:N],
             v=np.zeros((N, 2)),
