@@ -20,6 +20,7 @@ import pandas as pd
 from scipy import stats
 
 from . import phases
+from .metrics import RUN_METRICS
 from .params import Params
 from .sweep import FIELDS
 
@@ -77,7 +78,7 @@ def curve(
     if rows.empty:
         raise MissingRuns(f"N={N}, k={k}, {strategy}")
     by = "L" if k is not None else "k"
-    means = rows.groupby(by)[[*phases.METRICS, "rho"]].mean().reset_index()
+    means = rows.groupby(by)[[*RUN_METRICS, "rho"]].mean().reset_index()
     return means.sort_values("rho" if by == "L" else "k", ignore_index=True)
 
 

@@ -25,6 +25,7 @@ import pandas as pd
 
 from . import claims, phases
 from .claims import Claim
+from .metrics import RUN_METRICS
 from .paper import FIGURES, Panel
 from .params import Params
 from .sweep import FIELDS
@@ -42,7 +43,6 @@ LABELS = {
     "k_over_N": "$k/N$",
 }
 REFERENCE_COLUMNS = ("N", "k", "strategy", "rho", "metric", "value")
-_METRICS = list(phases.METRICS)
 
 
 REFERENCES = {"published": Path(__file__).parent / "data" / "published_n50.csv"}
@@ -88,7 +88,7 @@ def panel_points(
             runs = by_point.get(tuple(dataclasses.asdict(p).values()))
             if runs is None:
                 continue
-            means = runs[_METRICS].mean()
+            means = runs[list(RUN_METRICS)].mean()
             x = {"rho": p.rho, "k": p.k, "k_over_N": p.k / p.N}.get(panel.x)
             rows.append(
                 {
@@ -98,7 +98,7 @@ def panel_points(
                     **{f: getattr(p, f) for f in ("N", "k", "L", "strategy", "n_local", "memory")},
                     "rho": p.rho,
                     "reference_setup": _reference_setup(p),
-                    **{m: means[m] for m in _METRICS},
+                    **{m: means[m] for m in RUN_METRICS},
                     "x_name": panel.x,
                     "x": means["theta"] if x is None else x,
                     "y_name": panel.y,

@@ -18,6 +18,16 @@ STEPS, COVERED, EXPLORING, LOCAL_DENSITY_SUM, LOCAL_DENSITY_COUNT = range(5)
 # Layout of the ``last`` array: the values of the most recent step, for the DataCollector.
 LAST_COVERED, LAST_EXPLORE_FRACTION, LAST_LOCAL_DENSITY = range(3)
 
+# The metrics' names, here and nowhere else.
+RUN_METRICS = ("xi", "theta", "rho_local", "delta_rho")
+"""A run's metrics: Xi (Eq. 4), Theta (Eq. 5), rho_L (Eq. 7) and Delta rho = rho_L - rho."""
+SUMMARY = ("xi", "theta", "rho", "rho_local", "delta_rho", "steps")
+"""The keys of :func:`summary`: the run's metrics, its density rho = N / L^2 and its T."""
+STEP_METRICS = ("covered", "explore_fraction", "local_density")
+"""The most recent step's cov(t), fraction exploring and mean local density."""
+REPORTERS = (*STEP_METRICS, *RUN_METRICS)
+"""The DataCollector's columns: the last step's values, then the running metrics."""
+
 
 @njit(cache=True, inline="always")
 def coverage(x, target, r_detect):
@@ -94,17 +104,10 @@ def running(totals: np.ndarray, rho: float) -> dict[str, float]:
     xi = totals[COVERED] / steps if steps else math.nan
     theta = totals[EXPLORING] / steps if steps else math.nan
     rho_local = totals[LOCAL_DENSITY_SUM] / count if count else math.nan
-    return {"xi": xi, "theta": theta, "rho_local": rho_local, "delta_rho": rho_local - rho}
+    return dict(zip(RUN_METRICS, (xi, theta, rho_local, rho_local - rho), strict=True))
 
 
 def summary(totals: np.ndarray, rho: float) -> dict[str, float]:
     """The summary of a run: xi, theta, rho, rho_local, delta_rho and steps."""
-    metrics = running(totals, rho)
-    return {
-        "xi": float(metrics["xi"]),
-        "theta": float(metrics["theta"]),
-        "rho": float(rho),
-        "rho_local": float(metrics["rho_local"]),
-        "delta_rho": float(metrics["delta_rho"]),
-        "steps": int(totals[STEPS]),
-    }
+    values = {**running(totals, rho), "rho": rho, "steps": totals[STEPS]}
+    return {name: (int if name == "steps" else float)(values[name]) for name in SUMMARY}

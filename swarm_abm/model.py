@@ -16,6 +16,7 @@ from .metrics import (
     LAST_COVERED,
     LAST_EXPLORE_FRACTION,
     LAST_LOCAL_DENSITY,
+    REPORTERS,
     STEPS,
     coverage,
     explore_fraction,
@@ -25,17 +26,6 @@ from .metrics import (
 )
 from .neighbours import Lists
 from .params import Params, check_count, check_engine
-
-REPORTERS = (
-    "covered",
-    "explore_fraction",
-    "local_density",
-    "xi",
-    "theta",
-    "rho_local",
-    "delta_rho",
-)
-"""The DataCollector's columns: the last step's values, then the running metrics."""
 
 _D = Params  # the defaults of every parameter live on Params
 

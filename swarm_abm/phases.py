@@ -24,6 +24,8 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
+from .metrics import RUN_METRICS
+
 XI_LOW = 0.1
 XI_HIGH = 0.95
 PHASES = ("low", "transition", "high")
@@ -64,8 +66,6 @@ def phase_boundaries(rho, xi) -> tuple[float, float]:
 
 # -- from a sweep's tidy table (one row per run) ---------------------------------------------
 
-METRICS = ("xi", "theta", "rho_local", "delta_rho")
-
 
 def point_means(runs: pd.DataFrame, by: Sequence[str]) -> pd.DataFrame:
     """The metrics averaged over the replicates of each point, with their count ``n``.
@@ -75,7 +75,7 @@ def point_means(runs: pd.DataFrame, by: Sequence[str]) -> pd.DataFrame:
         by: the columns that name a point, e.g. ``("N", "k", "rho")``.
     """
     groups = runs.groupby(list(by), sort=True)
-    means = groups[list(METRICS)].mean()
+    means = groups[list(RUN_METRICS)].mean()
     means["n"] = groups.size()
     return means.reset_index()
 

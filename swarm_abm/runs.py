@@ -9,8 +9,9 @@ from __future__ import annotations
 import dataclasses
 import multiprocessing
 import os
+import threading
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
 
@@ -20,8 +21,6 @@ from tqdm.auto import tqdm
 
 from .model import SwarmModel
 from .params import Params, check_engine
-
-SUMMARY_COLUMNS = ("xi", "theta", "rho", "rho_local", "delta_rho", "steps")
 
 # A fast-engine run is one kernel call; chunks this long keep a Mesa-engine run's memory
 # and progress reporting sensible without costing the fast engine anything measurable.
@@ -76,17 +75,80 @@ def trajectory(params: Params, steps: int, seed: int, engine: str = "fast") -> d
     }
 
 
+def row(
+    params: Params, seed: int, summary: dict[str, Any], engine: str, **extra: Any
+) -> dict[str, Any]:
+    """A finished run as one tidy row: every parameter, the seed, the summary, the engine.
+
+    Args:
+        params: the run's parameters.
+        seed: the run's seed.
+        summary: its metrics, as :meth:`SwarmModel.summary` gives them
+            (:data:`swarm_abm.metrics.SUMMARY`).
+        engine: the engine that ran it.
+        **extra: further columns (a sweep's replicate and key, a wall time).
+    """
+    return {**dataclasses.asdict(params), "seed": seed, **summary, "engine": engine, **extra}
+
+
 def run_row(params: Params, seed: int, steps: int, engine: str = "fast") -> dict[str, Any]:
-    """One run as one tidy row: every parameter, the seed, the summary, engine, wall time."""
+    """Run the model and return its :func:`row`, with the run's wall time."""
     start = time.perf_counter()
     result = simulate(params, steps, seed, engine)
-    return {
-        **dataclasses.asdict(params),
-        "seed": seed,
-        **result,
-        "engine": engine,
-        "wall_time": time.perf_counter() - start,
-    }
+    return row(params, seed, result, engine, wall_time=time.perf_counter() - start)
+
+
+def run_all(
+    function: Callable[..., Any], jobs: Sequence[tuple], processes: int | None = None
+) -> Iterator[tuple[int, Any]]:
+    """``(i, function(*jobs[i]))`` for every job, in the order they finish.
+
+    With one process (or one job) they run here, in order; otherwise on a pool of worker
+    processes, started with ``spawn``: a fresh interpreter for each, as on every platform
+    (fork, Linux's default, can deadlock a child of a process that runs threads, and this
+    one may: a progress bar's monitor, a dashboard's server). Workers exit as soon as this
+    process is gone, even after a ``kill -9``. If the caller stops early (an error, Ctrl-C),
+    the jobs not yet started are cancelled.
+
+    Args:
+        function: a module-level function (the workers import it by name).
+        jobs: the arguments of each call.
+        processes: worker processes (default: every core).
+    """
+    processes = processes or os.cpu_count() or 1
+    if processes == 1 or len(jobs) <= 1:
+        for i, job in enumerate(jobs):
+            yield i, function(*job)
+        return
+    pool = ProcessPoolExecutor(
+        min(processes, len(jobs)),
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_exit_with_parent,
+        initargs=(os.getpid(),),
+    )
+    with pool:
+        futures = {pool.submit(function, *job): i for i, job in enumerate(jobs)}
+        try:
+            for future in as_completed(futures):
+                yield futures[future], future.result()
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+
+
+def _exit_with_parent(parent: int) -> None:
+    """In a worker: exit as soon as the process that started it is gone.
+
+    A process killed with ``kill -9`` cannot stop its workers, and they would otherwise
+    wait for work forever.
+    """
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
 
 
 def simulate_many(
@@ -109,24 +171,10 @@ def simulate_many(
         A DataFrame with the columns of :func:`run_row`.
     """
     check_engine(engine)
-    runs = list(runs)
-    processes = processes or os.cpu_count() or 1
-    rows: list[dict[str, Any] | None] = [None] * len(runs)
-    bar = tqdm(total=len(runs), disable=not progress, unit="run")
-    if processes == 1 or len(runs) <= 1:
-        for i, (params, seed) in enumerate(runs):
-            rows[i] = run_row(params, seed, steps, engine)
+    jobs = [(params, seed, steps, engine) for params, seed in runs]
+    rows: list[dict[str, Any] | None] = [None] * len(jobs)
+    with tqdm(total=len(jobs), disable=not progress, unit="run") as bar:
+        for i, result in run_all(run_row, jobs, processes):
+            rows[i] = result
             bar.update()
-    else:
-        # forkserver: forking this (multi-threaded) process could deadlock a child.
-        context = multiprocessing.get_context("forkserver")
-        with ProcessPoolExecutor(min(processes, len(runs)), mp_context=context) as pool:
-            futures = {
-                pool.submit(run_row, params, seed, steps, engine): i
-                for i, (params, seed) in enumerate(runs)
-            }
-            for future in as_completed(futures):
-                rows[futures[future]] = future.result()
-                bar.update()
-    bar.close()
     return pd.DataFrame(rows)

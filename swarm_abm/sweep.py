@@ -17,14 +17,11 @@ import hashlib
 import itertools
 import json
 import math
-import multiprocessing
 import numbers
 import os
 import sqlite3
-import threading
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -33,13 +30,14 @@ import mesa
 import pandas as pd
 from tqdm.auto import tqdm
 
+from .metrics import RUN_METRICS, SUMMARY
 from .model import SwarmModel
 from .params import ADAPTIVE_K_FIELDS, Params, check_engine
+from .runs import row, run_all
 
-RESULT_COLUMNS = ("xi", "theta", "rho", "rho_local", "delta_rho")
 FIELDS = tuple(f.name for f in dataclasses.fields(Params))
 _FLOAT_FIELDS = {f.name for f in dataclasses.fields(Params) if f.type == "float"}
-COLUMNS = (*FIELDS, "replicate", "seed", *RESULT_COLUMNS, "steps", "engine")
+COLUMNS = (*FIELDS, "replicate", "seed", *SUMMARY, "engine")
 """Columns of a sweep's tidy table, one row per run."""
 
 
@@ -195,18 +193,10 @@ def run_chunk(chunk: Sequence[Run]) -> list[dict[str, Any]]:
     rows = []
     for result in results:
         run = by_seed[result["seed"]]
-        rows.append(
-            {
-                **dataclasses.asdict(params),
-                "replicate": run.replicate,
-                "seed": run.seed,
-                **{name: float(result[name]) for name in RESULT_COLUMNS if name != "rho"},
-                "rho": params.rho,
-                "steps": steps,
-                "engine": engine,
-                "key": run.key,
-            }
-        )
+        # The last collected row holds the run's running metrics: its summary.
+        summary = {name: float(result[name]) for name in RUN_METRICS}
+        summary |= {"rho": params.rho, "steps": steps}
+        rows.append(row(params, run.seed, summary, engine, replicate=run.replicate, key=run.key))
     return rows
 
 
@@ -349,42 +339,8 @@ def _results(work: list[list[Run]], processes: int | None, client: Any) -> Itera
         for future in dask_completed(futures):
             yield future.result()
         return
-    processes = processes or os.cpu_count() or 1
-    if processes == 1 or len(work) == 1:
-        for chunk in work:
-            yield run_chunk(chunk)
-        return
-    # spawn: batch_run forces it anyway, and it is the one start method safe with threads.
-    context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(
-        min(processes, len(work)),
-        mp_context=context,
-        initializer=_exit_with_parent,
-        initargs=(os.getpid(),),
-    )
-    with pool:
-        futures = [pool.submit(run_chunk, chunk) for chunk in work]
-        try:
-            for future in as_completed(futures):
-                yield future.result()
-        except BaseException:
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
-
-
-def _exit_with_parent(parent: int) -> None:
-    """In a worker: exit as soon as the sweep's process is gone.
-
-    A sweep killed with ``kill -9`` cannot stop its workers, and they would otherwise wait
-    for work forever.
-    """
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            time.sleep(0.5)
-        os._exit(1)
-
-    threading.Thread(target=watch, daemon=True).start()
+    for _, rows in run_all(run_chunk, [(chunk,) for chunk in work], processes):
+        yield rows
 
 
 def sweep(

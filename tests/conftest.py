@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from swarm_abm import Params, SwarmModel
+from swarm_abm import ENGINES, Params, SwarmModel
 
 
 @pytest.fixture(autouse=True)
@@ -11,10 +11,16 @@ def strict_numerics():
         yield
 
 
-def hand_built(positions, k, L=20.0, **changes):
+@pytest.fixture(params=ENGINES)
+def engine(request):
+    """Each spec test that takes this runs on both engines (test ids ``mesa`` and ``fast``)."""
+    return request.param
+
+
+def hand_built(positions, k, engine, L=20.0, **changes):
     """A model whose trackers sit where the test puts them, the target far away."""
     positions = np.asarray(positions, dtype=float)
-    model = SwarmModel(N=len(positions), k=k, L=L, seed=0, **changes)
+    model = SwarmModel(N=len(positions), k=k, L=L, seed=0, engine=engine, **changes)
     model.swarm.x[:] = positions
     model.target_state.position[:] = (-L / 2, -L / 2)
     model.target_state.waypoint[:] = (-L / 2, -L / 2 + 0.1)

@@ -1,10 +1,16 @@
 """The fast engine is the Mesa model: same seed, same run, step for step."""
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import mesa
 import numpy as np
 import pytest
 
-from swarm_abm import Params, SwarmModel, simulate, simulate_many, trajectory
+import swarm_abm
+from swarm_abm import Params, SwarmModel, kernel, simulate, simulate_many, trajectory
 from swarm_abm.algorithms import KernelParams
 from swarm_abm.neighbours import CELL_LIST_FROM, Lists, update
 
@@ -40,6 +46,7 @@ def test_the_adaptive_k_case_changes_k_within_the_compared_steps():
     assert (model.swarm.k != 5).any(), "the equality test would not cover a changing k"
 
 
+@pytest.mark.slow
 def test_summaries_of_many_seeds_agree_between_engines():
     # The engines share every floating-point operation, so the runs do not drift apart
     # and the summaries agree seed by seed (which implies equal distributions).
@@ -117,6 +124,7 @@ def test_large_swarm_through_the_cell_list_equals_the_mesa_model():
     assert np.array_equal(mesa_run["tracker_positions"], fast_run["tracker_positions"])
 
 
+@pytest.mark.slow
 def test_ten_thousand_trackers_run_as_the_mesa_model_does():
     params = Params(N=10_000, L=500.0, k=15)
     fast = SwarmModel.from_params(params, seed=1, engine="fast")
@@ -127,6 +135,7 @@ def test_ten_thousand_trackers_run_as_the_mesa_model_does():
     assert fast.summary() == mesa_model.summary() and fast.summary()["steps"] == 2
 
 
+@pytest.mark.slow
 def test_simulate_many_gives_one_tidy_row_per_run_in_order():
     runs = [(Params(N=10, L=L, k=3), seed) for L in (5.0, 20.0) for seed in (1, 2)]
     frame = simulate_many(runs, steps=300, processes=2, progress=False)
@@ -177,3 +186,37 @@ def test_two_threads_running_kernels_at_once_give_the_results_of_one_after_anoth
     with ThreadPoolExecutor(2) as pool:
         at_once = list(pool.map(lambda run: simulate(run[0], 3000, run[1]), runs))
     assert at_once == one_after_another
+
+
+@pytest.mark.parametrize("engine", ["mesa", "fast"])
+def test_plain_python_gives_the_compiled_run_bit_for_bit(engine, tmp_path):
+    # NUMBA_DISABLE_JIT=1 runs every compiled function as Python (to edit and step
+    # through a rule); it must be the same model, not an approximation of it.
+    params = Params(N=12, L=8.0, k=3)
+    code = (
+        "import sys, numpy as np; from swarm_abm import Params, trajectory; "
+        f"run = trajectory(Params(N=12, L=8.0, k=3), 40, seed=5, engine={engine!r}); "
+        "np.save(sys.argv[1], run['tracker_positions']); print(repr(run['summary']))"
+    )
+    out = tmp_path / "x.npy"
+    env = os.environ | {"NUMBA_DISABLE_JIT": "1"}
+    plain = subprocess.run(
+        [sys.executable, "-c", code, str(out)], env=env, capture_output=True, text=True, check=True
+    )
+    compiled = trajectory(params, 40, seed=5, engine=engine)
+    assert np.array_equal(np.load(out), compiled["tracker_positions"])
+    assert plain.stdout.strip() == repr(compiled["summary"])
+
+
+def test_the_compile_cache_is_named_by_the_compiled_modules_source(tmp_path):
+    (tmp_path / "rule.py").write_text("@njit\ndef f():\n    return 1\n")
+    (tmp_path / "plot.py").write_text("x = 1\n")
+    before = swarm_abm.source_digest(tmp_path)
+    (tmp_path / "plot.py").write_text("x = 2\n")
+    assert swarm_abm.source_digest(tmp_path) == before  # no compiled code changed
+    (tmp_path / "rule.py").write_text("@njit\ndef f():\n    return 2\n")
+    assert swarm_abm.source_digest(tmp_path) != before
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        pytest.skip("NUMBA_CACHE_DIR is set: the user's cache folder is used")
+    digest = swarm_abm.source_digest(Path(swarm_abm.__file__).parent)
+    assert f"numba-{digest}" in Path(kernel.run._cache._cache_path).parts

@@ -4,15 +4,15 @@ import numpy as np
 import pytest
 from conftest import hand_built
 
-from swarm_abm import REPORTERS, Params, SwarmModel, simulate, trajectory
+from swarm_abm import ENGINES, REPORTERS, Params, SwarmModel, simulate, trajectory
 from swarm_abm import algorithms as alg
 from swarm_abm.metrics import local_density
 
 
-@pytest.fixture(scope="module")
-def run():
+@pytest.fixture(scope="module", params=ENGINES)
+def run(request):
     p = Params(N=20, L=8.0, k=5)
-    return p, trajectory(p, steps=600, seed=3, engine="fast")
+    return p, trajectory(p, steps=600, seed=3, engine=request.param)
 
 
 def test_speeds_never_exceed_v_max(run):
@@ -35,10 +35,16 @@ def test_target_stays_in_the_square(run):
     assert np.abs(tr["target_positions"]).max() <= p.L / 2
 
 
-def test_metrics_are_fractions_and_rho_is_n_over_l2(run):
-    p, tr = run
+def test_xi_and_theta_are_the_means_of_the_states_each_step_starts_from(engine):
+    p = Params(N=20, L=18.0, k=5)  # in the transition: the target is found and lost
+    tr = trajectory(p, steps=600, seed=3, engine=engine)
     s = tr["summary"]
-    assert 0 <= s["xi"] <= 1 and 0 <= s["theta"] <= 1
+    # Step t measures cov(t) and the exploring fraction on the state step t - 1 left.
+    x, target = tr["tracker_positions"][:-1], tr["target_positions"][:-1, None, :]
+    covered = (np.linalg.norm(x - target, axis=2) <= p.r_detect).any(axis=1)
+    assert s["xi"] == pytest.approx(covered.mean(), abs=1e-12)
+    assert s["theta"] == pytest.approx((~tr["modes"][:-1]).mean(), abs=1e-12)
+    assert 0.1 < s["xi"] < 0.9 and 0.1 < s["theta"] < 0.9
     assert s["rho"] == pytest.approx(p.N / p.L**2)
     assert s["delta_rho"] == pytest.approx(s["rho_local"] - s["rho"])
     assert s["steps"] == 600
@@ -80,8 +86,8 @@ def test_nearest_equals_brute_force_ties_broken_by_index(m):
 
 
 def test_a_sighting_is_usable_for_memory_plus_one_steps():
-    memory = 4
-    model = hand_built([(0.0, 0.0), (5.0, 5.0)], k=1, memory=memory)
+    memory = 4  # the rule alone (both engines call this function; the next test runs it)
+    model = hand_built([(0.0, 0.0), (5.0, 5.0)], k=1, engine="mesa", memory=memory)
     p, s = model.kernel_params, model.swarm
     alg.sense(0, 7, s.x, s.seen_t, s.seen_p, np.array([0.5, 0.0]), p)  # seen at t = 7
     assert s.seen_t[0] == 7
@@ -93,9 +99,9 @@ def test_a_sighting_is_usable_for_memory_plus_one_steps():
     assert s.seen_t[0] == -1
 
 
-def test_a_sighting_keeps_a_lone_tracker_tracking_for_memory_plus_one_steps():
+def test_a_sighting_keeps_a_lone_tracker_tracking_for_memory_plus_one_steps(engine):
     memory = 5
-    model = hand_built([(0.0, 0.0), (8.0, 8.0)], k=1, memory=memory)
+    model = hand_built([(0.0, 0.0), (8.0, 8.0)], k=1, engine=engine, memory=memory)
     model.swarm.seen_t[0] = 0  # pretend it saw the target before the run (t = 0)
     model.swarm.seen_p[0] = (1.0, 1.0)
     modes = []
@@ -120,16 +126,16 @@ def test_repulsion_radius_moves_by_the_spec_steps_within_its_bounds(run):
     assert np.all(grew[explore & (R[:-1] < p.R_max)])
 
 
-def test_baseline_keeps_r_at_r_max_and_forgets_at_once():
+def test_baseline_keeps_r_at_r_max_and_forgets_at_once(engine):
     p = Params(N=20, L=8.0, k=5, strategy="baseline")
-    tr = trajectory(p, steps=300, seed=3, engine="fast")
+    tr = trajectory(p, steps=300, seed=3, engine=engine)
     assert np.all(tr["repulsion_radius"] == p.R_max)
     assert p.memory_steps == 0
 
 
-def test_information_travels_one_hop_only():
+def test_information_travels_one_hop_only(engine):
     # A -- B ---- C on a line, k = 1: A and B are each other's nearest, C's nearest is B.
-    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.5, 0.0)], k=1)
+    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.5, 0.0)], k=1, engine=engine)
     model.totals[0] = 10  # it is t = 10
     model.swarm.seen_t[0] = 9
     model.swarm.seen_p[0] = (0.5, 0.5)
@@ -140,8 +146,8 @@ def test_information_travels_one_hop_only():
     assert model.swarm.seen_t[1] == -1, "B does not keep what it heard"
 
 
-def test_a_newer_neighbour_sighting_replaces_the_own_one():
-    model = hand_built([(0.0, 0.0), (1.0, 0.0)], k=1)
+def test_a_newer_neighbour_sighting_replaces_the_own_one(engine):
+    model = hand_built([(0.0, 0.0), (1.0, 0.0)], k=1, engine=engine)
     model.totals[0] = 10
     model.swarm.seen_t[:] = (8, 9)
     model.swarm.seen_p[:] = ((3.0, 3.0), (4.0, 4.0))
@@ -151,12 +157,12 @@ def test_a_newer_neighbour_sighting_replaces_the_own_one():
     assert np.array_equal(model.swarm.attraction[1], (4.0, 4.0))
 
 
-def test_update_is_sequential_in_index_order():
+def test_update_is_sequential_in_index_order(engine):
     # Nearest (k = 1): 0 -> 1, 1 -> 0, 2 -> 1. Own sightings at t = 10, 9, 8.
     # 1 takes 0's newer sighting and drops its own before 2 asks it, so 2 hears nothing
     # newer and keeps its own. Had everyone read the state from the start of the step,
     # 2 would have taken 1's sighting of t = 9.
-    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.2, 0.0)], k=1)
+    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.2, 0.0)], k=1, engine=engine)
     model.totals[0] = 11
     model.swarm.seen_t[:] = (10, 9, 8)
     model.swarm.seen_p[:] = ((1.0, 1.0), (2.0, 2.0), (3.0, 3.0))
@@ -166,14 +172,18 @@ def test_update_is_sequential_in_index_order():
     assert np.array_equal(model.swarm.attraction[2], (3.0, 3.0))
 
 
-def test_same_seed_same_trajectory_other_seed_another():
+def test_same_seed_same_trajectory_other_seed_another(engine):
     p = Params(N=15, L=10.0, k=4)
-    a = trajectory(p, 200, seed=11)
-    b = trajectory(p, 200, seed=11)
-    c = trajectory(p, 200, seed=12)
+    a = trajectory(p, 200, seed=11, engine=engine)
+    b = trajectory(p, 200, seed=11, engine=engine)
+    c = trajectory(p, 200, seed=12, engine=engine)
     assert np.array_equal(a["tracker_positions"], b["tracker_positions"])
     assert np.array_equal(a["target_positions"], b["target_positions"])
     assert not np.allclose(a["tracker_positions"], c["tracker_positions"])
+
+
+# The three runs below check the model against the phases it must show; they are long, so
+# they run on the fast engine only (tests/test_engines.py shows the engines equal).
 
 
 def test_dense_swarm_tracks_almost_always():
@@ -184,25 +194,27 @@ def test_sparse_swarm_almost_never_tracks():
     assert simulate(Params(N=50, L=400.0, k=10), steps=20000, seed=1)["xi"] < 0.02
 
 
-def test_theta_is_one_while_no_one_has_seen_the_target():
+def test_theta_is_one_while_no_one_has_seen_the_target(engine):
     p = Params(N=50, L=200.0, k=10)
-    tr = trajectory(p, 3000, seed=2)
-    model = SwarmModel.from_params(p, seed=2, engine="fast")
+    tr = trajectory(p, 1000, seed=2, engine=engine)
+    model = SwarmModel.from_params(p, seed=2, engine=engine)
     first_sighting = None
-    for t in range(3000):
+    for t in range(1000):
         model.advance(1)
         if (model.swarm.seen_t >= 0).any():
             first_sighting = t
             break
-    limit = 3000 if first_sighting is None else first_sighting
+    assert first_sighting is not None and first_sighting > 50  # a long search, then a find
+    limit = first_sighting
     assert not tr["modes"][: limit + 1].any()
-    model = SwarmModel.from_params(p, seed=2, engine="fast", steps=limit)
+    assert tr["modes"][limit + 1 :].any()
+    model = SwarmModel.from_params(p, seed=2, engine=engine, steps=limit)
     model.advance(limit)
     assert model.theta == 1.0
 
 
-def test_datacollector_logs_the_named_columns_every_step():
-    model = SwarmModel(N=10, L=6.0, k=3, steps=25, seed=1, engine="fast")
+def test_datacollector_logs_the_named_columns_every_step(engine):
+    model = SwarmModel(N=10, L=6.0, k=3, steps=25, seed=1, engine=engine)
     while model.running:
         model.step()
     frame = model.datacollector.get_model_vars_dataframe()
@@ -212,29 +224,32 @@ def test_datacollector_logs_the_named_columns_every_step():
     assert set(frame["covered"].dropna()) <= {0.0, 1.0}
     assert frame["xi"].iloc[-1] == pytest.approx(frame["covered"].iloc[1:].mean())
     assert frame["theta"].iloc[-1] == pytest.approx(frame["explore_fraction"].iloc[1:].mean())
-    assert set(model.summary()) == {"xi", "theta", "rho", "rho_local", "delta_rho", "steps"}
+    assert list(model.summary()) == ["xi", "theta", "rho", "rho_local", "delta_rho", "steps"]
 
 
-def test_collect_every_advances_that_many_steps_per_call():
-    model = SwarmModel(N=10, L=6.0, k=3, steps=250, collect_every=100, seed=1, engine="fast")
+def test_collect_every_advances_that_many_steps_per_call(engine):
+    model = SwarmModel(N=10, L=6.0, k=3, steps=250, collect_every=100, seed=1, engine=engine)
     calls = 0
     while model.running:
         model.step()
         calls += 1
     assert (calls, model.steps) == (3, 250)
-    reference = SwarmModel(N=10, L=6.0, k=3, steps=250, seed=1, engine="fast")
+    reference = SwarmModel(N=10, L=6.0, k=3, steps=250, seed=1, engine=engine)
     while reference.running:
         reference.step()
     assert model.summary() == reference.summary()
 
 
-def test_agents_are_mesa_agents_on_the_continuous_space():
-    model = SwarmModel(N=12, L=6.0, k=3, seed=4)
-    model.step()
+def test_agents_are_mesa_agents_on_the_continuous_space(engine):
+    model = SwarmModel(N=12, L=6.0, k=3, seed=4, engine=engine)
+    for _ in range(30):
+        model.step()
     assert len(model.trackers) == 12
     tracker = list(model.trackers)[3]
     assert np.array_equal(tracker.position, model.swarm.x[3])
-    assert tracker.mode in ("explore", "track")
+    modes = [t.mode for t in model.trackers]
+    assert modes == ["track" if m else "explore" for m in model.swarm.tracking]
+    assert set(modes) == {"explore", "track"}  # this dense swarm has both after 30 steps
     assert np.array_equal(model.target.position, model.target_state.position)
     assert model.space.agent_positions.shape == (13, 2)
 

@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 from swarm_abm import Params, figures, paper, simulate, sweep
+from swarm_abm.metrics import SUMMARY
 
 SCRIPT = Path(__file__).resolve().parents[1] / "batch" / "phase_sweep.py"
 # A grid whose runs take long enough under the Mesa engine to be killed in the middle.
@@ -217,6 +218,7 @@ def test_figure_runs_rejects_unknown_names():
 # -- the command line ---------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_grid_writes_one_row_per_run_and_a_rerun_runs_nothing(tmp_path):
     table = grid_table(tmp_path, *SMALL_GRID)
     assert len(table) == 2 * 2 * 2 * 2
@@ -241,7 +243,7 @@ def test_engines_give_the_same_rows():
         for f, m in zip(fast_rows, mesa_rows, strict=True):
             assert f.keys() == m.keys() and f["engine"] == "fast" and m["engine"] == "mesa"
             assert f["seed"] == m["seed"] and f["key"] != m["key"]
-            assert [f[c] for c in sweep.RESULT_COLUMNS] == [m[c] for c in sweep.RESULT_COLUMNS]
+            assert [f[c] for c in SUMMARY] == [m[c] for c in SUMMARY]
 
 
 @pytest.mark.slow
@@ -267,6 +269,7 @@ def test_a_sweep_killed_and_restarted_ends_with_the_rows_of_an_uninterrupted_one
     pd.testing.assert_frame_equal(pd.read_csv(out), whole)
 
 
+@pytest.mark.slow
 def test_quick_figures_write_png_svg_csv_and_a_report(tmp_path):
     out = tmp_path / "figs"
     reference = tmp_path / "published.csv"
@@ -306,6 +309,7 @@ def stored(tmp_path_factory):
     return folder, table
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("args", "message"),
     [
@@ -336,6 +340,7 @@ def test_bad_input_is_one_line_exit_2_and_leaves_the_store_alone(stored, args, m
     pd.testing.assert_frame_equal(pd.read_csv(folder / "runs.csv"), table)
 
 
+@pytest.mark.slow
 def test_an_output_folder_that_cannot_be_written_is_one_line_exit_2(tmp_path):
     blocker = tmp_path / "a-file"
     blocker.write_text("not a folder")
@@ -430,6 +435,7 @@ def test_the_published_curves_ship_with_the_package_and_load_by_name():
     assert curves.loc[(50, 10, "xi")] == 125  # one value per width of the density sweep
 
 
+@pytest.mark.slow
 def test_draw_only_runs_nothing_and_says_how_much_of_the_sweep_it_drew(tmp_path):
     out = tmp_path / "figs"
     quick = ["--figure", "fig9", "--quick", "--steps", "200", "--out", str(out), "--no-progress"]
