@@ -102,6 +102,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
         parser.add_argument("--strategy", choices=STRATEGIES, nargs="+")
         parser.add_argument("--memory", type=integers, nargs="+")
         parser.add_argument("--n_local", type=integers, nargs="+")
+        parser.add_argument(
+            "--failure_step", type=integers, nargs="+", help="steps before trackers fail"
+        )
+        parser.add_argument(
+            "--failure_fraction", type=numbers, nargs="+", help="the fraction that fails (0.5)"
+        )
         parser.add_argument("--out", type=Path, default=Path("runs.csv"), help="(runs.csv)")
         parser.add_argument("--store", type=Path, help="default: OUT with suffix .sqlite")
         args = parser.parse_args(argv[1:])
@@ -154,7 +160,8 @@ def plan(args: argparse.Namespace) -> list[sweep.Run]:
             base,
         )
     grid = {}
-    for name in ("N", "k", "L", "rho", "strategy", "memory", "n_local"):
+    names = ("N", "k", "L", "rho", "strategy", "memory", "n_local")
+    for name in (*names, "failure_step", "failure_fraction"):
         values = getattr(args, name)
         if values:
             # Ranges and single values mix (--k 1..5 3): keep each value once, in order.
@@ -208,7 +215,9 @@ def main(argv: list[str]) -> int:
 
     names = args.figure or list(paper.FIGURES)
     results = {
-        name: figures.draw(name, table, args.out, reference, args.quick, Params.preset(args.preset))
+        name: figures.draw(
+            name, table, args.out, reference, args.quick, Params.preset(args.preset), args.steps
+        )
         for name in dict.fromkeys(names)
     }
     scale = paper.QUICK if args.quick else paper.FULL

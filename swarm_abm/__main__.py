@@ -15,7 +15,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m swarm_abm", description=__doc__)
     defaults = Params()
     for field in dataclasses.fields(Params):
-        kind = {"int": int, "float": float, "str": str}[field.type]
+        kind = {"int": int, "int | None": int, "float": float, "str": str}[field.type]
         parser.add_argument(
             f"--{field.name}",
             type=kind,
@@ -38,7 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     result = simulate(params, steps, seed, engine)
     print(f"N={params.N} L={params.L:g} k={params.k} rho={params.rho:.4g} seed={seed} ({engine})")
     for name, value in result.items():
-        print(f"  {name:10s} {value:.6g}" if name != "steps" else f"  {name:10s} {value}")
+        print(f"  {name:12s} {value:.6g}" if name != "steps" else f"  {name:12s} {value}")
     return 0
 
 

@@ -56,7 +56,8 @@ def runs_of(table: pd.DataFrame, base: Params) -> pd.DataFrame:
     keep = pd.Series(True, index=table.index)
     for name in FIELDS:
         if name not in _CURVE_FIELDS:
-            keep &= table[name] == getattr(base, name)
+            value = getattr(base, name)
+            keep &= table[name].isna() if value is None else table[name] == value
     return table[keep]
 
 

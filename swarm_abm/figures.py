@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +25,7 @@ import pandas as pd
 
 from . import claims, phases
 from .claims import Claim
-from .metrics import RUN_METRICS
+from .metrics import FAILURE_METRICS, RUN_METRICS
 from .paper import FIGURES, Panel
 from .params import Params
 from .sweep import FIELDS
@@ -41,6 +41,8 @@ LABELS = {
     "rho_local": r"local density $\rho_L$",
     "k": "connectivity $k$",
     "k_over_N": "$k/N$",
+    "rho_after": r"density after the failure $\rho'$",
+    "xi_after": r"tracking performance after the failure $\Xi'$",
 }
 REFERENCE_COLUMNS = ("N", "k", "strategy", "rho", "metric", "value")
 
@@ -77,19 +79,28 @@ def _reference_setup(p: Params) -> bool:
 
 
 def panel_points(
-    name: str, index: int, panel: Panel, table: pd.DataFrame, quick: bool, base: Params | None
+    name: str,
+    index: int,
+    panel: Panel,
+    table: pd.DataFrame,
+    quick: bool,
+    base: Params | None,
+    steps: int | None = None,
 ) -> pd.DataFrame:
     """The points a panel plots: one row per point of each curve that has runs."""
-    by_point = {key: rows for key, rows in table.groupby(list(FIELDS), sort=False)}
+    groups = table.groupby(list(FIELDS), sort=False, dropna=False)
+    by_point = {_point(key): rows for key, rows in groups}
     rows = []
-    for label, points in panel.curve_points(quick, base):
+    metrics = [*RUN_METRICS, *(FAILURE_METRICS if panel.fail_at is not None else ())]
+    for label, points in panel.curve_points(quick, base, steps):
         curve = ", ".join(f"{k}={v}" for k, v in label.items())
         for p in points:
-            runs = by_point.get(tuple(dataclasses.asdict(p).values()))
+            runs = by_point.get(_point(dataclasses.asdict(p).values()))
             if runs is None:
                 continue
-            means = runs[list(RUN_METRICS)].mean()
-            x = {"rho": p.rho, "k": p.k, "k_over_N": p.k / p.N}.get(panel.x)
+            means = runs[metrics].mean()
+            rho_after = (p.N - p.n_failed) / p.L**2
+            x = {"rho": p.rho, "k": p.k, "k_over_N": p.k / p.N, "rho_after": rho_after}.get(panel.x)
             rows.append(
                 {
                     "figure": name,
@@ -98,7 +109,7 @@ def panel_points(
                     **{f: getattr(p, f) for f in ("N", "k", "L", "strategy", "n_local", "memory")},
                     "rho": p.rho,
                     "reference_setup": _reference_setup(p),
-                    **{m: means[m] for m in RUN_METRICS},
+                    **{m: means[m] for m in metrics},
                     "x_name": panel.x,
                     "x": means["theta"] if x is None else x,
                     "y_name": panel.y,
@@ -108,6 +119,11 @@ def panel_points(
                 }
             )
     return pd.DataFrame(rows)
+
+
+def _point(values: Iterable[Any]) -> tuple:
+    """A point's parameter values as a dict key: a missing value (no failure) as None."""
+    return tuple(None if isinstance(v, float) and math.isnan(v) else v for v in values)
 
 
 def _reference_curve(
@@ -149,6 +165,7 @@ def draw(
     reference: pd.DataFrame | None = None,
     quick: bool = False,
     base: Params | None = None,
+    steps: int | None = None,
 ) -> dict[str, Any]:
     """Draw figure ``name`` from a sweep's table; write ``out/NAME.png``, ``.svg``, ``.csv``.
 
@@ -159,6 +176,7 @@ def draw(
         reference: published curves (see :func:`load_reference`), drawn dashed beside ours.
         quick: the figure's reduced grid (as the sweep was run).
         base: the parameters the figure does not set (default: the reference preset).
+        steps: T of the sweep (default: the scale's), which places a failure.
 
     Returns:
         ``points`` (the CSV's table), ``analysis`` (Markdown lines for the report) and
@@ -171,7 +189,7 @@ def draw(
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.8), squeeze=False)
     all_points, analysis, comparisons = [], [], []
     for index, (panel, ax) in enumerate(zip(figure.panels, axes[0], strict=True)):
-        points = panel_points(name, index, panel, table, quick, base)
+        points = panel_points(name, index, panel, table, quick, base, steps)
         all_points.append(points)
         tag = f"({'abc'[index]}) {LABELS[panel.y].split('$')[0].strip()} vs {panel.x}"
         if points.empty:
@@ -179,7 +197,7 @@ def draw(
             continue
         curves = list(dict.fromkeys(points["curve"]))
         colours = list(plt.cm.viridis(np.linspace(0.0, 0.85, len(curves))))
-        if "envelope" in panel.marks:  # the strategy under test stands out from the fixed k
+        if {"envelope", "failure"} & set(panel.marks):  # the strategy under test stands out
             colours = [
                 "tab:red" if name.startswith("strategy=adaptive_k") else colour
                 for colour, name in zip(colours, curves, strict=True)
@@ -220,7 +238,7 @@ def draw(
                     )
                     labelled_reference = True
         analysis += _marks(ax, panel, points, table, tag)
-        if panel.x == "rho":
+        if panel.x in ("rho", "rho_after"):
             ax.set_xscale("log")
         if panel.y == "rho_local":
             ax.set_yscale("log")
@@ -295,6 +313,58 @@ def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str
         ax.plot(rho, rho, "k--", lw=0.8, label=r"$\rho$")
     if "envelope" in panel.marks:
         lines += _envelope(ax, points, tag)
+    if "failure" in panel.marks:
+        lines += _failure(ax, points, tag)
+    return lines
+
+
+def _failure(ax, points: pd.DataFrame, tag: str) -> list[str]:
+    """Draw the fixed k best before and after a failure; Markdown lines on adaptive_k's recovery.
+
+    At each density, the k best before is the fixed k with the highest Xi over the steps
+    before the failure (what a swarm tuned for its old density would keep); the best after,
+    the highest Xi over the steps after it (what a swarm told the new density would pick).
+    """
+    fixed = points[points["strategy"] != "adaptive_k"]
+    adaptive = points[points["strategy"] == "adaptive_k"].groupby("x")["y"].mean()
+    before = fixed.loc[fixed.groupby("x")["xi_before"].idxmax()].set_index("x")
+    after = fixed.loc[fixed.groupby("x")["y"].idxmax()].set_index("x")
+    ax.plot(before.index, before["y"], "k--", lw=1.2, label="k best before the failure")
+    ax.plot(after.index, after["y"], "k:", lw=1.6, label="k best after it")
+    inside = after.index[(after["y"] >= phases.XI_LOW) & (after["y"] < phases.XI_HIGH)]
+    inside = inside.intersection(adaptive.index)
+    n = points["N"].iloc[0]
+    if inside.empty:
+        return [f"Failure, {tag}, N = {n}: no transition-phase densities after the failure.", ""]
+    gap_after = after.loc[inside, "y"] - adaptive[inside]
+    gap_before = before.loc[inside, "y"] - adaptive[inside]
+    recovers = bool(gap_after.mean() <= 0.02)
+    lines = [
+        f"Failure, {tag}: N = {n} loses half its trackers at T / 2; Xi over the second half, at "
+        f"the {len(inside)} densities after the failure where the best fixed k is in its "
+        f"transition phase (Xi {phases.XI_LOW}..{phases.XI_HIGH}), rho' = "
+        f"{inside.min():.4g}..{inside.max():.4g}.",
+        "",
+        "| rho' after | k best before | its Xi' | k best after | its Xi' | adaptive_k Xi' |",
+        "|---|---|---|---|---|---|",
+    ]
+    for x in inside:
+        lines.append(
+            f"| {x:.4g} | {int(before.loc[x, 'k'])} | {before.loc[x, 'y']:.3f} | "
+            f"{int(after.loc[x, 'k'])} | {after.loc[x, 'y']:.3f} | {adaptive[x]:.3f} |"
+        )
+    lines += [
+        "",
+        f"- mean Xi' over these densities: adaptive_k {adaptive[inside].mean():.3f}, the k best "
+        f"before {before.loc[inside, 'y'].mean():.3f}, the k best after "
+        f"{after.loc[inside, 'y'].mean():.3f}",
+        f"- adaptive_k's shortfall from the k best after: mean {gap_after.mean():+.3f}, worst "
+        f"{gap_after.max():+.3f} (at rho' = {gap_after.idxmax():.4g}); from the k best before: "
+        f"mean {gap_before.mean():+.3f} (> 0: adaptive_k is lower)",
+        f"- adaptive_k recovers the best fixed k's performance at the new density without being "
+        f"told it (mean shortfall at most 0.02): {'yes' if recovers else 'no'}",
+        "",
+    ]
     return lines
 
 

@@ -27,6 +27,10 @@ STEP_METRICS = ("covered", "explore_fraction", "local_density")
 """The most recent step's cov(t), fraction exploring and mean local density."""
 REPORTERS = (*STEP_METRICS, *RUN_METRICS)
 """The DataCollector's columns: the last step's values, then the running metrics."""
+FAILURE_METRICS = ("xi_before", "theta_before", "xi_after", "theta_after", "rho_after")
+"""Of a run with a failure (``Params.failure_step``): Xi and Theta over the steps before it
+and over the steps after it, and the density of the trackers that remain. They follow the
+summary's keys, and the DataCollector's columns, of such a run."""
 
 
 @njit(cache=True, inline="always")
@@ -111,3 +115,21 @@ def summary(totals: np.ndarray, rho: float) -> dict[str, float]:
     """The summary of a run: xi, theta, rho, rho_local, delta_rho and steps."""
     values = {**running(totals, rho), "rho": rho, "steps": totals[STEPS]}
     return {name: (int if name == "steps" else float)(values[name]) for name in SUMMARY}
+
+
+def around_failure(
+    totals: np.ndarray, at_failure: np.ndarray, rho: float, rho_after: float
+) -> dict[str, float]:
+    """Xi and Theta before and after a failure, from the running sums now and at the failure.
+
+    Args:
+        totals: the running sums now.
+        at_failure: the running sums when the trackers failed (``totals`` itself while the
+            failure is still to come: then the ``_after`` metrics are NaN).
+        rho: the swarm's density before the failure.
+        rho_after: the density of the trackers that remain after it.
+    """
+    before = running(at_failure, rho)
+    after = running(totals - at_failure, rho_after)
+    values = (before["xi"], before["theta"], after["xi"], after["theta"], rho_after)
+    return {name: float(v) for name, v in zip(FAILURE_METRICS, values, strict=True)}

@@ -13,11 +13,13 @@ from . import kernel
 from .agents import Target, Tracker
 from .algorithms import KernelParams, Swarm, TargetState
 from .metrics import (
+    FAILURE_METRICS,
     LAST_COVERED,
     LAST_EXPLORE_FRACTION,
     LAST_LOCAL_DENSITY,
     REPORTERS,
     STEPS,
+    around_failure,
     coverage,
     explore_fraction,
     record_step,
@@ -46,6 +48,13 @@ def initial_state(p: Params, rng: np.random.Generator) -> dict[str, np.ndarray]:
     return {"trackers": trackers, "target": target, "heading": heading, "waypoint": waypoint}
 
 
+def _lists(p: Params) -> Lists:
+    """Neighbour lists long enough for every k a tracker of ``p`` may use."""
+    # Under adaptive_k a tracker may come to listen to all the others.
+    k_most = p.N - 1 if p.strategy == "adaptive_k" else p.k
+    return Lists.new(p.N, max(k_most, p.n_local_used), p.L)
+
+
 class SwarmModel(mesa.Model):
     """Search and track: a swarm of slow trackers against one fast target.
 
@@ -58,7 +67,7 @@ class SwarmModel(mesa.Model):
         N: trackers (default 50). L: arena width (30). k: connectivity (10).
         v_max, v_target, r_detect, memory, w, c, R_min, R_max, dR_explore, dR_track, d,
             n_local, waypoint_reach, waypoint_timeout, wall_margin, strategy, theta_target,
-            k_gain, k_window: see
+            k_gain, k_window, failure_step, failure_fraction: see
             :class:`~swarm_abm.params.Params`, whose defaults (the reference preset)
             these are.
         steps: stop (``running = False``) after this many steps; None runs on.
@@ -96,6 +105,8 @@ class SwarmModel(mesa.Model):
         theta_target: float = _D.theta_target,
         k_gain: float = _D.k_gain,
         k_window: int = _D.k_window,
+        failure_step: int | None = _D.failure_step,
+        failure_fraction: float = _D.failure_fraction,
         steps: int | None = None,
         engine: str = "mesa",
         collect_every: int = 1,
@@ -124,6 +135,8 @@ class SwarmModel(mesa.Model):
             theta_target=theta_target,
             k_gain=k_gain,
             k_window=k_window,
+            failure_step=failure_step,
+            failure_fraction=failure_fraction,
         )
         self.engine = check_engine(engine)
         check_count("steps", steps, allow_none=True, minimum=0)
@@ -166,11 +179,14 @@ class SwarmModel(mesa.Model):
         )
         self.totals = np.zeros(5)
         self.last = np.full(3, np.nan)
-        # Under adaptive_k a tracker may come to listen to all the others.
-        k_most = N - 1 if params.strategy == "adaptive_k" else params.k
-        self.lists = Lists.new(N, max(k_most, params.n_local_used), params.L)
+        self.lists = _lists(params)
+        self.original_index = np.arange(N)
+        """Each row's tracker as numbered at the start (rows close up when trackers leave)."""
+        self.at_failure: np.ndarray | None = None
+        """The running sums when the trackers failed (None before ``failure_step``)."""
 
-        self.datacollector = mesa.DataCollector(model_reporters={r: r for r in REPORTERS})
+        reporters = REPORTERS if failure_step is None else (*REPORTERS, *FAILURE_METRICS)
+        self.datacollector = mesa.DataCollector(model_reporters={r: r for r in reporters})
         self.running = steps is None or steps > 0
         self.datacollector.collect(self)
 
@@ -192,7 +208,17 @@ class SwarmModel(mesa.Model):
             self.running = False
 
     def advance(self, n: int = 1) -> None:
-        """Advance n model steps without collecting data."""
+        """Advance n model steps without collecting data (the failure, if due, on the way)."""
+        end = self.t + n
+        due = self.params.failure_step
+        if due is not None and self.at_failure is None and self.t <= due <= end:
+            self._run(due - self.t)
+            self.at_failure = self.totals.copy()
+            self.remove_trackers(self.params.n_failed)
+        self._run(end - self.t)
+        self.steps = self.t
+
+    def _run(self, n: int) -> None:
         if self.engine == "fast":
             kernel.run(
                 self.swarm,
@@ -207,7 +233,51 @@ class SwarmModel(mesa.Model):
         else:
             for _ in range(n):
                 self._mesa_step()
-        self.steps = self.t
+
+    def remove_trackers(self, count: int) -> None:
+        """``count`` trackers, drawn with the model's RNG, stop and leave the model.
+
+        The draw is ``rng.choice(N, count, replace=False)`` over the rows now in the model
+        (one draw from the model's one generator, between two steps, on either engine). The
+        others keep their state and their order, in rows closed up as Mesa's space closes
+        up its position array; the Mesa agents of the lost ones are removed. A k above the
+        N - 1 that remain is lowered to N - 1 (no tracker can hear more trackers than there
+        are). ``failure_step`` calls this; the dashboard's button does too.
+
+        Raises:
+            ValueError: unless ``count`` leaves at least 2 trackers.
+        """
+        n = self.swarm.x.shape[0]
+        check_count("count", count, minimum=0)
+        if n - count < 2:
+            raise ValueError(f"count: got {count}, which leaves {n - count}; 2 must remain")
+        lost = np.sort(self.rng.choice(n, size=count, replace=False))
+        keep = np.setdiff1d(np.arange(n), lost)
+        old, target = self.swarm, self.target_state
+        trackers = list(self.trackers)
+        for i in lost:
+            trackers[i].remove()
+        for row, i in enumerate(keep):
+            trackers[i].index = row
+        m = len(keep)
+        positions = self.space.agent_positions  # closed up: the survivors, then the target
+        self.swarm = Swarm(
+            x=positions[:m],
+            v=old.v[keep],
+            tracking=old.tracking[keep],
+            R=old.R[keep],
+            seen_t=old.seen_t[keep],
+            seen_p=old.seen_p[keep],
+            attraction=old.attraction[keep],
+            density=old.density[keep],
+            k=np.minimum(old.k[keep], m - 1),
+            k_level=np.minimum(old.k_level[keep], m - 1.0),
+        )
+        self.target_state = target._replace(position=positions[m])
+        now = self.params.replace(N=m, k=min(self.params.k, m - 1), failure_step=None)
+        self.kernel_params = KernelParams.of(now)
+        self.lists = _lists(now)
+        self.original_index = self.original_index[keep]
 
     def _mesa_step(self) -> None:
         """One step (the paper's Algorithm 3), agent by agent."""
@@ -270,6 +340,43 @@ class SwarmModel(mesa.Model):
         """Running density difference rho_L - rho."""
         return running(self.totals, self.rho)["delta_rho"]
 
+    def _around_failure(self) -> dict[str, float]:
+        at_failure = self.totals if self.at_failure is None else self.at_failure
+        rho_after = (self.params.N - self.params.n_failed) / self.params.L**2
+        return around_failure(self.totals, at_failure, self.rho, rho_after)
+
+    @property
+    def xi_before(self) -> float:
+        """Xi over the steps before the failure (so far, while it is to come)."""
+        return self._around_failure()["xi_before"]
+
+    @property
+    def theta_before(self) -> float:
+        """Theta over the steps before the failure (so far, while it is to come)."""
+        return self._around_failure()["theta_before"]
+
+    @property
+    def xi_after(self) -> float:
+        """Xi over the steps since the failure (NaN before it)."""
+        return self._around_failure()["xi_after"]
+
+    @property
+    def theta_after(self) -> float:
+        """Theta over the steps since the failure (NaN before it)."""
+        return self._around_failure()["theta_after"]
+
+    @property
+    def rho_after(self) -> float:
+        """The density of the trackers that remain after the failure."""
+        return self._around_failure()["rho_after"]
+
     def summary(self) -> dict[str, float]:
-        """xi, theta, rho, rho_local, delta_rho and steps of the run so far."""
-        return summary(self.totals, self.rho)
+        """xi, theta, rho, rho_local, delta_rho and steps of the run so far.
+
+        With a failure (``failure_step``), also xi_before, theta_before, xi_after,
+        theta_after and rho_after (:data:`swarm_abm.metrics.FAILURE_METRICS`).
+        """
+        result = summary(self.totals, self.rho)
+        if self.params.failure_step is not None:
+            result |= self._around_failure()
+        return result

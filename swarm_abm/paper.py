@@ -49,7 +49,11 @@ class Panel:
         marks: any of ``phases`` (the three density phases shaded), ``crossover`` (the
             densities where the best k changes, shaded), ``optimum`` (k* or Theta* marked),
             ``diagonal`` (the line y = rho), ``envelope`` (the best fixed-k curve at each
-            density, and how the ``adaptive_k`` curve compares with it).
+            density, and how the ``adaptive_k`` curve compares with it), ``failure``
+            (the fixed k best before a failure and the one best after it, against
+            ``adaptive_k``).
+        fail_at: if set, ``failure_fraction`` of the trackers fail after this fraction of
+            T (``failure_step = fail_at * T``, rounded down).
     """
 
     x: str
@@ -58,18 +62,26 @@ class Panel:
     curves: Mapping[str, Sequence[Any]] | tuple[Mapping[str, Sequence[Any]], ...]
     along: Mapping[str, Sequence[Any]] = dataclasses.field(default_factory=lambda: DENSITY_SWEEP)
     marks: tuple[str, ...] = ()
+    fail_at: float | None = None
 
     def curve_points(
-        self, quick: bool = False, base: Params | None = None
+        self, quick: bool = False, base: Params | None = None, steps: int | None = None
     ) -> list[tuple[dict[str, Any], list[Params]]]:
-        """Each curve's parameters (its label) and the points along it (see :func:`expand`)."""
+        """Each curve's parameters (its label) and the points along it (see :func:`expand`).
+
+        ``steps`` is T (default: the scale's), which places a failure (``fail_at``).
+        """
         along = {name: thin(values, quick) for name, values in self.along.items()}
+        fixed = dict(self.fixed)
+        if self.fail_at is not None:
+            steps = steps or (QUICK if quick else FULL)["steps"]
+            fixed["failure_step"] = int(self.fail_at * steps)
         out = []
         sets = self.curves if isinstance(self.curves, tuple) else (self.curves,)
         for curves in sets:
             for combo in itertools.product(*curves.values()):
                 label = dict(zip(curves, combo, strict=True))
-                points = expand({**self.fixed, **label, **along}, base)
+                points = expand({**fixed, **label, **along}, base)
                 if points:
                     out.append((label, points))
         return out
@@ -106,6 +118,9 @@ def thin(values: Sequence[Any], quick: bool) -> list[Any]:
 
 FIXED_K = (5, 10, 15, 20, 25, 30, 35, 40)
 """The fixed connectivities adaptive_k is compared with (those above N - 1 are left out)."""
+FAILURE_WIDTHS = tuple(w for w in PAPER_WIDTHS if 7 <= w <= 80)[::4]
+"""The widths of the failure figure: every fourth of the paper's where the 25 trackers that
+remain of 50 are in or near their transition (rho after the failure about 0.004 .. 0.5)."""
 _K1 = range(1, 50)  # k = 1..N-1: expand drops k > N - 1 for the smaller swarms
 _NS = (20, 30, 40, 50)
 
@@ -181,13 +196,28 @@ FIGURES: dict[str, Figure] = {
             for n in (50, 30, 20)
         ),
     ),
+    "failure": Figure(
+        "N = 50 loses half its trackers at T / 2: Xi after the failure",
+        (
+            Panel(
+                "rho_after",
+                "xi_after",
+                {"N": 50, "failure_fraction": 0.5},
+                ({"k": FIXED_K}, {"strategy": ("adaptive_k",), "k": (10,)}),
+                {"L": FAILURE_WIDTHS},
+                ("failure",),
+                fail_at=0.5,
+            ),
+        ),
+    ),
     "published": Figure(
         "The curves the authors published (N = 50, k = 5, 10, 15, 20), reproduced",
         tuple(_density(y, {"N": 50}, {"k": (5, 10, 15, 20)}, ("phases",)) for y in ("xi", "theta")),
     ),
 }
-"""Every figure of the paper, and ``published``: the curves the authors published
-(``--reference published``, swarm_abm/data/published_n50.csv), whose runs the paper's figures share;
+"""Every figure of the paper; ``adaptive_k`` and ``failure`` (beyond the paper); and
+``published``: the curves the authors published (``--reference published``,
+swarm_abm/data/published_n50.csv), whose runs the paper's figures share;
 ``python batch/phase_sweep.py`` draws them all."""
 
 
@@ -220,6 +250,6 @@ def figure_runs(
         if name not in FIGURES:
             raise ValueError(f"figure: got {name!r}, expected one of {', '.join(FIGURES)}")
         for panel in FIGURES[name].panels:
-            for _, curve in panel.curve_points(quick, base):
+            for _, curve in panel.curve_points(quick, base, steps):
                 points.extend(curve)
     return make_runs(points, seeds or scale["seeds"], steps or scale["steps"], engine, base_seed)

@@ -25,6 +25,8 @@ ENGINES = ("mesa", "fast")
 PRESETS = ("reference", "paper")
 ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window")
 """The fields only ``adaptive_k`` uses."""
+FAILURE_FIELDS = ("failure_step", "failure_fraction")
+"""The fields of a failure: they name a run only when it has one."""
 
 
 @dataclass(frozen=True)
@@ -64,6 +66,11 @@ class Params:
             10 widths): of theta_target 0.5..0.65, k_gain 25..200 and k_window
             1,000..10,000, 0.55, 50 and 3,000 gave about the highest mean Xi (README,
             Beyond the paper).
+        failure_step: after this many steps (before the next), ``failure_fraction`` of the
+            trackers fail: they stop and leave the model. None (the default): no failure.
+        failure_fraction: the fraction of the N trackers that fail, rounded half up to a
+            count (:attr:`n_failed`); at least 2 trackers must remain. Which ones is drawn
+            with the model's RNG (docs/model.md, "Failures").
 
     Raises:
         ValueError: naming the parameter, the value given and what is allowed.
@@ -91,6 +98,8 @@ class Params:
     theta_target: float = 0.55
     k_gain: float = 50.0
     k_window: int = 3_000
+    failure_step: int | None = None
+    failure_fraction: float = 0.5
 
     @classmethod
     def paper(cls, **changes: Any) -> Params:
@@ -109,14 +118,18 @@ class Params:
         return dataclasses.replace(self, **changes)
 
     def identity(self) -> dict[str, Any]:
-        """The fields that determine a run: all but those of a strategy not in use.
+        """The fields that determine a run: all but those of a strategy or event not in use.
 
         ``adaptive_k``'s theta_target, k_gain and k_window do not change a run of another strategy,
-        so they do not name it (and runs stored before they existed keep their names).
+        so they do not name it (and runs stored before they existed keep their names); nor do
+        the failure's fields name a run without one.
         """
         fields = dataclasses.asdict(self)
         if self.strategy != "adaptive_k":
             for name in ADAPTIVE_K_FIELDS:
+                del fields[name]
+        if self.failure_step is None:  # and runs stored before failures existed keep theirs
+            for name in FAILURE_FIELDS:
                 del fields[name]
         return fields
 
@@ -131,6 +144,13 @@ class Params:
         return 0 if self.strategy == "baseline" else self.memory
 
     @property
+    def n_failed(self) -> int:
+        """Trackers failing at ``failure_step``: failure_fraction * N, rounded half up (or 0)."""
+        if self.failure_step is None:
+            return 0
+        return math.floor(self.failure_fraction * self.N + 0.5)
+
+    @property
     def n_local_used(self) -> int:
         """Neighbours the local density is computed from: n_local, at most N - 1."""
         return min(self.n_local, self.N - 1)
@@ -138,7 +158,7 @@ class Params:
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
             value = getattr(self, field.name)
-            if field.type == "int":
+            if field.type == "int" or (field.type == "int | None" and value is not None):
                 _check_int(field.name, value)
             elif field.type == "float":
                 _check_real(field.name, value)
@@ -157,6 +177,14 @@ class Params:
             _check_range(name, getattr(self, name), 1, None, "an integer >= 1")
         _check_range("R_min", self.R_min, 0, None, "a number > 0", strict=True)
         _check_range("R_max", self.R_max, self.R_min, None, f"a number >= R_min = {self.R_min}")
+        if self.failure_step is not None:
+            _check_range("failure_step", self.failure_step, 0, None, "an integer >= 0 or None")
+        _check_range("failure_fraction", self.failure_fraction, 0, 1, "a number in 0..1")
+        if self.N - self.n_failed < 2:
+            raise ValueError(
+                f"failure_fraction: got {self.failure_fraction!r}, which leaves "
+                f"{self.N - self.n_failed} of N = {self.N} trackers; at least 2 must remain"
+            )
         margin = 2 * self.wall_margin
         _check_range(
             "L", self.L, margin, None, f"a number > 2 * wall_margin = {margin:g}", strict=True

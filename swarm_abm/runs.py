@@ -51,21 +51,24 @@ def trajectory(params: Params, steps: int, seed: int, engine: str = "fast") -> d
     Returns:
         ``tracker_positions`` (steps + 1, N, 2), ``target_positions`` (steps + 1, 2),
         ``modes`` (steps + 1, N; True where tracking), ``repulsion_radius`` (steps + 1, N),
-        all starting with the initial state, and ``summary`` (as :func:`simulate`).
+        all starting with the initial state, and ``summary`` (as :func:`simulate`). Trackers
+        are numbered as at the start; after a failure, a lost tracker's position and radius
+        are NaN and its mode False.
     """
     model = SwarmModel.from_params(params, seed=seed, engine=check_engine(engine), steps=steps)
     n = params.N
-    x = np.empty((steps + 1, n, 2))
+    x = np.full((steps + 1, n, 2), np.nan)
     target = np.empty((steps + 1, 2))
-    modes = np.empty((steps + 1, n), dtype=bool)
-    radius = np.empty((steps + 1, n))
+    modes = np.zeros((steps + 1, n), dtype=bool)
+    radius = np.full((steps + 1, n), np.nan)
     for t in range(steps + 1):
         if t:
             model.advance(1)
-        x[t] = model.swarm.x
+        rows = model.original_index
+        x[t, rows] = model.swarm.x
         target[t] = model.target_state.position
-        modes[t] = model.swarm.tracking
-        radius[t] = model.swarm.R
+        modes[t, rows] = model.swarm.tracking
+        radius[t, rows] = model.swarm.R
     return {
         "tracker_positions": x,
         "target_positions": target,

@@ -30,14 +30,14 @@ import mesa
 import pandas as pd
 from tqdm.auto import tqdm
 
-from .metrics import RUN_METRICS, SUMMARY
+from .metrics import FAILURE_METRICS, RUN_METRICS, SUMMARY
 from .model import SwarmModel
 from .params import ADAPTIVE_K_FIELDS, Params, check_engine
 from .runs import row, run_all
 
 FIELDS = tuple(f.name for f in dataclasses.fields(Params))
 _FLOAT_FIELDS = {f.name for f in dataclasses.fields(Params) if f.type == "float"}
-COLUMNS = (*FIELDS, "replicate", "seed", *SUMMARY, "engine")
+COLUMNS = (*FIELDS, "replicate", "seed", *SUMMARY, "engine", *FAILURE_METRICS)
 """Columns of a sweep's tidy table, one row per run."""
 
 
@@ -194,7 +194,8 @@ def run_chunk(chunk: Sequence[Run]) -> list[dict[str, Any]]:
     for result in results:
         run = by_seed[result["seed"]]
         # The last collected row holds the run's running metrics: its summary.
-        summary = {name: float(result[name]) for name in RUN_METRICS}
+        metrics = RUN_METRICS if params.failure_step is None else (*RUN_METRICS, *FAILURE_METRICS)
+        summary = {name: float(result[name]) for name in metrics}
         summary |= {"rho": params.rho, "steps": steps}
         rows.append(row(params, run.seed, summary, engine, replicate=run.replicate, key=run.key))
     return rows
@@ -243,7 +244,8 @@ class Store:
         rows = [json.loads(row) for (row,) in self.db.execute("SELECT row FROM runs")]
         frame = pd.DataFrame(rows, columns=[*COLUMNS, "key"])
         # A row stored before a field existed ran as that field's default makes it run.
-        frame = frame.fillna({name: getattr(Params(), name) for name in FIELDS})
+        defaults = {name: getattr(Params(), name) for name in FIELDS}
+        frame = frame.fillna({name: v for name, v in defaults.items() if v is not None})
         # adaptive_k's fields do not name a run of another strategy (Params.identity), so
         # such a row, stored while they had other defaults, shows today's: it then still
         # matches its point.

@@ -101,6 +101,6 @@ def test_command_line_values_change_the_preset_and_keep_the_rest(capsys):
             "reference preset, c given": Params(c=1.5, L=6.0),
         }.items()
     }
-    theta = {name: f"theta      {s['theta']:.6g}" for name, s in summaries.items()}
+    theta = {name: f"theta        {s['theta']:.6g}" for name, s in summaries.items()}
     assert len(set(theta.values())) == 3, "the three settings should give three runs"
     assert [name for name, line in theta.items() if line in printed] == ["paper preset, c given"]
