@@ -173,6 +173,18 @@ def plan(args: argparse.Namespace) -> list[sweep.Run]:
     )
 
 
+def densities_per_curve(names: list[str], args: argparse.Namespace) -> str:
+    """The densities along the density curves of these figures (as planned), e.g. "125 or 16"."""
+    counts = {
+        max(len(points) for _, points in curves)
+        for name in names
+        for panel in paper.FIGURES[name].panels
+        if panel.x in ("rho", "rho_after")
+        and (curves := panel.curve_points(args.quick, Params.preset(args.preset), args.steps))
+    }
+    return " or ".join(str(n) for n in sorted(counts, reverse=True)) or "-"
+
+
 def main(argv: list[str]) -> int:
     """Run the command; returns the exit status."""
     args = parse(argv)
@@ -225,7 +237,7 @@ def main(argv: list[str]) -> int:
         "command": "python batch/phase_sweep.py " + " ".join(argv),
         "T (steps)": args.steps or scale["steps"],
         "replicates per point": args.seeds or scale["seeds"],
-        "densities per curve": scale.get("widths", len(paper.PAPER_WIDTHS)),
+        "densities per curve": densities_per_curve(names, args),
         "engine": args.engine,
         "preset": args.preset,
         "base seed": args.base_seed,

@@ -345,6 +345,8 @@ def _failure(ax, points: pd.DataFrame, tag: str) -> list[str]:
         f"transition phase (Xi {phases.XI_LOW}..{phases.XI_HIGH}), rho' = "
         f"{inside.min():.4g}..{inside.max():.4g}.",
         "",
+        "A fixed k above the N' - 1 trackers that remain runs as N' - 1 after the failure.",
+        "",
         "| rho' after | k best before | its Xi' | k best after | its Xi' | adaptive_k Xi' |",
         "|---|---|---|---|---|---|",
     ]
