@@ -91,6 +91,7 @@ class KernelParams(NamedTuple):
     theta_target: float
     k_gain: float
     k_window: int
+    k_explorers_only: bool
 
     @classmethod
     def of(cls, p: Params) -> KernelParams:
@@ -119,6 +120,7 @@ class KernelParams(NamedTuple):
             theta_target=float(p.theta_target),
             k_gain=float(p.k_gain),
             k_window=p.k_window,
+            k_explorers_only=p.k_adapted_for == "explorers",
         )
 
 
@@ -355,15 +357,24 @@ def adapt_connectivity(i, neighbours, tracking, k, k_level, p):
     for those before it in the order, last step's for those after), is the local sign
     of where it is: f above ``theta_target`` says that too few around it know where the target
     is, so it should listen further; below, that too many are drawn to the target. So its k
-    relaxes, over about ``k_window`` steps, towards k_start + k_gain (f - theta_target):
+    level relaxes, over about ``k_window`` steps, towards k_start + k_gain (f - theta_target):
 
         k_level += (k_start + k_gain (f - theta_target) - k_level) / k_window
 
-    and k is k_level rounded, within 1..N-1 (a tracker cannot hear more trackers than there
-    are). The slow relaxation averages f over many sightings and losses of the target;
-    anchoring on k_start (the parameter k) bounds k where f stays high whatever k is (at
-    the low-density end, where a pure integrator would run k up to N - 1). No global
-    quantity is used: no N, L or swarm-wide Theta (N - 1 is only the bound of any k).
+    kept within 1..N-1 (a tracker cannot hear more trackers than there are). The slow
+    relaxation averages f over many sightings and losses of the target; anchoring on k_start
+    (the parameter k) bounds k where f stays high whatever k is (at the low-density end,
+    where a pure integrator would run k up to N - 1).
+
+    k is k_level rounded. Who listens further than k_start (``k_adapted_for``): under
+    ``"explorers"`` only a tracker that explores; one that tracks (its mode of this step; the
+    new k applies from the next) listens to at most k_start. An explorer's only way to the
+    target is a neighbour's sighting, so it is the one to listen far, while a tracker already
+    has a point of attraction. In the runs that chose this (README, Beyond the paper),
+    explorers alone listening far did better than every tracker doing so. Under ``"all"``
+    every tracker uses k_level (the first version of the rule).
+
+    No global quantity is used: no N, L or swarm-wide Theta (N - 1 is only the bound of any k).
     """
     exploring = 0 if tracking[i] else 1
     for a in range(neighbours.shape[0]):
@@ -374,6 +385,8 @@ def adapt_connectivity(i, neighbours, tracking, k, k_level, p):
     level = k_level[i] + (goal - k_level[i]) / p.k_window
     k_level[i] = min(max(level, 1.0), p.N - 1.0)
     k[i] = int(k_level[i] + 0.5)
+    if p.k_explorers_only and tracking[i] and k[i] > p.k_start:
+        k[i] = p.k_start
 
 
 @njit(cache=True, inline="always")

@@ -67,7 +67,7 @@ class SwarmModel(mesa.Model):
         N: trackers (default 50). L: arena width (30). k: connectivity (10).
         v_max, v_target, r_detect, memory, w, c, R_min, R_max, dR_explore, dR_track, d,
             n_local, waypoint_reach, waypoint_timeout, wall_margin, strategy, theta_target,
-            k_gain, k_window, failure_step, failure_fraction: see
+            k_gain, k_window, k_adapted_for, failure_step, failure_fraction: see
             :class:`~swarm_abm.params.Params`, whose defaults (the reference preset)
             these are.
         steps: stop (``running = False``) after this many steps; None runs on.
@@ -105,6 +105,7 @@ class SwarmModel(mesa.Model):
         theta_target: float = _D.theta_target,
         k_gain: float = _D.k_gain,
         k_window: int = _D.k_window,
+        k_adapted_for: str = _D.k_adapted_for,
         failure_step: int | None = _D.failure_step,
         failure_fraction: float = _D.failure_fraction,
         steps: int | None = None,
@@ -135,6 +136,7 @@ class SwarmModel(mesa.Model):
             theta_target=theta_target,
             k_gain=k_gain,
             k_window=k_window,
+            k_adapted_for=k_adapted_for,
             failure_step=failure_step,
             failure_fraction=failure_fraction,
         )

@@ -23,8 +23,13 @@ ENGINES = ("mesa", "fast")
 """``mesa``: the step run agent by agent in Python. ``fast``: the same step compiled by numba."""
 
 PRESETS = ("reference", "paper")
-ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window")
+ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window", "k_adapted_for")
 """The fields only ``adaptive_k`` uses."""
+K_ADAPTED_FOR = ("explorers", "all")
+"""Under ``adaptive_k``, who listens to its adapted k: trackers in ``explore`` mode (those in
+``track`` mode to at most the starting k), or every tracker (the first version of the rule)."""
+BEFORE_THEY_EXISTED = {"k_adapted_for": "all"}
+"""Fields whose value, in runs stored before the field existed, was not today's default."""
 FAILURE_FIELDS = ("failure_step", "failure_fraction")
 """The fields of a failure: they name a run only when it has one."""
 
@@ -61,11 +66,12 @@ class Params:
         k_gain: ``adaptive_k`` only: neighbours added per unit of exploring fraction above
             theta_target (and removed below it).
         k_window: ``adaptive_k`` only: steps over which k relaxes to its goal (the time
-            constant of the running average). The three were fitted on N = 50 only, in
-            its transition phase, by ``batch/fit_adaptive_k.py`` (T = 100,000, 2 seeds,
-            10 widths): of theta_target 0.5..0.65, k_gain 25..200 and k_window
-            1,000..10,000, 0.55, 50 and 3,000 gave about the highest mean Xi (README,
-            Beyond the paper).
+            constant of the running average).
+        k_adapted_for: ``adaptive_k`` only: ``"explorers"`` (a tracker listens to its
+            adapted k while it explores, and to at most the starting k while it tracks) or
+            ``"all"`` (always to its adapted k: the first version of the rule). The constants were
+            fitted on N = 50 only, in its transition phase, with ``batch/fit_adaptive_k.py``
+            (T = 100,000, 2 seeds, 10 widths; README, Beyond the paper).
         failure_step: after this many steps (before the next), ``failure_fraction`` of the
             trackers fail: they stop and leave the model. None (the default): no failure.
         failure_fraction: the fraction of the N trackers that fail, rounded half up to a
@@ -96,8 +102,9 @@ class Params:
     wall_margin: float = 0.5
     strategy: str = "adaptive"
     theta_target: float = 0.55
-    k_gain: float = 50.0
+    k_gain: float = 70.0
     k_window: int = 3_000
+    k_adapted_for: str = "explorers"
     failure_step: int | None = None
     failure_fraction: float = 0.5
 
@@ -122,7 +129,8 @@ class Params:
 
         ``adaptive_k``'s theta_target, k_gain and k_window do not change a run of another strategy,
         so they do not name it (and runs stored before they existed keep their names); nor do
-        the failure's fields name a run without one.
+        the failure's fields name a run without one, nor ``k_adapted_for = "all"`` (the
+        only rule before the field existed).
         """
         fields = dataclasses.asdict(self)
         if self.strategy != "adaptive_k":
@@ -131,6 +139,8 @@ class Params:
         if self.failure_step is None:  # and runs stored before failures existed keep theirs
             for name in FAILURE_FIELDS:
                 del fields[name]
+        if fields.get("k_adapted_for") == BEFORE_THEY_EXISTED["k_adapted_for"]:
+            del fields["k_adapted_for"]  # the rule of the runs stored before it had a name
         return fields
 
     @property
@@ -170,6 +180,11 @@ class Params:
         _check_range("k", self.k, 1, self.N - 1, f"an integer in 1..N-1 = 1..{self.N - 1}")
         for name in ("v_max", "v_target", "r_detect", "w", "c", "dR_explore", "dR_track"):
             _check_range(name, getattr(self, name), 0, None, "a number >= 0")
+        if self.k_adapted_for not in K_ADAPTED_FOR:
+            raise ValueError(
+                f"k_adapted_for: got {self.k_adapted_for!r}, expected one of "
+                f"{', '.join(K_ADAPTED_FOR)}"
+            )
         _check_range("theta_target", self.theta_target, 0, 1, "a number in 0..1")
         for name in ("memory", "waypoint_reach", "wall_margin", "k_gain"):
             _check_range(name, getattr(self, name), 0, None, "a number >= 0")

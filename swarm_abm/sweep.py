@@ -32,7 +32,7 @@ from tqdm.auto import tqdm
 
 from .metrics import FAILURE_METRICS, RUN_METRICS, SUMMARY
 from .model import SwarmModel
-from .params import ADAPTIVE_K_FIELDS, Params, check_engine
+from .params import ADAPTIVE_K_FIELDS, BEFORE_THEY_EXISTED, Params, check_engine
 from .runs import row, run_all
 
 FIELDS = tuple(f.name for f in dataclasses.fields(Params))
@@ -243,8 +243,9 @@ class Store:
         """The stored rows (of ``keys`` only, if given) as a tidy DataFrame, sorted by key."""
         rows = [json.loads(row) for (row,) in self.db.execute("SELECT row FROM runs")]
         frame = pd.DataFrame(rows, columns=[*COLUMNS, "key"])
-        # A row stored before a field existed ran as that field's default makes it run.
-        defaults = {name: getattr(Params(), name) for name in FIELDS}
+        # A row stored before a field existed ran as that field's default makes it run (or,
+        # where the default has changed since, as BEFORE_THEY_EXISTED says).
+        defaults = {name: getattr(Params(), name) for name in FIELDS} | BEFORE_THEY_EXISTED
         frame = frame.fillna({name: v for name, v in defaults.items() if v is not None})
         # adaptive_k's fields do not name a run of another strategy (Params.identity), so
         # such a row, stored while they had other defaults, shows today's: it then still

@@ -24,6 +24,9 @@ CASES = {
     "paper-preset-N50": Params.paper(N=50, L=20.0, k=20),
     "small-k-below-n_local": Params(N=25, L=6.0, k=3),
     "adaptive_k-N30": Params(N=30, L=20.0, k=5, strategy="adaptive_k", k_gain=40.0, k_window=50),
+    "adaptive_k-all-N30": Params(
+        N=30, L=20.0, k=5, strategy="adaptive_k", k_gain=40.0, k_window=50, k_adapted_for="all"
+    ),
 }
 
 

@@ -276,8 +276,9 @@ def test_a_dense_transition_swarm_tracks_as_published():
     assert 0.3 < result["theta"] < 0.45
 
 
-def _connectivity_after(tracking, steps, N=6, k=3, **changes):
-    p = alg.KernelParams.of(Params(N=N, k=k, L=10.0, strategy="adaptive_k", **changes))
+def _connectivity_after(tracking, steps, N=6, k=3, k_adapted_for="all", **changes):
+    params = Params(N=N, k=k, L=10.0, strategy="adaptive_k", k_adapted_for=k_adapted_for)
+    p = alg.KernelParams.of(params.replace(**changes))
     k_of = np.full(N, k, dtype=np.int64)
     level = np.full(N, float(k))
     tracking = np.array(tracking)
@@ -318,3 +319,27 @@ def test_adaptive_k_holds_k_when_the_exploring_fraction_is_on_target():
     tracking = [False, False, True, True, False, False]
     history, _ = _connectivity_after(tracking, 300, theta_target=0.5, k_window=10)
     assert set(history) == {3}
+
+
+def test_adaptive_k_for_explorers_gives_a_tracking_tracker_at_most_its_starting_k():
+    # Tracker 0 tracks, its 3 neighbours explore: its level still moves (f = 3/4, above
+    # theta_target), but it listens to k_start = 3 until it explores again.
+    rule = {"theta_target": 0.5, "k_gain": 10.0, "k_window": 10}
+    tracking = [True] + [False] * 9
+    history, level = _connectivity_after(tracking, 200, N=10, k_adapted_for="explorers", **rule)
+    assert set(history) == {3}
+    assert level == pytest.approx(3 + 10 * (3 / 4 - 0.5), abs=1e-6)
+    history, _ = _connectivity_after([False] * 6, 200, k_adapted_for="explorers", **rule)
+    assert history[-1] == 5  # an explorer listens to its level: here N - 1
+    history, _ = _connectivity_after([True] * 6, 200, k_adapted_for="explorers", **rule)
+    assert history[-1] == 1  # a level below k_start holds for trackers too
+
+
+def test_adaptive_k_rule_names_only_its_new_runs():
+    # Runs stored before k_adapted_for existed ran the "all" rule: their names stay.
+    old = Params(strategy="adaptive_k", k_adapted_for="all")
+    assert "k_adapted_for" not in old.identity()
+    assert Params(strategy="adaptive_k").identity()["k_adapted_for"] == "explorers"
+    assert "k_adapted_for" not in Params().identity()
+    with pytest.raises(ValueError, match="k_adapted_for: got 'some'"):
+        Params(k_adapted_for="some")
