@@ -2,8 +2,9 @@
 
 Writes ``swarm_abm/data/phase_curve.csv``: Xi(rho) for the reference preset's defaults
 (N = 50, k = 10, memory = 20, v_target = 0.15), adaptive and baseline strategies, at the
-paper's widths L = 10^0.6 ... 10^2.65. The runs are the ones ``app.py`` would compute for
-the same settings (its ``curve_runs``), only more densities and longer.
+paper's widths L = 10^0.6 ... 10^2.65. The runs are the ones the dashboard would compute
+for the same settings (``swarm_abm.dashboard.curves.curve_runs``), only more densities and
+longer.
 
 Usage::
 
@@ -13,26 +14,17 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import importlib.util
-import sys
 import time
 from pathlib import Path
 
 import pandas as pd
 
 from swarm_abm import STRATEGIES, Params, simulate_many
+from swarm_abm.dashboard.curves import curve_runs
+from swarm_abm.dashboard.settings import DEFAULTS
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "swarm_abm" / "data" / "phase_curve.csv"
-
-
-def load_app():
-    """The dashboard module (``app.py`` is a script at the top of the repository)."""
-    spec = importlib.util.spec_from_file_location("app", ROOT / "app.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["app"] = module  # dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module
 
 
 def main() -> None:
@@ -44,11 +36,10 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=OUT)
     args = parser.parse_args()
 
-    app = load_app()
     runs = []
     for strategy in STRATEGIES:
-        params = Params.preset(app.DEFAULTS["preset"], strategy=strategy)
-        runs += app.curve_runs(params, args.densities)
+        params = Params.preset(DEFAULTS["preset"], strategy=strategy)
+        runs += curve_runs(params, args.densities)
     start = time.perf_counter()
     frame = simulate_many(runs, args.steps, engine="fast", processes=args.processes)
     wall = time.perf_counter() - start

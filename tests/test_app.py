@@ -3,141 +3,43 @@
 These tests never skip: the dashboard is the project's front door, so a missing Chromium
 or Playwright is a failure (``make test`` installs Chromium; see scripts/setup.sh).
 Every request that does not go to this machine is aborted, so they also prove the page
-works offline.
+works offline. The server and the browser come from ``tests/dashboard_harness.py``, which
+ends both however the tests end.
 """
 
 from __future__ import annotations
 
-import os
 import re
-import shutil
-import socket
-import subprocess
-import sys
-import time
-import urllib.request
-from pathlib import Path
 
 import pytest
+from dashboard_harness import chromium, open_tab, served
 from playwright.sync_api import expect
 
 pytestmark = pytest.mark.slow  # a browser and a server per module
 
-ROOT = Path(__file__).resolve().parent.parent
-CHROMIUM = os.environ.get("CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 TIMEOUT_MS = 30_000
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
-def wait_for_server(url: str, process: subprocess.Popen, timeout: float = 90) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if process.poll() is not None:
-            raise RuntimeError(f"solara exited with code {process.returncode}")
-        try:
-            with urllib.request.urlopen(url, timeout=2):
-                return
-        except OSError:
-            time.sleep(0.3)
-    raise RuntimeError(f"solara did not answer at {url} within {timeout} s")
-
-
-def is_local(url: str) -> bool:
-    return url.split("://", 1)[-1].startswith(("127.0.0.1", "localhost", "[::1]"))
 
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
-    """The app served on a free loopback port, stopped after the module's tests."""
-    solara_bin = Path(sys.executable).with_name("solara")
-    port = free_port()
-    log = tmp_path_factory.mktemp("server") / "solara.log"
-    with log.open("w") as out:
-        process = subprocess.Popen(
-            [
-                *(str(solara_bin), "run", "app.py", "--production", "--no-open"),
-                *("--port", str(port), "--host", "127.0.0.1"),
-            ],
-            cwd=ROOT,
-            stdout=out,
-            stderr=subprocess.STDOUT,
-        )
-    url = f"http://127.0.0.1:{port}/"
-    try:
-        wait_for_server(url, process)
+    """``solara run app.py`` on a free loopback port, stopped after the module's tests."""
+    log = tmp_path_factory.mktemp("server") / "solara.log"  # kept for a failing run
+    with served("app.py", log=log) as (url, _process):
         yield url
-    finally:
-        process.terminate()
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
-    # the log is kept in the tmp folder for a failing run
 
 
 @pytest.fixture(scope="module")
 def browser():
-    from playwright.sync_api import sync_playwright
-
-    if not Path(CHROMIUM).exists():
-        pytest.fail(f"Chromium not found at {CHROMIUM}: apt-get install -y chromium")
-    with sync_playwright() as playwright:
-        launched = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+    with chromium() as launched:
         yield launched
-        launched.close()
 
 
 @pytest.fixture
 def page(server, browser):
     """A fresh tab (its own session) on the app, with every off-machine request aborted."""
-    context = browser.new_context(viewport={"width": 1400, "height": 1000})
-    tab = context.new_page()
-    tab.set_default_timeout(TIMEOUT_MS)
-    blocked: list[str] = []
-
-    def route(request_route):
-        if is_local(request_route.request.url):
-            request_route.continue_()
-        else:
-            blocked.append(request_route.request.url)
-            request_route.abort()
-
-    tab.route("**/*", route)
-    tab.page_errors = []
-    tab.on("pageerror", lambda error: tab.page_errors.append(str(error)))
-    tab.failed = []
-    tab.on("response", lambda r: tab.failed.append(r.url) if r.status >= 400 else None)
-    tab.goto(server)
-    tab.wait_for_selector("svg#arena circle.tracker")
-    tab.blocked = blocked
+    context, tab = open_tab(browser, server, TIMEOUT_MS)
     yield tab
     context.close()
-
-
-def open_tab(server, browser):
-    context = browser.new_context()
-    tab = context.new_page()
-    tab.set_default_timeout(TIMEOUT_MS)
-    tab.route("**/*", lambda r: r.continue_() if is_local(r.request.url) else r.abort())
-    tab.goto(server)
-    tab.wait_for_selector("svg#arena circle.tracker")
-    return context, tab
 
 
 def step_count(tab) -> int:
@@ -192,18 +94,68 @@ def test_play_runs_and_pause_stops(page):
     assert step_count(page) == paused_at
 
 
+def arena(tab, name: str) -> str:
+    """A fact of the model drawn now (the arena's data-n, data-l, data-k, data-step)."""
+    return tab.evaluate(f"document.querySelector('svg#arena')?.dataset.{name}")
+
+
+def wait_arena(tab, name: str, value: str) -> None:
+    tab.wait_for_function(f"document.querySelector('svg#arena')?.dataset.{name} === '{value}'")
+
+
+def press(tab, slider: str, key: str) -> None:
+    """A key pressed on a slider's thumb, as a keyboard user would."""
+    thumb = tab.locator(f"#{slider} [role=slider]")
+    thumb.focus()
+    thumb.press(key)
+
+
+def test_page_title_names_the_project(page):
+    assert page.title() == "swarm_abm: search and track"
+
+
 def test_changing_n_and_reset_draws_that_many_trackers(page):
-    set_input(page, "N, trackers (2..1000)", "17")
+    set_input(page, "N, trackers", "17")
     page.get_by_role("button", name="Reset", exact=True).click()
-    page.wait_for_function("document.querySelector('svg#arena').dataset.n === '17'")
+    wait_arena(page, "n", "17")
     assert tracker_count(page) == 17
     assert step_count(page) == 0
 
 
+def test_each_slider_changes_the_model_from_the_keyboard(page):
+    press(page, "slider-N", "ArrowRight")
+    wait_arena(page, "n", "51")
+    assert tracker_count(page) == 51
+    expect(page.locator("#slider-N .number-caption")).to_have_text("N, trackers = 51")
+    expect(page.locator("#slider-L")).to_contain_text("rho = N / L^2 = 0.05667")  # 51 / 30^2
+    press(page, "slider-L", "ArrowLeft")  # log scale: 10^1.47
+    wait_arena(page, "l", "29.5")
+    expect(page.locator("#slider-L")).to_contain_text("rho = N / L^2 = 0.0586")
+    press(page, "slider-L", "End")
+    wait_arena(page, "l", "1000")
+    press(page, "slider-k", "ArrowLeft")
+    wait_arena(page, "k", "9")
+    press(page, "slider-k", "End")  # k's slider ends at N - 1
+    wait_arena(page, "k", "50")
+    press(page, "slider-N", "Home")  # N = 2: k follows, to 1
+    wait_arena(page, "n", "2")
+    assert arena(page, "k") == "1"
+    assert page.locator(".settings-error").count() == 0
+
+
+def test_an_exact_value_can_still_be_typed(page):
+    set_input(page, "L, arena width", "23.75")
+    wait_arena(page, "l", "23.75")
+    expect(page.locator("#slider-L .number-caption")).to_have_text("L, arena width = 23.75")
+    set_input(page, "k, neighbours", "3")
+    wait_arena(page, "k", "3")
+
+
 def test_k_is_kept_below_n(page):
-    set_input(page, "N, trackers (2..1000)", "5")
-    page.wait_for_function("document.querySelector('svg#arena').dataset.n === '5'")
-    page.wait_for_selector(".v-label:has-text('k = 4 neighbours (1..4)')")
+    set_input(page, "N, trackers", "5")
+    wait_arena(page, "n", "5")
+    assert arena(page, "k") == "4"
+    expect(page.locator("#slider-k")).to_contain_text("1..4")
     assert page.locator(".settings-error").count() == 0
 
 
@@ -214,9 +166,9 @@ def test_invalid_input_shows_a_message_not_a_traceback(page):
     assert "L: got 0.5" in message.inner_text()
     assert page.locator("svg#arena").count() == 0
     assert "Traceback" not in page.inner_text("body")
-    set_input(page, "N, trackers (2..1000)", "5000")
+    set_input(page, "N, trackers", "5000")
     page.wait_for_function("document.querySelector('.settings-error')?.innerText.includes('N:')")
-    set_input(page, "N, trackers (2..1000)", "50")
+    set_input(page, "N, trackers", "50")
     set_input(page, "L, arena width", "30")
     page.wait_for_selector("svg#arena circle.tracker")
     set_input(page, "seed (blank: random)", "abc")
@@ -227,12 +179,9 @@ def test_invalid_input_shows_a_message_not_a_traceback(page):
 
 def test_teaching_preset_sets_the_controls(page):
     page.get_by_role("button", name="Baseline (L = 20)").click()
-    # L = 20 and a wall padding of 2 %: the arena's viewBox starts at -10.4
-    page.wait_for_function(
-        "document.querySelector('svg#arena').getAttribute('viewBox').startsWith('-10.4 ')"
-    )
+    wait_arena(page, "l", "20")
+    # expect() retries: the controls may be redrawn after the arena
     expect(page.get_by_label("L, arena width")).to_have_value("20.0")
-    # expect() retries: the toggle may be redrawn after the arena (it failed once under load)
     expect(page.get_by_role("button", name="baseline", exact=True)).to_have_class(
         re.compile(r"\bv-item--active\b")
     )
@@ -240,7 +189,7 @@ def test_teaching_preset_sets_the_controls(page):
 
 
 def test_each_tab_has_its_own_model(page, server, browser):
-    other_context, other = open_tab(server, browser)
+    other_context, other = open_tab(browser, server, TIMEOUT_MS)
     try:
         page.get_by_role("button", name="Step", exact=True).click()
         page.wait_for_function("document.querySelector('#step-count').innerText !== '0'")
@@ -251,23 +200,50 @@ def test_each_tab_has_its_own_model(page, server, browser):
         other_context.close()
 
 
-def test_phase_diagram_is_computed_for_new_settings_with_a_spinner(page):
-    # A curve computed in well under a second may show its spinner for less than a polling
-    # interval (CI once missed the one of N = 10), so: a curve of some seconds (N = 40, not
-    # shipped), and a MutationObserver set up before the input changes records the spinner.
+def test_two_tabs_play_at_once_each_its_own_model(page, server, browser):
+    other_context, other = open_tab(browser, server, TIMEOUT_MS)
+    try:
+        set_input(other, "N, trackers", "17")
+        wait_arena(other, "n", "17")
+        for tab in (page, other):
+            tab.get_by_role("button", name="Play", exact=True).click()
+        before = step_count(page), step_count(other)
+        for tab, start in zip((page, other), before, strict=True):
+            tab.wait_for_function(
+                f"Number(document.querySelector('#step-count').innerText) >= {start + 50}"
+            )
+        assert tracker_count(page) == 50 and tracker_count(other) == 17
+        for tab in (page, other):
+            tab.get_by_role("button", name="Pause", exact=True).click()
+    finally:
+        other_context.close()
+
+
+def test_the_curve_of_new_settings_shows_its_progress(page):
+    # A MutationObserver set up before the input changes records every progress shown (a
+    # curve of some seconds: N = 40 is not shipped, 20 densities x 10,000 steps).
     page.wait_for_selector("svg#phase-diagram", state="attached")  # the shipped curve is up
     page.evaluate(
         """() => {
+            window.progress = [];
             window.spinnerText = "";
             new MutationObserver(() => {
-                const spinner = document.querySelector(".curve-computing");
-                if (spinner) window.spinnerText = spinner.innerText;
-            }).observe(document.body, {childList: true, subtree: true, characterData: true});
+                const bar = document.querySelector(".curve-computing");
+                if (!bar) return;
+                window.spinnerText = bar.innerText;
+                window.progress.push(Number(bar.dataset.done));
+            }).observe(document.body, {
+                childList: true, subtree: true, characterData: true, attributes: true
+            });
         }"""
     )
-    set_input(page, "N, trackers (2..1000)", "40")
+    set_input(page, "N, trackers", "40")
     page.wait_for_function("window.spinnerText.includes('N=40')")
     page.wait_for_selector("svg#phase-diagram #rho-marker", state="attached", timeout=120_000)
+    assert "of 20 densities" in page.evaluate("window.spinnerText")
+    progress = page.evaluate("window.progress")
+    assert progress == sorted(progress), "the progress went back"
+    assert any(0 < done < 20 for done in progress), progress
     assert page.locator("svg#phase-diagram circle.curve-point").count() == 20
     assert page.inner_text("#phase") in ("low", "transition", "high")
 

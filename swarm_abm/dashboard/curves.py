@@ -1,0 +1,140 @@
+"""The phase diagram's curve Xi(rho) of the page's settings: shipped, cached or computed.
+
+Curves are plain data, the same for every tab, so the server keeps one cache of them and
+computes one at a time (a class asking for thirty curves at once would otherwise share the
+cores thirty ways and wait thirty times as long for each).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import importlib.resources
+import math
+import threading
+from collections.abc import Callable
+
+import numpy as np
+import pandas as pd
+
+from swarm_abm import Params, run_row
+from swarm_abm.paper import LOG10_WIDTHS
+
+CURVE_SEED = 1
+"""Run i of a curve has seed CURVE_SEED + i."""
+SHIPPED_CURVE = "phase_curve.csv"
+"""The precomputed curves in ``swarm_abm/data`` (made by ``batch/make_phase_data.py``)."""
+PAGE_CURVE_DENSITIES = 20
+"""Densities of a curve computed in the page (the shipped curves have more)."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Curve:
+    """A density curve: one row per density (sorted by rho) and where it came from.
+
+    Compared by identity: two curves are the same only if they are the same object (which
+    is what the page's widgets need to know, and cheap).
+    """
+
+    points: pd.DataFrame
+    source: str
+
+
+def page_curve_steps(n: int) -> int:
+    """Steps per run of a curve computed in the page: fewer for big swarms, so it stays short."""
+    return int(min(10_000, max(2_000, 2_000_000 // n)))
+
+
+def curve_runs(params: Params, densities: int) -> list[tuple[Params, int]]:
+    """The (params, seed) runs of a density curve: ``params`` at the paper's widths."""
+    widths = np.logspace(*LOG10_WIDTHS, densities)
+    return [(params.replace(L=float(w)), CURVE_SEED + i) for i, w in enumerate(widths)]
+
+
+def curve_key(params: Params) -> Params:
+    """What a curve depends on: every parameter but L (the one the curve varies)."""
+    return params.replace(L=Params.L)
+
+
+@functools.cache
+def _shipped_curves() -> pd.DataFrame:
+    path = importlib.resources.files("swarm_abm") / "data" / SHIPPED_CURVE
+    try:
+        with path.open() as handle:
+            return pd.read_csv(handle)
+    except FileNotFoundError:
+        return pd.DataFrame()
+
+
+def shipped_curve(params: Params) -> pd.DataFrame | None:
+    """The shipped curve for these parameters (any L), or None if none was shipped."""
+    frame = _shipped_curves()
+    if frame.empty:
+        return None
+    mask = np.ones(len(frame), dtype=bool)
+    # Only the fields that name a run (Params.identity): adaptive_k's constants do not
+    # change a curve of another strategy, whatever defaults it was shipped with.
+    for name, value in params.identity().items():
+        if name == "L" or name not in frame:
+            continue
+        column = frame[name]
+        if isinstance(value, str):
+            mask &= (column == value).to_numpy()
+        else:
+            mask &= np.isclose(column.to_numpy(dtype=float), value, rtol=1e-12, atol=0)
+    rows = frame[mask]
+    return rows.sort_values("rho").reset_index(drop=True) if len(rows) else None
+
+
+_curves: dict[Params, Curve] = {}
+_curve_lock = threading.Lock()  # one curve computed at a time (module docstring)
+
+
+def density_curve(
+    params: Params,
+    cancel: threading.Event | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> Curve | None:
+    """Xi against rho for ``params`` at every density: shipped, cached or computed now.
+
+    A computed curve runs in the calling thread; the compiled kernel releases the GIL, so
+    the tabs playing meanwhile are not stalled.
+
+    Args:
+        params: the settings (their L is ignored).
+        cancel: stop between two runs once set.
+        progress: called with (densities done, densities in all) as the curve is computed.
+
+    Returns:
+        The curve, or None if ``cancel`` was set before it was done.
+    """
+    key = curve_key(params)
+    shipped = shipped_curve(key)
+    if shipped is not None:
+        steps = int(shipped["steps"].iloc[0])
+        return Curve(
+            shipped, f"{len(shipped)} densities x {steps:,} steps, shipped with the package"
+        )
+    steps = page_curve_steps(key.N)
+    runs = curve_runs(key, PAGE_CURVE_DENSITIES)
+    with _curve_lock:
+        if key not in _curves:
+            rows = []
+            for done, (run_params, seed) in enumerate(runs):
+                if cancel is not None and cancel.is_set():
+                    return None
+                if progress is not None:
+                    progress(done, len(runs))
+                rows.append(run_row(run_params, seed, steps, engine="fast"))
+            points = pd.DataFrame(rows).drop(columns="wall_time")
+            _curves[key] = Curve(
+                points.sort_values("rho").reset_index(drop=True),
+                f"{len(runs)} densities x {steps:,} steps, computed here",
+            )
+    return _curves[key]
+
+
+def curve_xi_at(curve: Curve, rho: float) -> float:
+    """Xi of the curve at density rho, interpolated in log rho (clamped at its ends)."""
+    points = curve.points
+    return float(np.interp(math.log(rho), np.log(points["rho"]), points["xi"]))

@@ -1,0 +1,251 @@
+"""The page: the model's inputs (sidebar), the live view and the phase-diagram curve.
+
+Every model lives inside a component (:func:`Page`), so each browser session (tab) gets its
+own; nothing model-like is built at module level. The only module-level state is the cache
+of phase-diagram curves (:mod:`.curves`), which are plain data and the same for everyone.
+Inputs are bounded (:data:`.settings.INPUTS`) and every invalid combination is turned into
+a message in the page; the page has no code console.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+from collections.abc import Callable
+from typing import Any
+
+import reacton.ipyvuetify as rv
+import solara
+import solara.server.settings
+
+from swarm_abm import Params
+
+from .curves import PAGE_CURVE_DENSITIES, curve_key, density_curve, page_curve_steps
+from .player import LiveWidget
+from .settings import (
+    DEFAULTS,
+    INPUT,
+    INPUTS,
+    TEACHING_PRESETS,
+    Input,
+    build,
+    clamp_k,
+    slider_position,
+    slider_value,
+)
+
+TITLE = "swarm_abm: search and track"
+
+# A classroom server should not report its use to a third party: solara's default sends
+# usage statistics to Mixpanel. SOLARA_TELEMETRY_MIXPANEL_ENABLE=True turns it back on.
+if "SOLARA_TELEMETRY_MIXPANEL_ENABLE" not in os.environ:
+    solara.server.settings.telemetry.mixpanel_enable = False
+# The "runs on Solara" badge would cover the phase diagram's caption.
+if "SOLARA_THEME_SHOW_BANNER" not in os.environ:
+    solara.server.settings.theme.show_banner = False
+# The browser tab's name before the page's own solara.Title takes over.
+if "SOLARA_THEME_TITLE" not in os.environ:
+    solara.server.settings.theme.title = TITLE
+
+
+def _shown(spec: Input, value: Any) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+@solara.component
+def NumberInput(
+    spec: Input,
+    value: Any,
+    draft: Any,
+    on_draft: Callable[[Any], None],
+    on_value: Callable[[Any], None],
+    high: float | None = None,
+    disabled: bool = False,
+    note: str = "",
+):
+    """A slider (element id ``slider-NAME``) showing its value, and a field to type one.
+
+    Moving the slider shows the value at once (``on_draft``); the model is built again
+    only when it is let go or a key is pressed (``on_value``), not at every pixel.
+    """
+    high = spec.high if high is None else high
+    shown = value if draft is None else draft
+    integer = isinstance(spec.default, int)
+
+    def commit(position: float) -> None:
+        on_draft(None)
+        new = slider_value(spec, position)
+        on_value(round(new) if integer else float(new))
+
+    scale = ", log scale" if spec.scale == "log" else ""
+    with rv.Html(tag="div", attributes={"id": f"slider-{spec.name}"}, class_="number-input"):
+        rv.Html(
+            tag="div",
+            children=[f"{spec.label} = ", rv.Html(tag="b", children=[_shown(spec, shown)])],
+            class_="number-caption",
+            style_="font-size:14px;margin-top:6px",
+        )
+        with solara.Row(style={"align-items": "center"}):
+            with solara.Column(style={"flex": "1 1 auto", "padding": "0"}):
+                slider = rv.Slider(
+                    v_model=slider_position(spec, shown),
+                    on_v_model=lambda position: on_draft(slider_value(spec, position)),
+                    min=slider_position(spec, spec.low),
+                    max=slider_position(spec, max(high, spec.low)),
+                    step=spec.step,
+                    hide_details=True,
+                    dense=True,
+                    disabled=disabled,
+                )
+            field = solara.InputInt if integer else solara.InputFloat
+            field(
+                spec.label,
+                value=value,
+                on_value=on_value,
+                disabled=disabled,
+                style={"max-width": "90px", "min-width": "70px"},
+            )
+        solara.Text(
+            f"{_shown(spec, spec.low)}..{_shown(spec, high)}{scale}{note}",
+            style={"font-size": "11px", "color": "#777"},
+        )
+
+    def listen():
+        widget = solara.get_widget(slider)
+
+        def on_change(_widget, _event, position):
+            commit(position)
+
+        widget.on_event("change", on_change)
+        return lambda: widget.on_event("change", on_change, remove=True)
+
+    solara.use_effect(listen)  # after every render: the handler sees this render's value
+
+
+@solara.component
+def Controls(settings: dict[str, Any], on_settings: Callable[[dict[str, Any]], None]):
+    """The model's inputs, one per row of :data:`INPUTS`; k is kept within 1..N-1."""
+    drafts, set_drafts = solara.use_state({})
+
+    def change(**fields: Any) -> None:
+        new = {**settings, **fields}
+        new["k"] = clamp_k(new["k"], new["N"])
+        on_settings(new)
+
+    def current(name: str) -> Any:
+        draft = drafts.get(name)
+        return settings[name] if draft is None else draft
+
+    k_high = clamp_k(INPUT["k"].high, current("N"))  # N - 1, as the N slider moves
+    for spec in INPUTS:
+        name = spec.name
+        if spec.choices is not None:
+            solara.ToggleButtonsSingle(
+                value=settings[name],
+                values=list(spec.choices),
+                on_value=functools.partial(lambda n, v: change(**{n: v}), name),
+            )
+        elif spec.scale is None:
+            solara.InputText(
+                spec.label,
+                value=settings[name],
+                on_value=functools.partial(lambda n, v: change(**{n: v}), name),
+                continuous_update=False,
+            )
+        else:
+            note = ""
+            if name == "L":
+                n, width = current("N"), current("L")
+                if isinstance(n, int) and isinstance(width, int | float) and width > 0:
+                    note = f"; rho = N / L^2 = {n / width**2:.4g}"
+            if name == "v_target":
+                note = f" (trackers: {Params.v_max:g})"
+            NumberInput(
+                spec,
+                settings[name],
+                drafts.get(name),
+                functools.partial(lambda n, v: set_drafts(lambda d: {**d, n: v}), name),
+                functools.partial(lambda n, v: change(**{n: v}), name),
+                high=k_high if name == "k" else None,
+                disabled=name == "memory" and settings["strategy"] == "baseline",
+                note=note,
+            )
+
+
+@solara.component
+def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
+    """The running model (:class:`LiveWidget`) and the curve of its settings."""
+    key = curve_key(model.params)
+    progress, set_progress = solara.use_state((key, 0, PAGE_CURVE_DENSITIES))
+
+    def compute(cancel):
+        return density_curve(key, cancel, lambda done, total: set_progress((key, done, total)))
+
+    result = solara.use_thread(compute, dependencies=[key], intrusive_cancel=False)
+    if result.state == solara.ResultState.ERROR:
+        solara.Error(f"Could not compute the phase diagram: {result.error}")
+    finished = result.state == solara.ResultState.FINISHED
+    curve = result.value if finished else None
+    done, total = progress[1:] if progress[0] == key else (0, PAGE_CURVE_DENSITIES)
+    LiveWidget.element(
+        model=model,
+        seed=seed,
+        selected=selected,
+        curve=curve,
+        reset_handler=on_reset,
+        curve_status=(
+            f"Computing Xi(rho) for N={key.N}, k={key.k} "
+            f"({page_curve_steps(key.N):,} steps a density)"
+        ),
+        curve_done=done,
+        curve_total=total,
+    )
+
+
+@solara.component
+def Page():
+    """The dashboard: one model per browser session."""
+    settings, set_settings = solara.use_state(DEFAULTS)
+    resets, set_resets = solara.use_state(0)
+    show_links, set_show_links = solara.use_state(False)
+    selected, set_selected = solara.use_state(0)
+
+    built = solara.use_memo(lambda: build(settings), [tuple(settings.items()), resets])
+
+    def teach(name: str) -> None:
+        set_settings({**DEFAULTS, **TEACHING_PRESETS[name]})
+        set_resets(lambda r: r + 1)
+
+    solara.Title(TITLE)
+    with solara.Sidebar():
+        solara.HTML(tag="h3", unsafe_innerHTML="Model")
+        Controls(settings, set_settings)
+        n = built.model.params.N if built.model else 2
+        solara.Checkbox(
+            label="show k-nearest links of one tracker",
+            value=show_links,
+            on_value=set_show_links,
+        )
+        if show_links:
+            solara.SliderInt(
+                "tracker", value=min(selected, n - 1), min=0, max=n - 1, on_value=set_selected
+            )
+        solara.HTML(tag="h3", unsafe_innerHTML="For a class", style={"margin-top": "12px"})
+        with solara.Row(style={"flex-wrap": "wrap"}):
+            for name in TEACHING_PRESETS:
+                solara.Button(name, on_click=functools.partial(teach, name), small=True)
+        solara.Text("docs/teaching.md says what to look at in each.")
+
+    solara.Text(
+        "N trackers (slower than the target) search an L x L arena and track the target "
+        "together, each talking to its k nearest neighbours."
+    )
+    if built.error:
+        solara.Error(built.error, classes=["settings-error"])
+        return
+    Live(
+        built.model,
+        built.seed,
+        min(selected, built.model.params.N - 1) if show_links else None,
+        lambda: set_resets(lambda r: r + 1),
+    )

@@ -1,0 +1,276 @@
+"""The live view of one model: its buttons, arena, plots, numbers and phase diagram.
+
+A frame is not a render of the page. :class:`LiveWidget` is one widget that holds the model,
+steps it and sets the few strings a frame changes (arena, plots, numbers, diagram); the
+widget library sends only those. The page's components re-render only when an input, the
+curve or its progress changes. (Re-rendering the whole live component per frame cost the
+server most of a frame's time, which is what made thirty tabs a slideshow.)
+
+Play is driven by the browser: the widget's Vue code asks for the next frame only after
+the previous one has arrived, so a slow browser slows its own simulation instead of piling
+up frames. Each frame is computed in the session's own message handler, so the model is
+never stepped by two threads at once.
+"""
+
+from __future__ import annotations
+
+import ipyvue
+import numpy as np
+import traitlets
+
+from swarm_abm import SwarmModel
+from swarm_abm.phases import phase_of_xi
+
+from .curves import curve_xi_at
+from .drawing import (
+    EXPLORE_COLOUR,
+    RHO_LOCAL_COLOUR,
+    TARGET_COLOUR,
+    TRACK_COLOUR,
+    arena_svg,
+    line_plot_svg,
+    metrics_html,
+    phase_diagram_svg,
+)
+from .settings import DEFAULT_STEPS_PER_FRAME, STEPS_PER_FRAME
+
+FRAME_INTERVAL_MS = 50
+"""Shortest time between two frames asked for by the browser (at most 20 frames/s)."""
+
+HISTORY_POINTS = 400
+"""Most points a live plot keeps (and draws)."""
+
+SERIES = ("xi", "theta", "rho_local")
+"""The model's running metrics the live plots show."""
+
+
+class History:
+    """The live plots' data: step, Xi, Theta and rho_L, spread evenly over the whole run.
+
+    Bounded: once ``capacity`` points are kept, every other one is dropped and points are
+    recorded half as often. An hour of play keeps the same few hundred points as a minute
+    (the model's DataCollector, which keeps a row per collect, is not used while playing).
+    """
+
+    def __init__(self, capacity: int = HISTORY_POINTS) -> None:
+        self.capacity = capacity
+        self.stride = 1  # frames per point kept
+        self.frames = 0
+        self.steps: list[int] = []
+        self.values: dict[str, list[float]] = {name: [] for name in SERIES}
+
+    def record(self, model: SwarmModel) -> None:
+        """Count one frame; keep the model's running metrics if it is a frame kept."""
+        self.frames += 1
+        if self.frames % self.stride:
+            return
+        self.steps.append(model.steps)
+        for name, values in self.values.items():
+            values.append(getattr(model, name))
+        if len(self.steps) >= self.capacity:
+            # keep the points at multiples of the doubled stride: spacing stays even
+            self.steps = self.steps[1::2]
+            self.values = {name: values[1::2] for name, values in self.values.items()}
+            self.stride *= 2
+
+    def series(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Steps and values of one series."""
+        return np.asarray(self.steps), np.asarray(self.values[name], dtype=float)
+
+
+def plots_html(history: History, rho: float) -> str:
+    """The three live plots: Xi, Theta and rho_L (against the global rho, dashed)."""
+    steps, xi = history.series("xi")
+    _, theta = history.series("theta")
+    _, rho_local = history.series("rho_local")
+    finite = rho_local[np.isfinite(rho_local)]
+    top = max(float(finite.max()) if finite.size else 0.0, rho) * 1.15 or 1.0
+    return "".join(
+        (
+            line_plot_svg("plot-xi", "Xi (running)", steps, xi, (0, 1), TARGET_COLOUR),
+            line_plot_svg("plot-theta", "Theta (running)", steps, theta, (0, 1), EXPLORE_COLOUR),
+            line_plot_svg(
+                "plot-rho-local",
+                "rho_L (running); dashed: rho",
+                steps,
+                rho_local,
+                (0, top),
+                RHO_LOCAL_COLOUR,
+                reference=rho,
+            ),
+        )
+    )
+
+
+_TEMPLATE = """
+<template>
+  <div class="swarm-live">
+    <div style="display:flex;align-items:center;flex-wrap:wrap;gap:8px;margin-bottom:8px">
+      <v-btn color="primary" class="play-button" @click="toggle()">
+        <v-icon left>{{ playing ? 'mdi-pause' : 'mdi-play' }}</v-icon>
+        {{ playing ? 'Pause' : 'Play' }}
+      </v-btn>
+      <v-btn :disabled="playing" @click="step()"><v-icon left>mdi-skip-next</v-icon>Step</v-btn>
+      <v-btn @click="reset()"><v-icon left>mdi-restore</v-icon>Reset</v-btn>
+      <v-select label="steps per frame" v-model="steps_per_frame" :items="steps_choices"
+        hide-details style="max-width:140px"></v-select>
+      <span style="color:#555">seed {{ seed }}</span>
+    </div>
+    <div v-if="error" class="model-error error--text" style="margin:8px 0">{{ error }}</div>
+    <div style="display:flex;flex-wrap:wrap;gap:16px">
+      <div style="flex:5 1 340px;min-width:300px">
+        <div v-html="arena"></div>
+        <div style="font-size:13px">
+          <span style="color:EXPLORE">&#9679; exploring</span> &nbsp;
+          <span style="color:TRACK">&#9679; tracking</span> &nbsp;
+          <span style="color:TARGET">&#9670; target</span>, its detection radius shaded;
+          the box is the arena's walls, to scale.
+        </div>
+        <div v-html="metrics"></div>
+      </div>
+      <div style="flex:4 1 300px;min-width:300px">
+        <div v-html="plots"></div>
+        <div v-if="!diagram" class="curve-computing" :data-done="curve_done"
+          :data-total="curve_total" style="max-width:420px;margin:12px 0">
+          <div>{{ curve_status }}: {{ curve_done }} of {{ curve_total }} densities</div>
+          <v-progress-linear class="curve-progress" height="8"
+            :value="curve_total ? 100 * curve_done / curve_total : 0"></v-progress-linear>
+        </div>
+        <div v-html="diagram"></div>
+        <div v-if="diagram" style="font-size:12px;color:#555">{{ caption }}</div>
+      </div>
+    </div>
+  </div>
+</template>
+<script>
+module.exports = {
+  data() { return { pending: false, sent: 0, timer: null }; },
+  mounted() { this.schedule(); },
+  destroyed() { clearTimeout(this.timer); },
+  watch: {
+    frame() { this.pending = false; this.schedule(); },
+    playing() { this.schedule(); },
+  },
+  methods: {
+    schedule() {
+      clearTimeout(this.timer);
+      if (!this.playing || this.pending) return;
+      const wait = Math.max(0, this.interval - (Date.now() - this.sent));
+      this.timer = setTimeout(() => {
+        if (!this.playing) return;
+        this.pending = true;
+        this.sent = Date.now();
+        this.tick();
+        // A frame that never comes back (a dropped message) must not stop the play.
+        this.timer = setTimeout(() => { this.pending = false; this.schedule(); }, 3000);
+      }, wait);
+    },
+  },
+};
+</script>
+"""
+
+
+class LiveWidget(ipyvue.VueTemplate):
+    """One model, live: steps it on the browser's clock and sends what each frame changes.
+
+    The page sets ``model``, ``seed``, ``selected``, ``curve``, ``reset_handler`` and the
+    curve's progress; ``playing`` and ``steps_per_frame`` belong to the widget (they
+    outlive a change of the model), the rest is what it draws.
+    """
+
+    template = traitlets.Unicode(
+        _TEMPLATE.replace("EXPLORE", EXPLORE_COLOUR)
+        .replace("TRACK", TRACK_COLOUR)
+        .replace("TARGET", TARGET_COLOUR)
+    ).tag(sync=True)
+    playing = traitlets.Bool(False).tag(sync=True)
+    frame = traitlets.Int(0).tag(sync=True)
+    interval = traitlets.Int(FRAME_INTERVAL_MS).tag(sync=True)
+    steps_per_frame = traitlets.Int(DEFAULT_STEPS_PER_FRAME).tag(sync=True)
+    steps_choices = traitlets.List(list(STEPS_PER_FRAME)).tag(sync=True)
+    seed = traitlets.Int(0).tag(sync=True)
+    curve_status = traitlets.Unicode("").tag(sync=True)
+    curve_done = traitlets.Int(0).tag(sync=True)
+    curve_total = traitlets.Int(0).tag(sync=True)
+    # what a frame draws
+    arena = traitlets.Unicode("").tag(sync=True)
+    plots = traitlets.Unicode("").tag(sync=True)
+    metrics = traitlets.Unicode("").tag(sync=True)
+    diagram = traitlets.Unicode("").tag(sync=True)
+    caption = traitlets.Unicode("").tag(sync=True)
+    error = traitlets.Unicode("").tag(sync=True)
+    # not synced: Python objects of the page
+    model = traitlets.Any(None)
+    selected = traitlets.Any(None)
+    curve = traitlets.Any(None)
+    reset_handler = traitlets.Any(None)
+
+    def __init__(self, **kwargs) -> None:
+        self.history = History()
+        super().__init__(**kwargs)
+
+    @traitlets.observe("model")
+    def _new_model(self, change) -> None:
+        self.history = History()
+        self.error = ""
+        self.draw()
+
+    @traitlets.observe("selected", "curve")
+    def _redraw(self, change) -> None:
+        self.draw()
+
+    def vue_tick(self, data=None) -> None:
+        """Called by the browser when it is ready for the next frame."""
+        if self.playing:
+            self.advance()
+        else:
+            self.frame += 1  # answer anyway, so the browser's clock never waits
+
+    def vue_toggle(self, data=None) -> None:
+        """The Play / Pause button."""
+        self.playing = not self.playing
+
+    def vue_step(self, data=None) -> None:
+        """The Step button: one frame."""
+        self.advance()
+
+    def vue_reset(self, data=None) -> None:
+        """The Reset button: the page builds the model again."""
+        if self.reset_handler is not None:
+            self.reset_handler()
+
+    def advance(self) -> None:
+        """Run one frame (``steps_per_frame`` model steps) and draw it."""
+        if self.model is None:
+            return
+        try:
+            self.model.advance(self.steps_per_frame)
+            self.history.record(self.model)
+        except Exception as exc:  # a failing model must stop the play, not the page
+            self.playing = False
+            self.error = f"The model stopped: {exc!r}"
+        self.draw()
+
+    def draw(self) -> None:
+        """Set what the browser shows from the model as it is now (one message)."""
+        model = self.model
+        if model is None:
+            return
+        curve = self.curve
+        phase = phase_of_xi(curve_xi_at(curve, model.rho)) if curve is not None else None
+        with self.hold_sync():
+            self.arena = arena_svg(model, self.selected)
+            self.metrics = metrics_html(model, phase)
+            self.plots = plots_html(self.history, model.rho)
+            if curve is None:
+                self.diagram = ""
+            else:
+                self.diagram = phase_diagram_svg(curve, model.rho, model.xi)
+                p = model.params
+                self.caption = (
+                    f"N={p.N}, k={p.k}, {p.strategy}, memory={p.memory}, "
+                    f"v_target={p.v_target:g}: {curve.source}. "
+                    "Red line: this swarm's rho; dot: its live Xi."
+                )
+            self.frame += 1

@@ -1,0 +1,163 @@
+"""The dashboard's inputs: one table, and the model it builds from their values.
+
+:data:`INPUTS` is the one table of the page's inputs. The controls are drawn from it, the
+defaults come from it, and it bounds what a shared server accepts. What makes a valid
+model stays where it lives, in :class:`swarm_abm.Params`: the table only adds what a page
+needs on top (a label, where a slider starts and ends, how it is scaled).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import secrets
+from typing import Any
+
+from swarm_abm import STRATEGIES, Params, SwarmModel
+from swarm_abm.params import PRESETS
+
+
+@dataclasses.dataclass(frozen=True)
+class Input:
+    """One input of the page.
+
+    Args:
+        name: the Params field it sets (or ``preset``, ``seed``).
+        label: what the page calls it.
+        default: its first value.
+        low: where its slider starts (None: no slider).
+        high: the largest value the page accepts (a bound of the page, not of the model:
+            it keeps one tab from freezing a shared server); its slider ends there.
+        scale: ``"linear"`` or ``"log"`` slider, None for none.
+        step: the slider's step (of log10 of the value for a log slider).
+        choices: the values of a choice (buttons), None for a number or text.
+    """
+
+    name: str
+    label: str
+    default: Any
+    low: float | None = None
+    high: float | None = None
+    scale: str | None = None
+    step: float = 1
+    choices: tuple[str, ...] | None = None
+
+
+INPUTS: tuple[Input, ...] = (
+    Input("preset", "preset", PRESETS[0], choices=PRESETS),
+    Input("N", "N, trackers", Params.N, low=2, high=1000, scale="linear"),
+    # log10 L from 0.3 (L = 2) to 3 (L = 1000) in steps of 0.01: the paper's sweep is
+    # 10^0.6 ... 10^2.65, and one step changes L by 2.3 %.
+    Input("L", "L, arena width", Params.L, low=2.0, high=1000.0, scale="log", step=0.01),
+    # k's slider ends at N - 1 (Params' bound): high only caps what can be typed
+    Input("k", "k, neighbours", Params.k, low=1, high=999, scale="linear"),
+    Input("memory", "memory, steps", Params.memory, low=0, high=200, scale="linear"),
+    Input(
+        "v_target", "target speed", Params.v_target, low=0.0, high=0.5, scale="linear", step=0.01
+    ),
+    Input("strategy", "strategy", Params.strategy, choices=STRATEGIES),
+    Input("seed", "seed (blank: random)", "1"),
+)
+"""Every input of the page, in the order the sidebar shows them."""
+
+INPUT = {spec.name: spec for spec in INPUTS}
+DEFAULTS: dict[str, Any] = {spec.name: spec.default for spec in INPUTS}
+"""The controls' first values; the first model is built from exactly these."""
+
+PARAM_INPUTS = tuple(spec.name for spec in INPUTS if spec.name not in ("preset", "seed"))
+"""The inputs that are fields of Params."""
+
+N_MAX = INPUT["N"].high
+
+STEPS_PER_FRAME = (1, 2, 5, 10, 20, 50, 100, 200)
+DEFAULT_STEPS_PER_FRAME = 10
+
+TEACHING_PRESETS: dict[str, dict[str, Any]] = {
+    "Low density": {"N": 50, "L": 100.0, "strategy": "adaptive"},
+    "Transition": {"N": 50, "L": 40.0, "strategy": "adaptive"},
+    "High density": {"N": 50, "L": 15.0, "strategy": "adaptive"},
+    "Adaptive (L = 20)": {"N": 50, "L": 20.0, "strategy": "adaptive"},
+    "Baseline (L = 20)": {"N": 50, "L": 20.0, "strategy": "baseline"},
+}
+"""What each teaching button sets (on top of ``DEFAULTS``: reference preset, k = 10, seed 1).
+On the shipped default curve (``swarm_abm/data/phase_curve.csv``, 20,000 steps) Xi is
+about 0.01 at L = 100, 0.46 at L = 40 and 1.0 at L = 15; at L = 20 the adaptive strategy
+tracks almost always (Xi ~ 1.0) and the baseline about a third of the time (Xi ~ 0.38)."""
+
+
+def slider_position(spec: Input, value: float) -> float:
+    """Where ``value`` sits on the input's slider (log10 of it on a log slider)."""
+    if spec.scale == "log":
+        return round(math.log10(max(value, spec.low)), 2)
+    return value
+
+
+def slider_value(spec: Input, position: float) -> float:
+    """The value at a slider position: three significant digits on a log slider."""
+    if spec.scale == "log":
+        return float(f"{10**position:.3g}")
+    return position
+
+
+def parse_seed(text: str) -> int | None:
+    """The seed typed in the page (a string), or None for a fresh random seed.
+
+    Raises:
+        ValueError: if it is not a whole number >= 0.
+    """
+    text = (text or "").strip()
+    if not text:
+        return None
+    try:
+        seed = int(text)
+    except ValueError:
+        seed = -1
+    if seed < 0:
+        raise ValueError(f"seed: got {text!r}, expected a whole number >= 0 (blank: random)")
+    return seed
+
+
+def params_of(settings: dict[str, Any]) -> Params:
+    """The model parameters the controls describe.
+
+    Only the page's own upper bounds are checked here; everything else is Params' to judge.
+
+    Raises:
+        ValueError: naming the parameter, the value given and what is allowed.
+    """
+    for name in PARAM_INPUTS:
+        value, high = settings[name], INPUT[name].high
+        if isinstance(value, int | float) and not isinstance(value, bool) and value > high:
+            raise ValueError(f"{name}: got {value:g}, expected at most {high:g} in the dashboard")
+    fields = {name: settings[name] for name in PARAM_INPUTS}
+    for name in ("L", "v_target"):  # a float field may be typed as a whole number
+        if isinstance(fields[name], int) and not isinstance(fields[name], bool):
+            fields[name] = float(fields[name])
+    return Params.preset(settings["preset"], **fields)
+
+
+@dataclasses.dataclass
+class Built:
+    """A model built from the controls, or the message saying why it could not be."""
+
+    model: SwarmModel | None = None
+    seed: int | None = None
+    error: str | None = None
+
+
+def build(settings: dict[str, Any]) -> Built:
+    """A new fast-engine model for the controls' values, or a message (never an exception)."""
+    try:
+        params = params_of(settings)
+        seed = parse_seed(settings["seed"])
+    except ValueError as error:
+        return Built(error=str(error))
+    if seed is None:
+        seed = secrets.randbelow(1_000_000)  # short, so that a user can type it back in
+    return Built(model=SwarmModel.from_params(params, seed=seed, engine="fast"), seed=seed)
+
+
+def clamp_k(k: int, n: Any) -> int:
+    """The k to use: within 1..N-1 (N taken within the page's bounds, whatever was typed)."""
+    n = min(max(n, INPUT["N"].low), N_MAX) if isinstance(n, int) else INPUT["N"].low
+    return min(max(int(k), 1), int(n) - 1)

@@ -1,0 +1,190 @@
+"""The dashboard served and driven in a real browser: one harness for tests and benchmarks.
+
+``served()`` starts ``solara run`` on a free loopback port in a process group of its own;
+``chromium()`` launches Debian's headless Chromium through Playwright; ``open_tab()``
+opens a tab with every request that does not go to this machine aborted. Both context
+managers end what they started however the ``with`` block ends: normally, by an
+exception (a failing test), by Ctrl-C, or by SIGTERM (which :func:`served` turns into an
+exception, so that the ``finally`` blocks run). The server also gets SIGTERM if this
+process dies outright (``kill -9``), from the kernel (``PR_SET_PDEATHSIG``).
+
+Used by ``tests/test_app.py`` and ``batch/bench_dashboard.py`` (which puts this folder on
+``sys.path``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CHROMIUM = os.environ.get("CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+_PR_SET_PDEATHSIG = 1
+
+
+def free_port() -> int:
+    """A free TCP port on the loopback interface."""
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def is_local(url: str) -> bool:
+    """Whether ``url`` is on this machine."""
+    return url.split("://", 1)[-1].startswith(("127.0.0.1", "localhost", "[::1]"))
+
+
+def _die_with_parent() -> None:  # runs in the child, between fork and exec
+    libc = ctypes.CDLL("libc.so.6", use_errno=True)
+    libc.prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+def _raise_on_sigterm() -> None:
+    """Make SIGTERM raise SystemExit in the main thread (its default ends Python at once)."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+    if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
+        signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
+
+
+def wait_for_server(url: str, process: subprocess.Popen, timeout: float = 90) -> None:
+    """Wait until the server answers at ``url``.
+
+    Raises:
+        RuntimeError: if it exits or does not answer within ``timeout`` seconds.
+    """
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if process.poll() is not None:
+            raise RuntimeError(f"solara exited with code {process.returncode}")
+        try:
+            with urllib.request.urlopen(url, timeout=2):
+                return
+        except OSError:
+            time.sleep(0.3)
+    raise RuntimeError(f"solara did not answer at {url} within {timeout} s")
+
+
+def _stop(process: subprocess.Popen) -> None:
+    """End the server's whole process group: SIGTERM, then SIGKILL after 10 s."""
+    if process.poll() is not None:
+        return
+    for sig, wait in ((signal.SIGTERM, 10), (signal.SIGKILL, 5)):
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(process.pid, sig)
+        try:
+            process.wait(timeout=wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+@contextlib.contextmanager
+def served(
+    app: str = "app.py",
+    cwd: Path = ROOT,
+    log: Path | None = None,
+    command: list[str] | None = None,
+) -> Iterator[tuple[str, subprocess.Popen]]:
+    """Serve the dashboard on a free loopback port; yields its URL and the process.
+
+    Args:
+        app: what ``solara run`` serves (a file in ``cwd`` or a module name).
+        cwd: the server's working directory.
+        log: where its output goes (default: nowhere).
+        command: the command instead of ``solara run APP``; host, port and
+            ``--production --no-open --no-check-version`` are added to it.
+    """
+    _raise_on_sigterm()
+    port = free_port()
+    base = command or [str(Path(sys.executable).with_name("solara")), "run", app]
+    argv = [
+        *base,
+        *("--production", "--no-open", "--no-check-version"),
+        *("--port", str(port), "--host", "127.0.0.1"),
+    ]
+    out = log.open("w") if log is not None else subprocess.DEVNULL
+    try:
+        process = subprocess.Popen(
+            argv,
+            cwd=cwd,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,  # its own process group: stopped with all its children
+            preexec_fn=_die_with_parent,
+        )
+    finally:
+        if log is not None:
+            out.close()
+    url = f"http://127.0.0.1:{port}/"
+    try:
+        wait_for_server(url, process)
+        yield url, process
+    finally:
+        _stop(process)
+
+
+@contextlib.contextmanager
+def chromium() -> Iterator:
+    """Headless Chromium driven by Playwright; closed (with its driver) on leaving."""
+    from playwright.sync_api import sync_playwright
+
+    if not Path(CHROMIUM).exists():
+        raise RuntimeError(f"Chromium not found at {CHROMIUM}: apt-get install -y chromium")
+    _raise_on_sigterm()
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        try:
+            yield browser
+        finally:
+            browser.close()
+
+
+def open_tab(browser, url: str, timeout_ms: float = 30_000, viewport=None):
+    """A new tab (its own session) on ``url``, once the arena is drawn.
+
+    Requests that do not go to this machine are aborted and listed in ``tab.blocked``;
+    script errors are listed in ``tab.page_errors``, answers >= 400 in ``tab.failed``.
+
+    Returns:
+        The browser context (close it to close the tab) and the tab.
+    """
+    context = browser.new_context(viewport=viewport or {"width": 1400, "height": 1000})
+    tab = context.new_page()
+    tab.set_default_timeout(timeout_ms)
+    tab.blocked, tab.page_errors, tab.failed = [], [], []
+
+    def route(request_route):
+        if is_local(request_route.request.url):
+            request_route.continue_()
+        else:
+            tab.blocked.append(request_route.request.url)
+            request_route.abort()
+
+    tab.route("**/*", route)
+    tab.on("pageerror", lambda error: tab.page_errors.append(str(error)))
+    tab.on("response", lambda r: tab.failed.append(r.url) if r.status >= 400 else None)
+    tab.goto(url)
+    tab.wait_for_selector("svg#arena circle.tracker")
+    return context, tab

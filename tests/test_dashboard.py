@@ -1,0 +1,244 @@
+"""The dashboard's pure parts, without a browser: settings, curves, drawing, the player."""
+
+from __future__ import annotations
+
+import re
+import threading
+
+import numpy as np
+import pytest
+
+from swarm_abm import Params, SwarmModel
+from swarm_abm.dashboard import curves
+from swarm_abm.dashboard.curves import Curve, density_curve, shipped_curve
+from swarm_abm.dashboard.drawing import arena_svg, line_plot_svg, phase_diagram_svg
+from swarm_abm.dashboard.player import History, LiveWidget
+from swarm_abm.dashboard.settings import (
+    DEFAULTS,
+    INPUT,
+    build,
+    clamp_k,
+    params_of,
+    parse_seed,
+    slider_position,
+    slider_value,
+)
+from swarm_abm.paper import LOG10_WIDTHS
+
+
+def settings(**changes):
+    return {**DEFAULTS, **changes}
+
+
+# -- settings -------------------------------------------------------------------------------
+
+
+def test_the_default_settings_are_the_reference_defaults():
+    assert params_of(DEFAULTS) == Params()
+    built = build(DEFAULTS)
+    assert built.error is None
+    assert built.seed == 1
+    assert built.model.params == Params()
+    assert built.model.engine == "fast"
+
+
+def test_settings_to_params():
+    params = params_of(settings(preset="paper", N=20, L=12, k=3, strategy="baseline"))
+    assert params == Params.paper(N=20, L=12.0, k=3, strategy="baseline")
+    assert isinstance(params.L, float)
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"N": 1001}, "N: got 1001, expected at most 1000 in the dashboard"),
+        ({"L": 1500.0}, "L: got 1500, expected at most 1000 in the dashboard"),
+        ({"memory": 201}, "memory: got 201, expected at most 200 in the dashboard"),
+        # below the page's bounds, Params judges and words it
+        ({"L": 0.5}, "L: got 0.5, expected a number > 2 * wall_margin"),
+        ({"N": 5, "k": 5}, "k: got 5, expected an integer in 1..N-1 = 1..4"),
+        ({"N": 1}, "N: got 1"),
+        ({"preset": "nope"}, "preset: got 'nope'"),
+    ],
+)
+def test_settings_out_of_bounds_give_a_message(changes, message):
+    built = build(settings(**changes))
+    assert built.model is None
+    assert built.error.startswith(message)
+
+
+def test_seed_parsing():
+    assert parse_seed("") is None
+    assert parse_seed("  ") is None
+    assert parse_seed(" 7 ") == 7
+    assert parse_seed("0") == 0
+    for text in ("abc", "-1", "1.5"):
+        with pytest.raises(ValueError, match=re.escape(f"seed: got {text!r}")):
+            parse_seed(text)
+    assert build(settings(seed="abc")).error.startswith("seed: got 'abc'")
+
+
+def test_a_blank_seed_draws_a_short_random_one():
+    built = build(settings(seed=""))
+    assert 0 <= built.seed < 1_000_000
+    assert SwarmModel.from_params(Params(), seed=built.seed, engine="fast").rng.integers(
+        1 << 30
+    ) == built.model.rng.integers(1 << 30)
+
+
+@pytest.mark.parametrize(
+    ("k", "n", "expected"),
+    [(10, 50, 10), (10, 5, 4), (0, 50, 1), (10, 2, 1), (10, "x", 1), (2000, 5000, 999)],
+)
+def test_k_is_clamped_to_1_to_n_minus_1(k, n, expected):
+    assert clamp_k(k, n) == expected
+
+
+def test_the_log_slider_of_l_covers_the_papers_widths_in_round_values():
+    spec = INPUT["L"]
+    assert spec.scale == "log"
+    low, high = slider_position(spec, spec.low), slider_position(spec, spec.high)
+    assert low <= LOG10_WIDTHS[0] and high >= LOG10_WIDTHS[1]
+    positions = np.round(np.arange(low, high + 1e-9, spec.step), 2)
+    values = [slider_value(spec, p) for p in positions]
+    assert values == sorted(set(values))  # every step is a different width
+    assert [slider_position(spec, v) for v in values] == list(positions)  # and comes back
+    assert slider_value(spec, 1.48) == 30.2
+
+
+# -- curves ---------------------------------------------------------------------------------
+
+
+def test_the_shipped_curves_are_found_for_the_default_settings_only():
+    for strategy in ("adaptive", "baseline"):
+        curve = shipped_curve(Params(strategy=strategy))
+        assert curve is not None and len(curve) > 10
+        assert (curve["strategy"] == strategy).all()
+        assert (curve["N"] == 50).all() and (curve["k"] == 10).all()
+        assert curve["rho"].is_monotonic_increasing
+    # adaptive_k's constants do not change an adaptive run, so not its curve either
+    assert shipped_curve(Params(theta_target=0.6)) is not None
+    assert shipped_curve(Params(L=12.0)) is not None  # any L: the curve varies it
+    assert shipped_curve(Params(N=40)) is None
+    assert shipped_curve(Params(k=9)) is None
+    assert shipped_curve(Params.paper()) is None
+
+
+def test_a_shipped_curve_is_not_computed():
+    curve = density_curve(Params(L=12.0), progress=lambda done, total: pytest.fail("computed"))
+    assert "shipped" in curve.source
+
+
+@pytest.fixture
+def small_curves(monkeypatch):
+    """Curves of 3 densities x 50 steps, and an empty cache."""
+    monkeypatch.setattr(curves, "PAGE_CURVE_DENSITIES", 3)
+    monkeypatch.setattr(curves, "page_curve_steps", lambda n: 50)
+    monkeypatch.setattr(curves, "_curves", {})
+
+
+def test_a_curve_is_computed_with_its_progress_then_kept(small_curves):
+    seen = []
+    curve = density_curve(Params(N=7, k=3), progress=lambda done, total: seen.append((done, total)))
+    assert seen == [(0, 3), (1, 3), (2, 3)]
+    assert len(curve.points) == 3 and "wall_time" not in curve.points
+    assert curve.points["rho"].is_monotonic_increasing
+    assert (curve.points["steps"] == 50).all()
+    assert "3 densities x 50 steps, computed here" in curve.source
+    assert density_curve(Params(N=7, k=3, L=9.0), progress=lambda *a: pytest.fail()) is curve
+
+
+def test_a_cancelled_curve_stops_and_is_not_kept(small_curves):
+    cancel = threading.Event()
+    cancel.set()
+    assert density_curve(Params(N=7, k=3), cancel) is None
+    assert curves._curves == {}
+
+
+# -- drawing --------------------------------------------------------------------------------
+
+
+def count(svg: str, css_class: str) -> int:
+    return len(re.findall(rf'class="{css_class}[ "]', svg))
+
+
+def test_the_arena_draws_one_circle_per_tracker_and_the_target():
+    model = SwarmModel(N=37, L=20.0, k=5, seed=3, engine="fast")
+    model.advance(30)
+    svg = arena_svg(model, None)
+    assert count(svg, "tracker") == 37
+    assert count(svg, "tracker track") + count(svg, "tracker explore") == 37
+    assert count(svg, "tracker track") == int(model.swarm.tracking.sum())
+    assert count(svg, "target") == 1 and count(svg, "link") == 0
+    assert 'data-step="30"' in svg and 'data-n="37"' in svg
+
+
+def test_the_links_go_to_the_trackers_k_nearest():
+    model = SwarmModel(N=20, L=10.0, k=4, seed=1, engine="fast")
+    svg = arena_svg(model, 3)
+    assert count(svg, "link") == 4 and count(svg, "selected") == 1
+    x = model.swarm.x
+    others = np.argsort(np.hypot(*(x - x[3]).T))[1:5]
+    for j in others:
+        assert f'x2="{x[j, 0]:.3f}" y2="{-x[j, 1]:.3f}"' in svg
+
+
+def test_under_adaptive_k_each_tracker_links_to_its_own_k():
+    model = SwarmModel(N=20, L=10.0, k=4, seed=1, engine="fast", strategy="adaptive_k")
+    model.swarm.k[:] = [7 if i == 2 else 2 for i in range(20)]
+    assert count(arena_svg(model, 2), "link") == 7
+    assert count(arena_svg(model, 5), "link") == 2
+
+
+def test_a_line_plot_draws_its_finite_points():
+    svg = line_plot_svg(
+        "p", "Xi", np.array([10, 20, 30]), np.array([np.nan, 0.5, 1.0]), (0, 1), "#000"
+    )
+    points = re.search(r'class="series" points="([^"]*)"', svg).group(1)
+    assert len(points.split()) == 2
+    assert "series" not in line_plot_svg("p", "Xi", np.array([]), np.array([]), (0, 1), "#000")
+
+
+def test_the_phase_diagram_marks_the_live_swarm():
+    points = shipped_curve(Params())
+    curve = Curve(points, "shipped")
+    svg = phase_diagram_svg(curve, 0.05, 0.4)
+    assert count(svg, "curve-point") == len(points)
+    assert svg.count('id="rho-marker"') == 1 and svg.count('id="live-marker"') == 1
+    assert 'id="live-marker"' not in phase_diagram_svg(curve, 0.05, float("nan"))
+    assert svg.endswith("</svg>")
+
+
+# -- the player -----------------------------------------------------------------------------
+
+
+def test_history_stays_bounded_and_even_over_a_long_run():
+    model = SwarmModel(N=10, L=10.0, k=3, seed=1, engine="fast")
+    history = History(capacity=16)
+    for _ in range(1000):
+        model.advance(1)
+        history.record(model)
+    steps, xi = history.series("xi")
+    assert 8 <= len(steps) < 16
+    assert len(set(np.diff(steps))) == 1  # evenly spaced
+    assert steps[-1] > 900  # ... over the whole run so far
+    assert xi[-1] == pytest.approx(history.values["xi"][-1])
+
+
+def test_the_live_widget_plays_frames_without_growing_the_datacollector():
+    model = build(DEFAULTS).model
+    widget = LiveWidget(model=model, seed=1)
+    rows = len(model.datacollector.model_vars["xi"])
+    widget.vue_tick()  # paused: answers, does not step
+    assert model.steps == 0 and widget.frame >= 1
+    widget.playing = True
+    widget.steps_per_frame = 5
+    for _ in range(3):
+        widget.vue_tick()
+    assert model.steps == 15
+    assert 'data-step="15"' in widget.arena
+    assert '<span id="step-count">15</span>' in widget.metrics
+    assert len(model.datacollector.model_vars["xi"]) == rows
+    widget.model = build(DEFAULTS).model  # a new model: history and frame start again
+    assert 'data-step="0"' in widget.arena and "series" not in widget.plots
+    widget.close()
