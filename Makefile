@@ -5,7 +5,7 @@ setup:
 	bash scripts/setup.sh
 
 run: setup
-	.venv/bin/solara run app.py
+	.venv/bin/solara run app.py --no-check-version
 
 test:
 	bash scripts/setup.sh --browser

@@ -10,6 +10,8 @@ ends both however the tests end.
 from __future__ import annotations
 
 import re
+import sys
+from pathlib import Path
 
 import pytest
 from dashboard_harness import chromium, open_tab, served
@@ -254,3 +256,14 @@ def test_adaptive_k_shows_where_the_trackers_k_went(page):
     page.get_by_role("button", name="Reset", exact=True).click()
     page.wait_for_function("document.querySelector('#metrics').innerText.includes('k, mean')")
     assert "10.0 (10..10)" in page.inner_text("#metrics")  # every tracker starts at k = 10
+
+
+def test_the_installed_command_serves_the_page_without_app_py(browser, tmp_path):
+    command = [str(Path(sys.executable).with_name("swarm-dashboard"))]
+    with served(command=command, cwd=tmp_path, log=tmp_path / "solara.log") as (url, _):
+        context, tab = open_tab(browser, url, TIMEOUT_MS)
+        try:
+            assert tab.locator("svg#arena circle.tracker").count() == 50
+            assert tab.title() == "swarm_abm: search and track"
+        finally:
+            context.close()

@@ -10,6 +10,7 @@ import pytest
 
 from swarm_abm import Params, SwarmModel
 from swarm_abm.dashboard import curves
+from swarm_abm.dashboard.__main__ import command
 from swarm_abm.dashboard.curves import Curve, density_curve, shipped_curve
 from swarm_abm.dashboard.drawing import arena_svg, line_plot_svg, phase_diagram_svg
 from swarm_abm.dashboard.player import History, LiveWidget
@@ -242,3 +243,18 @@ def test_the_live_widget_plays_frames_without_growing_the_datacollector():
     widget.model = build(DEFAULTS).model  # a new model: history and frame start again
     assert 'data-step="0"' in widget.arena and "series" not in widget.plots
     widget.close()
+
+
+def test_the_installed_entry_serves_the_package_without_app_py():
+    import swarm_abm.dashboard as dashboard
+
+    assert [route.path for route in dashboard.routes] == ["/"]
+    assert dashboard.routes[0].component is dashboard.Page
+    assert command(["--port", "1"]) == [
+        "solara",
+        "run",
+        "swarm_abm.dashboard",
+        "--no-check-version",
+        "--port",
+        "1",
+    ]

@@ -1,4 +1,4 @@
-"""The dashboard: ``solara run swarm_abm.dashboard`` (or ``solara run app.py``).
+"""The dashboard: ``solara run swarm_abm.dashboard`` (or ``swarm-dashboard``, or app.py).
 
 A package of five seams: :mod:`.settings` (the inputs and the model they build),
 :mod:`.curves` (the phase diagram's curves), :mod:`.drawing` (SVG of a frame),
