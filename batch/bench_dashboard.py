@@ -1,45 +1,39 @@
 """How fast the dashboard plays, measured in a real (headless) browser.
 
-Starts ``solara run app.py`` on a free loopback port, opens it in Debian's Chromium
-(every off-machine request aborted), presses Play and, after a warm-up, counts for a
-while every arena the browser actually draws and the model step each one shows.
+Serves the app on a free loopback port (``tests/dashboard_harness.py``: stopped with the
+browser however this script ends, Ctrl-C and SIGTERM included), opens it in Debian's
+Chromium in ``--tabs`` tabs (each its own session, as a class would; every off-machine
+request aborted), presses Play in all of them and, after a warm-up, counts for a while
+every arena each tab actually draws and the model step each one shows.
 
-Reports model steps per second while playing and frames drawn per second (the
-dashboard's targets with the defaults, N = 50: >= 100 steps/s and >= 5 frames/s).
+Reports, per steps-per-frame value, frames drawn per second (median and slowest tab) and
+model steps per second; and the server's resident memory before the tabs open, after they
+have played, and after they are closed (``--soak`` plays longer first).
 
 With ``--screenshots docs/img`` it takes the teaching guide's pictures instead.
 
 Usage::
 
-    python batch/bench_dashboard.py [--seconds 10] [--steps-per-frame 10 50] [--n 50]
+    python batch/bench_dashboard.py [--tabs 30] [--seconds 10] [--steps-per-frame 10 50]
+        [--n 1000] [--soak 300] [--app app.py]
     python batch/bench_dashboard.py --screenshots docs/img
 """
 
 from __future__ import annotations
 
 import argparse
-import socket
-import subprocess
+import os
+import statistics
 import sys
 import time
-import urllib.request
 from pathlib import Path
 
 from PIL import Image
-from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parent.parent
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
+sys.path.insert(0, str(ROOT / "tests"))  # the harness the browser tests use
+
+from dashboard_harness import chromium, open_tab, served  # noqa: E402
 
 # Records (time, step) of every arena drawn: the svg is replaced on each frame.
 OBSERVE = """() => {
@@ -58,43 +52,82 @@ OBSERVE = """() => {
 }"""
 
 
-def free_port() -> int:
-    """A free TCP port on the loopback interface."""
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
+def rss_mb(pid: int) -> float:
+    """Resident memory of a process in MB (Linux)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
 
 
-def wait_for(url: str, process: subprocess.Popen, timeout: float = 90) -> None:
-    """Wait until the server answers at ``url``."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if process.poll() is not None:
-            raise SystemExit(f"solara exited with code {process.returncode}")
+def cpu_seconds() -> dict[str, float]:
+    """CPU time (user + system, s) used so far by each process, by pid and command name."""
+    ticks = os.sysconf("SC_CLK_TCK")
+    used = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
         try:
-            with urllib.request.urlopen(url, timeout=2):
-                return
+            text = stat.read_text()
         except OSError:
-            time.sleep(0.3)
-    raise SystemExit(f"solara did not answer at {url}")
+            continue
+        name = text[text.index("(") + 1 : text.rindex(")")]
+        fields = text[text.rindex(")") + 2 :].split()
+        used[(int(stat.parent.name), name)] = (int(fields[11]) + int(fields[12])) / ticks
+    return used
 
 
-def measure(page, seconds: float, warmup: float) -> tuple[float, float, int]:
-    """Play for warmup + seconds; frames/s and steps/s over the last ``seconds``."""
-    page.evaluate(OBSERVE)
-    page.get_by_role("button", name="Play", exact=True).click()
-    page.wait_for_selector("button:has-text('Pause')")
-    page.wait_for_timeout(warmup * 1000)
-    page.evaluate("window.__frames = []")
-    page.wait_for_timeout(seconds * 1000)
-    frames = page.evaluate("window.__frames")
-    page.get_by_role("button", name="Pause", exact=True).click()
-    page.wait_for_selector("button:has-text('Play')")
+def cpu_share(before: dict, after: dict, server: int, seconds: float) -> str:
+    """Where the machine's CPU went between two :func:`cpu_seconds` readings, in cores."""
+    groups: dict[str, float] = {}
+    for (pid, name), total in after.items():
+        spent = total - before.get((pid, name), 0.0)
+        if pid == server:
+            group = "server"
+        elif "chrom" in name:
+            group = "chromium"
+        else:
+            group = "other"
+        groups[group] = groups.get(group, 0.0) + spent
+    return ", ".join(
+        f"{g} {groups.get(g, 0.0) / seconds:.2f}" for g in ("server", "chromium", "other")
+    )
+
+
+def rates(frames: list) -> tuple[float, float]:
+    """Frames/s and model steps/s from a tab's recorded (time ms, step) pairs."""
     if len(frames) < 2:
-        return 0.0, 0.0, len(frames)
+        return 0.0, 0.0
     (t0, s0), (t1, s1) = frames[0], frames[-1]
     elapsed = (t1 - t0) / 1000
-    return (len(frames) - 1) / elapsed, (s1 - s0) / elapsed, len(frames)
+    return (len(frames) - 1) / elapsed, (s1 - s0) / elapsed
+
+
+def press_all(tabs, name: str) -> None:
+    """Press a button (Play or Pause) in every tab."""
+    other = "Pause" if name == "Play" else "Play"
+    for tab in tabs:
+        tab.get_by_role("button", name=name, exact=True).click()
+    for tab in tabs:
+        tab.wait_for_selector(f"button:has-text('{other}')")
+
+
+def measure(tabs, seconds: float, warmup: float, server: int):
+    """Play every tab for warmup + seconds.
+
+    Returns:
+        (frames/s, steps/s) of each tab over the last ``seconds``, and where the CPU went.
+    """
+    for tab in tabs:
+        tab.evaluate(OBSERVE)
+    press_all(tabs, "Play")
+    time.sleep(warmup)
+    for tab in tabs:
+        tab.evaluate("window.__frames = []")
+    before, start = cpu_seconds(), time.monotonic()
+    time.sleep(seconds)
+    cpu = cpu_share(before, cpu_seconds(), server, time.monotonic() - start)
+    frames = [tab.evaluate("window.__frames") for tab in tabs]
+    press_all(tabs, "Pause")
+    return [rates(f) for f in frames], cpu
 
 
 SCENES = (
@@ -149,71 +182,74 @@ def screenshots(page, folder: Path) -> None:
         print(f"wrote {path}")
 
 
-def bench(page, args) -> None:
-    """Print frames/s and steps/s for each steps-per-frame value asked for."""
+def set_n(tab, n: int) -> None:
+    """Type a swarm size into the page."""
+    field = tab.get_by_label("N, trackers")
+    field.fill(str(n))
+    field.press("Enter")
+    tab.wait_for_function(f"document.querySelector('svg#arena')?.dataset.n === '{n}'")
+
+
+def bench(browser, url: str, server, args) -> None:
+    """Print frames/s and steps/s for each steps-per-frame value asked for, and memory."""
+    print(f"server memory before any tab: {rss_mb(server.pid):.0f} MB")
+    opened = [open_tab(browser, url, 120_000) for _ in range(args.tabs)]
+    tabs = [tab for _, tab in opened]
     if args.n is not None:
-        field = page.get_by_label("N, trackers (2..1000)")
-        field.fill(str(args.n))
-        field.press("Enter")
-        page.wait_for_function(f"document.querySelector('svg#arena')?.dataset.n === '{args.n}'")
-    n = page.evaluate("document.querySelector('svg#arena').dataset.n")
-    print(f"N = {n}, {args.seconds:g} s per measurement after {args.warmup:g} s warm-up")
+        for tab in tabs:
+            set_n(tab, args.n)
+    n = tabs[0].evaluate("document.querySelector('svg#arena').dataset.n")
+    print(
+        f"N = {n}, {args.tabs} tab(s) playing at once, {args.seconds:g} s per measurement "
+        f"after {args.warmup:g} s warm-up"
+    )
     for spf in args.steps_per_frame:
-        choose_steps_per_frame(page, spf)
-        fps, sps, count = measure(page, args.seconds, args.warmup)
+        for tab in tabs:
+            choose_steps_per_frame(tab, spf)
+        results, cpu = measure(tabs, args.seconds, args.warmup, server.pid)
+        fps = [r[0] for r in results]
+        sps = statistics.median(r[1] for r in results)
         print(
-            f"steps per frame {spf:4d}: {fps:6.1f} frames/s drawn, "
-            f"{sps:8.1f} model steps/s ({count} frames)"
+            f"steps per frame {spf:4d}: {statistics.median(fps):6.1f} frames/s drawn per tab "
+            f"(median; slowest tab {min(fps):.1f}), {sps:8.1f} model steps/s per tab"
         )
+        print(f"    CPU used meanwhile, in cores (of {os.cpu_count()}): {cpu}")
+    if args.soak:
+        press_all(tabs, "Play")
+        time.sleep(args.soak)
+        press_all(tabs, "Pause")
+        steps = max(int(tab.inner_text("#step-count")) for tab in tabs)
+        print(f"after a {args.soak:g} s soak (up to {steps:,} steps a tab): ", end="")
+    print(f"server memory with the tabs open: {rss_mb(server.pid):.0f} MB")
+    for context, _ in opened:
+        context.close()
+    time.sleep(10)  # solara closes a session when its page says so
+    print(f"server memory 10 s after closing them: {rss_mb(server.pid):.0f} MB")
 
 
 def main() -> None:
     """Serve the app, drive it, print the figures."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tabs", type=int, default=1, help="tabs playing at once")
     parser.add_argument("--seconds", type=float, default=10.0)
-    parser.add_argument("--warmup", type=float, default=2.0)
+    parser.add_argument("--warmup", type=float, default=3.0)
     parser.add_argument("--steps-per-frame", type=int, nargs="+", default=[10])
     parser.add_argument("--n", type=int, default=None, help="swarm size (default: the page's)")
+    parser.add_argument("--soak", type=float, default=0, help="play this many seconds more")
+    parser.add_argument("--app", default="app.py", help="what solara serves (default app.py)")
     parser.add_argument(
         "--screenshots", type=Path, default=None, help="write the docs' pictures here instead"
     )
     args = parser.parse_args()
 
-    port = free_port()
-    url = f"http://127.0.0.1:{port}/"
-    server = subprocess.Popen(
-        [
-            *(str(Path(sys.executable).with_name("solara")), "run", "app.py", "--production"),
-            *("--no-open", "--port", str(port), "--host", "127.0.0.1"),
-        ],
-        cwd=ROOT,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    try:
-        wait_for(url, server)
-        with sync_playwright() as playwright:
-            browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+    with served(args.app) as (url, server), chromium() as browser:
+        if args.screenshots is not None:
             # tall enough that the whole page fits: solara's layout scrolls inside itself
-            page = browser.new_page(viewport={"width": 1400, "height": 1150})
-            page.set_default_timeout(60_000)
-            page.route(
-                "**/*",
-                lambda r: r.continue_() if "//127.0.0.1" in r.request.url else r.abort(),
-            )
-            page.goto(url)
-            page.wait_for_selector("svg#arena circle.tracker", timeout=60_000)
-            if args.screenshots is not None:
-                screenshots(page, args.screenshots)
-            else:
-                bench(page, args)
-            browser.close()
-    finally:
-        server.terminate()
-        try:
-            server.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            server.kill()
+            context, page = open_tab(browser, url, 60_000, {"width": 1400, "height": 1150})
+            screenshots(page, args.screenshots)
+            context.close()
+        else:
+            bench(browser, url, server, args)
 
 
 if __name__ == "__main__":
