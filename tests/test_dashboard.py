@@ -12,7 +12,12 @@ from swarm_abm import Params, SwarmModel
 from swarm_abm.dashboard import curves
 from swarm_abm.dashboard.__main__ import command
 from swarm_abm.dashboard.curves import Curve, density_curve, shipped_curve
-from swarm_abm.dashboard.drawing import arena_svg, line_plot_svg, phase_diagram_svg
+from swarm_abm.dashboard.drawing import (
+    arena_svg,
+    line_plot_svg,
+    live_marker_svg,
+    phase_diagram_svg,
+)
 from swarm_abm.dashboard.player import History, LiveWidget
 from swarm_abm.dashboard.settings import (
     DEFAULTS,
@@ -203,11 +208,15 @@ def test_a_line_plot_draws_its_finite_points():
 def test_the_phase_diagram_marks_the_live_swarm():
     points = shipped_curve(Params())
     curve = Curve(points, "shipped")
-    svg = phase_diagram_svg(curve, 0.05, 0.4)
+    svg = phase_diagram_svg(curve, 0.05)
     assert count(svg, "curve-point") == len(points)
-    assert svg.count('id="rho-marker"') == 1 and svg.count('id="live-marker"') == 1
-    assert 'id="live-marker"' not in phase_diagram_svg(curve, 0.05, float("nan"))
-    assert svg.endswith("</svg>")
+    assert svg.count('id="rho-marker"') == 1 and svg.endswith("</svg>")
+    marker = live_marker_svg(curve, 0.05, 0.4)
+    assert marker.count('id="live-marker"') == 1
+    # the dot sits on the red line, at its Xi: the two share the diagram's coordinates
+    x = re.search(r'id="rho-marker" x1="([^"]+)"', svg).group(1)
+    assert re.search(r'id="live-marker" cx="([^"]+)"', marker).group(1) == x
+    assert live_marker_svg(curve, 0.05, float("nan")) == ""
 
 
 # -- the player -----------------------------------------------------------------------------
@@ -228,7 +237,7 @@ def test_history_stays_bounded_and_even_over_a_long_run():
 
 def test_the_live_widget_plays_frames_without_growing_the_datacollector():
     model = build(DEFAULTS).model
-    widget = LiveWidget(model=model, seed=1)
+    widget = LiveWidget(model=model)
     rows = len(model.datacollector.model_vars["xi"])
     widget.vue_tick()  # paused: answers, does not step
     assert model.steps == 0 and widget.frame >= 1

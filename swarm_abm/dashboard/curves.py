@@ -39,6 +39,16 @@ class Curve:
     points: pd.DataFrame
     source: str
 
+    @functools.cached_property
+    def log_rho(self) -> np.ndarray:
+        """log10 of the densities (computed once: the page asks at every frame)."""
+        return np.log10(self.points["rho"].to_numpy(dtype=float))
+
+    @functools.cached_property
+    def xi(self) -> np.ndarray:
+        """Xi at each density."""
+        return self.points["xi"].to_numpy(dtype=float)
+
 
 def page_curve_steps(n: int) -> int:
     """Steps per run of a curve computed in the page: fewer for big swarms, so it stays short."""
@@ -136,5 +146,4 @@ def density_curve(
 
 def curve_xi_at(curve: Curve, rho: float) -> float:
     """Xi of the curve at density rho, interpolated in log rho (clamped at its ends)."""
-    points = curve.points
-    return float(np.interp(math.log(rho), np.log(points["rho"]), points["xi"]))
+    return float(np.interp(math.log10(rho), curve.log_rho, curve.xi))

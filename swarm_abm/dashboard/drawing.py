@@ -24,11 +24,10 @@ TARGET_COLOUR = "#d62728"
 RHO_LOCAL_COLOUR = "#2ca02c"
 PHASE_COLOURS = {"low": "#fde0dd", "transition": "#fff7bc", "high": "#e5f5e0"}
 
-# One style for every arena: the trackers' circles then carry a class, not a colour each.
-_ARENA_STYLE = (
-    f"<style>#arena .explore{{fill:{EXPLORE_COLOUR}}}#arena .track{{fill:{TRACK_COLOUR}}}"
-    "#arena .nss{vector-effect:non-scaling-stroke}</style>"
-)
+# Attributes, not a <style> element in the arena: a style sheet that came with every frame
+# made the browser recompute the style of the whole page each time.
+_NSS = 'vector-effect="non-scaling-stroke"'
+_MODE = {True: f'track" fill="{TRACK_COLOUR}', False: f'explore" fill="{EXPLORE_COLOUR}'}
 
 
 def k_nearest(model: SwarmModel, i: int) -> np.ndarray:
@@ -53,51 +52,49 @@ def arena_svg(model: SwarmModel, selected: int | None) -> str:
     pad = p.L * 0.02
     dot = p.L / 110  # trackers are points in the model; drawn big enough to see
     x = model.swarm.x
-    tracking = model.swarm.tracking
     parts = [
         f'<svg id="arena" data-step="{model.steps}" data-n="{p.N}" data-l="{p.L:g}" '
         f'data-k="{p.k}" '
         f'viewBox="{-half - pad:.4g} {-half - pad:.4g} {p.L + 2 * pad:.4g} {p.L + 2 * pad:.4g}" '
         'width="100%" style="max-width:560px;background:#fff" '
         'xmlns="http://www.w3.org/2000/svg">',
-        _ARENA_STYLE,
-        f'<rect class="wall nss" x="{-half:.4g}" y="{-half:.4g}" width="{p.L:.4g}" '
-        f'height="{p.L:.4g}" fill="#fafafa" stroke="#222" stroke-width="2"/>',
+        f'<rect class="wall" x="{-half:.4g}" y="{-half:.4g}" width="{p.L:.4g}" '
+        f'height="{p.L:.4g}" fill="#fafafa" stroke="#222" stroke-width="2" {_NSS}/>',
     ]
     show = selected is not None and 0 <= selected < p.N
     if show:
         xs, ys = x[selected]
         parts.extend(
-            f'<line class="link nss" x1="{xs:.3f}" y1="{-ys:.3f}" x2="{x[j, 0]:.3f}" '
-            f'y2="{-x[j, 1]:.3f}" stroke="#888" stroke-width="1"/>'
+            f'<line class="link" x1="{xs:.3f}" y1="{-ys:.3f}" x2="{x[j, 0]:.3f}" '
+            f'y2="{-x[j, 1]:.3f}" stroke="#888" stroke-width="1" {_NSS}/>'
             for j in k_nearest(model, selected)
         )
         parts.append(
-            f'<circle class="repulsion nss" cx="{xs:.3f}" cy="{-ys:.3f}" '
+            f'<circle class="repulsion" cx="{xs:.3f}" cy="{-ys:.3f}" '
             f'r="{model.swarm.R[selected]:.3f}" fill="none" stroke="#555" '
-            'stroke-dasharray="4 3" stroke-width="1"/>'
+            f'stroke-dasharray="4 3" stroke-width="1" {_NSS}/>'
         )
     tx, ty = model.target_state.position
     parts.append(
-        f'<circle class="detection nss" cx="{tx:.3f}" cy="{-ty:.3f}" r="{p.r_detect:.4g}" '
-        f'fill="{TARGET_COLOUR}" fill-opacity="0.15" stroke="{TARGET_COLOUR}" stroke-width="1"/>'
+        f'<circle class="detection" cx="{tx:.3f}" cy="{-ty:.3f}" r="{p.r_detect:.4g}" '
+        f'fill="{TARGET_COLOUR}" fill-opacity="0.15" stroke="{TARGET_COLOUR}" '
+        f'stroke-width="1" {_NSS}/>'
     )
     r = f"{dot:.3g}"
-    modes = np.where(tracking, "track", "explore")
     parts.extend(
-        f'<circle class="tracker {mode}" cx="{a:.3f}" cy="{-b:.3f}" r="{r}"/>'
-        for (a, b), mode in zip(x.tolist(), modes.tolist(), strict=True)
+        f'<circle class="tracker {_MODE[mode]}" cx="{a:.3f}" cy="{-b:.3f}" r="{r}"/>'
+        for (a, b), mode in zip(x.tolist(), model.swarm.tracking.tolist(), strict=True)
     )
     if show:
         parts.append(
-            f'<circle class="selected nss" cx="{xs:.3f}" cy="{-ys:.3f}" r="{2.2 * dot:.3g}" '
-            'fill="none" stroke="#000" stroke-width="2"/>'
+            f'<circle class="selected" cx="{xs:.3f}" cy="{-ys:.3f}" r="{2.2 * dot:.3g}" '
+            f'fill="none" stroke="#000" stroke-width="2" {_NSS}/>'
         )
     size = 1.6 * dot
     parts.append(
-        f'<path class="target nss" d="M {tx - size:.3f} {-ty:.3f} L {tx:.3f} {-ty - size:.3f} '
+        f'<path class="target" d="M {tx - size:.3f} {-ty:.3f} L {tx:.3f} {-ty - size:.3f} '
         f'L {tx + size:.3f} {-ty:.3f} L {tx:.3f} {-ty + size:.3f} Z" '
-        f'fill="{TARGET_COLOUR}" stroke="#000" stroke-width="1"/>'
+        f'fill="{TARGET_COLOUR}" stroke="#000" stroke-width="1" {_NSS}/>'
     )
     parts.append("</svg>")
     return "".join(parts)
@@ -174,8 +171,7 @@ _PD_X0, _PD_X1, _PD_Y0, _PD_Y1 = 48, _PD_W - 12, _PD_H - 30, 24
 
 
 def _diagram_axes(curve: Curve) -> tuple[int, int]:
-    log_rho = np.log10(curve.points["rho"].to_numpy())
-    return math.floor(log_rho.min()), math.ceil(log_rho.max())
+    return math.floor(curve.log_rho.min()), math.ceil(curve.log_rho.max())
 
 
 def _diagram_x(log_rho, lo: int, hi: int):
@@ -187,8 +183,12 @@ def _diagram_y(xi):
 
 
 @functools.lru_cache(maxsize=256)
-def _diagram_body(curve: Curve, rho: float) -> str:
-    """Everything of the diagram but the live Xi: the same for every frame of a model."""
+def phase_diagram_svg(curve: Curve, rho: float) -> str:
+    """Xi against rho (log axis) with the phase bands and a line at this swarm's rho.
+
+    The same for every frame of a model (the live Xi is :func:`live_marker_svg`), so it is
+    built once and the browser is sent it once.
+    """
     points = curve.points
     lo, hi = _diagram_axes(curve)
 
@@ -232,8 +232,7 @@ def _diagram_body(curve: Curve, rho: float) -> str:
     for e in range(lo, hi + 1):
         parts.append(_tick(f"1e{e}", float(sx(e)), _PD_H - 16, "middle"))
     parts.append(_tick("rho = N / L^2", (_PD_X0 + _PD_X1) / 2, _PD_H - 3, "middle"))
-    xs = sx(np.log10(points["rho"].to_numpy()))
-    ys = _diagram_y(points["xi"].to_numpy())
+    xs, ys = sx(curve.log_rho), _diagram_y(curve.xi)
     parts.append(
         f'<polyline points="{_points(xs, ys)}" fill="none" stroke="#333" stroke-width="1.5"/>'
     )
@@ -246,21 +245,25 @@ def _diagram_body(curve: Curve, rho: float) -> str:
         f'<line id="rho-marker" x1="{marker_x:.1f}" y1="{_PD_Y1}" x2="{marker_x:.1f}" '
         f'y2="{_PD_Y0}" stroke="{TARGET_COLOUR}" stroke-width="2"/>'
     )
-    return "".join(parts)
-
-
-def phase_diagram_svg(curve: Curve, rho: float, live_xi: float) -> str:
-    """Xi against rho (log axis) with the phase bands and a marker at the live swarm."""
-    parts = [_diagram_body(curve, rho)]
-    if math.isfinite(live_xi):
-        lo, hi = _diagram_axes(curve)
-        marker_x = float(_diagram_x(min(max(math.log10(rho), lo), hi), lo, hi))
-        parts.append(
-            f'<circle id="live-marker" cx="{marker_x:.1f}" cy="{float(_diagram_y(live_xi)):.1f}" '
-            f'r="5" fill="{TARGET_COLOUR}" stroke="#000"/>'
-        )
     parts.append("</svg>")
     return "".join(parts)
+
+
+def live_marker_svg(curve: Curve, rho: float, live_xi: float) -> str:
+    """The live swarm's dot on the phase diagram: an SVG of the diagram's size to lay on it.
+
+    Empty while Xi is undefined (before the first step).
+    """
+    if not math.isfinite(live_xi):
+        return ""
+    lo, hi = _diagram_axes(curve)
+    x = float(_diagram_x(min(max(math.log10(rho), lo), hi), lo, hi))
+    return (
+        f'<svg class="plot" viewBox="0 0 {_PD_W} {_PD_H}" width="100%" '
+        f'style="max-width:{_PD_W}px" xmlns="http://www.w3.org/2000/svg">'
+        f'<circle id="live-marker" cx="{x:.1f}" cy="{float(_diagram_y(live_xi)):.1f}" r="5" '
+        f'fill="{TARGET_COLOUR}" stroke="#000"/></svg>'
+    )
 
 
 def metrics_html(model: SwarmModel, curve_phase: str | None) -> str:

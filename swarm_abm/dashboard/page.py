@@ -23,9 +23,11 @@ from swarm_abm import Params
 from .curves import PAGE_CURVE_DENSITIES, curve_key, density_curve, page_curve_steps
 from .player import LiveWidget
 from .settings import (
+    DEFAULT_STEPS_PER_FRAME,
     DEFAULTS,
     INPUT,
     INPUTS,
+    STEPS_PER_FRAME,
     TEACHING_PRESETS,
     Input,
     build,
@@ -174,7 +176,10 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[dict[str, Any]], N
 
 @solara.component
 def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
-    """The running model (:class:`LiveWidget`) and the curve of its settings."""
+    """The running model: its buttons, the live view and the curve of its settings."""
+    playing, set_playing = solara.use_state(False)
+    widget = solara.use_ref(None)  # the LiveWidget: Step runs a frame in it, not a render
+    steps_per_frame, set_steps_per_frame = solara.use_state(DEFAULT_STEPS_PER_FRAME)
     key = curve_key(model.params)
     progress, set_progress = solara.use_state((key, 0, PAGE_CURVE_DENSITIES))
 
@@ -182,17 +187,40 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
         return density_curve(key, cancel, lambda done, total: set_progress((key, done, total)))
 
     result = solara.use_thread(compute, dependencies=[key], intrusive_cancel=False)
+    finished = result.state == solara.ResultState.FINISHED
+    done, total = progress[1:] if progress[0] == key else (0, PAGE_CURVE_DENSITIES)
+    with solara.Row(style={"align-items": "center", "flex-wrap": "wrap"}):
+        solara.Button(
+            "Pause" if playing else "Play",
+            icon_name="mdi-pause" if playing else "mdi-play",
+            on_click=lambda: set_playing(not playing),
+            color="primary",
+            classes=["play-button"],
+        )
+        solara.Button(
+            "Step",
+            icon_name="mdi-skip-next",
+            on_click=lambda: widget.current.advance(),
+            disabled=playing,
+        )
+        solara.Button("Reset", icon_name="mdi-restore", on_click=on_reset)
+        solara.Select(
+            "steps per frame",
+            value=steps_per_frame,
+            values=list(STEPS_PER_FRAME),
+            on_value=set_steps_per_frame,
+            style={"max-width": "140px"},
+        )
+        solara.Text(f"seed {seed}", style={"color": "#555"})
     if result.state == solara.ResultState.ERROR:
         solara.Error(f"Could not compute the phase diagram: {result.error}")
-    finished = result.state == solara.ResultState.FINISHED
-    curve = result.value if finished else None
-    done, total = progress[1:] if progress[0] == key else (0, PAGE_CURVE_DENSITIES)
-    LiveWidget.element(
+    live = LiveWidget.element(
         model=model,
-        seed=seed,
+        playing=playing,
+        on_playing=set_playing,
+        steps_per_frame=steps_per_frame,
         selected=selected,
-        curve=curve,
-        reset_handler=on_reset,
+        curve=result.value if finished else None,
         curve_status=(
             f"Computing Xi(rho) for N={key.N}, k={key.k} "
             f"({page_curve_steps(key.N):,} steps a density)"
@@ -200,6 +228,11 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
         curve_done=done,
         curve_total=total,
     )
+
+    def remember():
+        widget.current = solara.get_widget(live)
+
+    solara.use_effect(remember, [])
 
 
 @solara.component

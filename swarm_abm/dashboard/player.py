@@ -14,6 +14,8 @@ never stepped by two threads at once.
 
 from __future__ import annotations
 
+import time
+
 import ipyvue
 import numpy as np
 import traitlets
@@ -29,13 +31,19 @@ from .drawing import (
     TRACK_COLOUR,
     arena_svg,
     line_plot_svg,
+    live_marker_svg,
     metrics_html,
     phase_diagram_svg,
 )
-from .settings import DEFAULT_STEPS_PER_FRAME, STEPS_PER_FRAME
+from .settings import DEFAULT_STEPS_PER_FRAME
 
 FRAME_INTERVAL_MS = 50
 """Shortest time between two frames asked for by the browser (at most 20 frames/s)."""
+
+PLOT_INTERVAL_S = 0.25
+"""While playing, the live plots are redrawn at most this often (the arena at every frame):
+their running averages barely move from one frame to the next, and redrawing three plots
+cost the browser about as much as the arena."""
 
 HISTORY_POINTS = 400
 """Most points a live plot keeps (and draws)."""
@@ -102,43 +110,35 @@ def plots_html(history: History, rho: float) -> str:
     )
 
 
+# Only what a frame changes is in this template: Vue renders it again at every frame, and
+# the page's buttons (Vuetify components) would be rendered again with it.
 _TEMPLATE = """
 <template>
-  <div class="swarm-live">
-    <div style="display:flex;align-items:center;flex-wrap:wrap;gap:8px;margin-bottom:8px">
-      <v-btn color="primary" class="play-button" @click="toggle()">
-        <v-icon left>{{ playing ? 'mdi-pause' : 'mdi-play' }}</v-icon>
-        {{ playing ? 'Pause' : 'Play' }}
-      </v-btn>
-      <v-btn :disabled="playing" @click="step()"><v-icon left>mdi-skip-next</v-icon>Step</v-btn>
-      <v-btn @click="reset()"><v-icon left>mdi-restore</v-icon>Reset</v-btn>
-      <v-select label="steps per frame" v-model="steps_per_frame" :items="steps_choices"
-        hide-details style="max-width:140px"></v-select>
-      <span style="color:#555">seed {{ seed }}</span>
+  <div class="swarm-live" style="display:flex;flex-wrap:wrap;gap:16px">
+    <div style="flex:5 1 340px;min-width:300px">
+      <div v-if="error" class="model-error error--text" style="margin:8px 0">{{ error }}</div>
+      <div v-html="arena" style="contain:content"></div>
+      <div style="font-size:13px">
+        <span style="color:EXPLORE">&#9679; exploring</span> &nbsp;
+        <span style="color:TRACK">&#9679; tracking</span> &nbsp;
+        <span style="color:TARGET">&#9670; target</span>, its detection radius shaded;
+        the box is the arena's walls, to scale.
+      </div>
+      <div v-html="metrics" style="contain:content"></div>
     </div>
-    <div v-if="error" class="model-error error--text" style="margin:8px 0">{{ error }}</div>
-    <div style="display:flex;flex-wrap:wrap;gap:16px">
-      <div style="flex:5 1 340px;min-width:300px">
-        <div v-html="arena"></div>
-        <div style="font-size:13px">
-          <span style="color:EXPLORE">&#9679; exploring</span> &nbsp;
-          <span style="color:TRACK">&#9679; tracking</span> &nbsp;
-          <span style="color:TARGET">&#9670; target</span>, its detection radius shaded;
-          the box is the arena's walls, to scale.
-        </div>
-        <div v-html="metrics"></div>
+    <div style="flex:4 1 300px;min-width:300px">
+      <div v-html="plots" style="contain:content"></div>
+      <div v-if="!diagram" class="curve-computing" :data-done="curve_done"
+        :data-total="curve_total" style="max-width:420px;margin:12px 0">
+        <div>{{ curve_status }}: {{ curve_done }} of {{ curve_total }} densities</div>
+        <v-progress-linear class="curve-progress" height="8"
+          :value="curve_total ? 100 * curve_done / curve_total : 0"></v-progress-linear>
       </div>
-      <div style="flex:4 1 300px;min-width:300px">
-        <div v-html="plots"></div>
-        <div v-if="!diagram" class="curve-computing" :data-done="curve_done"
-          :data-total="curve_total" style="max-width:420px;margin:12px 0">
-          <div>{{ curve_status }}: {{ curve_done }} of {{ curve_total }} densities</div>
-          <v-progress-linear class="curve-progress" height="8"
-            :value="curve_total ? 100 * curve_done / curve_total : 0"></v-progress-linear>
-        </div>
+      <div style="position:relative;max-width:420px;contain:content">
         <div v-html="diagram"></div>
-        <div v-if="diagram" style="font-size:12px;color:#555">{{ caption }}</div>
+        <div v-html="marker" style="position:absolute;left:0;top:0;width:100%"></div>
       </div>
+      <div v-if="diagram" style="font-size:12px;color:#555">{{ caption }}</div>
     </div>
   </div>
 </template>
@@ -174,9 +174,9 @@ module.exports = {
 class LiveWidget(ipyvue.VueTemplate):
     """One model, live: steps it on the browser's clock and sends what each frame changes.
 
-    The page sets ``model``, ``seed``, ``selected``, ``curve``, ``reset_handler`` and the
-    curve's progress; ``playing`` and ``steps_per_frame`` belong to the widget (they
-    outlive a change of the model), the rest is what it draws.
+    The page sets ``model``, ``playing``, ``steps_per_frame``, ``selected``, ``curve`` and
+    the curve's progress; the rest is what it draws. A model that fails stops the play
+    (``playing`` is set False, which the page hears) and shows why.
     """
 
     template = traitlets.Unicode(
@@ -188,8 +188,6 @@ class LiveWidget(ipyvue.VueTemplate):
     frame = traitlets.Int(0).tag(sync=True)
     interval = traitlets.Int(FRAME_INTERVAL_MS).tag(sync=True)
     steps_per_frame = traitlets.Int(DEFAULT_STEPS_PER_FRAME).tag(sync=True)
-    steps_choices = traitlets.List(list(STEPS_PER_FRAME)).tag(sync=True)
-    seed = traitlets.Int(0).tag(sync=True)
     curve_status = traitlets.Unicode("").tag(sync=True)
     curve_done = traitlets.Int(0).tag(sync=True)
     curve_total = traitlets.Int(0).tag(sync=True)
@@ -198,16 +196,17 @@ class LiveWidget(ipyvue.VueTemplate):
     plots = traitlets.Unicode("").tag(sync=True)
     metrics = traitlets.Unicode("").tag(sync=True)
     diagram = traitlets.Unicode("").tag(sync=True)
+    marker = traitlets.Unicode("").tag(sync=True)
     caption = traitlets.Unicode("").tag(sync=True)
     error = traitlets.Unicode("").tag(sync=True)
     # not synced: Python objects of the page
     model = traitlets.Any(None)
     selected = traitlets.Any(None)
     curve = traitlets.Any(None)
-    reset_handler = traitlets.Any(None)
 
     def __init__(self, **kwargs) -> None:
         self.history = History()
+        self.plotted = 0.0  # time.monotonic() of the last plots sent
         super().__init__(**kwargs)
 
     @traitlets.observe("model")
@@ -227,19 +226,6 @@ class LiveWidget(ipyvue.VueTemplate):
         else:
             self.frame += 1  # answer anyway, so the browser's clock never waits
 
-    def vue_toggle(self, data=None) -> None:
-        """The Play / Pause button."""
-        self.playing = not self.playing
-
-    def vue_step(self, data=None) -> None:
-        """The Step button: one frame."""
-        self.advance()
-
-    def vue_reset(self, data=None) -> None:
-        """The Reset button: the page builds the model again."""
-        if self.reset_handler is not None:
-            self.reset_handler()
-
     def advance(self) -> None:
         """Run one frame (``steps_per_frame`` model steps) and draw it."""
         if self.model is None:
@@ -250,10 +236,14 @@ class LiveWidget(ipyvue.VueTemplate):
         except Exception as exc:  # a failing model must stop the play, not the page
             self.playing = False
             self.error = f"The model stopped: {exc!r}"
-        self.draw()
+        self.draw(plots=not self.playing or time.monotonic() - self.plotted >= PLOT_INTERVAL_S)
 
-    def draw(self) -> None:
-        """Set what the browser shows from the model as it is now (one message)."""
+    def draw(self, plots: bool = True) -> None:
+        """Set what the browser shows from the model as it is now (one message).
+
+        Args:
+            plots: redraw the live plots too.
+        """
         model = self.model
         if model is None:
             return
@@ -262,11 +252,15 @@ class LiveWidget(ipyvue.VueTemplate):
         with self.hold_sync():
             self.arena = arena_svg(model, self.selected)
             self.metrics = metrics_html(model, phase)
-            self.plots = plots_html(self.history, model.rho)
+            if plots:
+                self.plots = plots_html(self.history, model.rho)
+                self.plotted = time.monotonic()
             if curve is None:
-                self.diagram = ""
+                self.diagram = self.marker = ""
             else:
-                self.diagram = phase_diagram_svg(curve, model.rho, model.xi)
+                # sent once per curve and model: a string equal to the last is not sent again
+                self.diagram = phase_diagram_svg(curve, model.rho)
+                self.marker = live_marker_svg(curve, model.rho, model.xi)
                 p = model.params
                 self.caption = (
                     f"N={p.N}, k={p.k}, {p.strategy}, memory={p.memory}, "
