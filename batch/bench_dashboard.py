@@ -206,7 +206,9 @@ def bench(browser, url: str, server, args) -> None:
     for spf in args.steps_per_frame:
         for tab in tabs:
             choose_steps_per_frame(tab, spf)
+        computing = sum(tab.locator(".curve-computing").count() for tab in tabs)
         results, cpu = measure(tabs, args.seconds, args.warmup, server.pid)
+        computing = min(computing, sum(tab.locator(".curve-computing").count() for tab in tabs))
         fps = [r[0] for r in results]
         sps = statistics.median(r[1] for r in results)
         print(
@@ -214,6 +216,8 @@ def bench(browser, url: str, server, args) -> None:
             f"(median; slowest tab {min(fps):.1f}), {sps:8.1f} model steps/s per tab"
         )
         print(f"    CPU used meanwhile, in cores (of {os.cpu_count()}): {cpu}")
+        if computing:
+            print(f"    the curve of {computing} tab(s) was being computed all the while")
     if args.soak:
         press_all(tabs, "Play")
         time.sleep(args.soak)

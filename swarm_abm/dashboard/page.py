@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import os
+import threading
 from collections.abc import Callable
 from typing import Any
 
@@ -37,6 +38,8 @@ from .settings import (
 )
 
 TITLE = "swarm_abm: search and track"
+CURVE_NICE = 10
+"""How much lower than the play the curve's thread runs (a Unix nice value)."""
 
 # A classroom server should not report its use to a third party: solara's default sends
 # usage statistics to Mixpanel. SOLARA_TELEMETRY_MIXPANEL_ENABLE=True turns it back on.
@@ -48,6 +51,18 @@ if "SOLARA_THEME_SHOW_BANNER" not in os.environ:
 # The browser tab's name before the page's own solara.Title takes over.
 if "SOLARA_THEME_TITLE" not in os.environ:
     solara.server.settings.theme.title = TITLE
+
+
+def background() -> None:
+    """Lower this thread's priority (Linux: a nice value per thread), for a curve's runs.
+
+    A curve is background work: with a core of two busy computing it, the tabs playing
+    (this server's other threads and the browsers) must still come first.
+    """
+    try:
+        os.setpriority(os.PRIO_PROCESS, threading.get_native_id(), CURVE_NICE)
+    except (AttributeError, OSError):  # not Linux, or not allowed: the curve still runs
+        pass
 
 
 def _shown(spec: Input, value: Any) -> str:
@@ -184,6 +199,7 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
     progress, set_progress = solara.use_state((key, 0, PAGE_CURVE_DENSITIES))
 
     def compute(cancel):
+        background()
         return density_curve(key, cancel, lambda done, total: set_progress((key, done, total)))
 
     result = solara.use_thread(compute, dependencies=[key], intrusive_cancel=False)
