@@ -15,7 +15,7 @@ With ``--screenshots docs/img`` it takes the teaching guide's pictures instead.
 Usage::
 
     python batch/bench_dashboard.py [--tabs 30] [--seconds 10] [--steps-per-frame 10 50]
-        [--n 1000] [--soak 300] [--app app.py]
+        [--n 1000] [--soak 300] [--cycles 3] [--app app.py]
     python batch/bench_dashboard.py --screenshots docs/img
 """
 
@@ -193,42 +193,50 @@ def set_n(tab, n: int) -> None:
 def bench(browser, url: str, server, args) -> None:
     """Print frames/s and steps/s for each steps-per-frame value asked for, and memory."""
     print(f"server memory before any tab: {rss_mb(server.pid):.0f} MB")
-    opened = [open_tab(browser, url, 120_000) for _ in range(args.tabs)]
-    tabs = [tab for _, tab in opened]
-    if args.n is not None:
-        for tab in tabs:
-            set_n(tab, args.n)
-    n = tabs[0].evaluate("document.querySelector('svg#arena').dataset.n")
+    for cycle in range(args.cycles):
+        opened = [open_tab(browser, url, 120_000) for _ in range(args.tabs)]
+        tabs = [tab for _, tab in opened]
+        if args.n is not None:
+            for tab in tabs:
+                set_n(tab, args.n)
+        if cycle == 0:
+            n = tabs[0].evaluate("document.querySelector('svg#arena').dataset.n")
+            print(
+                f"N = {n}, {args.tabs} tab(s) playing at once, {args.seconds:g} s per "
+                f"measurement after {args.warmup:g} s warm-up"
+            )
+            for spf in args.steps_per_frame:
+                report(tabs, spf, server, args)
+        if args.soak:
+            press_all(tabs, "Play")
+            time.sleep(args.soak)
+            press_all(tabs, "Pause")
+            steps = max(int(tab.inner_text("#step-count")) for tab in tabs)
+            print(f"after a {args.soak:g} s soak (up to {steps:,} steps a tab): ", end="")
+        print(f"server memory with the tabs open: {rss_mb(server.pid):.0f} MB")
+        for context, tab in opened:
+            tab.close(run_before_unload=True)  # as a user closes a tab: the page says so
+            context.close()
+        time.sleep(10)
+        print(f"server memory 10 s after closing them: {rss_mb(server.pid):.0f} MB")
+
+
+def report(tabs, spf: int, server, args) -> None:
+    """Measure the tabs at ``spf`` steps per frame and print the figures."""
+    for tab in tabs:
+        choose_steps_per_frame(tab, spf)
+    computing = sum(tab.locator(".curve-computing").count() for tab in tabs)
+    results, cpu = measure(tabs, args.seconds, args.warmup, server.pid)
+    computing = min(computing, sum(tab.locator(".curve-computing").count() for tab in tabs))
+    fps = [r[0] for r in results]
+    sps = statistics.median(r[1] for r in results)
     print(
-        f"N = {n}, {args.tabs} tab(s) playing at once, {args.seconds:g} s per measurement "
-        f"after {args.warmup:g} s warm-up"
+        f"steps per frame {spf:4d}: {statistics.median(fps):6.1f} frames/s drawn per tab "
+        f"(median; slowest tab {min(fps):.1f}), {sps:8.1f} model steps/s per tab"
     )
-    for spf in args.steps_per_frame:
-        for tab in tabs:
-            choose_steps_per_frame(tab, spf)
-        computing = sum(tab.locator(".curve-computing").count() for tab in tabs)
-        results, cpu = measure(tabs, args.seconds, args.warmup, server.pid)
-        computing = min(computing, sum(tab.locator(".curve-computing").count() for tab in tabs))
-        fps = [r[0] for r in results]
-        sps = statistics.median(r[1] for r in results)
-        print(
-            f"steps per frame {spf:4d}: {statistics.median(fps):6.1f} frames/s drawn per tab "
-            f"(median; slowest tab {min(fps):.1f}), {sps:8.1f} model steps/s per tab"
-        )
-        print(f"    CPU used meanwhile, in cores (of {os.cpu_count()}): {cpu}")
-        if computing:
-            print(f"    the curve of {computing} tab(s) was being computed all the while")
-    if args.soak:
-        press_all(tabs, "Play")
-        time.sleep(args.soak)
-        press_all(tabs, "Pause")
-        steps = max(int(tab.inner_text("#step-count")) for tab in tabs)
-        print(f"after a {args.soak:g} s soak (up to {steps:,} steps a tab): ", end="")
-    print(f"server memory with the tabs open: {rss_mb(server.pid):.0f} MB")
-    for context, _ in opened:
-        context.close()
-    time.sleep(10)  # solara closes a session when its page says so
-    print(f"server memory 10 s after closing them: {rss_mb(server.pid):.0f} MB")
+    print(f"    CPU used meanwhile, in cores (of {os.cpu_count()}): {cpu}")
+    if computing:
+        print(f"    the curve of {computing} tab(s) was being computed all the while")
 
 
 def main() -> None:
@@ -240,6 +248,9 @@ def main() -> None:
     parser.add_argument("--steps-per-frame", type=int, nargs="+", default=[10])
     parser.add_argument("--n", type=int, default=None, help="swarm size (default: the page's)")
     parser.add_argument("--soak", type=float, default=0, help="play this many seconds more")
+    parser.add_argument(
+        "--cycles", type=int, default=1, help="open, play and close the tabs this many times"
+    )
     parser.add_argument("--app", default="app.py", help="what solara serves (default app.py)")
     parser.add_argument(
         "--screenshots", type=Path, default=None, help="write the docs' pictures here instead"

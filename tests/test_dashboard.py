@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import gc
 import re
 import threading
+import weakref
 
 import numpy as np
 import pytest
@@ -252,6 +254,17 @@ def test_the_live_widget_plays_frames_without_growing_the_datacollector():
     widget.model = build(DEFAULTS).model  # a new model: history and frame start again
     assert 'data-step="0"' in widget.arena and "series" not in widget.plots
     widget.close()
+
+
+def test_a_closed_widget_lets_its_model_go():
+    model = build(DEFAULTS).model
+    freed = weakref.ref(model)
+    widget = LiveWidget(model=model, playing=True)
+    widget.vue_tick()
+    del model
+    widget.close()  # what solara does to every widget of a closed tab's session
+    gc.collect()
+    assert freed() is None
 
 
 def test_the_installed_entry_serves_the_package_without_app_py():

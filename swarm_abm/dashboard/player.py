@@ -14,6 +14,8 @@ never stepped by two threads at once.
 
 from __future__ import annotations
 
+import gc
+import threading
 import time
 
 import ipyvue
@@ -50,6 +52,30 @@ HISTORY_POINTS = 400
 
 SERIES = ("xi", "theta", "rho_local")
 """The model's running metrics the live plots show."""
+
+
+COLLECT_DELAY_S = 2.0
+"""A closed tab's model is collected this long after its widget closes (once its session is
+torn down; many tabs closed together are collected once)."""
+
+_collector: threading.Timer | None = None
+_collector_lock = threading.Lock()
+
+
+def _collect_soon() -> None:
+    """Run the cyclic garbage collector soon, in a thread of its own.
+
+    A closed session is a web of cycles (Mesa's agents and their model point at each other,
+    and so do the widgets and components): only the cyclic collector frees it, and left to
+    itself it may not run for a long time, so a server that many tabs have visited would
+    keep their models.
+    """
+    global _collector
+    with _collector_lock:
+        if _collector is None or not _collector.is_alive():
+            _collector = threading.Timer(COLLECT_DELAY_S, gc.collect)
+            _collector.daemon = True
+            _collector.start()
 
 
 class History:
@@ -225,6 +251,12 @@ class LiveWidget(ipyvue.VueTemplate):
             self.advance()
         else:
             self.frame += 1  # answer anyway, so the browser's clock never waits
+
+    def close(self) -> None:
+        """Closed with its session (a tab closed): let the model go now, not some day."""
+        super().close()
+        self.model = self.curve = None
+        _collect_soon()
 
     def advance(self) -> None:
         """Run one frame (``steps_per_frame`` model steps) and draw it."""
