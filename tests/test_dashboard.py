@@ -251,6 +251,8 @@ def test_the_live_widget_plays_frames_without_growing_the_datacollector():
     assert 'data-step="15"' in widget.arena
     assert '<span id="step-count">15</span>' in widget.metrics
     assert len(model.datacollector.model_vars["xi"]) == rows
+    widget.playing = False  # paused: the plots catch up with the arena
+    assert "15 steps" in widget.plots
     widget.model = build(DEFAULTS).model  # a new model: history and frame start again
     assert 'data-step="0"' in widget.arena and "series" not in widget.plots
     widget.close()

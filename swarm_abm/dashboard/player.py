@@ -245,6 +245,11 @@ class LiveWidget(ipyvue.VueTemplate):
     def _redraw(self, change) -> None:
         self.draw()
 
+    @traitlets.observe("playing")
+    def _paused(self, change) -> None:
+        if not change["new"]:
+            self.draw()  # the plots of the frame the play stopped at
+
     def vue_tick(self, data=None) -> None:
         """Called by the browser when it is ready for the next frame."""
         if self.playing:
