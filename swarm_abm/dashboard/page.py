@@ -65,7 +65,7 @@ def background() -> None:
         pass
 
 
-def _shown(spec: Input, value: Any) -> str:
+def _shown(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
@@ -98,7 +98,7 @@ def NumberInput(
     with rv.Html(tag="div", attributes={"id": f"slider-{spec.name}"}, class_="number-input"):
         rv.Html(
             tag="div",
-            children=[f"{spec.label} = ", rv.Html(tag="b", children=[_shown(spec, shown)])],
+            children=[f"{spec.label} = ", rv.Html(tag="b", children=[_shown(shown)])],
             class_="number-caption",
             style_="font-size:14px;margin-top:6px",
         )
@@ -123,7 +123,7 @@ def NumberInput(
                 style={"max-width": "90px", "min-width": "70px"},
             )
         solara.Text(
-            f"{_shown(spec, spec.low)}..{_shown(spec, high)}{scale}{note}",
+            f"{_shown(spec.low)}..{_shown(high)}{scale}{note}",
             style={"font-size": "11px", "color": "#777"},
         )
 
