@@ -13,6 +13,8 @@ import re
 import sys
 from pathlib import Path
 
+import matplotlib.pyplot as plt
+import numpy as np
 import pytest
 from dashboard_harness import chromium, open_tab, served
 from playwright.sync_api import expect
@@ -72,7 +74,10 @@ def test_page_renders_arena_plots_metrics_and_phase_diagram_offline(page, tmp_pa
     assert page.failed == [], "the page asked for files the server does not have"
     assert page.page_errors == []
     page.screenshot(path=str(tmp_path / "dashboard.png"), full_page=True)
-    assert (tmp_path / "dashboard.png").stat().st_size > 0
+    image = plt.imread(tmp_path / "dashboard.png")
+    assert image.shape[0] >= 600 and image.shape[1] >= 800, "a page, not a fragment"
+    colours = np.unique((image[..., :3] * 255).round().reshape(-1, 3), axis=0)
+    assert len(colours) > 50, "a drawn page, not a blank one"
 
 
 def test_step_advances_the_step_count(page):
@@ -256,6 +261,18 @@ def test_adaptive_k_shows_where_the_trackers_k_went(page):
     page.get_by_role("button", name="Reset", exact=True).click()
     page.wait_for_function("document.querySelector('#metrics').innerText.includes('k, mean')")
     assert "10.0 (10..10)" in page.inner_text("#metrics")  # every tracker starts at k = 10
+    assert page.locator("#metrics svg.k-histogram").get_attribute("data-trackers") == "50"
+
+
+def test_losing_half_the_swarm_halves_the_trackers_and_the_density(page):
+    rho = float(page.inner_text("#rho-now"))
+    page.get_by_role("button", name="Lose half the swarm").click()
+    page.wait_for_function("document.querySelector('svg#arena').dataset.n === '25'")
+    assert tracker_count(page) == 25
+    assert float(page.inner_text("#rho-now")) == pytest.approx(rho / 2, rel=1e-3)
+    page.get_by_role("button", name="Step", exact=True).click()  # and the smaller swarm runs
+    page.wait_for_function("document.querySelector('#step-count').innerText !== '0'")
+    assert tracker_count(page) == 25 and page.page_errors == []
 
 
 def test_the_installed_command_serves_the_page_without_app_py(browser, tmp_path):

@@ -16,8 +16,10 @@ from swarm_abm.dashboard.__main__ import command
 from swarm_abm.dashboard.curves import Curve, density_curve, shipped_curve
 from swarm_abm.dashboard.drawing import (
     arena_svg,
+    k_histogram_svg,
     line_plot_svg,
     live_marker_svg,
+    metrics_html,
     phase_diagram_svg,
 )
 from swarm_abm.dashboard.player import History, LiveWidget
@@ -282,3 +284,24 @@ def test_the_installed_entry_serves_the_package_without_app_py():
         "--port",
         "1",
     ]
+
+
+def test_the_arena_and_numbers_follow_a_swarm_that_lost_trackers():
+    model = SwarmModel(N=30, L=15.0, k=5, seed=2, engine="fast")
+    model.advance(20)
+    model.remove_trackers(15)
+    svg = arena_svg(model, 20)  # the selected tracker is gone: nothing is ringed
+    assert count(svg, "tracker") == 15 and 'data-n="15"' in svg
+    assert count(svg, "selected") == 0
+    html = metrics_html(model, None)
+    assert f'<span id="rho-now">{15 / 15.0**2:.4g}</span> (N = 15 left)' in html
+
+
+def test_under_adaptive_k_a_histogram_counts_every_trackers_k():
+    model = SwarmModel(N=20, L=10.0, k=4, seed=1, engine="fast", strategy="adaptive_k")
+    model.swarm.k[:] = [1] * 5 + [19] * 15
+    svg = k_histogram_svg(model.swarm.k, 19)
+    heights = [float(h) for h in re.findall(r'height="([0-9.]+)" fill', svg)]
+    assert len(heights) == 2 and max(heights) == 36.0 and min(heights) == 12.0
+    assert 'class="k-histogram" data-trackers="20"' in metrics_html(model, None)
+    assert "k-histogram" not in metrics_html(SwarmModel(N=20, L=10.0, k=4, seed=1), None)

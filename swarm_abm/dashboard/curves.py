@@ -19,6 +19,7 @@ import pandas as pd
 
 from swarm_abm import Params, run_row
 from swarm_abm.paper import LOG10_WIDTHS
+from swarm_abm.params import BEFORE_THEY_EXISTED
 
 CURVE_SEED = 1
 """Run i of a curve has seed CURVE_SEED + i."""
@@ -85,7 +86,12 @@ def shipped_curve(params: Params) -> pd.DataFrame | None:
     # Only the fields that name a run (Params.identity): adaptive_k's constants do not
     # change a curve of another strategy, whatever defaults it was shipped with.
     for name, value in params.identity().items():
-        if name == "L" or name not in frame:
+        if name == "L":
+            continue
+        if name not in frame:
+            # The file is older than the field: its runs ran the field's value of then.
+            if value != BEFORE_THEY_EXISTED.get(name, getattr(Params(), name)):
+                return None
             continue
         column = frame[name]
         if isinstance(value, str):

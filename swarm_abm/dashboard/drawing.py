@@ -52,8 +52,9 @@ def arena_svg(model: SwarmModel, selected: int | None) -> str:
     pad = p.L * 0.02
     dot = p.L / 110  # trackers are points in the model; drawn big enough to see
     x = model.swarm.x
+    n = x.shape[0]  # fewer than N once trackers have failed
     parts = [
-        f'<svg id="arena" data-step="{model.steps}" data-n="{p.N}" data-l="{p.L:g}" '
+        f'<svg id="arena" data-step="{model.steps}" data-n="{n}" data-l="{p.L:g}" '
         f'data-k="{p.k}" '
         f'viewBox="{-half - pad:.4g} {-half - pad:.4g} {p.L + 2 * pad:.4g} {p.L + 2 * pad:.4g}" '
         'width="100%" style="max-width:560px;background:#fff" '
@@ -61,7 +62,7 @@ def arena_svg(model: SwarmModel, selected: int | None) -> str:
         f'<rect class="wall" x="{-half:.4g}" y="{-half:.4g}" width="{p.L:.4g}" '
         f'height="{p.L:.4g}" fill="#fafafa" stroke="#222" stroke-width="2" {_NSS}/>',
     ]
-    show = selected is not None and 0 <= selected < p.N
+    show = selected is not None and 0 <= selected < n
     if show:
         xs, ys = x[selected]
         parts.extend(
@@ -269,9 +270,11 @@ def live_marker_svg(curve: Curve, rho: float, live_xi: float) -> str:
 def metrics_html(model: SwarmModel, curve_phase: str | None) -> str:
     """The current numbers: step, rho, Xi, Theta, rho_L, Delta rho and the phases."""
     xi = model.xi
+    n = model.swarm.x.shape[0]
+    left = f" (N = {n} left)" if n < model.params.N else ""  # after a failure
     rows = [
         ("step", f'<span id="step-count">{model.steps}</span>'),
-        ("rho = N / L^2", f"{model.rho:.4g}"),
+        ("rho = N / L^2", f'<span id="rho-now">{n / model.params.L**2:.4g}</span>{left}'),
         ("Xi (tracking performance)", fmt(xi)),
         ("Theta (exploration ratio)", fmt(model.theta)),
         ("rho_L (local density)", fmt(model.rho_local)),
@@ -282,8 +285,35 @@ def metrics_html(model: SwarmModel, curve_phase: str | None) -> str:
     if model.params.strategy == "adaptive_k":  # each tracker's own k: show where they went
         ks = model.swarm.k
         rows.append(("k, mean (min..max)", f"{ks.mean():.1f} ({ks.min()}..{ks.max()})"))
+        rows.append(("each tracker's k", k_histogram_svg(ks, n - 1)))
     cells = "".join(
         f'<tr><td style="padding:1px 10px 1px 0;color:#555">{a}</td><td>{b}</td></tr>'
         for a, b in rows
     )
     return f'<table id="metrics" style="font-size:14px">{cells}</table>'
+
+
+def k_histogram_svg(ks: np.ndarray, k_most: int, bins: int = 20) -> str:
+    """How many trackers listen to how many neighbours: bars over k = 1 .. k_most.
+
+    Under ``adaptive_k`` each tracker has its own k; this shows where they went (explorers
+    high, trackers at most the starting k).
+    """
+    edges = np.linspace(0.5, k_most + 0.5, min(bins, k_most) + 1)
+    counts, _ = np.histogram(ks, bins=edges)
+    width, height = 180, 36
+    bar = width / len(counts)
+    top = max(int(counts.max()), 1)
+    rects = "".join(
+        f'<rect x="{i * bar:.1f}" y="{height - height * c / top:.1f}" width="{bar - 1:.1f}" '
+        f'height="{height * c / top:.1f}" fill="{EXPLORE_COLOUR}"/>'
+        for i, c in enumerate(counts.tolist())
+        if c
+    )
+    return (
+        f'<svg class="k-histogram" data-trackers="{len(ks)}" width="{width}" '
+        f'height="{height + 12}" xmlns="http://www.w3.org/2000/svg">{rects}'
+        f'<text x="0" y="{height + 11}" font-size="10">1</text>'
+        f'<text x="{width}" y="{height + 11}" font-size="10" text-anchor="end">{k_most}</text>'
+        "</svg>"
+    )

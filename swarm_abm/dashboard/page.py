@@ -220,6 +220,12 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
             disabled=playing,
         )
         solara.Button("Reset", icon_name="mdi-restore", on_click=on_reset)
+        solara.Button(
+            "Lose half the swarm",
+            icon_name="mdi-account-multiple-minus",
+            on_click=lambda: widget.current.lose_half(),
+            classes=["lose-half"],
+        )
         solara.Select(
             "steps per frame",
             value=steps_per_frame,

@@ -263,6 +263,22 @@ class LiveWidget(ipyvue.VueTemplate):
         self.model = self.curve = None
         _collect_soon()
 
+    def lose_half(self) -> None:
+        """Half the trackers (rounded down) fail now: the teaching demo of a density that falls.
+
+        They are drawn with the model's RNG and leave it (``SwarmModel.remove_trackers``); the
+        rest play on at half the density. At least 2 must remain.
+        """
+        model = self.model
+        if model is None:
+            return
+        n = model.swarm.x.shape[0]
+        if n < 4:
+            self.error = f"Only {n} trackers are left: at least 2 must remain after losing half."
+            return
+        model.remove_trackers(n // 2)
+        self.draw()
+
     def advance(self) -> None:
         """Run one frame (``steps_per_frame`` model steps) and draw it."""
         if self.model is None:
@@ -285,7 +301,8 @@ class LiveWidget(ipyvue.VueTemplate):
         if model is None:
             return
         curve = self.curve
-        phase = phase_of_xi(curve_xi_at(curve, model.rho)) if curve is not None else None
+        rho = model.swarm.x.shape[0] / model.params.L**2  # now: lower after a failure
+        phase = phase_of_xi(curve_xi_at(curve, rho)) if curve is not None else None
         with self.hold_sync():
             self.arena = arena_svg(model, self.selected)
             self.metrics = metrics_html(model, phase)
@@ -296,8 +313,8 @@ class LiveWidget(ipyvue.VueTemplate):
                 self.diagram = self.marker = ""
             else:
                 # sent once per curve and model: a string equal to the last is not sent again
-                self.diagram = phase_diagram_svg(curve, model.rho)
-                self.marker = live_marker_svg(curve, model.rho, model.xi)
+                self.diagram = phase_diagram_svg(curve, rho)
+                self.marker = live_marker_svg(curve, rho, model.xi)
                 p = model.params
                 self.caption = (
                     f"N={p.N}, k={p.k}, {p.strategy}, memory={p.memory}, "
