@@ -140,14 +140,19 @@ def NumberInput(
 
 
 @solara.component
-def Controls(settings: dict[str, Any], on_settings: Callable[[dict[str, Any]], None]):
+def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
     """The model's inputs, one per row of :data:`INPUTS`; k is kept within 1..N-1."""
     drafts, set_drafts = solara.use_state({})
 
     def change(**fields: Any) -> None:
-        new = {**settings, **fields}
-        new["k"] = clamp_k(new["k"], new["N"])
-        on_settings(new)
+        # From the settings as they are when the change lands, not as this render saw them:
+        # two inputs changed in quick succession (N, then L) must not undo each other.
+        def updated(old: dict[str, Any]) -> dict[str, Any]:
+            new = {**old, **fields}
+            new["k"] = clamp_k(new["k"], new["N"])
+            return new
+
+        on_settings(updated)
 
     def current(name: str) -> Any:
         draft = drafts.get(name)
