@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Set up the project's environment in .venv from scratch: a Python >= 3.12, the package and
-# its test tools, and (for the browser tests) Debian's Chromium. Safe to run again.
+# Set up the project's environment in .venv from scratch: a Python >= 3.12, the package with
+# its test and docs tools, its compiled code (cached) and, for the browser tests, Debian's
+# Chromium. Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -27,7 +28,11 @@ if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c 'import sys; sys.exit(sys.
     "$PYTHON" -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
-.venv/bin/python -m pip install --quiet -e ".[test]"
+.venv/bin/python -m pip install --quiet -e ".[test,docs]"
+
+# Compile every numba function once and cache it, so that neither the dashboard's first step
+# nor the first test waits a minute for the compiler (on a warm cache this takes seconds).
+.venv/bin/python -m swarm_abm.warmup
 
 if [ "${1:-}" = "--browser" ] && ! command -v chromium >/dev/null 2>&1; then
     if [ "$(id -u)" = 0 ]; then
