@@ -1,5 +1,5 @@
 # One command each: `make run` sets up and runs the main job, `make test` sets up and tests.
-.PHONY: setup run test lint sweep bench
+.PHONY: setup run test lint sweep bench docs docs-serve
 
 setup:
 	bash scripts/setup.sh
@@ -18,3 +18,9 @@ sweep: setup
 
 bench: setup
 	.venv/bin/python batch/bench.py
+
+docs: setup
+	.venv/bin/mkdocs build --strict
+
+docs-serve: setup
+	.venv/bin/mkdocs serve

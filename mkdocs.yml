@@ -1,0 +1,75 @@
+site_name: swarm_abm
+site_description: >-
+  A Mesa 3 agent-based model of a robot swarm tracking a fast target, after Kwa, Philippot
+  and Bouffanais, "Effect of Swarm Density on Collective Tracking Performance" (arXiv 2301.10692).
+docs_dir: docs
+site_dir: site
+# The site builds and is browsed offline: no web fonts, no external assets, plain file links.
+use_directory_urls: false
+exclude_docs: |
+  *.sqlite
+theme:
+  name: material
+  font: false
+  features:
+    - navigation.sections
+    - navigation.indexes
+    - content.code.copy
+plugins:
+  - search
+  - offline
+  - mkdocs-jupyter:
+      execute: false
+      include_source: true
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [.]
+          options:
+            docstring_style: google
+            # numba's functions take untyped arrays by design: no warning for a missing type.
+            docstring_options:
+              warn_missing_types: false
+            show_source: false
+            show_root_heading: true
+            members_order: source
+            heading_level: 2
+markdown_extensions:
+  - tables
+  - admonition
+  - toc:
+      permalink: true
+  - pymdownx.highlight
+  - pymdownx.superfences
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
+nav:
+  - Getting started: index.md
+  - Tutorial (notebook): tutorial.ipynb
+  - The model: model.md
+  - Fidelity to the paper: fidelity.md
+  - Reproducing the paper:
+      - reproducing.md
+      - "Report: the whole paper": paper/report.md
+      - "Report: the published curves": reproduction/report.md
+  - Sweeps, stores and clusters: sweeps.md
+  - The dashboard and teaching:
+      - dashboard.md
+      - Teaching with the dashboard: teaching.md
+  - Beyond the paper:
+      - beyond.md
+      - "Report: adaptive_k (first version)": adaptive_k/report.md
+      - "Report: failures": failure/report.md
+  - Performance: performance.md
+  - API reference:
+      - api/index.md
+      - The model: api/model.md
+      - Algorithms and the fast engine: api/algorithms.md
+      - The paper and sweeps: api/sweeps.md
+      - The dashboard: api/dashboard.md
+  - Development:
+      - development.md
+      - Contributing: contributing.md

@@ -1,0 +1,67 @@
+"""The README and the documentation pages: their commands work as written from the clone."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
+# The pages whose commands a newcomer copies (docs/paper etc. are generated reports).
+PAGES = [README, *sorted((ROOT / "docs").glob("*.md"))]
+FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.MULTILINE | re.DOTALL)
+
+
+def blocks(path: Path, language: str) -> list[str]:
+    return [code for lang, code in FENCE.findall(path.read_text()) if lang == language]
+
+
+def shell_lines(path: Path) -> list[str]:
+    text = "\n".join(blocks(path, "bash")).replace("\\\n", " ")
+    return [line.split("#")[0].strip() for line in text.splitlines() if line.split("#")[0].strip()]
+
+
+def test_readme_is_short():
+    assert len(README.read_text()) <= 12_000
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_shell_commands_use_the_projects_python(page):
+    for line in shell_lines(page):
+        assert not re.search(r"(^|[\s=])python3?\s", line), f"{page.name}: bare python in {line!r}"
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_scripts_and_make_targets_named_exist(page):
+    targets = set(re.findall(r"^([\w-]+):", (ROOT / "Makefile").read_text(), re.MULTILINE))
+    for line in shell_lines(page):
+        for script in re.findall(r"\b(batch/\w+\.py|app\.py)", line):
+            assert (ROOT / script).is_file(), f"{page.name}: {script} does not exist"
+        if line.startswith("make "):
+            assert line.split()[1] in targets, f"{page.name}: no make target in {line!r}"
+
+
+@pytest.mark.parametrize("number", range(len(blocks(README, "python"))))
+def test_readme_python_block_runs(number):
+    code = blocks(README, "python")[number]
+    exec(compile(code, f"README.md python block {number}", "exec"), {"__name__": "__main__"})
+
+
+@pytest.mark.slow
+def test_readme_grid_sweep_runs_as_written(tmp_path):
+    line = next(x for x in shell_lines(README) if "phase_sweep.py grid" in x)
+    args = line.split()[1:]
+    args[args.index("--out") + 1] = str(tmp_path / "grid.csv")
+    done = subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "grid.csv").is_file()
+
+
+def test_citation_names_the_paper_and_the_licence_file_exists():
+    citation = (ROOT / "CITATION.cff").read_text()
+    assert "2301.10692" in citation
+    for author in ("Kwa", "Philippot", "Bouffanais"):
+        assert author in citation
+    assert "MIT License" in (ROOT / "LICENSE").read_text()
