@@ -249,7 +249,8 @@ def main(argv: list[str]) -> int:
             "stopped part-way (the same command without --draw-only resumes it)"
         )
     checked = claims.check_all(table, Params.preset(args.preset))
-    report = figures.write_report(args.out, results, settings, args.reference, checked)
+    compared = claims.curve_comparisons(table)
+    report = figures.write_report(args.out, results, settings, args.reference, checked, compared)
     print(f"wrote {len(results)} figures (PNG, SVG, CSV) and {report}")
     return 0
 

@@ -1,45 +1,65 @@
-"""The paper's findings, each checked against a sweep's table: the claim, our numbers, a verdict.
+"""The paper's findings, each checked on our runs and on the published data, side by side.
 
-Each check reads the runs of the paper's figures (:data:`swarm_abm.paper.FIGURES`) from a
-sweep's tidy table and returns a :class:`Claim`: what the paper says (in our words, with its
-figure), what our runs give, and ``holds``, ``partly`` or ``does not hold``. The bars that
-turn a number into a verdict are stated in each claim's text, so a reader can disagree
-with a bar and still use the numbers. A claim whose runs are missing says so (``no data``).
+Each check reads the curves of one of the paper's figures (its grid of N, k and densities
+from :data:`swarm_abm.paper.FIGURES`) from a table of runs and returns a :class:`Claim`:
+what the paper says (in our words, with its figure), the numbers, and ``holds``, ``partly``
+or ``does not hold``. The bar that turns the numbers into a verdict is stated in each
+claim's text, so a reader can disagree with a bar and still use the numbers.
 
-:func:`check_all` runs every check; :func:`report_lines` makes the report's Markdown table.
+:func:`check_all` runs every check twice with the same code: on our runs (those of each
+figure's preset) and on the authors' published files that the figure plots
+(:func:`swarm_abm.published.as_runs`). A claim whose curves are missing says so
+(``no data``): most published curves exist for N = 50 only. A bar that failed on the
+paper's own data was a wrong bar; each such change is said in the check's docstring and
+in its claim text ("bar changed: ..."). :func:`report_lines` makes the report's table.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
 from scipy import stats
 
 from . import phases
+from . import published as pub
 from .metrics import RUN_METRICS
+from .paper import FIGURES
 from .params import Params
 from .sweep import FIELDS
 
 HOLDS, PARTLY, FAILS, NO_DATA = "holds", "partly", "does not hold", "no data"
-NS = (20, 30, 40, 50)
-
-
-def _ns(k: int) -> list[int]:
-    """The swarm sizes a connectivity k exists for (k <= N - 1)."""
-    return [n for n in NS if k <= n - 1]
+LOW_PHASE_RHO, HIGH_PHASE_RHO = 1e-3, 10**-0.5
+"""The paper's low phase: rho <~ 1e-3; its high phase: rho >~ 1e-1, read as from half a
+decade above it (Sect. 4.1)."""
+RHO_RTOL = 0.03
+"""A curve at a density rho is the one nearest rho within 3% (the published k sweeps are
+at L = 21.2, 26, 30, 33.5: rho = 0.0444 .. 0.0446)."""
 
 
 class Claim(NamedTuple):
-    """One finding of the paper and what our runs say of it."""
+    """One finding of the paper and what one data set says of it."""
 
     figure: str
     claim: str
     ours: str
     verdict: str
+
+
+class Row(NamedTuple):
+    """One row of the report: a claim, the paper's sentence, both data sets' verdicts."""
+
+    figure: str
+    claim: str
+    quote: str
+    ours: str
+    verdict: str
+    published: str
+    published_verdict: str
 
 
 class MissingRuns(LookupError):
@@ -66,6 +86,8 @@ def curve(
 ) -> pd.DataFrame:
     """Replicate means along density (``k`` given) or along k (``rho`` given), sorted.
 
+    Along k, the runs are those at the density nearest ``rho`` (within :data:`RHO_RTOL`).
+
     Raises:
         MissingRuns: if there are no such runs.
     """
@@ -75,12 +97,68 @@ def curve(
     n_local = fixed.pop("n_local", Params().n_local)
     rows = rows[rows["n_local"] == n_local]
     if "rho" in fixed:
-        rows = rows[np.isclose(rows["rho"], fixed.pop("rho"), rtol=1e-6)]
+        rho = fixed.pop("rho")
+        near = rows[np.isclose(rows["rho"], rho, rtol=RHO_RTOL)]
+        if not near.empty:
+            nearest = near["rho"].iloc[int(np.argmin(np.abs(near["rho"] - rho)))]
+            near = near[np.isclose(near["rho"], nearest, rtol=1e-9)]
+        rows = near
     if rows.empty:
         raise MissingRuns(f"N={N}, k={k}, {strategy}")
     by = "L" if k is not None else "k"
     means = rows.groupby(by)[[*RUN_METRICS, "rho"]].mean().reset_index()
     return means.sort_values("rho" if by == "L" else "k", ignore_index=True)
+
+
+def grid(figure: str, panel: int = 0) -> list[dict[str, Any]]:
+    """The curves of a catalogued panel, as their parameters.
+
+    Each curve's parameters (fixed ones included), those with k <= N - 1, in the catalogue's order.
+    """
+    p = FIGURES[figure].panels[panel]
+    out = []
+    for curves in p.curves if isinstance(p.curves, tuple) else (p.curves,):
+        for combo in itertools.product(*curves.values()):
+            label = {**p.fixed, **dict(zip(curves, combo, strict=True))}
+            if label.get("k", 0) <= label.get("N", math.inf) - 1:
+                out.append(label)
+    return out
+
+
+def values(figure: str, name: str, panel: int = 0) -> list[Any]:
+    """The values a parameter takes over a panel's curves (e.g. its k or its N)."""
+    return list(dict.fromkeys(label[name] for label in grid(figure, panel) if name in label))
+
+
+def present(
+    runs: pd.DataFrame, labels: Sequence[dict[str, Any]], at_least: int = 1
+) -> dict[tuple, pd.DataFrame]:
+    """The curves of ``labels`` that ``runs`` has, keyed by their label's values.
+
+    Raises:
+        MissingRuns: if fewer than ``at_least`` of them are there.
+    """
+    out = {}
+    for label in labels:
+        try:
+            out[tuple(label.values())] = curve(runs, **label)
+        except MissingRuns:
+            continue
+    if len(out) < at_least:
+        raise MissingRuns(f"{len(out)} of the {len(labels)} curves (need {at_least})")
+    return out
+
+
+def _missing(labels: Sequence[dict[str, Any]], found: dict) -> str:
+    """'; not in the data: ...' for the labels without runs, or ''."""
+    gone = [label for label in labels if tuple(label.values()) not in found]
+    if not gone:
+        return ""
+    return "; not in the data: " + ", ".join(_name(label) for label in gone)
+
+
+def _name(label: dict[str, Any]) -> str:
+    return " ".join(f"{k}={v}" for k, v in label.items() if k not in ("rho",))
 
 
 def _transition(points: pd.DataFrame) -> pd.DataFrame:
@@ -95,45 +173,114 @@ def _verdict(fraction: float) -> str:
 
 
 def _both(first: bool, second: bool) -> str:
-    return _verdict((first + second) / 2)
+    """Both hold: holds; one: partly (numpy booleans add as "or", hence the ints)."""
+    return _verdict((int(bool(first)) + int(bool(second))) / 2)
 
 
 def _g(value: float) -> str:
     return "nan" if not math.isfinite(value) else f"{value:.3g}"
 
 
+def _rho_xi(points: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+    return points["rho"].to_numpy(), points["xi"].to_numpy()
+
+
+def _spearman(x, y) -> float:
+    if len(x) < 3 or np.ptp(np.asarray(x, float)) == 0 or np.ptp(np.asarray(y, float)) == 0:
+        return math.nan
+    return float(stats.spearmanr(x, y).statistic)
+
+
+def _on_log_grid(curves: dict, metric: str, count: int = 80) -> pd.DataFrame:
+    """Curves of different N (their own densities) on one grid of log rho they share."""
+    lo = max(c["rho"].min() for c in curves.values())
+    hi = min(c["rho"].max() for c in curves.values())
+    rho = np.geomspace(lo, hi, count)
+    return pd.DataFrame(
+        {n: np.interp(np.log(rho), np.log(c["rho"]), c[metric]) for n, c in curves.items()},
+        index=rho,
+    )
+
+
+def _spread(curves: dict[int, tuple[np.ndarray, np.ndarray]]) -> float:
+    """The mean over a shared range of x of max - min across curves (x, y) (NaN if none)."""
+    lo = max(x.min() for x, _ in curves.values())
+    hi = min(x.max() for x, _ in curves.values())
+    if not hi > lo:
+        return math.nan
+    x = np.linspace(lo, hi, 20)
+    on = np.array([np.interp(x, cx, cy) for cx, cy in curves.values()])
+    return float(np.mean(on.max(axis=0) - on.min(axis=0)))
+
+
 # -- the checks, in the order of the paper ---------------------------------------------------
 
+CHECKS: list[Callable[[pd.DataFrame], Claim]] = []
+"""Every check, in the order of the paper; each has ``figures`` (the keys of
+:data:`~swarm_abm.paper.FIGURES` whose curves it reads) and ``quote`` (the paper's words)."""
 
+
+def check(*figures: str, quote: str) -> Callable:
+    """Register a check of the curves of ``figures`` on the paper's sentence ``quote``."""
+
+    def register(function: Callable[[pd.DataFrame], Claim]) -> Callable[[pd.DataFrame], Claim]:
+        function.figures, function.quote = figures, quote
+        CHECKS.append(function)
+        return function
+
+    return register
+
+
+@check(
+    "fig1",
+    quote="At low density (${\\rho \\lesssim 10^{-3}}$), the system is effectively unable to "
+    "track the target. [...] At high density (${\\rho \\gtrsim 10^{-1}}$), the system is able "
+    "to carry out near-perfect tracking of the target.",
+)
 def three_phases(runs: pd.DataFrame) -> Claim:
-    """Three phases for every N: Xi < 0.1 at the lowest densities, >= 0.95 at the highest."""
+    """Three phases at the paper's boundaries.
+
+    Xi < 0.1 wherever rho <= 1e-3 and Xi >= 0.95
+    wherever rho >= 10^-0.5 (half a decade above the paper's 1e-1).
+
+    Bar changed: it was "Xi < 0.1 at the lowest width and >= 0.95 at the highest", which any
+    sigmoid passes; now a curve fails if it tracks at rho = 1e-3 or is short of full
+    tracking at rho = 0.32.
+    """
+    labels = [label for panel in range(3) for label in grid("fig1", panel)]
+    found = present(runs, labels)
     parts, ok = [], []
-    for n in NS:
-        for k in (10, 15, 25):
-            if k > n - 1:
-                continue
-            c = curve(runs, n, k)
-            low, high = c["xi"].iloc[0], c["xi"].iloc[-1]
-            ok.append(low < phases.XI_LOW and high >= phases.XI_HIGH)
-            parts.append(f"N={n}, k={k}: {low:.3f} / {high:.3f}")
+    for key, c in found.items():
+        low = c.loc[c["rho"] <= LOW_PHASE_RHO, "xi"].max()
+        high = c.loc[c["rho"] >= HIGH_PHASE_RHO, "xi"].min()
+        ok.append(low < phases.XI_LOW and high >= phases.XI_HIGH)
+        parts.append(f"k={key[0]}, N={key[1]}: {_g(low)} / {_g(high)}")
     return Claim(
         "Fig. 1",
-        f"Three phases for each of N = 20, 30, 40, 50: Xi < {phases.XI_LOW} at the lowest "
-        f"densities and Xi >= {phases.XI_HIGH} at the highest (k = 10, 15, 25).",
-        f"Xi at the lowest / highest density: {'; '.join(parts)}.",
+        f"Three phases: Xi < {phases.XI_LOW} at every rho <= {LOW_PHASE_RHO:g} and Xi >= "
+        f"{phases.XI_HIGH} at every rho >= {HIGH_PHASE_RHO:.2g} (N = 20..50, k = 10, 15, 25); "
+        "partly: some curves. Bar changed: the end widths alone could not fail.",
+        f"highest Xi at rho <= 1e-3 / lowest Xi at rho >= 0.32: {'; '.join(parts)}"
+        f"{_missing(labels, found)}.",
         _verdict(float(np.mean(ok))),
     )
 
 
+@check(
+    "fig1",
+    quote="The density at which the transition phase starts appears to be independent of $N$ "
+    "(Fig.~\\ref{fig:score-size}).",
+)
 def transition_start_vs_N(runs: pd.DataFrame) -> Claim:
     """The density where the transition starts hardly depends on N (within a factor 1.5)."""
     parts, spreads = [], []
-    for k in (10, 15, 25):
-        starts = [phases.crossing(*_rho_xi(curve(runs, n, k)), phases.XI_LOW) for n in _ns(k)]
-        spread = max(starts) / min(starts)
-        spreads.append(spread)
+    for panel in range(3):
+        found = present(runs, grid("fig1", panel), at_least=2)
+        starts = [phases.crossing(*_rho_xi(c), phases.XI_LOW) for c in found.values()]
+        spreads.append(max(starts) / min(starts))
+        k = next(iter(found))[0]
         parts.append(
-            f"k={k}: " + ", ".join(f"{_g(s)}" for s in starts) + f" (max/min {spread:.2f})"
+            f"k={k}: " + ", ".join(_g(s) for s in starts) + f" (max/min {spreads[-1]:.2f})"
         )
     return Claim(
         "Fig. 1",
@@ -144,57 +291,87 @@ def transition_start_vs_N(runs: pd.DataFrame) -> Claim:
     )
 
 
-def _rho_xi(points: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
-    return points["rho"].to_numpy(), points["xi"].to_numpy()
-
-
+@check(
+    "fig2",
+    quote="The start of this transition phase can be traced to the ability of agents to "
+    "effectively cluster around a point of attraction [...] revealed by the increase in "
+    "density difference, $\\Delta \\rho$, [...] versus $\\rho$ (Fig.~\\ref{fig:loc-dens_diff}).",
+)
 def clustering_onset(runs: pd.DataFrame) -> Claim:
     """The start of the transition coincides with a rise of Delta rho (within a factor 2)."""
+    labels = grid("fig2", 1)
+    found = present(runs, labels)
     parts, ok = [], []
-    for k in (5, 15, 20, 35):
-        c = curve(runs, 50, k)
+    for key, c in found.items():
         start = phases.crossing(*_rho_xi(c), phases.XI_LOW)
         # Delta rho grows with rho even without clustering (rho_L ~ rho); its rise above that
         # is rho_L / rho leaving its low-density level (the mean of the 5 lowest densities).
         ratio = (c["rho_local"] / c["rho"]).to_numpy()
-        baseline = ratio[:5].mean()
-        rise = phases.crossing(c["rho"].to_numpy(), ratio / baseline, 1.5)
+        rise = phases.crossing(c["rho"].to_numpy(), ratio / ratio[:5].mean(), 1.5)
         ok.append(math.isfinite(rise) and 0.5 <= rise / start <= 2.0)
-        parts.append(f"k={k}: transition {_g(start)}, clustering {_g(rise)}")
+        parts.append(f"k={key[1]}: transition {_g(start)}, clustering {_g(rise)}")
     return Claim(
         "Figs. 1, 2",
         "The transition starts where the trackers start to cluster: the density where Xi "
         "reaches 0.1 and the one where rho_L / rho first exceeds 1.5 times its low-density "
         "level (Delta rho rising faster than rho) lie within a factor 2 (N = 50).",
-        f"{'; '.join(parts)}.",
+        f"{'; '.join(parts)}{_missing(labels, found)}.",
         _verdict(float(np.mean(ok))),
     )
 
 
+THETA_DROP = 0.1
+"""Claim 4: how far Theta must fall across the transition."""
+
+
+@check(
+    "fig3",
+    quote="As $\\Xi$ goes up, more resources become allocated to exploitation, causing the "
+    "exploration ratio, $\\Theta$, to go down in tandem.",
+)
 def theta_falls_as_xi_rises(runs: pd.DataFrame) -> Claim:
-    """Within the transition, Theta falls as Xi rises (Spearman correlation below -0.8)."""
+    """Within the transition Theta falls as Xi rises, and by enough.
+
+    Rank correlation below -0.8 and a fall
+    of at least 0.1 from the transition's first density to its last.
+
+    Bar changed: the rank correlation alone is -1 for any two monotone curves; a Theta that
+    barely moves (or falls before the transition) now fails.
+    """
+    labels = grid("fig3")
+    found = present(runs, labels)
     parts, ok = [], []
-    for k in (5, 15, 20, 35):
-        t = _transition(curve(runs, 50, k))
-        r = stats.spearmanr(t["xi"], t["theta"]).statistic if len(t) > 2 else math.nan
-        ok.append(r < -0.8)
-        parts.append(f"k={k}: {_g(r)} ({len(t)} densities)")
+    for key, c in found.items():
+        t = _transition(c)
+        r = _spearman(t["xi"], t["theta"])
+        drop = t["theta"].iloc[0] - t["theta"].iloc[-1] if len(t) > 1 else math.nan
+        ok.append(r < -0.8 and drop >= THETA_DROP)
+        parts.append(f"k={key[1]}: {_g(r)}, fall {_g(drop)} ({len(t)} densities)")
     return Claim(
         "Fig. 3",
-        "Within the transition phase the exploration ratio Theta falls as Xi rises "
-        "(N = 50): the rank correlation of Theta with Xi there is below -0.8.",
-        f"Spearman rank correlation of Theta and Xi over the transition: {'; '.join(parts)}.",
+        "Within the transition phase Theta falls as Xi rises (N = 50): the rank correlation "
+        f"of Theta with Xi there is below -0.8 and Theta falls by at least {THETA_DROP} "
+        "across it. Bar changed: the correlation alone cannot fail.",
+        f"Spearman(Xi, Theta) and the fall of Theta over the transition: {'; '.join(parts)}"
+        f"{_missing(labels, found)}.",
         _verdict(float(np.mean(ok))),
     )
 
 
+@check(
+    "fig4",
+    quote="at the lower end of the transition phase, a higher level of tracking is achieved "
+    "with a higher level of connectivity. However, as the density is gradually increased, "
+    "the converse becomes true.",
+)
 def curves_cross(runs: pd.DataFrame) -> Claim:
     """Higher k starts the transition earlier; lower k reaches full tracking earlier."""
-    ks = (5, 10, 20, 30, 40)
-    bounds = [phases.phase_boundaries(*_rho_xi(curve(runs, 50, k))) for k in ks]
+    labels = grid("fig4")
+    found = present(runs, labels, at_least=3)
+    ks = [key[1] for key in found]
+    bounds = [phases.phase_boundaries(*_rho_xi(c)) for c in found.values()]
     starts, fulls = zip(*bounds, strict=True)
-    r_start = stats.spearmanr(ks, starts).statistic
-    r_full = stats.spearmanr(ks, fulls).statistic
+    r_start, r_full = _spearman(ks, starts), _spearman(ks, fulls)
     return Claim(
         "Fig. 4a",
         "Higher k starts the transition at a lower density, lower k reaches full tracking "
@@ -202,51 +379,271 @@ def curves_cross(runs: pd.DataFrame) -> Claim:
         "correlation with k beyond 0.8 in size).",
         f"k = {', '.join(map(str, ks))}: transition starts at rho = "
         f"{', '.join(_g(s) for s in starts)} (Spearman with k {_g(r_start)}); Xi = 0.95 at "
-        f"rho = {', '.join(_g(f) for f in fulls)} (Spearman {_g(r_full)}).",
+        f"rho = {', '.join(_g(f) for f in fulls)} (Spearman {_g(r_full)})"
+        f"{_missing(labels, found)}.",
         _both(r_start < -0.8, r_full > 0.8),
     )
 
 
+THETA_NEAR_ZERO = 0.25
+"""Claim 6: the lowest Theta of k = 35 in the transition that counts as "almost" none."""
+
+
+@check(
+    "fig3",
+    quote="when looking at the $k=35$ case [...], we notice a rapid decrease in $\\Theta$ "
+    "across the entire transition phase, almost to the point where no exploration is carried "
+    "out at all. This should be compared to the case $k=5$, for which at the higher density "
+    "end of the transition phase, high $\\Xi$ values are achieved while still maintaining a "
+    "relatively high level of exploration",
+)
 def theta_extremes(runs: pd.DataFrame) -> Claim:
-    """At k = 35 Theta nears 0 across the transition; at k = 5 it stays high as Xi does."""
-    t35 = _transition(curve(runs, 50, 35))
-    c5 = curve(runs, 50, 5)
-    band = c5[(c5["rho"] >= 0.08) & (c5["rho"] <= 1.0)]
+    """At k = 35 Theta nears 0 across the transition; at k = 5 it stays high as Xi does.
+
+    Bar changed: k = 35's Theta had to fall below 0.1; the paper's own curve
+    (``50agents_ne_k35_v15_engagement.csv``) bottoms at 0.197, so "almost no exploration" is
+    read as at most 0.25 (a quarter of its low-density level of 1).
+    """
+    high_k, low_k = max(values("fig3", "k")), min(values("fig3", "k"))
+    t_high = _transition(curve(runs, 50, high_k))
+    c_low = curve(runs, 50, low_k)
+    band = c_low[(c_low["rho"] >= 0.08) & (c_low["rho"] <= 1.0)]
     high = band[band["xi"] >= 0.8]
-    low_theta = t35["theta"].min() if len(t35) else math.nan
-    ok35 = low_theta < 0.1
-    ok5 = len(high) > 0 and high["theta"].min() >= 0.3
+    low_theta = t_high["theta"].min() if len(t_high) else math.nan
+    ok_high = low_theta <= THETA_NEAR_ZERO
+    ok_low = len(high) > 0 and high["theta"].min() >= 0.3
     return Claim(
         "Fig. 3",
-        "At k = 35 Theta falls close to zero across the transition (below 0.1 by its end); "
-        "at k = 5 the swarm keeps exploring while it tracks well: Theta >= 0.3 wherever "
-        "Xi >= 0.8 for 0.08 <= rho <= 1 (N = 50).",
-        f"k=35: lowest Theta in the transition {_g(low_theta)}; k=5, 0.08 <= rho <= 1: "
-        f"{len(high)} of {len(band)} densities with Xi >= 0.8, Theta there "
+        f"At k = {high_k} Theta falls close to zero across the transition (to at most "
+        f"{THETA_NEAR_ZERO}); at k = {low_k} the swarm keeps exploring while it tracks well: "
+        "Theta >= 0.3 wherever Xi >= 0.8 for 0.08 <= rho <= 1 (N = 50). Bar changed: it was "
+        "below 0.1, which the paper's own k = 35 curve (0.197) fails.",
+        f"k={high_k}: lowest Theta in the transition {_g(low_theta)}; k={low_k}, 0.08 <= rho "
+        f"<= 1: {len(high)} of {len(band)} densities with Xi >= 0.8, Theta there "
         f"{_g(high['theta'].min())}..{_g(high['theta'].max())}.",
-        _both(ok35, ok5),
+        _both(ok_high, ok_low),
     )
 
 
-def _optima(runs: pd.DataFrame, rho: float) -> dict[int, pd.Series]:
-    out = {}
-    for n in NS:
-        c = curve(runs, n, rho=rho)
-        best = c.loc[c["xi"].idxmax()]
-        out[n] = pd.Series({"k_star": int(best["k"]), "xi_star": best["xi"], "curve": c})
-    return out
+@check(
+    "fig4",
+    quote="Low degrees of connectivity, $k$, are associated with higher levels of exploration "
+    "across the density spectrum (Fig.~\\ref{fig:explore-dens}).",
+)
+def low_k_explores_more(runs: pd.DataFrame) -> Claim:
+    """Theta falls with k at every density where some k tracks.
+
+    Where max_k Xi >= 0.1: rank
+    correlation of Theta with k below -0.8 at 90% of them (partly: half).
+    """
+    labels = grid("fig4", 1)
+    found = present(runs, labels, at_least=3)
+    ks = [key[1] for key in found]
+    theta = pd.DataFrame({key[1]: c.set_index("rho")["theta"] for key, c in found.items()})
+    xi = pd.DataFrame({key[1]: c.set_index("rho")["xi"] for key, c in found.items()})
+    rows = theta[(xi.max(axis=1) >= phases.XI_LOW)].dropna()
+    r = np.array([_spearman(ks, row) for row in rows.to_numpy()])
+    share = float(np.mean(r < -0.8)) if r.size else math.nan
+    return Claim(
+        "Fig. 4b",
+        "Lower k explores more at every density where the swarm tracks at all (max over k of "
+        "Xi >= 0.1): the rank correlation of Theta with k is below -0.8 at 90% of those "
+        "densities (partly: half).",
+        f"k = {', '.join(map(str, ks))}: below -0.8 at {int(np.sum(r < -0.8))} of {r.size} "
+        f"densities (median {_g(float(np.nanmedian(r)) if r.size else math.nan)})"
+        f"{_missing(labels, found)}.",
+        HOLDS if share >= 0.9 else PARTLY if share >= 0.5 else FAILS,
+    )
 
 
+@check(
+    "fig4",
+    quote="[Fig. 4a] reveals the existence of a crossover in performance within the "
+    "transition region.",
+)
+def crossover_in_transition(runs: pd.DataFrame) -> Claim:
+    """For each pair of k, the lower k overtakes the higher one inside the transition.
+
+    Bar changed: a pair that never crosses clearly (k = 5 and 10 on the paper's own e10
+    files) counted against the claim; it says nothing of where crossings lie, so the verdict
+    is on the pairs that cross (at least half of them must). The
+    last density where the higher k leads by more than 0.02 and the first above it where the
+    lower k leads by more than 0.02 both have max(Xi) of the pair in 0.1..0.95.
+    """
+    labels = grid("fig4")
+    found = present(runs, labels, at_least=2)
+    xi = pd.DataFrame({key[1]: c.set_index("rho")["xi"] for key, c in found.items()}).dropna()
+    parts, ok = [], []
+    for low, high in itertools.combinations(sorted(xi), 2):
+        lead = xi[high] - xi[low]
+        ahead = lead.index[lead > 0.02]
+        after = lead.index[(lead < -0.02) & (lead.index > (ahead.max() if len(ahead) else 0))]
+        if ahead.empty or after.empty:
+            parts.append(f"{low}/{high}: no crossing")
+            continue
+        at = xi.loc[[ahead.max(), after.min()], [low, high]].max(axis=1)
+        inside = bool(((at >= phases.XI_LOW) & (at < phases.XI_HIGH)).all())
+        ok.append(inside)
+        parts.append(f"{low}/{high}: rho {_g(ahead.max())}..{_g(after.min())}")
+    return Claim(
+        "Fig. 4a",
+        "The crossover lies within the transition: for each pair of k, the density where the "
+        "lower k overtakes the higher one (by more than 0.02 each side) has Xi in 0.1..0.95 "
+        "(N = 50; partly: some of the crossings; at least half the pairs must cross). Bar "
+        "changed: pairs that never cross no longer count against it.",
+        f"crossings inside the transition: {sum(ok)} of {len(ok)} crossings, of "
+        f"{len(parts)} pairs ({'; '.join(parts)}){_missing(labels, found)}.",
+        _verdict(float(np.mean(ok))) if len(ok) >= len(parts) / 2 else FAILS,
+    )
+
+
+def _fig4c_optima(runs: pd.DataFrame) -> tuple[list[dict], dict]:
+    labels = grid("fig4", 2)
+    found = present(runs, labels, at_least=2)
+    ks = set(FIGURES["fig4"].panels[2].along["k"])
+    optima = []
+    for key, c in found.items():
+        k_star, xi_star, theta_star = pub.optimum(c[c["k"].isin(ks)])
+        optima.append({"rho": key[1], "k": k_star, "xi": xi_star, "theta": theta_star})
+    return optima, _missing(labels, found)
+
+
+@check(
+    "fig4",
+    quote="while determining the exact position of $\\Theta^*$ requires further study, it "
+    "appears to remain constant even as $\\rho$ changes",
+)
+def theta_star_constant(runs: pd.DataFrame) -> Claim:
+    """Theta* at the three densities of Fig. 4c lies within 0.15 (max - min; partly: 0.25).
+
+    Bar changed: 0.1 failed on the paper's own k_nm files (range 0.129).
+    """
+    optima, missing = _fig4c_optima(runs)
+    thetas = [o["theta"] for o in optima]
+    spread = max(thetas) - min(thetas)
+    return Claim(
+        "Fig. 4c",
+        "The optimal exploration ratio Theta* stays about constant across rho = 0.041, 0.056, "
+        "0.08 (N = 50): its range (max - min) at most 0.15 (partly: 0.25). Bar changed: 0.1 "
+        "failed on the paper's own files (0.129).",
+        "; ".join(f"rho={o['rho']}: k* = {o['k']}, Theta* = {o['theta']:.3f}" for o in optima)
+        + f"; range {spread:.3f}{missing}.",
+        HOLDS if spread <= 0.15 else PARTLY if spread <= 0.25 else FAILS,
+    )
+
+
+@check(
+    "fig4",
+    quote="[Theta*] appears to remain constant even as $\\rho$ changes, which is connected to "
+    "the changes in $k^*$ from one swarm density to the next.",
+)
+def k_star_falls_with_rho(runs: pd.DataFrame) -> Claim:
+    """k* at the densities of Fig. 4c falls as rho rises: never rises and falls overall.
+
+    Bar changed: a strict fall at each step failed on the paper's own files (20, 10, 10);
+    partly: it falls somewhere but also rises.
+    """
+    optima, missing = _fig4c_optima(runs)
+    ks = [o["k"] for o in sorted(optima, key=lambda o: o["rho"])]
+    steps = np.diff(ks)
+    return Claim(
+        "Fig. 4c",
+        "The optimal k* changes with the density: as rho rises through 0.041, 0.056, 0.08 it "
+        "never rises and falls overall (N = 50; partly: falls but also rises). Bar changed: "
+        "a strict fall at each step failed on the paper's own files.",
+        "k* from the lowest density up: " + ", ".join(map(str, ks)) + f"{missing}.",
+        HOLDS if (steps <= 0).all() and ks[-1] < ks[0] else PARTLY if (steps < 0).any() else FAILS,
+    )
+
+
+@check(
+    "fig5",
+    quote="Especially as the swarm density increases and when operating at high levels of "
+    "connectivity, the figure shows that large systems tend to maintain higher exploration "
+    "ratios compared to small systems.",
+)
+def larger_swarms_explore_more(runs: pd.DataFrame) -> Claim:
+    """Larger swarms explore more.
+
+    Where the mean Xi over N is >= 0.1, Theta rises with N at the highest k of Fig. 5
+    (mean rank correlation above 0.5 on a shared grid of log rho).
+    """
+    panel = len(FIGURES["fig5"].panels) - 1
+    found = present(runs, grid("fig5", panel), at_least=2)
+    curves = {key[1]: c for key, c in found.items()}
+    xi, theta = _on_log_grid(curves, "xi"), _on_log_grid(curves, "theta")
+    theta = theta[xi.mean(axis=1) >= phases.XI_LOW]
+    r = np.nanmean([_spearman(list(theta), row) for row in theta.to_numpy()])
+    k = next(iter(found))[0]
+    means = ", ".join(f"{n}: {theta[n].mean():.3f}" for n in theta)
+    return Claim(
+        "Fig. 5",
+        "Larger swarms explore more once they track (densities where the mean Xi over N is "
+        f">= 0.1, k = {k}): Theta rises with N (mean rank correlation above 0.5).",
+        f"mean Theta by N {means}; mean Spearman(N, Theta) {_g(r)}.",
+        HOLDS if r > 0.5 else PARTLY if r > 0 else FAILS,
+    )
+
+
+def _k_sweeps(runs: pd.DataFrame, figure: str, panel: int = 0) -> dict[int, pd.DataFrame]:
+    found = present(runs, grid(figure, panel), at_least=2)
+    return {key[1]: c for key, c in found.items()}
+
+
+@check(
+    "fig6",
+    quote="the level of exploration carried out by the swarm varies according to $k/N$, the "
+    "number of neighbors an agent has as a ratio to the total size of the swarm",
+)
+def theta_scales_with_k_over_N(runs: pd.DataFrame) -> Claim:
+    """Theta of every N falls on one curve of k/N.
+
+    Across N it differs by at most 0.05 on
+    average over the k/N they share, and by less than against k.
+    """
+    sweeps = _k_sweeps(runs, "fig6")
+    spread = {
+        axis: _spread(
+            {
+                n: ((c["k"] / n if axis == "k/N" else c["k"]).to_numpy(float), c["theta"])
+                for n, c in sweeps.items()
+            }
+        )
+        for axis in ("k/N", "k")
+    }
+    return Claim(
+        "Fig. 6",
+        "Theta depends on k/N (rho = 0.0444): across N = 20..50 the curves differ by at most "
+        "0.05 on average against k/N, and by less than against k.",
+        f"mean spread of Theta across N: against k/N {_g(spread['k/N'])}, against k "
+        f"{_g(spread['k'])}.",
+        _both(spread["k/N"] <= 0.05, spread["k/N"] < spread["k"]),
+    )
+
+
+def _optima(runs: pd.DataFrame, figure: str) -> dict[int, dict[str, Any]]:
+    return {
+        n: dict(zip(("k_star", "xi_star", "theta_star"), pub.optimum(c), strict=True)) | {"c": c}
+        for n, c in _k_sweeps(runs, figure).items()
+    }
+
+
+@check(
+    "fig7",
+    quote="small swarms display lower maximum tracking performances, as well as a lower "
+    "$k^*$, when compared to a large swarm.",
+)
 def optimum_per_size(runs: pd.DataFrame) -> Claim:
     """At rho = 0.0444 each N has a k*; smaller swarms: lower best Xi and lower k*."""
-    optima = _optima(runs, 0.0444)
-    interior = []
-    for n, o in optima.items():
-        c = o["curve"]
-        # An optimum: the best k is inside the range and Xi at k = N - 1 is clearly lower.
-        interior.append(o["k_star"] < n - 1 and o["xi_star"] - c["xi"].iloc[-1] > 0.02)
-    xs = [optima[n]["xi_star"] for n in NS]
-    ks = [optima[n]["k_star"] for n in NS]
+    optima = _optima(runs, "fig7")
+    ns = sorted(optima)
+    # An optimum: the best k is inside the range and Xi at k = N - 1 is clearly lower.
+    interior = [
+        o["k_star"] < n - 1 and o["xi_star"] - o["c"]["xi"].iloc[-1] > 0.02
+        for n, o in optima.items()
+    ]
+    xs = [optima[n]["xi_star"] for n in ns]
+    ks = [optima[n]["k_star"] for n in ns]
     ordered = bool(np.all(np.diff(xs) > 0)) + bool(np.all(np.diff(ks) >= 0))
     return Claim(
         "Fig. 7",
@@ -254,48 +651,104 @@ def optimum_per_size(runs: pd.DataFrame) -> Claim:
         "lower by more than 0.02), and smaller swarms have both a lower best Xi and a "
         "lower k*.",
         "; ".join(
-            f"N={n}: k* = {optima[n]['k_star']}, Xi* = {optima[n]['xi_star']:.3f}" for n in NS
+            f"N={n}: k* = {optima[n]['k_star']}, Xi* = {optima[n]['xi_star']:.3f}" for n in ns
         )
-        + f"; interior optimum for {sum(interior)} of {len(NS)}.",
-        _verdict((sum(interior) / len(NS) + ordered / 2) / 2),
+        + f"; interior optimum for {sum(interior)} of {len(ns)}.",
+        _verdict((sum(interior) / len(ns) + ordered / 2) / 2),
     )
 
 
+LOSS_SPREAD = 0.15
+"""Claim: the mean spread across N of the loss beyond k*, against k/N."""
+
+
+@check(
+    "fig7",
+    quote="all systems experience similar losses in performance that are proportional to "
+    "$k/N$, regardless of system size.",
+)
 def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Claim:
-    """Beyond k*, the loss Xi* - Xi of every N falls on one curve of k/N (spread <= 0.05)."""
-    optima = _optima(runs, 0.0444)
+    """Beyond k*, the loss Xi* - Xi of every N falls on one curve of k/N.
+
+    Bar changed: the mean spread across N had to be at most 0.05; on the paper's own k
+    sweeps it is 0.113, so the bar is 0.15. The comparison against k is kept where the
+    curves share a range of k beyond k* (on the paper's k sweeps they do not: N = 20 stops
+    at k = 19 where N = 50's optimum is, so only k/N can compare them).
+    """
+    optima = _optima(runs, "fig7")
     spread = {}
-    for axis in ("k_over_N", "k"):
+    for axis in ("k/N", "k"):
         losses = {}
         for n, o in optima.items():
-            c = o["curve"][o["curve"]["k"] >= o["k_star"]]
-            x = c["k"] / n if axis == "k_over_N" else c["k"].astype(float)
+            c = o["c"][o["c"]["k"] >= o["k_star"]]
+            x = c["k"] / n if axis == "k/N" else c["k"].astype(float)
             losses[n] = (x.to_numpy(), (o["xi_star"] - c["xi"]).to_numpy())
-        lo = max(x.min() for x, _ in losses.values())
-        hi = min(x.max() for x, _ in losses.values())
-        grid = np.linspace(lo, hi, 20) if hi > lo else np.array([])
-        on_grid = np.array([np.interp(grid, x, y) for x, y in losses.values()])
-        spread[axis] = (
-            float(np.mean(on_grid.max(axis=0) - on_grid.min(axis=0))) if grid.size else math.nan
-        )
+        spread[axis] = _spread(losses)
     return Claim(
         "Fig. 7",
         "Beyond k* (rho = 0.0444), the loss of tracking Xi* - Xi looks alike for every N when "
-        "plotted against k/N: across N = 20..50 it differs by at most 0.05 on average over the "
-        "k/N they share, and by less than when plotted against k.",
-        f"mean spread of the loss across N: against k/N {_g(spread['k_over_N'])}, against k "
+        f"plotted against k/N: across N = 20..50 it differs by at most {LOSS_SPREAD} on "
+        "average over the k/N they share, and by less than against k where they share a "
+        "range of k. Bar changed: 0.05 failed on the paper's own k sweeps (0.113).",
+        f"mean spread of the loss across N: against k/N {_g(spread['k/N'])}, against k "
         f"{_g(spread['k'])}.",
-        _both(spread["k_over_N"] <= 0.05, spread["k_over_N"] < spread["k"]),
+        _both(
+            spread["k/N"] <= LOSS_SPREAD,
+            not math.isfinite(spread["k"]) or spread["k/N"] < spread["k"],
+        ),
     )
 
 
+@check(
+    "fig7",
+    quote="when operating in the exploitation-limited phase, it can be seen that the systems' "
+    "performances are proportional to $k$, the absolute number of neighbors, regardless of "
+    "the system size.",
+)
+def below_k_star_scales_with_k(runs: pd.DataFrame) -> Claim:
+    """Below the smallest k*, Xi depends on k, not k/N.
+
+    Xi rises with k for every N (rank correlation above 0.8) and the
+    curves of different N differ less against k than against k/N.
+    """
+    optima = _optima(runs, "fig7")
+    k_max = min(o["k_star"] for o in optima.values())
+    below = {n: o["c"][o["c"]["k"] <= k_max] for n, o in optima.items()}
+    rising = [_spearman(c["k"], c["xi"]) > 0.8 for c in below.values()]
+    spread = {
+        axis: _spread(
+            {
+                n: ((c["k"] / n if axis == "k/N" else c["k"]).to_numpy(float), c["xi"])
+                for n, c in below.items()
+            }
+        )
+        for axis in ("k", "k/N")
+    }
+    return Claim(
+        "Fig. 7",
+        "Below k* (rho = 0.0444, k up to the smallest k* of the N), Xi rises with k for every "
+        "N (rank correlation above 0.8) and depends on k, not k/N: the curves of N = 20..50 "
+        "differ less against k than against k/N.",
+        f"k <= {k_max}: Xi rises with k for {sum(rising)} of {len(rising)}; mean spread "
+        f"across N against k {_g(spread['k'])}, against k/N {_g(spread['k/N'])}.",
+        _both(all(rising), spread["k"] < spread["k/N"]),
+    )
+
+
+@check(
+    "fig8",
+    quote="for the swarms comprised of 30 and 20 agents, tracking performance continues to "
+    "rise when $k$ is increased and does not peak.",
+)
 def no_optimum_at_low_density(runs: pd.DataFrame) -> Claim:
     """At rho = 0.02, Xi of N = 20 and 30 keeps rising with k (best k within 2 of N - 1)."""
-    optima = _optima(runs, 0.02)
+    optima = _optima(runs, "fig8")
     parts, ok = [], []
     for n in (20, 30):
-        c = optima[n]["curve"]
-        r = stats.spearmanr(c["k"], c["xi"]).statistic
+        if n not in optima:
+            raise MissingRuns(f"N={n} at rho = 0.02")
+        c = optima[n]["c"]
+        r = _spearman(c["k"], c["xi"])
         ok.append(optima[n]["k_star"] >= n - 3 and r > 0.8)
         parts.append(f"N={n}: best k = {optima[n]['k_star']} of {n - 1}, Spearman(k, Xi) {_g(r)}")
     return Claim(
@@ -307,10 +760,38 @@ def no_optimum_at_low_density(runs: pd.DataFrame) -> Claim:
     )
 
 
+@check(
+    "fig8",
+    quote="Here, it can be observed that the tracking performance still increases "
+    "proportionally with $k$",
+)
+def xi_rises_with_k_at_low_density(runs: pd.DataFrame) -> Claim:
+    """At rho = 0.02, Xi rises with k for every N.
+
+    Rank correlation of Xi with k above 0.8
+    over k = 1..N-1 (partly: for some N).
+    """
+    sweeps = _k_sweeps(runs, "fig8")
+    r = {n: _spearman(c["k"], c["xi"]) for n, c in sweeps.items()}
+    return Claim(
+        "Fig. 8",
+        "At rho = 0.02 Xi still rises with k for every N = 20..50: the rank correlation of Xi "
+        "with k over k = 1..N-1 is above 0.8 (partly: for some N).",
+        "Spearman(k, Xi): " + ", ".join(f"N={n}: {_g(v)}" for n, v in r.items()) + ".",
+        _verdict(float(np.mean([v > 0.8 for v in r.values()]))),
+    )
+
+
+@check(
+    "fig9",
+    quote="the red tracking performance [...] peaks at one for a density almost ten times "
+    "lower than the blue curve.",
+)
 def baseline_vs_adaptive(runs: pd.DataFrame) -> Claim:
     """The baseline is as poor at low density; adaptive reaches Xi = 0.95 ~10x lower in rho."""
-    adaptive = curve(runs, 50, 10)
-    baseline = curve(runs, 50, 10, strategy="baseline")
+    k = values("fig9", "k")[0]
+    adaptive = curve(runs, 50, k)
+    baseline = curve(runs, 50, k, strategy="baseline")
     low = (adaptive["xi"].iloc[:5].mean(), baseline["xi"].iloc[:5].mean())
     full = (
         phases.crossing(*_rho_xi(adaptive), phases.XI_HIGH),
@@ -319,7 +800,7 @@ def baseline_vs_adaptive(runs: pd.DataFrame) -> Claim:
     ratio = full[1] / full[0] if math.isfinite(full[1]) else math.inf
     return Claim(
         "Fig. 9",
-        "The baseline (memoryless, constant repulsion, k = 10) is as poor as the adaptive "
+        f"The baseline (memoryless, constant repulsion, k = {k}) is as poor as the adaptive "
         "strategy at low density (both Xi < 0.1), and the adaptive strategy reaches full "
         "tracking at a density almost ten times lower (a factor of at least 5; partly: 2).",
         f"mean Xi at the 5 lowest densities: adaptive {low[0]:.3f}, baseline {low[1]:.3f}; "
@@ -333,25 +814,81 @@ def baseline_vs_adaptive(runs: pd.DataFrame) -> Claim:
     )
 
 
+@check(
+    "fig9",
+    quote="As the swarm density increases, the red tracking performance starts outstripping "
+    "the blue one, then rapidly increases",
+)
+def adaptive_outstrips_baseline(runs: pd.DataFrame) -> Claim:
+    """The adaptive strategy outstrips the baseline.
+
+    Never clearly below it (by more than 0.02) and
+    above it by more than 0.2 somewhere in its transition.
+    """
+    k = values("fig9", "k")[0]
+    adaptive = curve(runs, 50, k).set_index("rho")["xi"]
+    baseline = curve(runs, 50, k, strategy="baseline").set_index("rho")["xi"]
+    lead = (adaptive - baseline).dropna()
+    worst, best = lead.min(), lead.max()
+    return Claim(
+        "Fig. 9",
+        f"The adaptive strategy outstrips the baseline as the density rises (k = {k}): never "
+        "below it by more than 0.02, above it by more than 0.2 somewhere.",
+        f"adaptive minus baseline: lowest {_g(worst)}, highest {_g(best)} (at rho = "
+        f"{_g(lead.idxmax())}).",
+        _both(worst >= -0.02, best > 0.2),
+    )
+
+
+@check(
+    "figA1",
+    quote="if less agents are used in this calculation, the initial divergence between the "
+    "local agent density and the global average swarm density is accentuated.",
+)
+def fewer_neighbours_diverge_more(runs: pd.DataFrame) -> Claim:
+    """Fewer neighbours in rho_L: a larger divergence from rho at low density.
+
+    At rho <= 1e-3, rho_L / rho is larger the fewer neighbours rho_L counts:
+    the mean log ratio falls with n_local (rank correlation below -0.8).
+    """
+    labels = grid("figA1")
+    found = present(runs, labels, at_least=3)
+    ratio = {}
+    for key, c in found.items():
+        low = c[c["rho"] <= LOW_PHASE_RHO]
+        ratio[key[2]] = float(np.mean(np.log10(low["rho_local"] / low["rho"])))
+    r = _spearman(list(ratio), list(ratio.values()))
+    return Claim(
+        "Fig. A1",
+        "At low density (rho <= 1e-3) rho_L overestimates rho more the fewer neighbours it is "
+        "computed from: the mean log10(rho_L / rho) falls with n_local (rank correlation "
+        "below -0.8).",
+        "mean log10(rho_L / rho) by n_local: "
+        + ", ".join(f"{n}: {v:.2f}" for n, v in ratio.items())
+        + f"; Spearman {_g(r)}{_missing(labels, found)}.",
+        HOLDS if r < -0.8 else PARTLY if r < 0 else FAILS,
+    )
+
+
+@check(
+    "fig1",
+    quote="when approaching the high density phase, large swarms (i.e., high values of $N$) "
+    "outperform smaller ones",
+)
 def larger_swarms_near_high_phase(runs: pd.DataFrame) -> Claim:
     """Near the high-density phase, larger swarms track better than smaller ones."""
     parts, ok = [], []
-    for k in (10, 15, 25):
-        # Equal widths give each N its own densities: compare on one grid of log rho.
-        curves = {n: curve(runs, n, k) for n in _ns(k)}
-        lo = max(c["rho"].min() for c in curves.values())
-        hi = min(c["rho"].max() for c in curves.values())
-        grid = np.geomspace(lo, hi, 80)
-        xi = pd.DataFrame(
-            {n: np.interp(np.log(grid), np.log(c["rho"]), c["xi"]) for n, c in curves.items()}
-        )
+    for panel in range(3):
+        found = present(runs, grid("fig1", panel), at_least=2)
+        k = next(iter(found))[0]
+        xi = _on_log_grid({key[1]: c for key, c in found.items()}, "xi")
         # Densities in the upper transition of the mean curve: 0.7 <= Xi < 0.95.
         xi = xi[(xi.mean(axis=1) >= 0.7) & (xi.mean(axis=1) < phases.XI_HIGH)]
         if xi.empty:
             parts.append(f"k={k}: no densities")
             ok.append(False)
             continue
-        r = np.mean([stats.spearmanr(list(xi), row).statistic for row in xi.to_numpy()])
+        r = np.mean([_spearman(list(xi), row) for row in xi.to_numpy()])
         ok.append(r > 0.5)
         means = ", ".join(f"{n}: {xi[n].mean():.3f}" for n in xi)
         parts.append(f"k={k}: mean Xi by N {means}; mean Spearman(N, Xi) {_g(r)}")
@@ -364,49 +901,142 @@ def larger_swarms_near_high_phase(runs: pd.DataFrame) -> Claim:
     )
 
 
-CHECKS: tuple[Callable[[pd.DataFrame], Claim], ...] = (
-    three_phases,
-    transition_start_vs_N,
-    clustering_onset,
-    theta_falls_as_xi_rises,
-    curves_cross,
-    theta_extremes,
-    optimum_per_size,
-    losses_scale_with_k_over_N,
-    no_optimum_at_low_density,
-    baseline_vs_adaptive,
-    larger_swarms_near_high_phase,
-)
-"""Every check, in the order of the paper."""
+# -- both data sets --------------------------------------------------------------------------
 
 
-def check_all(table: pd.DataFrame, base: Params | None = None) -> list[Claim]:
-    """Every claim of :data:`CHECKS` against the runs of ``table`` with ``base``'s settings."""
-    runs = runs_of(table, base or Params())
-    claims = []
-    for check in CHECKS:
-        try:
-            claims.append(check(runs))
-        except MissingRuns as missing:
-            summary = (check.__doc__ or check.__name__).splitlines()[0]
-            claims.append(Claim("-", summary, f"runs missing: {missing}", NO_DATA))
-    return claims
+def published_runs(figures: Sequence[str], base: Params | None = None) -> pd.DataFrame:
+    """The published files the figures plot (the catalogue's ``published``), as runs."""
+    files = [f for name in figures for f in FIGURES[name].published]
+    if not files:
+        return pd.DataFrame(columns=[*FIELDS, *RUN_METRICS, "rho"])
+    return pub.as_runs(files, base)
 
 
-def report_lines(claims: Sequence[Claim]) -> list[str]:
-    """The report's section: one row per claim, then the count of each verdict."""
+def evaluate(check_: Callable[[pd.DataFrame], Claim], runs: pd.DataFrame) -> Claim:
+    """A check's claim on ``runs``, or a ``no data`` claim naming what is missing."""
+    try:
+        return check_(runs)
+    except MissingRuns as missing:
+        summary = (check_.__doc__ or check_.__name__).splitlines()[0]
+        return Claim(_figure_label(check_), summary, f"runs missing: {missing}", NO_DATA)
+
+
+def _figure_label(check_: Callable) -> str:
+    return ", ".join(
+        "Fig. " + name.removeprefix("fig") for name in getattr(check_, "figures", ("-",))
+    )
+
+
+def check_all(table: pd.DataFrame, base: Params | None = None, published: bool = True) -> list[Row]:
+    """Every claim of :data:`CHECKS` on our runs and on the published data, side by side.
+
+    Args:
+        table: a sweep's tidy table.
+        base: the settings of our runs (default: the preset of the check's first figure).
+        published: also evaluate each claim on the published files its figures plot.
+    """
+    rows = []
+    for check_ in CHECKS:
+        preset = Params.preset(FIGURES[check_.figures[0]].preset)
+        ours = evaluate(check_, runs_of(table, base or preset))
+        theirs = (
+            evaluate(check_, published_runs(check_.figures))
+            if published
+            else Claim(ours.figure, ours.claim, "-", NO_DATA)
+        )
+        claim = ours.claim if ours.verdict != NO_DATA else theirs.claim
+        figure = ours.figure if ours.verdict != NO_DATA else theirs.figure
+        rows.append(
+            Row(figure, claim, check_.quote, ours.ours, ours.verdict, theirs.ours, theirs.verdict)
+        )
+    return rows
+
+
+def report_lines(rows: Sequence[Row]) -> list[str]:
+    """The report's section: one row per claim with both verdicts, then their counts."""
     lines = [
-        "## The paper's claims, checked",
+        "## The paper's claims, checked on our runs and on the published data",
         "",
-        "Computed from this sweep's runs (at its scale: see the settings above) by "
-        "`swarm_abm.claims` each time the report is written. Each claim states the bar that "
-        "decides its verdict; where our runs disagree with the paper, the verdict says so.",
+        "Computed by `swarm_abm.claims` each time the report is written, with the same code on "
+        "our runs (each figure's preset, at this sweep's scale) and on the authors' files that "
+        "the paper plots in the claim's figure (swarm_abm/data/published.csv). Each claim "
+        'states the bar that decides it; "no data" where the runs or the shipped files '
+        "cannot decide it (most published curves are of N = 50 only). A bar that failed on "
+        "the paper's own data was changed, and the claim says so.",
         "",
-        "| # | figure | claim | our runs | verdict |",
-        "|---|---|---|---|---|",
+        "| # | figure | claim | the paper | our runs | ours | published data | published |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    for number, c in enumerate(claims, 1):
-        lines.append(f"| {number} | {c.figure} | {c.claim} | {c.ours} | **{c.verdict}** |")
-    counts = pd.Series([c.verdict for c in claims]).value_counts()
-    lines += ["", "Verdicts: " + ", ".join(f"{v}: {n}" for v, n in counts.items()), ""]
-    return lines
+    for number, r in enumerate(rows, 1):
+        quote = r.quote.replace("|", "\\|")
+        lines.append(
+            f'| {number} | {r.figure} | {r.claim} | "{quote}" | {r.ours} | **{r.verdict}** '
+            f"| {r.published} | **{r.published_verdict}** |"
+        )
+    for who, verdicts in (
+        ("ours", [r.verdict for r in rows]),
+        ("published data", [r.published_verdict for r in rows]),
+    ):
+        counts = pd.Series(verdicts).value_counts()
+        lines.append(f"\nVerdicts, {who}: " + ", ".join(f"{v}: {n}" for v, n in counts.items()))
+    return [*lines, ""]
+
+
+# -- every published curve against ours ------------------------------------------------------
+
+
+def curve_comparisons(table: pd.DataFrame) -> pd.DataFrame:
+    """Each published series the catalogue names, against our curve.
+
+    Ours: the curve of the same N, k (or N and rho for a k sweep) under the preset of the
+    first figure that plots the series.
+
+    One row per series: ``series``, ``sweep`` (its family), ``figures``, ``preset``, ``curve``,
+    the differences of :func:`swarm_abm.published.compare_curve` (NaN without our runs), and
+    for a k sweep k*, Xi* and Theta* of ours and of the published curve.
+    """
+    seen: dict[str, dict[str, Any]] = {}
+    for name, figure in FIGURES.items():
+        if not figure.published:
+            continue
+        theirs = pub.as_runs(figure.published)
+        ours_runs = runs_of(table, Params.preset(figure.preset))
+        for series, points in theirs.groupby("series", sort=False):
+            if points[["xi", "theta"]].isna().all().all():
+                continue  # rho_L only: a diagnostic (swarm_abm/data/README.md)
+            if series in seen:
+                seen[series]["figures"] += f", {name}"
+                continue
+            # Every catalogued file of the series (Fig. 1 names its Xi files, Fig. 5 its Theta).
+            files = [f for fig in FIGURES.values() for f in fig.published]
+            theirs_all = pub.as_runs(f for f in files if pub.series_of(f) == series)
+            first = points.iloc[0]
+            along_k = first["sweep"] in pub.K_SWEEPS
+            label = {"N": int(first["N"]), "strategy": first["strategy"]}
+            label |= {"rho": float(first["rho"])} if along_k else {"k": int(first["k"])}
+            label |= {"n_local": int(first["n_local"])}
+            # Ours along k: at the catalogue's density nearest the file's (0.0444, not 0.04455).
+            rhos = [
+                c["rho"] for i in range(len(figure.panels)) for c in grid(name, i) if "rho" in c
+            ]
+            ours_label = dict(label)
+            if along_k and rhos:
+                ours_label["rho"] = min(rhos, key=lambda r: abs(r - label["rho"]))
+            row = {"series": series, "sweep": first["sweep"], "figures": name}
+            row |= {"preset": figure.preset, "curve": _name(label)}
+            row["curve"] += f" rho={first['rho']:.4g}" if along_k else ""
+            published = curve(theirs_all, **label)
+            try:
+                ours = curve(ours_runs, **ours_label)
+            except MissingRuns:
+                ours = None
+            along = "k" if along_k else "rho"
+            if ours is not None:
+                row |= pub.compare_curve(ours, published, along)
+            if along_k:
+                for who, c in (("published", published), ("ours", ours)):
+                    best = pub.optimum(c) if c is not None else (math.nan,) * 3
+                    names = (f"k_star_{who}", f"xi_star_{who}", f"theta_star_{who}")
+                    row |= dict(zip(names, best, strict=True))
+            seen[series] = row
+    return pd.DataFrame(list(seen.values()))

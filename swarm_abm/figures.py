@@ -1,10 +1,11 @@
 """The paper's figures from a sweep's tidy table, and a Markdown reproduction report.
 
 Each figure of :data:`swarm_abm.paper.FIGURES` is written as PNG and SVG with a tidy CSV of
-the points it plots (replicate means, their standard error and count). Given published
-curves (``published``, the authors' N = 50 curves shipped in ``swarm_abm/data``, or any tidy
-CSV like it), they are drawn beside ours and the report gives, per curve, the mean absolute
-difference from them.
+the points it plots (replicate means, their standard error and count), with the authors'
+files that the paper plots in it (the catalogue's ``published``) drawn dashed beside ours.
+Every number of the report (per-curve differences, k*, the claims' verdicts, adaptive_k's
+envelope) is computed in :mod:`swarm_abm.claims` and :mod:`swarm_abm.published`; this module
+draws and writes. Another tidy CSV of curves (``reference``) can be compared as well.
 """
 
 from __future__ import annotations
@@ -24,9 +25,9 @@ import numpy as np
 import pandas as pd
 
 from . import claims, phases
-from .claims import Claim
+from .claims import NO_DATA
 from .metrics import FAILURE_METRICS, RUN_METRICS
-from .paper import FIGURES, Panel
+from .paper import FIGURES, LEGACY_PUBLISHED, Panel
 from .params import Params
 from .sweep import FIELDS
 
@@ -47,8 +48,9 @@ LABELS = {
 REFERENCE_COLUMNS = ("N", "k", "strategy", "rho", "metric", "value")
 
 
-REFERENCES = {"published": Path(__file__).parent / "data" / "published_n50.csv"}
-"""Built-in reference curves by name: the authors' published N = 50 curves (data/README.md)."""
+REFERENCES = {"published": Path(__file__).parent / "data" / "published.csv"}
+"""Built-in reference curves by name: ``published``, the four N = 50 curves first compared
+with (:data:`swarm_abm.paper.LEGACY_PUBLISHED`, from data/published.csv)."""
 
 
 def load_reference(path: str | Path) -> pd.DataFrame:
@@ -60,9 +62,12 @@ def load_reference(path: str | Path) -> pd.DataFrame:
     Raises:
         ValueError: if the file cannot be read or lacks a column.
     """
+    builtin = str(path) in REFERENCES
     path = REFERENCES.get(str(path), path)
     try:
         frame = pd.read_csv(path)
+        if builtin:
+            frame = frame[frame["file"].isin(LEGACY_PUBLISHED)]
     except (OSError, ValueError) as error:
         raise ValueError(f"reference: cannot read {path}: {error}") from error
     missing = [c for c in REFERENCE_COLUMNS if c not in frame.columns]
@@ -182,8 +187,11 @@ def draw(
         ``points`` (the CSV's table), ``analysis`` (Markdown lines for the report) and
         ``comparisons`` (one row per curve and metric compared with the reference).
     """
-    base = base or Params()
     figure = FIGURES[name]
+    base = base or Params.preset(figure.preset)
+    theirs = claims.published_runs([name])
+    if figure.published:
+        reference = None  # the figure's own files are drawn instead
     out = Path(out)
     n = len(figure.panels)
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.8), squeeze=False)
@@ -215,6 +223,9 @@ def draw(
                     alpha=0.2,
                     lw=0,
                 )
+            labelled_reference |= _draw_published(
+                ax, panel, curve, theirs, colour, not labelled_reference
+            )
             if panel.x != "rho":
                 continue
             for metric in sorted({panel.y, *TOLERANCE}):
@@ -255,6 +266,27 @@ def draw(
     points = pd.concat(all_points, ignore_index=True)
     points.to_csv(out / f"{name}.csv", index=False)
     return {"points": points, "analysis": analysis, "comparisons": pd.DataFrame(comparisons)}
+
+
+def _draw_published(ax, panel: Panel, curve: pd.DataFrame, theirs, colour, label: bool) -> bool:
+    """Draw dashed the published curve of one of ours (same N, k or rho, strategy, n_local)."""
+    if theirs.empty or panel.y not in theirs:
+        return False
+    first = curve.iloc[0]
+    which = {"N": int(first["N"]), "strategy": first["strategy"], "n_local": int(first["n_local"])}
+    which |= {"k": int(first["k"])} if panel.x in ("rho", "rho_after") else {"rho": first["rho"]}
+    try:
+        ref = claims.curve(theirs, **which).dropna(subset=[panel.y])
+    except claims.MissingRuns:
+        return False
+    if panel.x == "k_over_N":
+        x = ref["k"] / which["N"]
+    else:
+        x = ref.get(panel.x)
+    if x is None or ref.empty:
+        return False
+    ax.plot(x, ref[panel.y], "--", lw=1.0, color=colour, label="published" if label else None)
+    return True
 
 
 def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str) -> list[str]:
@@ -430,7 +462,8 @@ def write_report(
     results: Mapping[str, Mapping[str, Any]],
     settings: Mapping[str, Any],
     reference_path: str | None = None,
-    checked: Sequence[Claim] = (),
+    checked: Sequence[claims.Row] = (),
+    compared: pd.DataFrame | None = None,
 ) -> Path:
     """Write ``out/report.md``: settings, reproduction table, claims, then each figure.
 
@@ -439,8 +472,9 @@ def write_report(
         results: figure name -> what :func:`draw` returned.
         settings: what the sweep ran (T, seeds, densities, ...), listed at the top.
         reference_path: the published curves compared, if any.
-        checked: the paper's claims checked against the sweep (:func:`claims.check_all`);
-            the section is left out when none of them has runs.
+        checked: the paper's claims checked on the sweep and on the published data
+            (:func:`claims.check_all`); left out when none of them has data.
+        compared: every published curve against ours (:func:`claims.curve_comparisons`).
 
     Returns:
         The report's path.
@@ -466,11 +500,61 @@ def write_report(
                 f"| {bar} | {within} |"
             )
         lines += ["", "rho_local is a diagnostic, not a target (see swarm_abm/data/README.md).", ""]
-    if any(c.verdict != claims.NO_DATA for c in checked):
+    if compared is not None and not compared.empty:
+        lines += _comparison_lines(compared)
+    if any(NO_DATA not in (c.verdict, c.published_verdict) for c in checked):
         lines += claims.report_lines(checked)
     for name, result in results.items():
-        lines += [f"## {name}: {FIGURES[name].title}", "", f"![{name}]({name}.png)", ""]
+        figure = FIGURES[name]
+        lines += [f"## {name}: {figure.title}", "", f"![{name}]({name}.png)", ""]
+        lines += [f"Preset: `{figure.preset}`. Published (dashed): "]
+        files = ", ".join(f"`{f}`" for f in figure.published) or "none shipped"
+        lines[-1] += f"{files}" + (f" ({figure.source})." if figure.source else ".")
+        lines.append("")
         lines += [f"Points: [{name}.csv]({name}.csv)", "", *result["analysis"]]
     path = Path(out) / "report.md"
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _comparison_lines(compared: pd.DataFrame) -> list[str]:
+    """The report's table of every published curve against ours (numbers from claims)."""
+
+    def f(value: float, digits: int = 3) -> str:
+        return (
+            "-"
+            if not isinstance(value, float | int) or not math.isfinite(value)
+            else (f"{value:.{digits}f}" if digits else f"{value:g}")
+        )
+
+    lines = [
+        "## Every published curve against ours",
+        "",
+        "Each series of the authors' files that the catalogue names (swarm_abm/data/published.csv)"
+        " against our curve of the same N and k (a k sweep: N and rho) under the preset of the "
+        "figure that plots it: mean absolute difference in Xi and in Theta over every point "
+        "and over the transition (published Xi 0.1..0.95); for the k sweeps, k*, Xi* and "
+        "Theta*, ours / published. Computed by `swarm_abm.claims.curve_comparisons`.",
+        "",
+        "| series | family | figures | preset | curve | Xi MAD | Xi MAD, transition | "
+        "Theta MAD | Theta MAD, transition | points (transition) | k* | Xi* | Theta* |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in compared.to_dict("records"):
+        star = ["-", "-", "-"]
+        if math.isfinite(r.get("k_star_published", math.nan)):
+            star = [
+                f"{f(r['k_star_ours'], 0)} / {f(r['k_star_published'], 0)}",
+                f"{f(r['xi_star_ours'])} / {f(r['xi_star_published'])}",
+                f"{f(r['theta_star_ours'])} / {f(r['theta_star_published'])}",
+            ]
+        counts = "no runs"
+        if math.isfinite(r.get("points", math.nan)):
+            counts = f"{int(r['points'])} ({int(r['transition_points'])})"
+        lines.append(
+            f"| `{r['series']}` | {r['sweep']} | {r['figures']} | {r['preset']} | {r['curve']} | "
+            f"{f(r.get('xi_mad', math.nan))} | {f(r.get('xi_mad_transition', math.nan))} | "
+            f"{f(r.get('theta_mad', math.nan))} | {f(r.get('theta_mad_transition', math.nan))} | "
+            f"{counts} | {' | '.join(star)} |"
+        )
+    return [*lines, ""]

@@ -87,12 +87,36 @@ class Panel:
         return out
 
 
+KFAMILY_PRESET = "reference"
+"""The preset of the figures the paper drew from the family of its k sweeps (Figs. 2, 3, 6,
+7, 8): to become ``"kfamily"`` once that preset exists (issue 15)."""
+REFERENCE_PRESET = "reference"
+"""Today's reference preset: it matches the ``1T_k*_50agents`` files (Figs. 1, 5, 9)."""
+E10_PRESET = "reference"
+"""The preset of the figures drawn from the ``_e10`` files (Fig. 4, Fig. A1): ``"e10"`` if
+such a preset is found."""
+DEFAULT_PRESET = KFAMILY_PRESET
+"""The preset of a figure that names none."""
+
+
 @dataclass(frozen=True)
 class Figure:
-    """A figure of the paper: a title and its panels, drawn side by side."""
+    """A figure of the paper: a title and its panels, drawn side by side.
+
+    Args:
+        title: the figure's title.
+        panels: its panels.
+        preset: the preset whose runs it draws (the family of the files the paper plotted).
+        published: the authors' files the paper plotted in it (swarm_abm/data/published.csv),
+            drawn dashed beside our curves of the same N, k (and rho, n_local).
+        source: where the choice of ``published`` comes from (the paper's caption, or a guess).
+    """
 
     title: str
     panels: tuple[Panel, ...]
+    preset: str = DEFAULT_PRESET
+    published: tuple[str, ...] = ()
+    source: str = ""
 
 
 QUICK = {"steps": 5_000, "seeds": 1, "widths": 17, "k_values": 13}
@@ -133,18 +157,47 @@ def _at_rho(x: str, y: str, rho: float, marks: tuple[str, ...] = ()) -> Panel:
     return Panel(x, y, {"rho": rho}, {"N": _NS}, {"k": _K1}, marks)
 
 
+def _files(pattern: str, *values: object, metrics: Sequence[str] = ("score", "engagement")):
+    """The authors' file names ``pattern`` with each value and metric word filled in."""
+    return tuple(pattern.format(v, m) for v in values for m in metrics)
+
+
+_K_SWEEPS = ("20agents_ne21r2", "30agents_ne26", "40agents_ne30", "50agents_ne33r5")
+_DENSITY_NE = _files("50agents_ne_k{}_v15_{}.csv", 5, 15, 20, 35, metrics=("score", "engagement"))
+_DENSITY_NE_LOCAL = _files("50agents_ne_k{}_v15_{}.csv", 5, 15, 20, 35, metrics=("density",))
+_E10 = _files("50agents_ne_k{}_v15_{}_e10.csv", 5, 10, 20, 30, 40)
+_K_NM = _files("50agents_ne{}_v15_nm_{}.csv", 35, 30, 25)
+_1T = _files("1T_k{}_50agents_v15_{}.csv", 10, 15, 25)
+LEGACY_PUBLISHED = (
+    *_files("50agents_ne_k5_v15_{1}_e10.csv", 5),
+    *_files("1T_k10_50agents_v15_{1}.csv", 10),
+    *_files("50agents_ne_k{}_v15_{}.csv", 15, 20, metrics=("score", "engagement", "density")),
+)
+"""The four N = 50 curves first compared with (k = 5, 10, 15, 20), one file each."""
+
 FIGURES: dict[str, Figure] = {
     "fig1": Figure(
         "Tracking performance vs density, N = 20..50",
         tuple(_density("xi", {"k": k}, {"N": _NS}, ("phases",)) for k in (10, 15, 25)),
+        REFERENCE_PRESET,
+        tuple(f for f in _1T if "score" in f),
+        "README of the data: the Fig. 1 files are 1T_k*_50agents_* (only N = 50 is shipped)",
     ),
     "fig2": Figure(
         "Tracking performance and density difference vs density, N = 50",
         tuple(_density(y, {"N": 50}, {"k": (5, 15, 20, 35)}) for y in ("xi", "delta_rho")),
+        KFAMILY_PRESET,
+        (*_DENSITY_NE, *_DENSITY_NE_LOCAL),
+        "a guess: the caption names no k; the ne_k*_density files are the only plain-series "
+        "rho_L files of N = 50 and have the k = 5, 15, 20, 35 of Fig. 3",
     ),
     "fig3": Figure(
         "Tracking performance and exploration ratio vs density, N = 50",
         tuple(_density(y, {"N": 50}, {"k": (5, 15, 20, 35)}, ("phases",)) for y in ("xi", "theta")),
+        KFAMILY_PRESET,
+        _DENSITY_NE,
+        "the paper plots 50agents_ne_k5_* and 50agents_ne_k35_*; k = 15, 20 from the same "
+        "series (the caption says k = 5, 15, 25, 35; no ne_k25 file is shipped)",
     ),
     "fig4": Figure(
         "Crossover in k and the optimal exploration ratio, N = 50",
@@ -160,29 +213,52 @@ FIGURES: dict[str, Figure] = {
                 ("optimum",),
             ),
         ),
+        E10_PRESET,
+        (*_E10, *_K_NM),
+        "(a), (b): the _e10 files (k = 5, 10, 20, 30, 40, as plotted); (c): the k_nm files "
+        "50agents_ne25/30/35_v15_nm_* (whose family is not known)",
     ),
     "fig5": Figure(
         "Exploration ratio vs density, N = 20..50",
         tuple(_density("theta", {"k": k}, {"N": _NS}) for k in (10, 15, 25)),
+        REFERENCE_PRESET,
+        tuple(f for f in _1T if "engagement" in f),
+        "a guess: the Theta files of Fig. 1's series (only N = 50 is shipped)",
     ),
     "fig6": Figure(
-        "Exploration ratio vs k/N at rho = 0.0444", (_at_rho("k_over_N", "theta", 0.0444),)
+        "Exploration ratio vs k/N at rho = 0.0444",
+        (_at_rho("k_over_N", "theta", 0.0444),),
+        KFAMILY_PRESET,
+        _files("{}_v15_{}.csv", *_K_SWEEPS, metrics=("engagement", "score")),
+        "README of the data: the sweep = k files",
     ),
     "fig7": Figure(
         "Tracking performance vs k and k/N at rho = 0.0444",
         (_at_rho("k", "xi", 0.0444, ("optimum",)), _at_rho("k_over_N", "xi", 0.0444)),
+        KFAMILY_PRESET,
+        _files("{}_v15_{}.csv", *_K_SWEEPS),
+        "README of the data: the sweep = k files",
     ),
     "fig8": Figure(
         "Tracking performance vs k and k/N at rho = 0.02",
         (_at_rho("k", "xi", 0.02, ("optimum",)), _at_rho("k_over_N", "xi", 0.02)),
+        KFAMILY_PRESET,
+        (),
+        "no file at rho = 0.02 is shipped; the preset a guess (the k sweeps' family)",
     ),
     "fig9": Figure(
         "Adaptive search-and-track strategy vs the rudimentary baseline, N = 50, k = 10",
         (_density("xi", {"N": 50, "k": 10}, {"strategy": ("adaptive", "baseline")}),),
+        REFERENCE_PRESET,
+        ("1T_k10_50agents_v15_score.csv",),
+        "a guess: the adaptive curve as in Fig. 1 (k = 10); the baseline's file is not shipped",
     ),
     "figA1": Figure(
         "Local density from 3..16 neighbours, N = 50, k = 20",
         (_density("rho_local", {"N": 50, "k": 20}, {"n_local": (3, 4, 6, 10, 16)}, ("diagonal",)),),
+        E10_PRESET,
+        _files("50agents_ne_k20_v15_{1}_e10_r{0}.csv", 3, 4, 6, 10, 16, metrics=("density",)),
+        "the density_e10_localnN files (rho_L from N neighbours)",
     ),
     "adaptive_k": Figure(
         "adaptive_k (each tracker adapts its k) against fixed k and their envelope",
@@ -213,11 +289,14 @@ FIGURES: dict[str, Figure] = {
     "published": Figure(
         "The curves the authors published (N = 50, k = 5, 10, 15, 20), reproduced",
         tuple(_density(y, {"N": 50}, {"k": (5, 10, 15, 20)}, ("phases",)) for y in ("xi", "theta")),
+        REFERENCE_PRESET,
+        LEGACY_PUBLISHED,
+        "the four curves first compared with (one file each, two families)",
     ),
 }
 """Every figure of the paper; ``adaptive_k`` and ``failure`` (beyond the paper); and
-``published``: the curves the authors published (``--reference published``,
-swarm_abm/data/published_n50.csv), whose runs the paper's figures share;
+``published``: the four N = 50 curves first compared with (swarm_abm/data/published.csv),
+whose runs the paper's figures share;
 ``python batch/phase_sweep.py`` draws them all."""
 
 
@@ -239,7 +318,7 @@ def figure_runs(
         steps: T (default 100,000, or :data:`QUICK`'s under ``quick``).
         engine: ``"fast"`` or ``"mesa"``.
         base_seed: the sweep's base seed.
-        base: the parameters the figures do not set (default: the reference preset).
+        base: the parameters the figures do not set (default: each figure's ``preset``).
 
     Raises:
         ValueError: for an unknown figure name.
@@ -249,7 +328,8 @@ def figure_runs(
     for name in names:
         if name not in FIGURES:
             raise ValueError(f"figure: got {name!r}, expected one of {', '.join(FIGURES)}")
+        preset = base or Params.preset(FIGURES[name].preset)
         for panel in FIGURES[name].panels:
-            for _, curve in panel.curve_points(quick, base, steps):
+            for _, curve in panel.curve_points(quick, preset, steps):
                 points.extend(curve)
     return make_runs(points, seeds or scale["seeds"], steps or scale["steps"], engine, base_seed)
