@@ -39,11 +39,6 @@ class Tracker(ContinuousSpaceAgent):
         return "track" if self.model.swarm.tracking[self.index] else "explore"
 
     @property
-    def connectivity(self) -> int:
-        """The tracker's k (its own under ``adaptive_k``)."""
-        return int(self.model.swarm.k[self.index])
-
-    @property
     def repulsion_radius(self) -> float:
         """The adaptive repulsion radius R."""
         return float(self.model.swarm.R[self.index])
@@ -55,12 +50,6 @@ class Tracker(ContinuousSpaceAgent):
         if s.seen_t[self.index] < 0:
             return None
         return s.seen_p[self.index].copy(), int(s.seen_t[self.index])
-
-    @property
-    def attraction_point(self) -> np.ndarray | None:
-        """The attraction point used in the last step, or None."""
-        point = self.model.swarm.attraction[self.index]
-        return None if np.isnan(point[0]) else point.copy()
 
     @property
     def local_density(self) -> float:

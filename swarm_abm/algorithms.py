@@ -19,13 +19,15 @@ Order of the random draws (all from the model's one ``numpy.random.Generator``):
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+import operator
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit
 
 from .metrics import local_density
-from .params import Params
+from .params import Params, describe
 
 
 class Swarm(NamedTuple):
@@ -65,63 +67,45 @@ class TargetState(NamedTuple):
     timer: np.ndarray
 
 
-class KernelParams(NamedTuple):
-    """:class:`~swarm_abm.params.Params` as plain numbers, for compiled code."""
+_DERIVED: dict[str, tuple[type, Callable[[Params], Any]]] = {
+    "N": (int, lambda p: p.N),
+    "half_width": (float, lambda p: p.L / 2),
+    "wall": (float, lambda p: p.L / 2 - p.wall_margin),
+    "memory": (int, lambda p: p.memory_steps),
+    "n_local": (int, lambda p: p.n_local_used),
+    "adaptive_repulsion": (bool, lambda p: p.rules.adaptive_repulsion),
+    "adaptive_k": (bool, lambda p: p.rules.adapts_k),
+    "k_start": (int, lambda p: p.k),
+    "k_explorers_only": (bool, lambda p: p.k_adapted_for == "explorers"),
+}
+"""What compiled code reads that is not a Params field of the same name: how it is made."""
 
-    N: int
-    half_width: float
-    wall: float
-    v_max: float
-    v_target: float
-    r_detect: float
-    memory: int
-    w: float
-    c: float
-    R_min: float
-    R_max: float
-    dR_explore: float
-    dR_track: float
-    d: int
-    n_local: int
-    waypoint_reach: float
-    waypoint_timeout: int
-    adaptive_repulsion: bool
-    adaptive_k: bool
-    k_start: int
-    theta_target: float
-    k_gain: float
-    k_window: int
-    k_explorers_only: bool
+_KERNEL_FIELDS: dict[str, tuple[type, Callable[[Params], Any]]] = {
+    **{
+        spec.name: (spec.kind, operator.attrgetter(spec.name))
+        for spec in describe()
+        if spec.kernel and spec.numeric and spec.name not in _DERIVED
+    },
+    **_DERIVED,
+}
 
-    @classmethod
-    def of(cls, p: Params) -> KernelParams:
-        """The compiled-code view of ``p``."""
-        return cls(
-            N=p.N,
-            half_width=p.L / 2,
-            wall=p.L / 2 - p.wall_margin,
-            v_max=float(p.v_max),
-            v_target=float(p.v_target),
-            r_detect=float(p.r_detect),
-            memory=p.memory_steps,
-            w=float(p.w),
-            c=float(p.c),
-            R_min=float(p.R_min),
-            R_max=float(p.R_max),
-            dR_explore=float(p.dR_explore),
-            dR_track=float(p.dR_track),
-            d=p.d,
-            n_local=p.n_local_used,
-            waypoint_reach=float(p.waypoint_reach),
-            waypoint_timeout=p.waypoint_timeout,
-            adaptive_repulsion=p.strategy != "baseline",
-            adaptive_k=p.strategy == "adaptive_k",
-            k_start=p.k,
-            theta_target=float(p.theta_target),
-            k_gain=float(p.k_gain),
-            k_window=p.k_window,
-            k_explorers_only=p.k_adapted_for == "explorers",
-        )
+# Generated: one field per number the compiled code reads.
+KernelParams = NamedTuple(
+    "KernelParams", [(name, kind) for name, (kind, _) in _KERNEL_FIELDS.items()]
+)
+KernelParams.__doc__ = """:class:`~swarm_abm.params.Params` as plain numbers, for compiled code.
+
+Every numeric Params field marked ``kernel`` (:func:`~swarm_abm.params.param`), under its
+own name, and what :data:`_DERIVED` makes from the others (the strategy's flags among them).
+``KernelParams.of(params)`` builds one."""
+
+
+def _kernel_params_of(cls, p: Params) -> KernelParams:
+    """The compiled-code view of ``p``."""
+    return cls(**{name: kind(get(p)) for name, (kind, get) in _KERNEL_FIELDS.items()})
+
+
+KernelParams.of = classmethod(_kernel_params_of)
 
 
 @njit(cache=True, inline="always")

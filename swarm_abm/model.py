@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import math
 from typing import Any
 
@@ -27,9 +28,7 @@ from .metrics import (
     summary,
 )
 from .neighbours import Lists
-from .params import Params, check_count, check_engine
-
-_D = Params  # the defaults of every parameter live on Params
+from .params import PARAMETERS, Params, check_count, check_engine
 
 
 def initial_state(p: Params, rng: np.random.Generator) -> dict[str, np.ndarray]:
@@ -50,9 +49,7 @@ def initial_state(p: Params, rng: np.random.Generator) -> dict[str, np.ndarray]:
 
 def _lists(p: Params) -> Lists:
     """Neighbour lists long enough for every k a tracker of ``p`` may use."""
-    # Under adaptive_k a tracker may come to listen to all the others.
-    k_most = p.N - 1 if p.strategy == "adaptive_k" else p.k
-    return Lists.new(p.N, max(k_most, p.n_local_used), p.L)
+    return Lists.new(p.N, max(p.k_most, p.n_local_used), p.L)
 
 
 class SwarmModel(mesa.Model):
@@ -64,18 +61,20 @@ class SwarmModel(mesa.Model):
     give the same run for the same seed.
 
     Args:
-        N: trackers (default 50). L: arena width (30). k: connectivity (10).
-        v_max, v_target, r_detect, memory, w, c, R_min, R_max, dR_explore, dR_track, d,
-            n_local, waypoint_reach, waypoint_timeout, wall_margin, strategy, theta_target,
-            k_gain, k_window, k_adapted_for, failure_step, failure_fraction: see
-            :class:`~swarm_abm.params.Params`, whose defaults (the reference preset)
-            these are.
+        params: the model's parameters (default: ``Params()``, the reference preset).
         steps: stop (``running = False``) after this many steps; None runs on.
         engine: ``"mesa"`` (default) or ``"fast"``.
         collect_every: model steps per call of :meth:`step`; the DataCollector records
             once per call. Large values let the fast engine run at compiled speed under
             ``mesa.batch_run``; ``model.steps`` always counts model steps.
         seed: seed of the model's numpy Generator, the only source of randomness.
+        **fields: any field of :class:`~swarm_abm.params.Params` (N, L, k, strategy, ...),
+            changing ``params``: the keyword arguments ``mesa.batch_run`` and a Solara
+            page pass. The signature lists them all, with their defaults.
+
+    Attributes:
+        params: the swarm as it is now (after :meth:`remove_trackers`, its N and k).
+        run_params: the parameters the run was started with (its row and its key).
 
     Raises:
         ValueError: for any invalid parameter (see :class:`~swarm_abm.params.Params`).
@@ -83,67 +82,23 @@ class SwarmModel(mesa.Model):
 
     def __init__(
         self,
-        N: int = _D.N,
-        L: float = _D.L,
-        k: int = _D.k,
-        v_max: float = _D.v_max,
-        v_target: float = _D.v_target,
-        r_detect: float = _D.r_detect,
-        memory: int = _D.memory,
-        w: float = _D.w,
-        c: float = _D.c,
-        R_min: float = _D.R_min,
-        R_max: float = _D.R_max,
-        dR_explore: float = _D.dR_explore,
-        dR_track: float = _D.dR_track,
-        d: int = _D.d,
-        n_local: int = _D.n_local,
-        waypoint_reach: float = _D.waypoint_reach,
-        waypoint_timeout: int = _D.waypoint_timeout,
-        wall_margin: float = _D.wall_margin,
-        strategy: str = _D.strategy,
-        theta_target: float = _D.theta_target,
-        k_gain: float = _D.k_gain,
-        k_window: int = _D.k_window,
-        k_adapted_for: str = _D.k_adapted_for,
-        failure_step: int | None = _D.failure_step,
-        failure_fraction: float = _D.failure_fraction,
+        params: Params | None = None,
+        *,
         steps: int | None = None,
         engine: str = "mesa",
         collect_every: int = 1,
         seed: int | None = None,
+        **fields: Any,
     ) -> None:
-        params = Params(
-            N=N,
-            L=L,
-            k=k,
-            v_max=v_max,
-            v_target=v_target,
-            r_detect=r_detect,
-            memory=memory,
-            w=w,
-            c=c,
-            R_min=R_min,
-            R_max=R_max,
-            dR_explore=dR_explore,
-            dR_track=dR_track,
-            d=d,
-            n_local=n_local,
-            waypoint_reach=waypoint_reach,
-            waypoint_timeout=waypoint_timeout,
-            wall_margin=wall_margin,
-            strategy=strategy,
-            theta_target=theta_target,
-            k_gain=k_gain,
-            k_window=k_window,
-            k_adapted_for=k_adapted_for,
-            failure_step=failure_step,
-            failure_fraction=failure_fraction,
-        )
+        unknown = set(fields) - set(PARAMETERS)
+        if unknown:
+            raise TypeError(f"SwarmModel: not a parameter: {', '.join(sorted(unknown))}")
+        params = (params or Params()).replace(**fields) if fields else (params or Params())
         self.engine = check_engine(engine)
         check_count("steps", steps, allow_none=True, minimum=0)
         check_count("collect_every", collect_every, minimum=1)
         super().__init__(rng=seed)
+        self.run_params = params
         self.params = params
         self.kernel_params = KernelParams.of(params)
         self.run_steps = steps
@@ -152,8 +107,9 @@ class SwarmModel(mesa.Model):
         init = initial_state(params, self.rng)
         half = params.L / 2
         self.space = ContinuousSpace(
-            [[-half, half], [-half, half]], torus=False, random=self.random, n_agents=N + 1
+            [[-half, half], [-half, half]], torus=False, random=self.random, n_agents=params.N + 1
         )
+        N = params.N
         for i in range(N):
             Tracker(self, self.space, i, init["trackers"][i])
         self.trackers = self.agents_by_type[Tracker]  # in creation order: the update order
@@ -165,7 +121,7 @@ class SwarmModel(mesa.Model):
             x=positions[:N],
             v=np.zeros((N, 2)),
             tracking=np.zeros(N, dtype=np.bool_),
-            R=np.full(N, params.R_min if params.strategy != "baseline" else params.R_max),
+            R=np.full(N, params.R_start),
             seen_t=np.full(N, -1, dtype=np.int64),
             seen_p=np.zeros((N, 2)),
             attraction=np.full((N, 2), np.nan),
@@ -187,7 +143,7 @@ class SwarmModel(mesa.Model):
         self.at_failure: np.ndarray | None = None
         """The running sums when the trackers failed (None before ``failure_step``)."""
 
-        reporters = REPORTERS if failure_step is None else (*REPORTERS, *FAILURE_METRICS)
+        reporters = REPORTERS if params.failure_step is None else (*REPORTERS, *FAILURE_METRICS)
         self.datacollector = mesa.DataCollector(model_reporters={r: r for r in reporters})
         self.running = steps is None or steps > 0
         self.datacollector.collect(self)
@@ -195,7 +151,7 @@ class SwarmModel(mesa.Model):
     @classmethod
     def from_params(cls, params: Params, seed: int | None = None, **options: Any) -> SwarmModel:
         """A model of ``params``; ``options`` are steps, engine and collect_every."""
-        return cls(**vars(params), **options, seed=seed)
+        return cls(params, **options, seed=seed)
 
     # -- the step -------------------------------------------------------------------------
 
@@ -212,11 +168,11 @@ class SwarmModel(mesa.Model):
     def advance(self, n: int = 1) -> None:
         """Advance n model steps without collecting data (the failure, if due, on the way)."""
         end = self.t + n
-        due = self.params.failure_step
+        due = self.run_params.failure_step
         if due is not None and self.at_failure is None and self.t <= due <= end:
             self._run(due - self.t)
             self.at_failure = self.totals.copy()
-            self.remove_trackers(self.params.n_failed)
+            self.remove_trackers(self.run_params.n_failed)
         self._run(end - self.t)
         self.steps = self.t
 
@@ -244,15 +200,17 @@ class SwarmModel(mesa.Model):
         others keep their state and their order, in rows closed up as Mesa's space closes
         up its position array; the Mesa agents of the lost ones are removed. A k above the
         N - 1 that remain is lowered to N - 1 (no tracker can hear more trackers than there
-        are). ``failure_step`` calls this; the dashboard's button does too.
+        are). Afterwards :attr:`params` describes the swarm as it is now
+        (:meth:`Params.losing`: its N, its k), and so do :attr:`rho`, :attr:`delta_rho` and
+        the other running metrics. ``failure_step`` calls this; the dashboard's button
+        does too.
 
         Raises:
             ValueError: unless ``count`` leaves at least 2 trackers.
         """
         n = self.swarm.x.shape[0]
         check_count("count", count, minimum=0)
-        if n - count < 2:
-            raise ValueError(f"count: got {count}, which leaves {n - count}; 2 must remain")
+        now = self.params.losing(count)
         lost = np.sort(self.rng.choice(n, size=count, replace=False))
         keep = np.setdiff1d(np.arange(n), lost)
         old, target = self.swarm, self.target_state
@@ -276,7 +234,7 @@ class SwarmModel(mesa.Model):
             k_level=np.minimum(old.k_level[keep], m - 1.0),
         )
         self.target_state = target._replace(position=positions[m])
-        now = self.params.replace(N=m, k=min(self.params.k, m - 1), failure_step=None)
+        self.params = now
         self.kernel_params = KernelParams.of(now)
         self.lists = _lists(now)
         self.original_index = self.original_index[keep]
@@ -304,7 +262,7 @@ class SwarmModel(mesa.Model):
 
     @property
     def rho(self) -> float:
-        """Swarm density N / L^2."""
+        """Swarm density N / L^2 of the swarm as it is now (lower after a loss)."""
         return self.params.rho
 
     @property
@@ -344,8 +302,8 @@ class SwarmModel(mesa.Model):
 
     def _around_failure(self) -> dict[str, float]:
         at_failure = self.totals if self.at_failure is None else self.at_failure
-        rho_after = (self.params.N - self.params.n_failed) / self.params.L**2
-        return around_failure(self.totals, at_failure, self.rho, rho_after)
+        p = self.run_params
+        return around_failure(self.totals, at_failure, p.rho, p.rho_after)
 
     @property
     def xi_before(self) -> float:
@@ -373,12 +331,32 @@ class SwarmModel(mesa.Model):
         return self._around_failure()["rho_after"]
 
     def summary(self) -> dict[str, float]:
-        """xi, theta, rho, rho_local, delta_rho and steps of the run so far.
+        """xi, theta, rho, rho_local, delta_rho and steps of the run so far: its row's metrics.
 
-        With a failure (``failure_step``), also xi_before, theta_before, xi_after,
-        theta_after and rho_after (:data:`swarm_abm.metrics.FAILURE_METRICS`).
+        rho (and so delta_rho) is the density the run started with, N / L^2 of
+        :attr:`run_params` (the row's N and L). With a failure (``failure_step``), also
+        xi_before, theta_before, xi_after, theta_after and rho_after, the density after it
+        (:data:`swarm_abm.metrics.FAILURE_METRICS`).
         """
-        result = summary(self.totals, self.rho)
-        if self.params.failure_step is not None:
+        result = summary(self.totals, self.run_params.rho)
+        if self.run_params.failure_step is not None:
             result |= self._around_failure()
         return result
+
+
+def _signature() -> inspect.Signature:
+    """SwarmModel's signature as callers see it: every Params field a keyword argument.
+
+    ``mesa.batch_run``, Solara and ``help()`` read it; the fields are not listed twice.
+    """
+    own = inspect.signature(SwarmModel.__init__).parameters
+    keyword = inspect.Parameter.KEYWORD_ONLY
+    fields = [
+        inspect.Parameter(spec.name, keyword, default=spec.default, annotation=spec.kind)
+        for spec in PARAMETERS.values()
+    ]
+    options = [p for name, p in own.items() if name not in ("fields",)]
+    return inspect.Signature([*options[:2], *fields, *options[2:]])
+
+
+SwarmModel.__init__.__signature__ = _signature()

@@ -1,4 +1,17 @@
-"""The model's parameters and their validation: the one place where both live.
+"""The model's parameters and strategies: the one place where each is described.
+
+Every parameter is one field of :class:`Params`, declared with :func:`param`: its default,
+its bounds, what it means and which strategies use it. The model's constructor, the
+compiled code's :class:`~swarm_abm.algorithms.KernelParams`, the command lines
+(``python -m swarm_abm``, ``batch/phase_sweep.py grid``) and the dashboard's inputs are
+all derived from these fields, so a new numeric parameter is one line here (and its use).
+
+Every strategy is one :class:`Strategy` record in :data:`STRATEGY`: which of the paper's
+mechanisms it switches on, and the fields only it reads. The rest of the package asks the
+record (``params.rules.memory``), never compares the strategy's name.
+
+A run's identity (what makes a stored run the same run) is :meth:`Params.identity`, with
+the one table of how rows stored by older versions read (:data:`LATER_FIELDS`).
 
 Names and defaults are those of docs/model.md (the ``reference`` preset, which reproduces
 the authors' published curves). :meth:`Params.paper` gives the values printed in the
@@ -10,103 +23,283 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
-STRATEGIES = ("adaptive", "baseline", "adaptive_k")
-"""``adaptive``: the paper's search-and-track strategy (memory and adaptive repulsion).
-``baseline``: the rudimentary strategy of the paper's Fig. 9 (memoryless, R fixed at R_max).
-``adaptive_k``: ``adaptive``, with each tracker choosing its own k as it goes (beyond the
-paper; see :func:`swarm_abm.algorithms.adapt_connectivity`)."""
+MODEL_VERSION = 1
+"""The version of the model's behaviour. Runs stored so far are version 1; a change of
+behaviour (not of speed) raises it, which gives every run a new key (:meth:`Params.identity`)."""
 
 ENGINES = ("mesa", "fast")
 """``mesa``: the step run agent by agent in Python. ``fast``: the same step compiled by numba."""
 
 PRESETS = ("reference", "paper")
+
+
+# -- strategies -------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Strategy:
+    """One strategy of the trackers: which mechanisms of the paper it uses.
+
+    Args:
+        name: what ``Params.strategy`` calls it.
+        doc: one line on what it is.
+        adaptive_repulsion: the repulsion radius adapts (paper Algorithm 2, between R_min
+            and R_max, starting at R_min); otherwise it stays at R_max.
+        memory: a sighting stays usable for ``memory`` steps; otherwise for none.
+        adapts_k: each tracker adapts its own k
+            (:func:`swarm_abm.algorithms.adapt_connectivity`); otherwise every tracker
+            keeps ``k``.
+        fields: the Params fields only this strategy reads: they name its runs only.
+    """
+
+    name: str
+    doc: str
+    adaptive_repulsion: bool = True
+    memory: bool = True
+    adapts_k: bool = False
+    fields: tuple[str, ...] = ()
+
+    def uses(self, feature: str | None) -> bool:
+        """Whether this strategy has ``feature`` (a flag's name; None: every strategy has it)."""
+        return feature is None or bool(getattr(self, feature))
+
+
 ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window", "k_adapted_for")
 """The fields only ``adaptive_k`` uses."""
+
+STRATEGY: dict[str, Strategy] = {
+    s.name: s
+    for s in (
+        Strategy("adaptive", "the paper's search-and-track strategy (memory, adaptive R)"),
+        Strategy(
+            "baseline",
+            "the rudimentary strategy of the paper's Fig. 9 (memoryless, R fixed at R_max)",
+            adaptive_repulsion=False,
+            memory=False,
+        ),
+        Strategy(
+            "adaptive_k",
+            "adaptive, with each tracker choosing its own k as it goes (beyond the paper)",
+            adapts_k=True,
+            fields=ADAPTIVE_K_FIELDS,
+        ),
+    )
+}
+"""Every strategy, by name: the one table of them. :func:`add_strategy` adds one."""
+
+STRATEGIES = tuple(STRATEGY)
+"""The names of the package's own strategies (``adaptive``, ``baseline``, ``adaptive_k``)."""
+
+
+def add_strategy(strategy: Strategy) -> Strategy:
+    """Add a strategy to :data:`STRATEGY` (its fields must be fields of :class:`Params`).
+
+    Raises:
+        ValueError: if the name is taken or a field is not a parameter.
+    """
+    if strategy.name in STRATEGY:
+        raise ValueError(f"strategy: {strategy.name!r} exists already")
+    unknown = set(strategy.fields) - set(PARAMETERS)
+    if unknown:
+        raise ValueError(f"strategy {strategy.name!r}: not parameters: {', '.join(unknown)}")
+    STRATEGY[strategy.name] = strategy
+    return strategy
+
+
+# -- how a parameter is described -------------------------------------------------------
+
+
+class Bound(NamedTuple):
+    """A bound that depends on other fields: how it reads (``"N-1"``) and its value."""
+
+    text: str
+    value: Callable[[Any], float]
+
+
+def param(
+    default: Any,
+    meaning: str,
+    *,
+    low: float | Bound | None = None,
+    high: float | Bound | None = None,
+    above: bool = False,
+    choices: tuple[str, ...] | None = None,
+    needs: str | None = None,
+    kernel: bool = True,
+) -> Any:
+    """A field of :class:`Params`, with what the rest of the package derives from it.
+
+    Args:
+        default: the reference preset's value.
+        meaning: one line for a help text, a form's tooltip, a docstring.
+        low: the least value allowed (a number or a :class:`Bound`), None for none.
+        high: the largest value allowed, None for none.
+        above: the value must be strictly above ``low``.
+        choices: the values allowed for a text field.
+        needs: the :class:`Strategy` flag the field is read under (``"memory"``,
+            ``"adaptive_repulsion"``, ``"adapts_k"``); None: read by every strategy.
+        kernel: a number the compiled code reads under the field's own name
+            (:class:`~swarm_abm.algorithms.KernelParams`).
+    """
+    metadata = {
+        "meaning": meaning,
+        "low": low,
+        "high": high,
+        "above": above,
+        "choices": choices,
+        "needs": needs,
+        "kernel": kernel,
+    }
+    return dataclasses.field(default=default, metadata=metadata)
+
+
+_N_MINUS_1 = Bound("N-1", lambda p: p.N - 1)
+_R_MIN = Bound("R_min", lambda p: p.R_min)
+_TWO_MARGINS = Bound("2 * wall_margin", lambda p: 2 * p.wall_margin)
+
+
 K_ADAPTED_FOR = ("explorers", "all")
 """Under ``adaptive_k``, who listens to its adapted k: trackers in ``explore`` mode (those in
 ``track`` mode to at most the starting k), or every tracker (the first version of the rule)."""
-BEFORE_THEY_EXISTED = {"k_adapted_for": "all"}
-"""Fields whose value, in runs stored before the field existed, was not today's default."""
+
 FAILURE_FIELDS = ("failure_step", "failure_fraction")
 """The fields of a failure: they name a run only when it has one."""
+
+LATER_FIELDS: dict[str, Any] = {
+    "failure_step": None,
+    "k_adapted_for": "all",
+    "model_version": 1,
+}
+"""How rows stored before a field existed read: the value every such run had.
+
+The one table of the history of a run's identity. A field (or the model's version) at the
+value of this table does not name a run (:meth:`Params.identity`), so the runs stored before
+it existed keep their keys; a row without the field reads as this value
+(:func:`stored_fields`). A new field whose default is what every run did before it needs
+no line here (a row without it reads as today's default)."""
 
 
 @dataclass(frozen=True)
 class Params:
     """Every parameter of the model, validated on construction.
 
-    Args:
-        N: number of trackers.
-        L: width of the square arena, centred on the origin.
-        k: connectivity: each tracker talks to its k nearest other trackers (1..N-1).
-        v_max: tracker top speed.
-        v_target: target speed (constant; faster than the trackers).
-        r_detect: a tracker sees the target at distance <= r_detect.
-        memory: steps a sighting stays usable (t_mem); a sighting is usable for memory + 1 steps.
-        w: inertia weight omega of the attraction velocity (paper: 1).
-        c: social weight of the attraction velocity (paper: 0.5).
-        R_min: lower bound of the adaptive repulsion radius.
-        R_max: upper bound of the adaptive repulsion radius.
-        dR_explore: radius increase per step while exploring.
-        dR_track: radius decrease per step while tracking.
-        d: repulsion exponent.
-        n_local: neighbours used for the local density (capped at N - 1 for small swarms).
-        waypoint_reach: the target renews its waypoint within this distance of it.
-        waypoint_timeout: ... or after this many steps.
-        wall_margin: trackers are kept this far inside the walls.
-        strategy: ``"adaptive"``, ``"baseline"`` (memoryless, constant R = R_max: paper
-            Fig. 9) or ``"adaptive_k"`` (each tracker adapts its own k; ``k`` is then every
-            tracker's starting value). Under ``baseline`` the fields memory, dR_explore and
-            dR_track are unused.
-        theta_target: ``adaptive_k`` only: the exploring fraction a tracker hears around
-            itself at which it keeps its starting k (about the paper's Theta*).
-        k_gain: ``adaptive_k`` only: neighbours added per unit of exploring fraction above
-            theta_target (and removed below it).
-        k_window: ``adaptive_k`` only: steps over which k relaxes to its goal (the time
-            constant of the running average).
-        k_adapted_for: ``adaptive_k`` only: ``"explorers"`` (a tracker listens to its
-            adapted k while it explores, and to at most the starting k while it tracks) or
-            ``"all"`` (always to its adapted k: the first version of the rule). The constants were
-            fitted on N = 50 only, in its transition phase, with ``batch/fit_adaptive_k.py``
-            (T = 100,000, 2 seeds, 10 widths; README, Beyond the paper).
-        failure_step: after this many steps (before the next), ``failure_fraction`` of the
-            trackers fail: they stop and leave the model. None (the default): no failure.
-        failure_fraction: the fraction of the N trackers that fail, rounded half up to a
-            count (:attr:`n_failed`); at least 2 trackers must remain. Which ones is drawn
-            with the model's RNG (docs/model.md, "Failures").
+    Each field is described where it is declared (:func:`param`: default, bounds, meaning,
+    the strategy flag it is read under); :func:`describe` lists them. In short: N trackers
+    in a square of width L, each talking to its k nearest; speeds v_max and v_target;
+    detection radius r_detect; memory t_mem; the attraction weights w (omega) and c; the
+    adaptive repulsion between R_min and R_max (steps dR_explore, dR_track; exponent d);
+    n_local neighbours for the local density; the target's waypoints (waypoint_reach,
+    waypoint_timeout); the wall margin; the strategy (:data:`STRATEGY`) and
+    ``adaptive_k``'s rule (theta_target, k_gain, k_window, k_adapted_for); a failure of
+    failure_fraction of the trackers after failure_step steps (docs/model.md, "Failures").
 
     Raises:
         ValueError: naming the parameter, the value given and what is allowed.
     """
 
-    N: int = 50
-    L: float = 30.0
-    k: int = 10
-    v_max: float = 0.1
-    v_target: float = 0.15
-    r_detect: float = 1.0
-    memory: int = 20
-    w: float = 2.0
-    c: float = 2.0
-    R_min: float = 2.0
-    R_max: float = 6.0
-    dR_explore: float = 0.1
-    dR_track: float = 0.75
-    d: int = 6
-    n_local: int = 6
-    waypoint_reach: float = 1.5
-    waypoint_timeout: int = 200
-    wall_margin: float = 0.5
-    strategy: str = "adaptive"
-    theta_target: float = 0.55
-    k_gain: float = 70.0
-    k_window: int = 3_000
-    k_adapted_for: str = "explorers"
-    failure_step: int | None = None
-    failure_fraction: float = 0.5
+    N: int = param(50, "number of trackers", low=2)
+    L: float = param(
+        30.0,
+        "width of the square arena, centred on the origin",
+        low=_TWO_MARGINS,
+        above=True,
+        kernel=False,
+    )
+    k: int = param(
+        10,
+        "connectivity: each tracker talks to its k nearest other trackers",
+        low=1,
+        high=_N_MINUS_1,
+        kernel=False,
+    )
+    v_max: float = param(0.1, "tracker top speed", low=0)
+    v_target: float = param(0.15, "target speed (constant; faster than the trackers)", low=0)
+    r_detect: float = param(1.0, "a tracker sees the target at distance <= r_detect", low=0)
+    memory: int = param(
+        20,
+        "steps a sighting stays usable (t_mem): it is usable for memory + 1 steps",
+        low=0,
+        needs="memory",
+    )
+    w: float = param(2.0, "inertia weight omega of the attraction velocity (paper: 1)", low=0)
+    c: float = param(2.0, "social weight of the attraction velocity (paper: 0.5)", low=0)
+    R_min: float = param(
+        2.0,
+        "lower bound of the adaptive repulsion radius",
+        low=0,
+        above=True,
+        needs="adaptive_repulsion",
+    )
+    R_max: float = param(
+        6.0, "upper bound of the adaptive repulsion radius (the fixed R without it)", low=_R_MIN
+    )
+    dR_explore: float = param(
+        0.1,
+        "repulsion radius increase per step while exploring",
+        low=0,
+        needs="adaptive_repulsion",
+    )
+    dR_track: float = param(
+        0.75,
+        "repulsion radius decrease per step while tracking",
+        low=0,
+        needs="adaptive_repulsion",
+    )
+    d: int = param(6, "repulsion exponent", low=1)
+    n_local: int = param(
+        6, "neighbours used for the local density (at most N - 1)", low=1, kernel=False
+    )
+    waypoint_reach: float = param(1.5, "the target renews its waypoint this close to it", low=0)
+    waypoint_timeout: int = param(200, "... or after this many steps", low=1)
+    wall_margin: float = param(
+        0.5, "trackers are kept this far inside the walls", low=0, kernel=False
+    )
+    strategy: str = param(
+        "adaptive", "the trackers' strategy (STRATEGY)", choices=STRATEGY, kernel=False
+    )
+    theta_target: float = param(
+        0.55,
+        "the exploring fraction heard around a tracker at which it keeps its starting k",
+        low=0,
+        high=1,
+        needs="adapts_k",
+    )
+    k_gain: float = param(
+        70.0,
+        "neighbours added per unit of exploring fraction above theta_target",
+        low=0,
+        needs="adapts_k",
+    )
+    k_window: int = param(
+        3_000,
+        "steps over which k relaxes to its goal (the running average's time constant)",
+        low=1,
+        needs="adapts_k",
+    )
+    k_adapted_for: str = param(
+        "explorers",
+        "who listens to its adapted k: explorers (trackers to at most the starting k) or all",
+        choices=K_ADAPTED_FOR,
+        needs="adapts_k",
+        kernel=False,
+    )
+    failure_step: int | None = param(
+        None,
+        "after this many steps, failure_fraction of the trackers fail (None: never)",
+        low=0,
+        kernel=False,
+    )
+    failure_fraction: float = param(
+        0.5,
+        "the fraction of the N trackers that fail, rounded half up; 2 must remain",
+        low=0,
+        high=1,
+        kernel=False,
+    )
 
     @classmethod
     def paper(cls, **changes: Any) -> Params:
@@ -124,24 +317,31 @@ class Params:
         """A copy with some fields changed, validated again."""
         return dataclasses.replace(self, **changes)
 
-    def identity(self) -> dict[str, Any]:
-        """The fields that determine a run: all but those of a strategy or event not in use.
+    def identity(self, version: int = MODEL_VERSION) -> dict[str, Any]:
+        """What makes a run of these parameters the same run: the fields its key hashes.
 
-        ``adaptive_k``'s theta_target, k_gain and k_window do not change a run of another strategy,
-        so they do not name it (and runs stored before they existed keep their names); nor do
-        the failure's fields name a run without one, nor ``k_adapted_for = "all"`` (the
-        only rule before the field existed).
+        Every field and the model's version, but for a strategy's own fields in a run of
+        another strategy (they change nothing there), a failure's fields in a run without
+        one, and a field (or version) at the value of :data:`LATER_FIELDS` (so that runs
+        stored before it existed keep their keys).
         """
-        fields = dataclasses.asdict(self)
-        if self.strategy != "adaptive_k":
-            for name in ADAPTIVE_K_FIELDS:
-                del fields[name]
-        if self.failure_step is None:  # and runs stored before failures existed keep theirs
+        fields = dataclasses.asdict(self) | {"model_version": version}
+        for strategy in STRATEGY.values():
+            if strategy is not self.rules:
+                for name in strategy.fields:
+                    fields.pop(name, None)
+        if self.failure_step is None:
             for name in FAILURE_FIELDS:
                 del fields[name]
-        if fields.get("k_adapted_for") == BEFORE_THEY_EXISTED["k_adapted_for"]:
-            del fields["k_adapted_for"]  # the rule of the runs stored before it had a name
+        for name, before in LATER_FIELDS.items():
+            if name in fields and fields[name] == before:
+                del fields[name]
         return fields
+
+    @property
+    def rules(self) -> Strategy:
+        """The record of this strategy (:data:`STRATEGY`)."""
+        return STRATEGY[self.strategy]
 
     @property
     def rho(self) -> float:
@@ -150,8 +350,18 @@ class Params:
 
     @property
     def memory_steps(self) -> int:
-        """The memory the model uses: 0 under the memoryless baseline."""
-        return 0 if self.strategy == "baseline" else self.memory
+        """The memory the model uses: 0 under a memoryless strategy."""
+        return self.memory if self.rules.memory else 0
+
+    @property
+    def R_start(self) -> float:
+        """Every tracker's first repulsion radius: R_min if it adapts, else R_max for good."""
+        return self.R_min if self.rules.adaptive_repulsion else self.R_max
+
+    @property
+    def k_most(self) -> int:
+        """The most neighbours a tracker may listen to: N - 1 if it adapts k, else k."""
+        return self.N - 1 if self.rules.adapts_k else self.k
 
     @property
     def n_failed(self) -> int:
@@ -165,45 +375,184 @@ class Params:
         """Neighbours the local density is computed from: n_local, at most N - 1."""
         return min(self.n_local, self.N - 1)
 
+    def losing(self, count: int) -> Params:
+        """The parameters of the swarm once ``count`` trackers have left it.
+
+        N - count trackers, k at most the N - count - 1 others, no failure to come: the one
+        place that says what a swarm is after a loss (the model's, the dashboard's and the
+        figures' density after a failure is this one's ``rho``).
+
+        Raises:
+            ValueError: unless at least 2 trackers remain.
+        """
+        n = self.N - count
+        if count < 0 or n < 2:
+            raise ValueError(f"count: got {count}, which leaves {n}; 2 must remain")
+        return self.replace(N=n, k=min(self.k, n - 1), failure_step=None)
+
+    @property
+    def after_failure(self) -> Params:
+        """The swarm after its failure (itself if it has none)."""
+        return self.losing(self.n_failed)
+
+    @property
+    def rho_after(self) -> float:
+        """The density of the trackers that remain after the failure (rho if none)."""
+        return self.after_failure.rho
+
     def __post_init__(self) -> None:
-        for field in dataclasses.fields(self):
-            value = getattr(self, field.name)
-            if field.type == "int" or (field.type == "int | None" and value is not None):
-                _check_int(field.name, value)
-            elif field.type == "float":
-                _check_real(field.name, value)
-        if self.strategy not in STRATEGIES:
-            raise ValueError(
-                f"strategy: got {self.strategy!r}, expected one of {', '.join(STRATEGIES)}"
-            )
-        _check_range("N", self.N, 2, None, "an integer >= 2")
-        _check_range("k", self.k, 1, self.N - 1, f"an integer in 1..N-1 = 1..{self.N - 1}")
-        for name in ("v_max", "v_target", "r_detect", "w", "c", "dR_explore", "dR_track"):
-            _check_range(name, getattr(self, name), 0, None, "a number >= 0")
-        if self.k_adapted_for not in K_ADAPTED_FOR:
-            raise ValueError(
-                f"k_adapted_for: got {self.k_adapted_for!r}, expected one of "
-                f"{', '.join(K_ADAPTED_FOR)}"
-            )
-        _check_range("theta_target", self.theta_target, 0, 1, "a number in 0..1")
-        for name in ("memory", "waypoint_reach", "wall_margin", "k_gain"):
-            _check_range(name, getattr(self, name), 0, None, "a number >= 0")
-        for name in ("d", "n_local", "waypoint_timeout", "k_window"):
-            _check_range(name, getattr(self, name), 1, None, "an integer >= 1")
-        _check_range("R_min", self.R_min, 0, None, "a number > 0", strict=True)
-        _check_range("R_max", self.R_max, self.R_min, None, f"a number >= R_min = {self.R_min}")
-        if self.failure_step is not None:
-            _check_range("failure_step", self.failure_step, 0, None, "an integer >= 0 or None")
-        _check_range("failure_fraction", self.failure_fraction, 0, 1, "a number in 0..1")
+        for spec in describe():
+            spec.check_type(getattr(self, spec.name))
+        for spec in describe():
+            spec.check_value(self)
         if self.N - self.n_failed < 2:
             raise ValueError(
                 f"failure_fraction: got {self.failure_fraction!r}, which leaves "
                 f"{self.N - self.n_failed} of N = {self.N} trackers; at least 2 must remain"
             )
-        margin = 2 * self.wall_margin
-        _check_range(
-            "L", self.L, margin, None, f"a number > 2 * wall_margin = {margin:g}", strict=True
+
+
+class Spec(NamedTuple):
+    """A parameter as :func:`param` describes it (see there for the meaning of each)."""
+
+    name: str
+    kind: type
+    optional: bool
+    default: Any
+    meaning: str
+    low: float | Bound | None
+    high: float | Bound | None
+    above: bool
+    choices: Any
+    needs: str | None
+    kernel: bool
+
+    @property
+    def numeric(self) -> bool:
+        """A number (int or float), not a choice."""
+        return self.kind in (int, float)
+
+    @property
+    def strategies(self) -> tuple[str, ...]:
+        """The strategies that read this parameter."""
+        return tuple(
+            s.name
+            for s in STRATEGY.values()
+            if s.uses(self.needs)
+            and not any(self.name in o.fields for o in STRATEGY.values() if o is not s)
         )
+
+    def allowed(self, p: Params | None = None) -> str:
+        """What the parameter may be, in words (with the values of ``p``'s other fields)."""
+        if self.choices is not None:
+            return f"one of {', '.join(self.choices)}"
+        kind = "an integer" if self.kind is int else "a number"
+        low, high = (_bound_text(b, p) for b in (self.low, self.high))
+        if low is not None and high is not None:
+            if isinstance(self.low, Bound) or isinstance(self.high, Bound):
+                text, value = zip(low, high, strict=True)
+                words = f"{kind} in {text[0]}..{text[1]} = {value[0]}..{value[1]}"
+            else:
+                words = f"{kind} in {low[1]}..{high[1]}"
+        elif low is not None:
+            sign = ">" if self.above else ">="
+            bound = f"{low[0]} = {low[1]}" if isinstance(self.low, Bound) else low[1]
+            words = f"{kind} {sign} {bound}"
+        else:
+            words = kind
+        return f"{words} or None" if self.optional else words
+
+    def check_type(self, value: Any) -> None:
+        """Raise a ValueError unless ``value`` is of the parameter's kind."""
+        if value is None and self.optional:
+            return
+        if self.kind is int:
+            if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+                raise ValueError(f"{self.name}: got {value!r}, expected an integer")
+        elif self.kind is float:
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
+                raise ValueError(f"{self.name}: got {value!r}, expected a number")
+            if not math.isfinite(value):
+                raise ValueError(f"{self.name}: got {value!r}, expected a finite number")
+        elif self.choices is not None and value not in self.choices:
+            raise ValueError(f"{self.name}: got {value!r}, expected {self.allowed()}")
+
+    def check_value(self, p: Params) -> None:
+        """Raise a ValueError unless ``p``'s value of the parameter is within its bounds."""
+        value = getattr(p, self.name)
+        if value is None or not self.numeric:
+            return
+        low = _bound_value(self.low, p)
+        high = _bound_value(self.high, p)
+        too_low = low is not None and (value <= low if self.above else value < low)
+        if too_low or (high is not None and value > high):
+            raise ValueError(f"{self.name}: got {value!r}, expected {self.allowed(p)}")
+
+
+_KINDS = {"int": (int, False), "int | None": (int, True), "float": (float, False)}
+
+
+def describe() -> tuple[Spec, ...]:
+    """Every parameter of :class:`Params`, in order, as :func:`param` describes it."""
+    return _SPECS
+
+
+def _spec(field: dataclasses.Field) -> Spec:
+    kind, optional = _KINDS.get(field.type, (str, False))
+    return Spec(
+        name=field.name,
+        kind=kind,
+        optional=optional,
+        default=field.default,
+        **field.metadata,
+    )
+
+
+def _bound_value(bound: float | Bound | None, p: Params) -> float | None:
+    return bound.value(p) if isinstance(bound, Bound) else bound
+
+
+def _bound_text(bound: float | Bound | None, p: Params | None) -> tuple[str, str] | None:
+    if bound is None:
+        return None
+    if isinstance(bound, Bound):
+        return bound.text, (f"{bound.value(p):g}" if p is not None else bound.text)
+    return f"{bound:g}", f"{bound:g}"
+
+
+_SPECS = tuple(_spec(f) for f in dataclasses.fields(Params))
+PARAMETERS = {spec.name: spec for spec in _SPECS}
+"""Every parameter's :class:`Spec`, by name."""
+
+
+def stored_fields(row: dict[str, Any]) -> dict[str, Any]:
+    """The fields of a stored row as today's :class:`Params` reads them.
+
+    A field the row lacks (it was stored before the field existed) reads as the value of
+    :data:`LATER_FIELDS`, or else today's default; a strategy's own fields in a row of
+    another strategy read as today's defaults (they do not name such a run, so whatever
+    defaults it was stored with, it then still matches its point).
+    """
+    fields = {}
+    rules = STRATEGY.get(row.get("strategy", Params.strategy))
+    for spec in _SPECS:
+        value = row.get(spec.name, LATER_FIELDS.get(spec.name, spec.default))
+        if _missing(value) and spec.name in LATER_FIELDS:
+            value = LATER_FIELDS[spec.name]
+        if (
+            rules is not None
+            and spec.name not in rules.fields
+            and any(spec.name in s.fields for s in STRATEGY.values())
+        ):
+            value = spec.default
+        fields[spec.name] = value
+    version = row.get("model_version")
+    fields["model_version"] = LATER_FIELDS["model_version"] if _missing(version) else version
+    return fields
+
+
+def _missing(value: Any) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
 
 
 def check_engine(engine: str) -> str:
@@ -219,23 +568,3 @@ def check_count(name: str, value: Any, minimum: int, allow_none: bool = False) -
         return
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
         raise ValueError(f"{name}: got {value!r}, expected an integer >= {minimum}")
-
-
-def _check_int(name: str, value: Any) -> None:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise ValueError(f"{name}: got {value!r}, expected an integer")
-
-
-def _check_real(name: str, value: Any) -> None:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name}: got {value!r}, expected a number")
-    if not math.isfinite(value):
-        raise ValueError(f"{name}: got {value!r}, expected a finite number")
-
-
-def _check_range(
-    name: str, value: float, low: float, high: float | None, allowed: str, strict: bool = False
-) -> None:
-    too_low = value <= low if strict else value < low
-    if too_low or (high is not None and value > high):
-        raise ValueError(f"{name}: got {value!r}, expected {allowed}")

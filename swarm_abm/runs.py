@@ -20,7 +20,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from .model import SwarmModel
-from .params import Params, check_engine
+from .params import MODEL_VERSION, Params, check_engine
 
 # A fast-engine run is one kernel call; chunks this long keep a Mesa-engine run's memory
 # and progress reporting sensible without costing the fast engine anything measurable.
@@ -81,7 +81,7 @@ def trajectory(params: Params, steps: int, seed: int, engine: str = "fast") -> d
 def row(
     params: Params, seed: int, summary: dict[str, Any], engine: str, **extra: Any
 ) -> dict[str, Any]:
-    """A finished run as one tidy row: every parameter, the seed, the summary, the engine.
+    """A finished run as one tidy row: parameters, model version, seed, summary, engine.
 
     Args:
         params: the run's parameters.
@@ -91,7 +91,8 @@ def row(
         engine: the engine that ran it.
         **extra: further columns (a sweep's replicate and key, a wall time).
     """
-    return {**dataclasses.asdict(params), "seed": seed, **summary, "engine": engine, **extra}
+    fields = {**dataclasses.asdict(params), "model_version": MODEL_VERSION}
+    return {**fields, "seed": seed, **summary, "engine": engine, **extra}
 
 
 def run_row(params: Params, seed: int, steps: int, engine: str = "fast") -> dict[str, Any]:

@@ -4,7 +4,7 @@ A sweep is a list of :class:`Run` s. Each run's seed is derived from a base seed
 run's parameters and replicate number (:func:`run_seed`), so the same run gets the same seed
 in any order, process or machine, and its key (:attr:`Run.key`) names it in the results
 store. Runs of one point (same parameters, steps and engine; different replicates) form a
-chunk that one call of ``mesa.batch_run`` runs (:func:`run_chunk`); the local path runs the
+chunk that one task runs (:func:`run_chunk`); the local path runs the
 chunks on a pool of worker processes, the Dask path submits the same function to a cluster.
 Each finished chunk is written to the :class:`Store` at once, in one transaction, so a sweep
 killed at any moment and started again ends with exactly the rows of an uninterrupted one.
@@ -26,18 +26,16 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import mesa
 import pandas as pd
 from tqdm.auto import tqdm
 
-from .metrics import FAILURE_METRICS, RUN_METRICS, SUMMARY
-from .model import SwarmModel
-from .params import ADAPTIVE_K_FIELDS, BEFORE_THEY_EXISTED, Params, check_engine
-from .runs import row, run_all
+from .metrics import FAILURE_METRICS, SUMMARY
+from .params import Params, check_engine, stored_fields
+from .runs import row, run_all, simulate
 
 FIELDS = tuple(f.name for f in dataclasses.fields(Params))
 _FLOAT_FIELDS = {f.name for f in dataclasses.fields(Params) if f.type == "float"}
-COLUMNS = (*FIELDS, "replicate", "seed", *SUMMARY, "engine", *FAILURE_METRICS)
+COLUMNS = (*FIELDS, "model_version", "replicate", "seed", *SUMMARY, "engine", *FAILURE_METRICS)
 """Columns of a sweep's tidy table, one row per run."""
 
 
@@ -174,30 +172,18 @@ def chunks(runs: Iterable[Run]) -> list[list[Run]]:
 
 
 def run_chunk(chunk: Sequence[Run]) -> list[dict[str, Any]]:
-    """Run the replicates of one point with ``mesa.batch_run`` and return their tidy rows.
+    """Run the replicates of one point and return their tidy rows.
 
-    This is the call a Mesa user would write for one point and a list of seeds; the fast
-    engine collects once, at the end (``collect_every = steps``), so it runs at kernel speed.
-    The same function runs chunks locally and on a Dask cluster.
+    Each run is :func:`swarm_abm.runs.simulate` (the model run to T, its row's metrics
+    from :meth:`SwarmModel.summary`), so a sweep's row is the row of any other run of the
+    same parameters and seed. The same function runs chunks locally and on a Dask cluster.
     """
-    params, steps, engine = chunk[0].point
-    by_seed = {run.seed: run for run in chunk}
-    results = mesa.batch_run(
-        SwarmModel,
-        {**dataclasses.asdict(params), "engine": engine, "steps": steps, "collect_every": steps},
-        rng=list(by_seed),
-        max_steps=steps,
-        number_processes=1,
-        display_progress=False,
-    )
     rows = []
-    for result in results:
-        run = by_seed[result["seed"]]
-        # The last collected row holds the run's running metrics: its summary.
-        metrics = RUN_METRICS if params.failure_step is None else (*RUN_METRICS, *FAILURE_METRICS)
-        summary = {name: float(result[name]) for name in metrics}
-        summary |= {"rho": params.rho, "steps": steps}
-        rows.append(row(params, run.seed, summary, engine, replicate=run.replicate, key=run.key))
+    for run in chunk:
+        summary = simulate(run.params, run.steps, run.seed, run.engine)
+        rows.append(
+            row(run.params, run.seed, summary, run.engine, replicate=run.replicate, key=run.key)
+        )
     return rows
 
 
@@ -242,17 +228,8 @@ class Store:
     def table(self, keys: Iterable[str] | None = None) -> pd.DataFrame:
         """The stored rows (of ``keys`` only, if given) as a tidy DataFrame, sorted by key."""
         rows = [json.loads(row) for (row,) in self.db.execute("SELECT row FROM runs")]
-        frame = pd.DataFrame(rows, columns=[*COLUMNS, "key"])
-        # A row stored before a field existed ran as that field's default makes it run (or,
-        # where the default has changed since, as BEFORE_THEY_EXISTED says).
-        defaults = {name: getattr(Params(), name) for name in FIELDS} | BEFORE_THEY_EXISTED
-        frame = frame.fillna({name: v for name, v in defaults.items() if v is not None})
-        # adaptive_k's fields do not name a run of another strategy (Params.identity), so
-        # such a row, stored while they had other defaults, shows today's: it then still
-        # matches its point.
-        other = frame["strategy"] != "adaptive_k"
-        for name in ADAPTIVE_K_FIELDS:
-            frame.loc[other, name] = getattr(Params(), name)
+        # Rows stored by older versions read as today's Params reads them (stored_fields).
+        frame = pd.DataFrame([row | stored_fields(row) for row in rows], columns=[*COLUMNS, "key"])
         if keys is not None:
             frame = frame[frame["key"].isin(set(keys))]
         return frame.sort_values("key", ignore_index=True)

@@ -19,7 +19,7 @@ import pandas as pd
 
 from swarm_abm import Params, run_row
 from swarm_abm.paper import LOG10_WIDTHS
-from swarm_abm.params import BEFORE_THEY_EXISTED
+from swarm_abm.params import stored_fields
 
 CURVE_SEED = 1
 """Run i of a curve has seed CURVE_SEED + i."""
@@ -82,22 +82,19 @@ def shipped_curve(params: Params) -> pd.DataFrame | None:
     frame = _shipped_curves()
     if frame.empty:
         return None
-    mask = np.ones(len(frame), dtype=bool)
-    # Only the fields that name a run (Params.identity): adaptive_k's constants do not
-    # change a curve of another strategy, whatever defaults it was shipped with.
-    for name, value in params.identity().items():
-        if name == "L":
+    # Each shipped row read as the store reads it (stored_fields), then compared by what
+    # names a run (Params.identity), L aside: the one definition of "the same run".
+    wanted = {name: v for name, v in params.identity().items() if name != "L"}
+    mask = np.zeros(len(frame), dtype=bool)
+    for i, stored in enumerate(frame.to_dict("records")):
+        fields = stored_fields(stored)
+        version = fields.pop("model_version")
+        try:
+            identity = Params(**fields).identity(version)
+        except ValueError:
             continue
-        if name not in frame:
-            # The file is older than the field: its runs ran the field's value of then.
-            if value != BEFORE_THEY_EXISTED.get(name, getattr(Params(), name)):
-                return None
-            continue
-        column = frame[name]
-        if isinstance(value, str):
-            mask &= (column == value).to_numpy()
-        else:
-            mask &= np.isclose(column.to_numpy(dtype=float), value, rtol=1e-12, atol=0)
+        identity.pop("L")
+        mask[i] = _same(identity, wanted)
     rows = frame[mask]
     return rows.sort_values("rho").reset_index(drop=True) if len(rows) else None
 
@@ -153,3 +150,15 @@ def density_curve(
 def curve_xi_at(curve: Curve, rho: float) -> float:
     """Xi of the curve at density rho, interpolated in log rho (clamped at its ends)."""
     return float(np.interp(math.log10(rho), curve.log_rho, curve.xi))
+
+
+def _same(a: dict, b: dict) -> bool:
+    """Two identities are equal (floats to 12 significant digits, as a CSV keeps them)."""
+    if a.keys() != b.keys():
+        return False
+    return all(
+        math.isclose(x, y, rel_tol=1e-12, abs_tol=0)
+        if isinstance(x, float) and isinstance(y, float)
+        else x == y
+        for x, y in ((a[k], b[k]) for k in a)
+    )

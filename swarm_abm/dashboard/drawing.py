@@ -52,7 +52,7 @@ def arena_svg(model: SwarmModel, selected: int | None) -> str:
     pad = p.L * 0.02
     dot = p.L / 110  # trackers are points in the model; drawn big enough to see
     x = model.swarm.x
-    n = x.shape[0]  # fewer than N once trackers have failed
+    n = p.N  # the swarm as it is now: fewer once trackers have failed
     parts = [
         f'<svg id="arena" data-step="{model.steps}" data-n="{n}" data-l="{p.L:g}" '
         f'data-k="{p.k}" '
@@ -270,11 +270,11 @@ def live_marker_svg(curve: Curve, rho: float, live_xi: float) -> str:
 def metrics_html(model: SwarmModel, curve_phase: str | None) -> str:
     """The current numbers: step, rho, Xi, Theta, rho_L, Delta rho and the phases."""
     xi = model.xi
-    n = model.swarm.x.shape[0]
-    left = f" (N = {n} left)" if n < model.params.N else ""  # after a failure
+    n = model.params.N  # the swarm as it is now
+    left = f" (N = {n} left)" if n < model.run_params.N else ""  # after a failure
     rows = [
         ("step", f'<span id="step-count">{model.steps}</span>'),
-        ("rho = N / L^2", f'<span id="rho-now">{n / model.params.L**2:.4g}</span>{left}'),
+        ("rho = N / L^2", f'<span id="rho-now">{model.rho:.4g}</span>{left}'),
         ("Xi (tracking performance)", fmt(xi)),
         ("Theta (exploration ratio)", fmt(model.theta)),
         ("rho_L (local density)", fmt(model.rho_local)),
@@ -282,7 +282,7 @@ def metrics_html(model: SwarmModel, curve_phase: str | None) -> str:
         ("phase of these settings (curve)", f'<b id="phase">{curve_phase or "..."}</b>'),
         ("phase of the live Xi so far", phase_of_xi(xi) if math.isfinite(xi) else "-"),
     ]
-    if model.params.strategy == "adaptive_k":  # each tracker's own k: show where they went
+    if model.params.rules.adapts_k:  # each tracker's own k: show where they went
         ks = model.swarm.k
         rows.append(("k, mean (min..max)", f"{ks.mean():.1f} ({ks.min()}..{ks.max()})"))
         rows.append(("each tracker's k", k_histogram_svg(ks, n - 1)))

@@ -20,6 +20,7 @@ import solara
 import solara.server.settings
 
 from swarm_abm import Params
+from swarm_abm.params import PARAMETERS, STRATEGY
 
 from .curves import PAGE_CURVE_DENSITIES, curve_key, density_curve, page_curve_steps
 from .player import LiveWidget
@@ -189,9 +190,14 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
                 functools.partial(lambda n, v: set_drafts(lambda d: {**d, n: v}), name),
                 functools.partial(lambda n, v: change(**{n: v}), name),
                 high=k_high if name == "k" else None,
-                disabled=name == "memory" and settings["strategy"] == "baseline",
+                disabled=not _read_by(name, settings["strategy"]),
                 note=note,
             )
+
+
+def _read_by(name: str, strategy: str) -> bool:
+    """Whether the strategy reads this parameter (a control it ignores is greyed out)."""
+    return strategy not in STRATEGY or strategy in PARAMETERS[name].strategies
 
 
 @solara.component
@@ -200,7 +206,7 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
     playing, set_playing = solara.use_state(False)
     widget = solara.use_ref(None)  # the LiveWidget: Step runs a frame in it, not a render
     steps_per_frame, set_steps_per_frame = solara.use_state(DEFAULT_STEPS_PER_FRAME)
-    key = curve_key(model.params)
+    key = curve_key(model.run_params)  # the settings' curve, also after a loss
     progress, set_progress = solara.use_state((key, 0, PAGE_CURVE_DENSITIES))
 
     def compute(cancel):
@@ -280,7 +286,7 @@ def Page():
     with solara.Sidebar():
         solara.HTML(tag="h3", unsafe_innerHTML="Model")
         Controls(settings, set_settings)
-        n = built.model.params.N if built.model else 2
+        n = built.model.run_params.N if built.model else 2
         solara.Checkbox(
             label="show k-nearest links of one tracker",
             value=show_links,
@@ -306,6 +312,6 @@ def Page():
     Live(
         built.model,
         built.seed,
-        min(selected, built.model.params.N - 1) if show_links else None,
+        min(selected, built.model.run_params.N - 1) if show_links else None,
         lambda: set_resets(lambda r: r + 1),
     )

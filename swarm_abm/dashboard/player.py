@@ -272,7 +272,7 @@ class LiveWidget(ipyvue.VueTemplate):
         model = self.model
         if model is None:
             return
-        n = model.swarm.x.shape[0]
+        n = model.params.N
         if n < 4:
             self.error = f"Only {n} trackers are left: at least 2 must remain after losing half."
             return
@@ -301,13 +301,13 @@ class LiveWidget(ipyvue.VueTemplate):
         if model is None:
             return
         curve = self.curve
-        rho = model.swarm.x.shape[0] / model.params.L**2  # now: lower after a failure
+        rho = model.rho  # the swarm as it is now: lower after a failure
         phase = phase_of_xi(curve_xi_at(curve, rho)) if curve is not None else None
         with self.hold_sync():
             self.arena = arena_svg(model, self.selected)
             self.metrics = metrics_html(model, phase)
             if plots:
-                self.plots = plots_html(self.history, model.rho)
+                self.plots = plots_html(self.history, rho)
                 self.plotted = time.monotonic()
             if curve is None:
                 self.diagram = self.marker = ""
@@ -315,7 +315,7 @@ class LiveWidget(ipyvue.VueTemplate):
                 # sent once per curve and model: a string equal to the last is not sent again
                 self.diagram = phase_diagram_svg(curve, rho)
                 self.marker = live_marker_svg(curve, rho, model.xi)
-                p = model.params
+                p = model.run_params  # the settings the curve is of
                 self.caption = (
                     f"N={p.N}, k={p.k}, {p.strategy}, memory={p.memory}, "
                     f"v_target={p.v_target:g}: {curve.source}. "
