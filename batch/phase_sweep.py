@@ -16,22 +16,20 @@ import argparse
 import math
 import sys
 from pathlib import Path
+from typing import NoReturn
 
-from swarm_abm import paper, sweep
-from swarm_abm.params import ENGINES, PRESETS, STRATEGIES, Params
+from swarm_abm import cli, paper, sweep
+from swarm_abm.params import ENGINES, PRESETS, Params, describe
 
 
-class Parser(argparse.ArgumentParser):
+def Parser(**options) -> argparse.ArgumentParser:
     """An ArgumentParser whose errors are one line on stderr, exit status 2."""
-
-    def error(self, message: str) -> None:  # noqa: D102
-        fail(message)
+    return cli.Parser(name="phase_sweep", **options)
 
 
-def fail(message: str) -> None:
+def fail(message: str) -> NoReturn:
     """Print ``phase_sweep: error: MESSAGE`` on stderr and exit with status 2."""
-    print(f"phase_sweep: error: {message}", file=sys.stderr)
-    raise SystemExit(2)
+    cli.fail("phase_sweep", message)
 
 
 def integers(text: str) -> list[int]:
@@ -92,28 +90,33 @@ def common(parser: argparse.ArgumentParser) -> None:
 def parse(argv: list[str]) -> argparse.Namespace:
     """The command line: ``grid ...`` or the figure options."""
     if argv[:1] == ["grid"]:
-        parser = Parser(prog="phase_sweep.py grid", description="Run a cartesian grid of runs.")
-        common(parser)
-        parser.add_argument("--N", type=integers, nargs="+", help="e.g. 20 50 or 20..50")
-        parser.add_argument("--k", type=integers, nargs="+", help="e.g. 10 15 or 1..49")
-        width = parser.add_mutually_exclusive_group()
-        width.add_argument("--L", type=numbers, nargs="+", help="widths, e.g. 10 20 or 4:400:25")
-        width.add_argument("--rho", type=numbers, nargs="+", help="densities: L = sqrt(N / rho)")
-        parser.add_argument("--strategy", choices=STRATEGIES, nargs="+")
-        parser.add_argument("--memory", type=integers, nargs="+")
-        parser.add_argument("--n_local", type=integers, nargs="+")
-        parser.add_argument(
-            "--failure_step", type=integers, nargs="+", help="steps before trackers fail"
+        parser = cli.Parser(
+            name="phase_sweep",
+            prog="phase_sweep.py grid",
+            description="Run a cartesian grid of runs.",
         )
-        parser.add_argument(
-            "--failure_fraction", type=numbers, nargs="+", help="the fraction that fails (0.5)"
+        common(parser)
+        width = parser.add_mutually_exclusive_group()
+        width.add_argument("--rho", type=numbers, nargs="+", help="densities: L = sqrt(N / rho)")
+        # One option per parameter (Params' own description), each taking a list of values.
+        cli.add_parameters(
+            parser,
+            {int: integers, float: numbers},
+            nargs="+",
+            groups={"L": width},
+            helps={
+                "N": "e.g. 20 50 or 20..50",
+                "k": "e.g. 10 15 or 1..49",
+                "L": "widths, e.g. 10 20 or 4:400:25",
+            },
         )
         parser.add_argument("--out", type=Path, default=Path("runs.csv"), help="(runs.csv)")
         parser.add_argument("--store", type=Path, help="default: OUT with suffix .sqlite")
         args = parser.parse_args(argv[1:])
         args.command = "grid"
     else:
-        parser = Parser(
+        parser = cli.Parser(
+            name="phase_sweep",
             prog="phase_sweep.py",
             description=__doc__.split("\n")[0],
             epilog="Any other grid: phase_sweep.py grid --help",
@@ -160,9 +163,8 @@ def plan(args: argparse.Namespace) -> list[sweep.Run]:
             base,
         )
     grid = {}
-    names = ("N", "k", "L", "rho", "strategy", "memory", "n_local")
-    for name in (*names, "failure_step", "failure_fraction"):
-        values = getattr(args, name)
+    for name in ("rho", *(spec.name for spec in describe())):
+        values = getattr(args, name, None)
         if values:
             # Ranges and single values mix (--k 1..5 3): keep each value once, in order.
             flat = [v for group in values for v in (group if isinstance(group, list) else [group])]

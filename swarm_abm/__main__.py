@@ -1,28 +1,25 @@
-"""``python -m swarm_abm``: one run of the model, its metrics printed."""
+"""``python -m swarm_abm``: one run of the model, its metrics printed.
+
+One option per parameter (``--N 40 --L 20 --strategy baseline``; ``--help`` lists them,
+with their bounds and defaults). Bad input: one line on stderr, exit status 2.
+"""
 
 from __future__ import annotations
 
-import argparse
-import dataclasses
 import sys
 
+from .cli import Parser, add_parameters, fail
 from .params import ENGINES, PRESETS, Params
 from .runs import simulate
+
+PROG = "python -m swarm_abm"
 
 
 def main(argv: list[str] | None = None) -> int:
     """Parse the command line, run the model once, print the summary."""
-    parser = argparse.ArgumentParser(prog="python -m swarm_abm", description=__doc__)
-    defaults = Params()
-    for field in dataclasses.fields(Params):
-        kind = {"int": int, "int | None": int, "float": float, "str": str}[field.type]
-        parser.add_argument(
-            f"--{field.name}",
-            type=kind,
-            default=argparse.SUPPRESS,  # given values change the preset; the rest keep it
-            metavar=kind.__name__.upper(),
-            help=f"default: {getattr(defaults, field.name)!r} (reference preset)",
-        )
+    parser = Parser(prog=PROG, description=__doc__.split("\n")[0])
+    # Given values change the preset; the rest keep it.
+    add_parameters(parser, {int: int, float: float})
     parser.add_argument("--preset", choices=PRESETS, default=PRESETS[0])
     parser.add_argument("--steps", type=int, default=20_000)
     parser.add_argument("--seed", type=int, default=1)
@@ -30,11 +27,11 @@ def main(argv: list[str] | None = None) -> int:
     args = vars(parser.parse_args(argv))
     preset, steps, seed, engine = (args.pop(key) for key in ("preset", "steps", "seed", "engine"))
     try:
-        params = dataclasses.replace(Params.preset(preset), **args)
+        params = Params.preset(preset).replace(**args)
         if steps < 1:
             raise ValueError(f"steps: got {steps}, expected an integer >= 1")
     except ValueError as error:
-        parser.error(str(error))
+        fail(PROG, str(error))
     result = simulate(params, steps, seed, engine)
     print(f"N={params.N} L={params.L:g} k={params.k} rho={params.rho:.4g} seed={seed} ({engine})")
     for name, value in result.items():

@@ -124,3 +124,26 @@ def test_the_failure_figure_fails_half_of_50_trackers_at_half_of_t():
         assert {r.params.N for r in runs} == {50}
         assert {r.params.n_failed for r in runs} == {25}
         assert {r.params.strategy for r in runs} == {"adaptive", "adaptive_k"}
+
+
+def test_after_remove_trackers_the_model_describes_the_swarm_as_it_is_now(engine):
+    model = SwarmModel(N=30, L=15.0, k=20, seed=4, engine=engine)
+    model.advance(40)
+    model.remove_trackers(12)
+    assert model.params == Params(N=18, L=15.0, k=17)  # k lowered to the N - 1 left
+    assert model.params == model.run_params.losing(12)
+    assert model.run_params == Params(N=30, L=15.0, k=20)
+    assert model.rho == pytest.approx(18 / 15.0**2)
+    assert model.delta_rho == pytest.approx(model.rho_local - 18 / 15.0**2)
+    assert model.summary()["rho"] == pytest.approx(30 / 15.0**2)  # the row's: as it started
+    model.advance(10)
+    assert model.swarm.x.shape == (18, 2) and len(model.trackers) == 18
+
+
+def test_the_density_after_a_failure_has_one_definition(engine):
+    params = Params(N=25, L=15.0, failure_step=20, failure_fraction=0.5)
+    assert params.rho_after == params.after_failure.rho == (25 - 13) / 15.0**2
+    model = SwarmModel(params, seed=1, engine=engine)
+    model.advance(30)
+    assert model.params == params.after_failure
+    assert model.rho == model.rho_after == params.rho_after

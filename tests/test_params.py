@@ -104,3 +104,52 @@ def test_command_line_values_change_the_preset_and_keep_the_rest(capsys):
     theta = {name: f"theta        {s['theta']:.6g}" for name, s in summaries.items()}
     assert len(set(theta.values())) == 3, "the three settings should give three runs"
     assert [name for name, line in theta.items() if line in printed] == ["paper preset, c given"]
+
+
+@pytest.mark.parametrize(
+    "argv", [["--k", "60"], ["--bogus"], ["--strategy", "greedy"], ["--N", "x"], ["--steps", "0"]]
+)
+def test_command_line_errors_are_one_line_with_status_2(argv, capsys):
+    from swarm_abm.__main__ import main
+
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("python -m swarm_abm: error: ")
+
+
+def test_every_parameter_is_an_option_of_both_command_lines():
+    import argparse
+
+    from swarm_abm.cli import add_parameters
+    from swarm_abm.params import describe
+
+    parser = argparse.ArgumentParser()
+    add_parameters(parser, {int: int, float: float})
+    options = {a.dest for a in parser._actions} - {"help"}
+    assert options == {spec.name for spec in describe()}
+
+
+def test_every_parameter_is_described_with_its_bounds_and_strategies():
+    from swarm_abm.params import PARAMETERS, STRATEGY
+
+    for spec in PARAMETERS.values():
+        assert spec.meaning and spec.allowed()
+        assert set(spec.strategies) <= set(STRATEGY)
+    assert PARAMETERS["memory"].strategies == ("adaptive", "adaptive_k")
+    assert PARAMETERS["theta_target"].strategies == ("adaptive_k",)
+    assert PARAMETERS["N"].default == Params.N
+
+
+def test_the_model_signature_lists_every_parameter_with_its_default():
+    import inspect
+
+    from swarm_abm.params import PARAMETERS
+
+    signature = inspect.signature(SwarmModel).parameters
+    for spec in PARAMETERS.values():
+        assert signature[spec.name].default == spec.default
+    assert SwarmModel(Params(N=12, k=3), L=8.0).params == Params(N=12, k=3, L=8.0)
+    with pytest.raises(TypeError, match="not a parameter: Nn"):
+        SwarmModel(Nn=3)

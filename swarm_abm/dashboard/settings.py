@@ -13,8 +13,8 @@ import math
 import secrets
 from typing import Any
 
-from swarm_abm import STRATEGIES, Params, SwarmModel
-from swarm_abm.params import PRESETS
+from swarm_abm import Params, SwarmModel
+from swarm_abm.params import PARAMETERS, PRESETS
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,19 +43,32 @@ class Input:
     choices: tuple[str, ...] | None = None
 
 
+def param_input(name: str, label: str, **page: Any) -> Input:
+    """The input of a Params field: its default, least value and choices are Params' own.
+
+    Args:
+        name: the field.
+        label: what the page calls it.
+        **page: what only the page decides (``high``, ``scale``, ``step``; a ``low`` where
+            the model's bound depends on other fields).
+    """
+    spec = PARAMETERS[name]
+    low = spec.low if isinstance(spec.low, int | float) else None
+    choices = tuple(spec.choices) if spec.choices is not None else None
+    return Input(name, label, spec.default, **{"low": low, "choices": choices, **page})
+
+
 INPUTS: tuple[Input, ...] = (
     Input("preset", "preset", PRESETS[0], choices=PRESETS),
-    Input("N", "N, trackers", Params.N, low=2, high=1000, scale="linear"),
+    param_input("N", "N, trackers", high=1000, scale="linear"),
     # log10 L from 0.3 (L = 2) to 3 (L = 1000) in steps of 0.01: the paper's sweep is
     # 10^0.6 ... 10^2.65, and one step changes L by 2.3 %.
-    Input("L", "L, arena width", Params.L, low=2.0, high=1000.0, scale="log", step=0.01),
+    param_input("L", "L, arena width", low=2.0, high=1000.0, scale="log", step=0.01),
     # k's slider ends at N - 1 (Params' bound): high only caps what can be typed
-    Input("k", "k, neighbours", Params.k, low=1, high=999, scale="linear"),
-    Input("memory", "memory, steps", Params.memory, low=0, high=200, scale="linear"),
-    Input(
-        "v_target", "target speed", Params.v_target, low=0.0, high=0.5, scale="linear", step=0.01
-    ),
-    Input("strategy", "strategy", Params.strategy, choices=STRATEGIES),
+    param_input("k", "k, neighbours", high=999, scale="linear"),
+    param_input("memory", "memory, steps", high=200, scale="linear"),
+    param_input("v_target", "target speed", high=0.5, scale="linear", step=0.01),
+    param_input("strategy", "strategy"),
     Input("seed", "seed (blank: random)", "1"),
 )
 """Every input of the page, in the order the sidebar shows them."""
@@ -130,9 +143,13 @@ def params_of(settings: dict[str, Any]) -> Params:
         if isinstance(value, int | float) and not isinstance(value, bool) and value > high:
             raise ValueError(f"{name}: got {value:g}, expected at most {high:g} in the dashboard")
     fields = {name: settings[name] for name in PARAM_INPUTS}
-    for name in ("L", "v_target"):  # a float field may be typed as a whole number
-        if isinstance(fields[name], int) and not isinstance(fields[name], bool):
-            fields[name] = float(fields[name])
+    for name, value in fields.items():  # a float field may be typed as a whole number
+        if (
+            PARAMETERS[name].kind is float
+            and isinstance(value, int)
+            and not isinstance(value, bool)
+        ):
+            fields[name] = float(value)
     return Params.preset(settings["preset"], **fields)
 
 
