@@ -1,6 +1,6 @@
 """How fast the dashboard plays, measured in a real (headless) browser.
 
-Serves the app on a free loopback port (``tests/dashboard_harness.py``: stopped with the
+Serves the app on a free loopback port (``swarm_abm/dashboard/harness.py``: stopped with the
 browser however this script ends, Ctrl-C and SIGTERM included), opens it in Debian's
 Chromium in ``--tabs`` tabs (each its own session, as a class would; every off-machine
 request aborted), presses Play in all of them and, after a warm-up, counts for a while
@@ -24,16 +24,12 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import sys
 import time
 from pathlib import Path
 
 from PIL import Image
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests"))  # the harness the browser tests use
-
-from dashboard_harness import chromium, open_tab, served  # noqa: E402
+from swarm_abm.dashboard.harness import chromium, cpu_seconds, open_tab, rss_mb, served
 
 # Records (time, step) of every arena drawn: the svg is replaced on each frame.
 OBSERVE = """() => {
@@ -50,29 +46,6 @@ OBSERVE = """() => {
   };
   new MutationObserver(record).observe(document.body, {childList: true, subtree: true});
 }"""
-
-
-def rss_mb(pid: int) -> float:
-    """Resident memory of a process in MB (Linux)."""
-    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-        if line.startswith("VmRSS:"):
-            return int(line.split()[1]) / 1024
-    return float("nan")
-
-
-def cpu_seconds() -> dict[str, float]:
-    """CPU time (user + system, s) used so far by each process, by pid and command name."""
-    ticks = os.sysconf("SC_CLK_TCK")
-    used = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            text = stat.read_text()
-        except OSError:
-            continue
-        name = text[text.index("(") + 1 : text.rindex(")")]
-        fields = text[text.rindex(")") + 2 :].split()
-        used[(int(stat.parent.name), name)] = (int(fields[11]) + int(fields[12])) / ticks
-    return used
 
 
 def cpu_share(before: dict, after: dict, server: int, seconds: float) -> str:

@@ -120,6 +120,10 @@ class Bound(NamedTuple):
     value: Callable[[Any], float]
 
 
+ALWAYS = object()
+"""``param(before=ALWAYS)``: the field has named runs from the first stored one."""
+
+
 def param(
     default: Any,
     meaning: str,
@@ -130,6 +134,7 @@ def param(
     choices: tuple[str, ...] | None = None,
     needs: str | None = None,
     kernel: bool = True,
+    before: Any = ALWAYS,
 ) -> Any:
     """A field of :class:`Params`, with what the rest of the package derives from it.
 
@@ -144,6 +149,9 @@ def param(
             ``"adaptive_repulsion"``, ``"adapts_k"``); None: read by every strategy.
         kernel: a number the compiled code reads under the field's own name
             (:class:`~swarm_abm.algorithms.KernelParams`).
+        before: the value every run had before the field existed (:data:`LATER_FIELDS`);
+            :data:`ALWAYS` for the fields that named runs from the start. A new field
+            gives it (usually its default: what the model did before it).
     """
     metadata = {
         "meaning": meaning,
@@ -153,6 +161,7 @@ def param(
         "choices": choices,
         "needs": needs,
         "kernel": kernel,
+        "before": before,
     }
     return dataclasses.field(default=default, metadata=metadata)
 
@@ -168,19 +177,6 @@ K_ADAPTED_FOR = ("explorers", "all")
 
 FAILURE_FIELDS = ("failure_step", "failure_fraction")
 """The fields of a failure: they name a run only when it has one."""
-
-LATER_FIELDS: dict[str, Any] = {
-    "failure_step": None,
-    "k_adapted_for": "all",
-    "model_version": 1,
-}
-"""How rows stored before a field existed read: the value every such run had.
-
-The one table of the history of a run's identity. A field (or the model's version) at the
-value of this table does not name a run (:meth:`Params.identity`), so the runs stored before
-it existed keep their keys; a row without the field reads as this value
-(:func:`stored_fields`). A new field whose default is what every run did before it needs
-no line here (a row without it reads as today's default)."""
 
 
 @dataclass(frozen=True)
@@ -286,12 +282,14 @@ class Params:
         choices=K_ADAPTED_FOR,
         needs="adapts_k",
         kernel=False,
+        before="all",
     )
     failure_step: int | None = param(
         None,
         "after this many steps, failure_fraction of the trackers fail (None: never)",
         low=0,
         kernel=False,
+        before=None,
     )
     failure_fraction: float = param(
         0.5,
@@ -426,6 +424,7 @@ class Spec(NamedTuple):
     choices: Any
     needs: str | None
     kernel: bool
+    before: Any
 
     @property
     def numeric(self) -> bool:
@@ -523,6 +522,17 @@ def _bound_text(bound: float | Bound | None, p: Params | None) -> tuple[str, str
 _SPECS = tuple(_spec(f) for f in dataclasses.fields(Params))
 PARAMETERS = {spec.name: spec for spec in _SPECS}
 """Every parameter's :class:`Spec`, by name."""
+
+LATER_FIELDS: dict[str, Any] = {
+    **{spec.name: spec.before for spec in _SPECS if spec.before is not ALWAYS},
+    "model_version": 1,
+}
+"""How rows stored before a field existed read: the value every such run had.
+
+The one table of the history of a run's identity (made from each field's ``before``,
+:func:`param`, and the model's first version). A field (or the version) at its value here
+does not name a run (:meth:`Params.identity`), so the runs stored before it existed keep
+their keys; a row without the field reads as this value (:func:`stored_fields`)."""
 
 
 def stored_fields(row: dict[str, Any]) -> dict[str, Any]:

@@ -3,7 +3,7 @@
 These tests never skip: the dashboard is the project's front door, so a missing Chromium
 or Playwright is a failure (``make test`` installs Chromium; see scripts/setup.sh).
 Every request that does not go to this machine is aborted, so they also prove the page
-works offline. The server and the browser come from ``tests/dashboard_harness.py``, which
+works offline. The server and the browser come from ``swarm_abm/dashboard/harness.py``, which
 ends both however the tests end.
 """
 
@@ -16,8 +16,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from dashboard_harness import chromium, open_tab, served
 from playwright.sync_api import expect
+
+from swarm_abm.dashboard.harness import chromium, open_tab, served
 
 pytestmark = pytest.mark.slow  # a browser and a server per module
 

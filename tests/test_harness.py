@@ -9,7 +9,10 @@ import sys
 import time
 from pathlib import Path
 
+import psutil
 import pytest
+
+from swarm_abm.dashboard.harness import alive, descendants
 
 pytestmark = pytest.mark.slow  # starts a server and a browser
 
@@ -17,9 +20,8 @@ HERE = Path(__file__).resolve().parent
 
 # What bench_dashboard.py does, short: serve, open Chromium, then wait to be stopped.
 USER = """
-import sys, time
-sys.path.insert(0, {here!r})
-from dashboard_harness import chromium, open_tab, served
+import time
+from swarm_abm.dashboard.harness import chromium, open_tab, served
 with served() as (url, server), chromium() as browser:
     open_tab(browser, url)
     print("up", flush=True)
@@ -27,34 +29,10 @@ with served() as (url, server), chromium() as browser:
 """
 
 
-def descendants(pid: int) -> set[int]:
-    """Every living process started, directly or not, by ``pid``."""
-    parents = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            text = stat.read_text()
-        except OSError:
-            continue
-        parents[int(stat.parent.name)] = int(text[text.rindex(")") + 2 :].split()[1])
-    found, frontier = set(), {pid}
-    while frontier:
-        frontier = {child for child, parent in parents.items() if parent in frontier}
-        found |= frontier
-    return found
-
-
-def alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
-
-
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "Ctrl-C"])
 def test_a_stopped_user_leaves_no_server_and_no_browser(sig):
     user = subprocess.Popen(
-        [sys.executable, "-c", USER.format(here=str(HERE))],
+        [sys.executable, "-c", USER],
         cwd=HERE.parent,
         stdout=subprocess.PIPE,
         text=True,
@@ -62,7 +40,7 @@ def test_a_stopped_user_leaves_no_server_and_no_browser(sig):
     try:
         assert user.stdout.readline().strip() == "up"
         started = descendants(user.pid)
-        names = {Path(f"/proc/{pid}/comm").read_text().strip() for pid in started}
+        names = {psutil.Process(pid).name() for pid in started}
         assert any("chrom" in name for name in names), names
         assert any("solara" in name or "python" in name for name in names), names
         os.kill(user.pid, sig)

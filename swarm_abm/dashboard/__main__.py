@@ -6,6 +6,8 @@ The same as ``solara run swarm_abm.dashboard --no-check-version``; any other opt
 
 from __future__ import annotations
 
+import os
+import shutil
 import sys
 
 
@@ -16,11 +18,15 @@ def command(args: list[str]) -> list[str]:
 
 
 def main() -> None:
-    """Run solara's own command line in this process."""
-    from solara.__main__ import main as solara_main
-
-    sys.argv = command(sys.argv[1:])
-    sys.exit(solara_main())
+    """Replace this process by solara's documented command line (``solara run ...``)."""
+    line = command(sys.argv[1:])
+    # The solara of this environment: beside this interpreter, else on the PATH.
+    beside = os.path.join(os.path.dirname(sys.executable), "solara")
+    program = beside if os.access(beside, os.X_OK) else shutil.which("solara")
+    if program is None:
+        print("swarm-dashboard: error: the solara command is not installed", file=sys.stderr)
+        raise SystemExit(2)
+    os.execv(program, line)
 
 
 if __name__ == "__main__":

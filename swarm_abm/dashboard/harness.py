@@ -8,8 +8,10 @@ exception (a failing test), by Ctrl-C, or by SIGTERM (which :func:`served` turns
 exception, so that the ``finally`` blocks run). The server also gets SIGTERM if this
 process dies outright (``kill -9``), from the kernel (``PR_SET_PDEATHSIG``).
 
-Used by ``tests/test_app.py`` and ``batch/bench_dashboard.py`` (which puts this folder on
-``sys.path``).
+Used by ``tests/test_app.py``, ``tests/test_harness.py`` and ``batch/bench_dashboard.py``
+(``from swarm_abm.dashboard.harness import ...``). Process and memory figures come from
+psutil (:func:`rss_mb`, :func:`cpu_seconds`, :func:`descendants`, :func:`alive`). Serving
+``app.py`` needs a checkout of the repository (:data:`ROOT`).
 """
 
 from __future__ import annotations
@@ -28,7 +30,10 @@ import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+import psutil
+
+ROOT = Path(__file__).resolve().parents[2]
+"""The checkout this package sits in (where ``app.py`` is)."""
 CHROMIUM = os.environ.get("CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 CHROMIUM_ARGS = [
     "--headless",
@@ -188,3 +193,34 @@ def open_tab(browser, url: str, timeout_ms: float = 30_000, viewport=None):
     tab.goto(url)
     tab.wait_for_selector("svg#arena circle.tracker")
     return context, tab
+
+
+def rss_mb(pid: int) -> float:
+    """Resident memory of a process in MB."""
+    return psutil.Process(pid).memory_info().rss / 2**20
+
+
+def cpu_seconds() -> dict[tuple[int, str], float]:
+    """CPU time (user + system, s) used so far by each process, by (pid, command name)."""
+    used = {}
+    for process in psutil.process_iter(["name", "cpu_times"]):
+        times = process.info["cpu_times"]
+        if times is not None:
+            used[(process.pid, process.info["name"])] = times.user + times.system
+    return used
+
+
+def descendants(pid: int) -> set[int]:
+    """Every living process started, directly or not, by ``pid``."""
+    try:
+        return {child.pid for child in psutil.Process(pid).children(recursive=True)}
+    except psutil.NoSuchProcess:
+        return set()
+
+
+def alive(pid: int) -> bool:
+    """Whether process ``pid`` runs (a zombie does not)."""
+    try:
+        return psutil.Process(pid).status() != psutil.STATUS_ZOMBIE
+    except psutil.NoSuchProcess:
+        return False
