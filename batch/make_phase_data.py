@@ -3,7 +3,7 @@
 Writes ``swarm_abm/data/phase_curve.csv``: Xi(rho) for the reference preset's defaults
 (N = 50, k = 10, memory = 20, v_target = 0.15), adaptive and baseline strategies, at the
 paper's widths L = 10^0.6 ... 10^2.65. The runs are the ones the dashboard would compute
-for the same settings (``swarm_abm.dashboard.curves.curve_runs``), only more densities and
+for the same settings (``swarm_abm.runs.curve_runs``), only more densities and
 longer.
 
 Usage::
@@ -20,8 +20,7 @@ from pathlib import Path
 import pandas as pd
 
 from swarm_abm import STRATEGIES, Params, simulate_many
-from swarm_abm.dashboard.curves import curve_runs
-from swarm_abm.dashboard.settings import DEFAULTS
+from swarm_abm.runs import curve_runs
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "swarm_abm" / "data" / "phase_curve.csv"
@@ -38,7 +37,7 @@ def main() -> None:
 
     runs = []
     for strategy in STRATEGIES:
-        params = Params.preset(DEFAULTS["preset"], strategy=strategy)
+        params = Params(strategy=strategy)  # the dashboard's defaults: the reference preset
         runs += curve_runs(params, args.densities)
     start = time.perf_counter()
     frame = simulate_many(runs, args.steps, engine="fast", processes=args.processes)

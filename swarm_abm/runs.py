@@ -102,6 +102,21 @@ def run_row(params: Params, seed: int, steps: int, engine: str = "fast") -> dict
     return row(params, seed, result, engine, wall_time=time.perf_counter() - start)
 
 
+CURVE_SEED = 1
+"""Run i of a density curve has seed CURVE_SEED + i."""
+
+
+def curve_runs(params: Params, densities: int) -> list[tuple[Params, int]]:
+    """The (params, seed) runs of a density curve: ``params`` at the paper's widths.
+
+    The dashboard's curves and the curves shipped with it (``batch/make_phase_data.py``).
+    """
+    from .paper import LOG10_WIDTHS  # paper imports the sweeps, which import this module
+
+    widths = np.logspace(*LOG10_WIDTHS, densities)
+    return [(params.replace(L=float(w)), CURVE_SEED + i) for i, w in enumerate(widths)]
+
+
 def run_all(
     function: Callable[..., Any], jobs: Sequence[tuple], processes: int | None = None
 ) -> Iterator[tuple[int, Any]]:

@@ -18,11 +18,9 @@ import numpy as np
 import pandas as pd
 
 from swarm_abm import Params, run_row
-from swarm_abm.paper import LOG10_WIDTHS
 from swarm_abm.params import stored_fields
+from swarm_abm.runs import curve_runs
 
-CURVE_SEED = 1
-"""Run i of a curve has seed CURVE_SEED + i."""
 SHIPPED_CURVE = "phase_curve.csv"
 """The precomputed curves in ``swarm_abm/data`` (made by ``batch/make_phase_data.py``)."""
 PAGE_CURVE_DENSITIES = 20
@@ -54,12 +52,6 @@ class Curve:
 def page_curve_steps(n: int) -> int:
     """Steps per run of a curve computed in the page: fewer for big swarms, so it stays short."""
     return int(min(10_000, max(2_000, 2_000_000 // n)))
-
-
-def curve_runs(params: Params, densities: int) -> list[tuple[Params, int]]:
-    """The (params, seed) runs of a density curve: ``params`` at the paper's widths."""
-    widths = np.logspace(*LOG10_WIDTHS, densities)
-    return [(params.replace(L=float(w)), CURVE_SEED + i) for i, w in enumerate(widths)]
 
 
 def curve_key(params: Params) -> Params:
