@@ -20,7 +20,7 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from .model import SwarmModel
-from .params import Params, check_engine
+from .params import MODEL_VERSION, Params, check_engine
 
 # A fast-engine run is one kernel call; chunks this long keep a Mesa-engine run's memory
 # and progress reporting sensible without costing the fast engine anything measurable.
@@ -81,7 +81,7 @@ def trajectory(params: Params, steps: int, seed: int, engine: str = "fast") -> d
 def row(
     params: Params, seed: int, summary: dict[str, Any], engine: str, **extra: Any
 ) -> dict[str, Any]:
-    """A finished run as one tidy row: every parameter, the seed, the summary, the engine.
+    """A finished run as one tidy row: parameters, model version, seed, summary, engine.
 
     Args:
         params: the run's parameters.
@@ -91,7 +91,8 @@ def row(
         engine: the engine that ran it.
         **extra: further columns (a sweep's replicate and key, a wall time).
     """
-    return {**dataclasses.asdict(params), "seed": seed, **summary, "engine": engine, **extra}
+    fields = {**dataclasses.asdict(params), "model_version": MODEL_VERSION}
+    return {**fields, "seed": seed, **summary, "engine": engine, **extra}
 
 
 def run_row(params: Params, seed: int, steps: int, engine: str = "fast") -> dict[str, Any]:
@@ -99,6 +100,21 @@ def run_row(params: Params, seed: int, steps: int, engine: str = "fast") -> dict
     start = time.perf_counter()
     result = simulate(params, steps, seed, engine)
     return row(params, seed, result, engine, wall_time=time.perf_counter() - start)
+
+
+CURVE_SEED = 1
+"""Run i of a density curve has seed CURVE_SEED + i."""
+
+
+def curve_runs(params: Params, densities: int) -> list[tuple[Params, int]]:
+    """The (params, seed) runs of a density curve: ``params`` at the paper's widths.
+
+    The dashboard's curves and the curves shipped with it (``batch/make_phase_data.py``).
+    """
+    from .paper import LOG10_WIDTHS  # paper imports the sweeps, which import this module
+
+    widths = np.logspace(*LOG10_WIDTHS, densities)
+    return [(params.replace(L=float(w)), CURVE_SEED + i) for i, w in enumerate(widths)]
 
 
 def run_all(
