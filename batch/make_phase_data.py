@@ -1,10 +1,10 @@
 """Precompute the dashboard's phase-diagram curves for the default settings.
 
-Writes ``swarm_abm/data/phase_curve.csv``: Xi(rho) for the reference preset's defaults
-(N = 50, k = 10, memory = 20, v_target = 0.15), adaptive and baseline strategies, at the
-paper's widths L = 10^0.6 ... 10^2.65. The runs are the ones the dashboard would compute
-for the same settings (``swarm_abm.runs.curve_runs``), only more densities and
-longer.
+Writes ``swarm_abm/data/phase_curve.csv``: Xi(rho) for the defaults (the ``kfamily``
+preset: N = 50, k = 10, memory = 0, R_max = 7, v_target = 0.15), adaptive and baseline
+strategies, at the paper's widths L = 10^0.6 ... 10^2.65. The runs are the ones the
+dashboard would compute for the same settings (``swarm_abm.runs.curve_runs``), only more
+densities and longer.
 
 Usage::
 

@@ -87,14 +87,17 @@ class Panel:
         return out
 
 
-KFAMILY_PRESET = "reference"
-"""The preset of the figures the paper drew from the family of its k sweeps (Figs. 2, 3, 6,
-7, 8): to become ``"kfamily"`` once that preset exists (issue 15)."""
+KFAMILY_PRESET = "kfamily"
+"""The preset of the figures the paper drew from the family of its k sweeps (Figs. 2, 3, 4,
+6, 7, 8): memoryless trackers (docs/fidelity.md). Fig. 4 draws (a), (b) from the ``_e10``
+files and (c) from the ``k_nm`` files; (c) is of this family and no preset reproduces the
+``_e10`` files, so the whole figure uses this one."""
 REFERENCE_PRESET = "reference"
-"""Today's reference preset: it matches the ``1T_k*_50agents`` files (Figs. 1, 5, 9)."""
+"""The preset of the Julia file's family: it matches the ``1T_k*_50agents`` files (Figs. 1,
+5, 9)."""
 E10_PRESET = "reference"
-"""The preset of the figures drawn from the ``_e10`` files (Fig. 4, Fig. A1): ``"e10"`` if
-such a preset is found."""
+"""The preset of figures drawn from the ``_e10`` files alone (Fig. A1): no preset reproduces
+that family (docs/fidelity.md); ``reference`` is the nearest."""
 DEFAULT_PRESET = KFAMILY_PRESET
 """The preset of a figure that names none."""
 
@@ -213,7 +216,7 @@ FIGURES: dict[str, Figure] = {
                 ("optimum",),
             ),
         ),
-        E10_PRESET,
+        KFAMILY_PRESET,
         (*_E10, *_K_NM),
         "(a), (b): the _e10 files (k = 5, 10, 20, 30, 40, as plotted); (c): the k_nm files "
         "50agents_ne25/30/35_v15_nm_* (whose family is not known)",

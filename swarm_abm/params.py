@@ -13,9 +13,9 @@ record (``params.rules.memory``), never compares the strategy's name.
 A run's identity (what makes a stored run the same run) is :meth:`Params.identity`, with
 the one table of how rows stored by older versions read (:data:`LATER_FIELDS`).
 
-Names and defaults are those of docs/model.md (the ``reference`` preset, which reproduces
-the authors' published curves). :meth:`Params.paper` gives the values printed in the
-paper (omega = 1, c = 0.5).
+Names are those of docs/model.md; the defaults are the ``kfamily`` preset (:data:`PRESETS`),
+which reproduces the family of the authors' files that the paper's connectivity figures
+plot (docs/fidelity.md). :meth:`Params.preset` gives the others.
 """
 
 from __future__ import annotations
@@ -34,7 +34,20 @@ behaviour (not of speed) raises it, which gives every run a new key (:meth:`Para
 ENGINES = ("mesa", "fast")
 """``mesa``: the step run agent by agent in Python. ``fast``: the same step compiled by numba."""
 
-PRESETS = ("reference", "paper")
+PRESETS = ("kfamily", "reference", "paper")
+"""Named sets of constants, each reproducing one family of the authors' published files
+(docs/fidelity.md). ``kfamily`` (the defaults): the family of the paper's k sweeps (Figs. 2,
+3, 4c, 6, 7): trackers keep no memory of a sighting (memory = 0: a sighting is used in the
+step it is made only; Fig. 4c's files are tagged ``nm``) and explore with R up to
+R_max = 7. ``reference``: memory = 20 and R_max = 6, the family of the authors' Julia file
+(Fig. 1's ``1T_k*_50agents`` files). ``paper``: ``reference`` with the weights printed in
+the paper (omega = 1, c = 0.5)."""
+PRESET_CHANGES = {
+    "kfamily": {},
+    "reference": {"memory": 20, "R_max": 6.0},
+    "paper": {"memory": 20, "R_max": 6.0, "w": 1.0, "c": 0.5},
+}
+"""Each preset as changes to the defaults."""
 
 
 # -- strategies -------------------------------------------------------------------------
@@ -216,7 +229,7 @@ class Params:
     v_target: float = param(0.15, "target speed (constant; faster than the trackers)", low=0)
     r_detect: float = param(1.0, "a tracker sees the target at distance <= r_detect", low=0)
     memory: int = param(
-        20,
+        0,
         "steps a sighting stays usable (t_mem): it is usable for memory + 1 steps",
         low=0,
         needs="memory",
@@ -231,7 +244,7 @@ class Params:
         needs="adaptive_repulsion",
     )
     R_max: float = param(
-        6.0, "upper bound of the adaptive repulsion radius (the fixed R without it)", low=_R_MIN
+        7.0, "upper bound of the adaptive repulsion radius (the fixed R without it)", low=_R_MIN
     )
     dR_explore: float = param(
         0.1,
@@ -302,14 +315,14 @@ class Params:
     @classmethod
     def paper(cls, **changes: Any) -> Params:
         """The paper's printed values (omega = 1, c = 0.5), with any changes given."""
-        return cls(**{"w": 1.0, "c": 0.5, **changes})
+        return cls.preset("paper", **changes)
 
     @classmethod
     def preset(cls, name: str, **changes: Any) -> Params:
-        """Params of a named preset, ``"reference"`` (the default) or ``"paper"``."""
+        """Params of a named preset (:data:`PRESETS`; ``"kfamily"`` is the defaults)."""
         if name not in PRESETS:
             raise ValueError(f"preset: got {name!r}, expected one of {', '.join(PRESETS)}")
-        return cls.paper(**changes) if name == "paper" else cls(**changes)
+        return cls(**{**PRESET_CHANGES[name], **changes})
 
     def replace(self, **changes: Any) -> Params:
         """A copy with some fields changed, validated again."""

@@ -32,6 +32,7 @@ from swarm_abm.dashboard.settings import (
     parse_seed,
     slider_position,
     slider_value,
+    with_preset,
 )
 from swarm_abm.paper import LOG10_WIDTHS
 
@@ -53,8 +54,12 @@ def test_the_default_settings_are_the_reference_defaults():
 
 
 def test_settings_to_params():
-    params = params_of(settings(preset="paper", N=20, L=12, k=3, strategy="baseline"))
-    assert params == Params.paper(N=20, L=12.0, k=3, strategy="baseline")
+    params = params_of(settings(N=20, L=12, k=3, strategy="baseline"))
+    assert params == Params(N=20, L=12.0, k=3, strategy="baseline")
+    paper = params_of(with_preset(settings(N=20, L=12, k=3, strategy="baseline"), "paper"))
+    assert paper == Params.paper(N=20, L=12.0, k=3, strategy="baseline")
+    back = with_preset(with_preset(settings(), "paper"), "kfamily")
+    assert params_of(back) == Params()
     assert isinstance(params.L, float)
 
 

@@ -91,8 +91,9 @@ def test_failure_fraction_rounds_half_up_and_leaves_at_least_two():
 
 def test_runs_without_a_failure_keep_their_names_in_the_store():
     # The failure's fields do not name a run without one: stored sweeps stay valid. These
-    # keys were those of the sweep before failures existed.
-    p = Params()
+    # keys were those of the sweep before failures existed (the reference preset was the
+    # defaults then).
+    p = Params.preset("reference")
     assert "failure_step" not in p.identity()
     assert sweep.run_seed(p, 2, 0) == 8994913189551072933
     assert sweep.Run(p, 2, 8994913189551072933, 100000, "fast").key == (

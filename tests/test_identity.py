@@ -11,27 +11,32 @@ from swarm_abm.sweep import Run, run_seed
 
 ROOT = Path(__file__).resolve().parent.parent
 
-# Computed at main b57501f, before Params described its fields: (seed of replicate 2 with
-# base seed 0, key of that run at T = 20,000 on the fast engine).
+# Computed at main b57501f, before Params described its fields and while the reference
+# preset was the defaults: (seed of replicate 2 with base seed 0, key of that run at
+# T = 20,000 on the fast engine).
 GOLDEN = {
-    "reference": (Params(), 8994913189551072933, "3a0e0b995a59c005e1498bb927db73ff"),
+    "reference": (
+        Params.preset("reference"),
+        8994913189551072933,
+        "3a0e0b995a59c005e1498bb927db73ff",
+    ),
     "baseline": (
-        Params(strategy="baseline", N=20, L=12.5, k=5),
+        Params.preset("reference", strategy="baseline", N=20, L=12.5, k=5),
         2374362892740970272,
         "8b1a3f765b5de2c5d1e7bb8d3196f96a",
     ),
     "adaptive_k": (
-        Params(strategy="adaptive_k"),
+        Params.preset("reference", strategy="adaptive_k"),
         7323616105918057105,
         "0c13a2f8224b8a6711c7510ebf552dde",
     ),
     "adaptive_k, the first rule": (
-        Params(strategy="adaptive_k", k_adapted_for="all", theta_target=0.6),
+        Params.preset("reference", strategy="adaptive_k", k_adapted_for="all", theta_target=0.6),
         8692640072330036654,
         "5d8200252caa62345980477b52f09846",
     ),
     "failure": (
-        Params(failure_step=1000, failure_fraction=0.25),
+        Params.preset("reference", failure_step=1000, failure_fraction=0.25),
         8017296068275526676,
         "6405cafb6b36b9f57f6892bc3bbe604a",
     ),

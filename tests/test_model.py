@@ -135,7 +135,7 @@ def test_baseline_keeps_r_at_r_max_and_forgets_at_once(engine):
 
 def test_information_travels_one_hop_only(engine):
     # A -- B ---- C on a line, k = 1: A and B are each other's nearest, C's nearest is B.
-    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.5, 0.0)], k=1, engine=engine)
+    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.5, 0.0)], k=1, engine=engine, memory=20)
     model.totals[0] = 10  # it is t = 10
     model.swarm.seen_t[0] = 9
     model.swarm.seen_p[0] = (0.5, 0.5)
@@ -147,7 +147,7 @@ def test_information_travels_one_hop_only(engine):
 
 
 def test_a_newer_neighbour_sighting_replaces_the_own_one(engine):
-    model = hand_built([(0.0, 0.0), (1.0, 0.0)], k=1, engine=engine)
+    model = hand_built([(0.0, 0.0), (1.0, 0.0)], k=1, engine=engine, memory=20)
     model.totals[0] = 10
     model.swarm.seen_t[:] = (8, 9)
     model.swarm.seen_p[:] = ((3.0, 3.0), (4.0, 4.0))
@@ -162,7 +162,7 @@ def test_update_is_sequential_in_index_order(engine):
     # 1 takes 0's newer sighting and drops its own before 2 asks it, so 2 hears nothing
     # newer and keeps its own. Had everyone read the state from the start of the step,
     # 2 would have taken 1's sighting of t = 9.
-    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.2, 0.0)], k=1, engine=engine)
+    model = hand_built([(0.0, 0.0), (1.0, 0.0), (2.2, 0.0)], k=1, engine=engine, memory=20)
     model.totals[0] = 11
     model.swarm.seen_t[:] = (10, 9, 8)
     model.swarm.seen_p[:] = ((1.0, 1.0), (2.0, 2.0), (3.0, 3.0))
@@ -195,7 +195,8 @@ def test_sparse_swarm_almost_never_tracks():
 
 
 def test_theta_is_one_while_no_one_has_seen_the_target(engine):
-    p = Params(N=50, L=200.0, k=10)
+    # A seed under which the first sighting comes after a long search (reference preset).
+    p = Params.preset("reference", N=50, L=200.0, k=10)
     tr = trajectory(p, 1000, seed=2, engine=engine)
     model = SwarmModel.from_params(p, seed=2, engine=engine)
     first_sighting = None

@@ -5,8 +5,8 @@ import pytest
 from swarm_abm import Params, SwarmModel
 
 
-def test_defaults_are_specs_reference_preset():
-    p = Params()
+def test_the_reference_preset_has_the_julia_files_constants():
+    p = Params.preset("reference")
     assert (p.v_max, p.v_target, p.r_detect, p.memory) == (0.1, 0.15, 1.0, 20)
     assert (p.w, p.c, p.R_min, p.R_max, p.dR_explore, p.dR_track) == (2, 2, 2, 6, 0.1, 0.75)
     assert (p.d, p.n_local, p.waypoint_reach, p.waypoint_timeout, p.wall_margin) == (
@@ -22,7 +22,13 @@ def test_defaults_are_specs_reference_preset():
 def test_paper_preset_has_the_printed_weights():
     p = Params.paper(k=7)
     assert (p.w, p.c, p.k) == (1.0, 0.5, 7)
-    assert Params.preset("reference") == Params()
+    assert Params.paper() == Params.preset("reference", w=1.0, c=0.5)
+
+
+def test_the_defaults_are_the_kfamily_preset_memoryless_trackers():
+    assert Params.preset("kfamily") == Params()
+    assert (Params().memory, Params().R_max) == (0, 7.0)
+    assert Params.preset("kfamily", k=7).k == 7
 
 
 def test_rho_is_n_over_l_squared():

@@ -20,7 +20,7 @@ def toy():
 
 
 def test_a_toy_strategy_added_from_a_test_runs_the_same_on_both_engines(toy):
-    params = Params(N=15, L=10.0, k=4, strategy=toy.name)
+    params = Params(N=15, L=10.0, k=4, strategy=toy.name, memory=20)
     assert params.memory_steps == 0 and params.R_start == params.R_min
     runs = {engine: simulate(params, 300, seed=3, engine=engine) for engine in ("fast", "mesa")}
     assert runs["fast"] == runs["mesa"]

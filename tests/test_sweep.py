@@ -86,7 +86,7 @@ def grid_table(folder, *grid, processes="2", extra=()):
 
 
 def test_run_seed_is_a_fixed_function_of_base_seed_params_and_replicate():
-    p = Params(N=20, L=10.0, k=5)
+    p = Params.preset("reference", N=20, L=10.0, k=5)
     seed = sweep.run_seed(p, 0, 0)
     assert seed == 9144816292859172338  # the same on every machine and Python version
     assert sweep.run_seed(p, 1, 0) != seed
@@ -177,9 +177,13 @@ def test_every_figure_of_the_paper_is_defined():
     assert set(paper.FIGURES) == papers | {"published", "adaptive_k", "failure"}
 
 
-def test_the_published_curves_need_no_runs_beyond_the_papers_figures():
-    papers = {run.key for run in paper.figure_runs(["fig2", "fig3", "fig4"])}
-    assert {run.key for run in paper.figure_runs(["published"])} <= papers
+def test_the_first_published_curves_share_fig1s_runs_where_they_share_its_curves():
+    # Both are of the reference preset; fig1 has k = 10 and 15 of the four (5, 10, 15, 20).
+    fig1 = {run.key for run in paper.figure_runs(["fig1"])}
+    first = paper.figure_runs(["published"])
+    shared = {run.key for run in first if run.params.k in (10, 15)}
+    assert shared and shared <= fig1
+    assert not {run.key for run in first if run.params.k in (5, 20)} & fig1
 
 
 def test_figure_grids_follow_the_paper():

@@ -36,6 +36,7 @@ from .settings import (
     clamp_k,
     slider_position,
     slider_value,
+    with_preset,
 )
 
 TITLE = "swarm_abm: search and track"
@@ -150,6 +151,8 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
         # two inputs changed in quick succession (N, then L) must not undo each other.
         def updated(old: dict[str, Any]) -> dict[str, Any]:
             new = {**old, **fields}
+            if "preset" in fields:
+                new = with_preset(new, fields["preset"])
             new["k"] = clamp_k(new["k"], new["N"])
             return new
 

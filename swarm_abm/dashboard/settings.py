@@ -14,7 +14,7 @@ import secrets
 from typing import Any
 
 from swarm_abm import Params, SwarmModel
-from swarm_abm.params import PARAMETERS, PRESETS
+from swarm_abm.params import PARAMETERS, PRESET_CHANGES, PRESETS
 
 
 @dataclasses.dataclass(frozen=True)
@@ -130,6 +130,17 @@ def parse_seed(text: str) -> int | None:
     return seed
 
 
+def with_preset(settings: dict[str, Any], name: str) -> dict[str, Any]:
+    """The settings with preset ``name`` chosen: the fields any preset sets take its values.
+
+    The inputs then show what the model will run with (a preset is no hidden layer under
+    them), and any of them can still be moved after.
+    """
+    preset = Params.preset(name)
+    fields = {field for changes in PRESET_CHANGES.values() for field in changes}
+    return {**settings, "preset": name} | {f: getattr(preset, f) for f in fields if f in settings}
+
+
 def params_of(settings: dict[str, Any]) -> Params:
     """The model parameters the controls describe.
 
@@ -150,6 +161,8 @@ def params_of(settings: dict[str, Any]) -> Params:
             and not isinstance(value, bool)
         ):
             fields[name] = float(value)
+    # The preset gives what no input shows (w, c); the inputs, set by with_preset when the
+    # preset was chosen, give the rest.
     return Params.preset(settings["preset"], **fields)
 
 
