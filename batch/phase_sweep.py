@@ -77,7 +77,11 @@ def positive(text: str) -> int:
 def common(parser: argparse.ArgumentParser) -> None:
     """Options of both commands."""
     parser.add_argument("--engine", choices=ENGINES, default="fast", help="default: fast")
-    parser.add_argument("--preset", choices=PRESETS, default="reference", help="default: reference")
+    parser.add_argument(
+        "--preset",
+        choices=PRESETS,
+        help="default: each figure's own (the family of the files it plots); grid: kfamily",
+    )
     parser.add_argument("--seeds", type=positive, help="replicates per point")
     parser.add_argument("--steps", type=positive, help="T of every run")
     parser.add_argument("--base-seed", type=int, default=0, help="the sweep's base seed (0)")
@@ -151,7 +155,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
 
 def plan(args: argparse.Namespace) -> list[sweep.Run]:
     """The runs the command asks for."""
-    base = Params.preset(args.preset)
+    base = base_of(args)
     if args.command == "figures":
         return paper.figure_runs(
             args.figure or list(paper.FIGURES),
@@ -169,10 +173,15 @@ def plan(args: argparse.Namespace) -> list[sweep.Run]:
             # Ranges and single values mix (--k 1..5 3): keep each value once, in order.
             flat = [v for group in values for v in (group if isinstance(group, list) else [group])]
             grid[name] = list(dict.fromkeys(flat))
-    points = sweep.expand(grid, base, skip_invalid_k=False)
+    points = sweep.expand(grid, base or Params(), skip_invalid_k=False)
     return sweep.make_runs(
         points, args.seeds or 3, args.steps or paper.PAPER_STEPS, args.engine, args.base_seed
     )
+
+
+def base_of(args: argparse.Namespace) -> Params | None:
+    """The preset asked for on the command line, or None: each figure's own."""
+    return Params.preset(args.preset) if args.preset else None
 
 
 def densities_per_curve(names: list[str], args: argparse.Namespace) -> str:
@@ -182,7 +191,7 @@ def densities_per_curve(names: list[str], args: argparse.Namespace) -> str:
         for name in names
         for panel in paper.FIGURES[name].panels
         if panel.x in ("rho", "rho_after")
-        and (curves := panel.curve_points(args.quick, Params.preset(args.preset), args.steps))
+        and (curves := panel.curve_points(args.quick, base_of(args), args.steps))
     }
     return " or ".join(str(n) for n in sorted(counts, reverse=True)) or "-"
 
@@ -230,7 +239,7 @@ def main(argv: list[str]) -> int:
     names = args.figure or list(paper.FIGURES)
     results = {
         name: figures.draw(
-            name, table, args.out, reference, args.quick, Params.preset(args.preset), args.steps
+            name, table, args.out, reference, args.quick, base_of(args), args.steps
         )
         for name in dict.fromkeys(names)
     }
@@ -241,7 +250,7 @@ def main(argv: list[str]) -> int:
         "replicates per point": args.seeds or scale["seeds"],
         "densities per curve": densities_per_curve(names, args),
         "engine": args.engine,
-        "preset": args.preset,
+        "preset": args.preset or "each figure's own (named in its section)",
         "base seed": args.base_seed,
         "runs": len(runs),
     }
@@ -250,7 +259,7 @@ def main(argv: list[str]) -> int:
             f"{len(runs)}, of which {len(table)} are stored and drawn here: the sweep was "
             "stopped part-way (the same command without --draw-only resumes it)"
         )
-    checked = claims.check_all(table, Params.preset(args.preset))
+    checked = claims.check_all(table, base_of(args))
     compared = claims.curve_comparisons(table)
     report = figures.write_report(args.out, results, settings, args.reference, checked, compared)
     print(f"wrote {len(results)} figures (PNG, SVG, CSV) and {report}")

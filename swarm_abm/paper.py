@@ -274,6 +274,9 @@ FIGURES: dict[str, Figure] = {
             )
             for n in (50, 30, 20)
         ),
+        # adaptive_k's constants were fitted on this preset (batch/fit_adaptive_k.py); under
+        # kfamily they are not yet refitted (docs/beyond.md).
+        REFERENCE_PRESET,
     ),
     "failure": Figure(
         "N = 50 loses half its trackers at T / 2: Xi after the failure",
@@ -288,6 +291,7 @@ FIGURES: dict[str, Figure] = {
                 fail_at=0.5,
             ),
         ),
+        REFERENCE_PRESET,  # adaptive_k's constants were fitted on this preset
     ),
     "published": Figure(
         "The curves the authors published (N = 50, k = 5, 10, 15, 20), reproduced",
