@@ -238,9 +238,7 @@ def main(argv: list[str]) -> int:
 
     names = args.figure or list(paper.FIGURES)
     results = {
-        name: figures.draw(
-            name, table, args.out, reference, args.quick, base_of(args), args.steps
-        )
+        name: figures.draw(name, table, args.out, reference, args.quick, base_of(args), args.steps)
         for name in dict.fromkeys(names)
     }
     scale = paper.QUICK if args.quick else paper.FULL

@@ -30,6 +30,7 @@ from .settings import (
     INPUT,
     INPUTS,
     STEPS_PER_FRAME,
+    TEACHING_PRESET,
     TEACHING_PRESETS,
     Input,
     build,
@@ -282,7 +283,7 @@ def Page():
     built = solara.use_memo(lambda: build(settings), [tuple(settings.items()), resets])
 
     def teach(name: str) -> None:
-        set_settings({**DEFAULTS, **TEACHING_PRESETS[name]})
+        set_settings(with_preset({**DEFAULTS, **TEACHING_PRESETS[name]}, TEACHING_PRESET))
         set_resets(lambda r: r + 1)
 
     solara.Title(TITLE)

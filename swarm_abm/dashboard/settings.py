@@ -85,6 +85,9 @@ N_MAX = INPUT["N"].high
 STEPS_PER_FRAME = (1, 2, 5, 10, 20, 50, 100, 200)
 DEFAULT_STEPS_PER_FRAME = 10
 
+TEACHING_PRESET = "reference"
+"""The preset of the teaching buttons: the paper's strategy with its memory (20 steps), which
+the teaching guide (docs/teaching.md) contrasts with the memoryless baseline."""
 TEACHING_PRESETS: dict[str, dict[str, Any]] = {
     "Low density": {"N": 50, "L": 100.0, "strategy": "adaptive"},
     "Transition": {"N": 50, "L": 40.0, "strategy": "adaptive"},
@@ -92,8 +95,8 @@ TEACHING_PRESETS: dict[str, dict[str, Any]] = {
     "Adaptive (L = 20)": {"N": 50, "L": 20.0, "strategy": "adaptive"},
     "Baseline (L = 20)": {"N": 50, "L": 20.0, "strategy": "baseline"},
 }
-"""What each teaching button sets (on top of ``DEFAULTS``: reference preset, k = 10, seed 1).
-On the shipped default curve (``swarm_abm/data/phase_curve.csv``, 20,000 steps) Xi is
+"""What each teaching button sets (on top of ``DEFAULTS`` with :data:`TEACHING_PRESET`, k = 10,
+seed 1). On that preset (20,000 steps, measured with the dashboard's curve runs) Xi is
 about 0.01 at L = 100, 0.46 at L = 40 and 1.0 at L = 15; at L = 20 the adaptive strategy
 tracks almost always (Xi ~ 1.0) and the baseline about a third of the time (Xi ~ 0.38)."""
 
