@@ -8,6 +8,8 @@ site_dir: site
 use_directory_urls: false
 exclude_docs: |
   *.sqlite
+  fidelity/*.py
+  fidelity/*.patch
 theme:
   name: material
   font: false
