@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import textwrap
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -27,8 +28,8 @@ import pandas as pd
 from . import claims, phases
 from .claims import NO_DATA
 from .metrics import FAILURE_METRICS, RUN_METRICS
-from .paper import FIGURES, LEGACY_PUBLISHED, Panel
-from .params import Params
+from .paper import FIGURES, LEGACY_PUBLISHED, QUICK, Panel
+from .params import PRESETS, Params
 from .sweep import FIELDS
 
 TOLERANCE = {"xi": 0.03, "theta": 0.04}
@@ -163,6 +164,11 @@ def mean_abs_difference(curve: pd.DataFrame, ref: pd.DataFrame, metric: str) -> 
     return float(np.mean(np.abs(curve[metric].to_numpy()[inside] - published))), int(inside.sum())
 
 
+def preset_name(base: Params) -> str:
+    """The name of the preset that ``base`` is, or ``"custom"``."""
+    return next((name for name in PRESETS if Params.preset(name) == base), "custom")
+
+
 def draw(
     name: str,
     table: pd.DataFrame,
@@ -180,7 +186,7 @@ def draw(
         out: the output folder.
         reference: published curves (see :func:`load_reference`), drawn dashed beside ours.
         quick: the figure's reduced grid (as the sweep was run).
-        base: the parameters the figure does not set (default: the reference preset).
+        base: the parameters the figure does not set (default: the figure's preset).
         steps: T of the sweep (default: the scale's), which places a failure.
 
     Returns:
@@ -257,7 +263,14 @@ def draw(
         ax.set_ylabel(LABELS[panel.y])
         ax.set_title(f"({'abc'[index]}) " + ", ".join(f"{k}={v}" for k, v in panel.fixed.items()))
         ax.legend(fontsize=7)
-    fig.suptitle(figure.title, fontsize=10)
+    lines = [f"{figure.title} (preset {preset_name(base)})"]
+    if quick:  # a reduced figure says so on the image, not only in the report
+        lines.append(
+            f"REDUCED SWEEP (--quick): T = {steps or QUICK['steps']:,}, {QUICK['seeds']} seed, "
+            f"{QUICK['widths']} densities; not the paper's scale"
+        )
+    width = 62 * n  # characters that fit over n panels at this size
+    fig.suptitle("\n".join(textwrap.fill(line, width) for line in lines), fontsize=9)
     fig.tight_layout()
     out.mkdir(parents=True, exist_ok=True)
     for suffix in ("png", "svg"):
