@@ -105,8 +105,8 @@ def panel_points(
             if runs is None:
                 continue
             means = runs[metrics].mean()
-            rho_after = (p.N - p.n_failed) / p.L**2
-            x = {"rho": p.rho, "k": p.k, "k_over_N": p.k / p.N, "rho_after": rho_after}.get(panel.x)
+            x = {"rho": p.rho, "k": p.k, "k_over_N": p.k / p.N, "rho_after": p.rho_after}
+            x = x.get(panel.x)
             rows.append(
                 {
                     "figure": name,
@@ -212,8 +212,9 @@ def draw(
         curves = list(dict.fromkeys(points["curve"]))
         colours = list(plt.cm.viridis(np.linspace(0.0, 0.85, len(curves))))
         if {"envelope", "failure"} & set(panel.marks):  # the strategy under test stands out
+            adapting = set(points.loc[phases.adapts_k(points), "curve"])
             colours = [
-                "tab:red" if name.startswith("strategy=adaptive_k") else colour
+                "tab:red" if name in adapting else colour
                 for colour, name in zip(colours, curves, strict=True)
             ]
         labelled_reference = False
@@ -333,8 +334,7 @@ def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str
         lines.append("")
         if math.isfinite(lo):
             ax.axvspan(lo, hi, color="grey", alpha=0.25, lw=0, label="crossover")
-        optima = phases.optimal_k(points, ["N", "rho"])
-        lines += _k_star_segments(optima)
+        lines += _k_star_lines(phases.k_star_segments(phases.optimal_k(points, ["N", "rho"])))
     if "optimum" in panel.marks:
         by = ["N"] if panel.x == "k" else ["curve"]
         optima = phases.optimal_k(points, by)
@@ -364,26 +364,25 @@ def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str
 
 
 def _failure(ax, points: pd.DataFrame, tag: str) -> list[str]:
-    """Draw the fixed k best before and after a failure; Markdown lines on adaptive_k's recovery.
-
-    At each density, the k best before is the fixed k with the highest Xi over the steps
-    before the failure (what a swarm tuned for its old density would keep); the best after,
-    the highest Xi over the steps after it (what a swarm told the new density would pick).
-    """
-    fixed = points[points["strategy"] != "adaptive_k"]
-    adaptive = points[points["strategy"] == "adaptive_k"].groupby("x")["y"].mean()
-    before = fixed.loc[fixed.groupby("x")["xi_before"].idxmax()].set_index("x")
-    after = fixed.loc[fixed.groupby("x")["y"].idxmax()].set_index("x")
+    """Draw the fixed k best before and after a failure (:func:`phases.failure_recovery`)."""
+    recovery = phases.failure_recovery(points)
+    before, after = recovery.before, recovery.after
     ax.plot(before.index, before["y"], "k--", lw=1.2, label="k best before the failure")
     ax.plot(after.index, after["y"], "k:", lw=1.6, label="k best after it")
-    inside = after.index[(after["y"] >= phases.XI_LOW) & (after["y"] < phases.XI_HIGH)]
-    inside = inside.intersection(adaptive.index)
-    n = points["N"].iloc[0]
+    return _failure_lines(recovery, points["N"].iloc[0], tag)
+
+
+def _failure_lines(recovery: phases.Recovery, n: int, tag: str) -> list[str]:
+    """Markdown lines on a recovery from a failure."""
+    before, after, adaptive, inside = (
+        recovery.before,
+        recovery.after,
+        recovery.adaptive,
+        recovery.inside,
+    )
     if inside.empty:
         return [f"Failure, {tag}, N = {n}: no transition-phase densities after the failure.", ""]
-    gap_after = after.loc[inside, "y"] - adaptive[inside]
-    gap_before = before.loc[inside, "y"] - adaptive[inside]
-    recovers = bool(gap_after.mean() <= 0.02)
+    gap_after, gap_before = recovery.gap_after, recovery.gap_before
     lines = [
         f"Failure, {tag}: N = {n} loses half its trackers at T / 2; Xi over the second half, at "
         f"the {len(inside)} densities after the failure where the best fixed k is in its "
@@ -409,58 +408,53 @@ def _failure(ax, points: pd.DataFrame, tag: str) -> list[str]:
         f"{gap_after.max():+.3f} (at rho' = {gap_after.idxmax():.4g}); from the k best before: "
         f"mean {gap_before.mean():+.3f} (> 0: adaptive_k is lower)",
         f"- adaptive_k recovers the best fixed k's performance at the new density without being "
-        f"told it (mean shortfall at most 0.02): {'yes' if recovers else 'no'}",
+        f"told it (mean shortfall at most {recovery.RECOVERED}): "
+        f"{'yes' if recovery.recovers else 'no'}",
         "",
     ]
     return lines
 
 
 def _envelope(ax, points: pd.DataFrame, tag: str) -> list[str]:
-    """Draw the best fixed-k curve; Markdown lines comparing adaptive_k with it."""
-    fixed = points[points["strategy"] != "adaptive_k"]
-    by_rho = points[points["strategy"] == "adaptive_k"].groupby("rho")
-    adaptive, sem = by_rho["y"].mean(), by_rho["y_sem"].mean()
-    by_k = fixed.pivot_table(index="rho", columns="k", values="y")
-    envelope = by_k.max(axis=1)
-    ax.plot(envelope.index, envelope.to_numpy(), "k:", lw=1.6, label="best fixed k")
-    transition = envelope[(envelope >= phases.XI_LOW) & (envelope < phases.XI_HIGH)].index
-    transition = transition.intersection(adaptive.index)
-    n = points["N"].iloc[0]
-    if transition.empty or adaptive.empty:
+    """Draw the best fixed-k curve (:func:`phases.adaptive_envelope`); Markdown lines."""
+    envelope = phases.adaptive_envelope(points)
+    ax.plot(
+        envelope.envelope.index, envelope.envelope.to_numpy(), "k:", lw=1.6, label="best fixed k"
+    )
+    return _envelope_lines(envelope, points["N"].iloc[0], tag)
+
+
+def _envelope_lines(envelope: phases.Envelope, n: int, tag: str) -> list[str]:
+    """Markdown lines comparing adaptive_k with the best fixed k."""
+    if not envelope.compared:
         return [f"adaptive_k, {tag}, N = {n}: no transition-phase densities with both curves.", ""]
-    shortfall = envelope[transition] - adaptive[transition]
-    fixed_means = by_k.loc[transition].mean()
+    transition, shortfall = envelope.transition, envelope.shortfall
     span = f"rho = {transition.min():.4g}..{transition.max():.4g}"
-    lines = [
+    return [
         f"adaptive_k against fixed k, {tag}, N = {n}: transition phase of the envelope "
         f"(Xi {phases.XI_LOW}..{phases.XI_HIGH}), {span} ({len(transition)} densities).",
         "",
         f"- shortfall from the best fixed k: mean {shortfall.mean():+.3f}, worst "
         f"{shortfall.max():+.3f} (at rho = {shortfall.idxmax():.4g}); > 0: adaptive_k is lower",
-        f"- densities where it is lower by more than 0.02: {(shortfall > 0.02).sum()}, by more "
-        f"than 0.04: {(shortfall > 0.04).sum()} (of {len(transition)}); the standard error of "
-        f"a point (median over these densities): adaptive_k {sem[transition].median():.3f}",
-        f"- mean Xi over the transition: adaptive_k {adaptive[transition].mean():.3f}; fixed "
-        + ", ".join(f"k={k}: {v:.3f}" for k, v in fixed_means.items()),
-        f"- adaptive_k beats every single fixed k on average: "
-        f"{bool(adaptive[transition].mean() > fixed_means.max())}",
+        f"- densities where it is lower by more than 0.02: {envelope.lower_by_more_than(0.02)}, "
+        f"by more than 0.04: {envelope.lower_by_more_than(0.04)} (of {len(transition)}); the "
+        f"standard error of a point (median over these densities): adaptive_k "
+        f"{envelope.median_sem:.3f}",
+        f"- mean Xi over the transition: adaptive_k {envelope.adaptive_mean:.3f}; fixed "
+        + ", ".join(f"k={k}: {v:.3f}" for k, v in envelope.fixed_means.items()),
+        f"- adaptive_k beats every single fixed k on average: {envelope.beats_every_fixed_k}",
         "",
     ]
-    return lines
 
 
-def _k_star_segments(optima: pd.DataFrame) -> list[str]:
-    """k* along the densities, as ranges of equal k*: Markdown lines."""
+def _k_star_lines(segments: pd.DataFrame) -> list[str]:
+    """k* along the densities (:func:`phases.k_star_segments`): Markdown lines."""
     lines = ["Optimal k* per density (runs of equal k*):", ""]
     lines += ["| rho from | rho to | k* | Xi* | Theta* (mean) |", "|---|---|---|---|---|"]
-    optima = optima.sort_values("rho")
-    segment = (optima["k_star"] != optima["k_star"].shift()).cumsum()
-    for _, part in optima.groupby(segment):
-        lines.append(
-            f"| {part['rho'].iloc[0]:.4g} | {part['rho'].iloc[-1]:.4g} | "
-            f"{part['k_star'].iloc[0]} | {part['xi_star'].mean():.3f} | "
-            f"{part['theta_star'].mean():.3f} |"
-        )
+    lines += [
+        f"| {s.rho_from:.4g} | {s.rho_to:.4g} | {s.k_star} | {s.xi_star:.3f} | {s.theta_star:.3f} |"
+        for s in segments.itertuples()
+    ]
     return [*lines, ""]
 
 

@@ -13,18 +13,26 @@ The boundaries of a curve are the densities where Xi first reaches each level
 
 From a sweep's tidy table, :func:`curve_boundaries` gives the boundaries of every curve,
 :func:`optimal_k` the best connectivity k* per density with the Theta there (Theta*), and
-:func:`crossover_region` the densities where k* swings from the largest k to the smallest.
+:func:`crossover_region` the densities where k* swings from the largest k to the smallest,
+:func:`k_star_segments` the runs of equal k* along the densities.
+
+From a figure's points (one row per point of a curve), :func:`adaptive_envelope` compares a
+strategy that adapts k with the best fixed k at each density, and :func:`failure_recovery`
+with the fixed k best before and after a failure. :mod:`swarm_abm.figures` draws these
+numbers and writes them into its report; nothing is computed there.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 from .metrics import RUN_METRICS
+from .params import STRATEGY
 
 XI_LOW = 0.1
 XI_HIGH = 0.95
@@ -144,3 +152,175 @@ def curve_boundaries(
         low, high = phase_boundaries(curve["rho"], curve["xi"])
         rows.append({**dict(zip(by, key, strict=True)), "rho_transition": low, "rho_high": high})
     return pd.DataFrame(rows, columns=[*by, "rho_transition", "rho_high"])
+
+
+def k_star_segments(optima: pd.DataFrame) -> pd.DataFrame:
+    """k* along the densities, as runs of equal k* (consecutive densities sharing it).
+
+    Args:
+        optima: :func:`optimal_k` of density curves (columns rho, k_star, xi_star, theta_star).
+
+    Returns:
+        One row per run, in order of rho: ``rho_from``, ``rho_to`` (its first and last
+        density), ``k_star``, and ``xi_star``, ``theta_star`` averaged over the run.
+    """
+    optima = optima.sort_values("rho")
+    segment = (optima["k_star"] != optima["k_star"].shift()).cumsum()
+    rows = [
+        {
+            "rho_from": part["rho"].iloc[0],
+            "rho_to": part["rho"].iloc[-1],
+            "k_star": part["k_star"].iloc[0],
+            "xi_star": part["xi_star"].mean(),
+            "theta_star": part["theta_star"].mean(),
+        }
+        for _, part in optima.groupby(segment)
+    ]
+    return pd.DataFrame(rows, columns=["rho_from", "rho_to", "k_star", "xi_star", "theta_star"])
+
+
+# -- a strategy that adapts k against the fixed k (from a figure's points) --------------------
+
+
+def adapts_k(points: pd.DataFrame) -> pd.Series:
+    """Which rows are of a strategy that adapts k (its record's ``adapts_k``)."""
+    return points["strategy"].map(lambda name: STRATEGY[name].adapts_k).astype(bool)
+
+
+def _in_transition(xi: pd.Series) -> pd.Index:
+    """The index of the values of Xi in the transition phase (XI_LOW <= Xi < XI_HIGH)."""
+    return xi[(xi >= XI_LOW) & (xi < XI_HIGH)].index
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """A strategy that adapts k against the best fixed k, density by density.
+
+    Attributes:
+        by_k: Xi of each fixed k (index rho, one column per k).
+        envelope: the best fixed k's Xi at each density (max over ``by_k``'s columns).
+        adaptive: the adapting strategy's Xi at each density (mean over its curves).
+        sem: the standard error of its points (mean over its curves).
+        transition: the densities where the envelope is in the transition phase and the
+            adapting strategy has a point: where they are compared (may be empty).
+        shortfall: envelope - adaptive at those densities (> 0: the adapting one is lower).
+        fixed_means: the mean Xi of each fixed k over those densities.
+    """
+
+    by_k: pd.DataFrame
+    envelope: pd.Series
+    adaptive: pd.Series
+    sem: pd.Series
+    transition: pd.Index
+    shortfall: pd.Series
+    fixed_means: pd.Series
+
+    @property
+    def compared(self) -> bool:
+        """Whether there is any density to compare at."""
+        return not (self.transition.empty or self.adaptive.empty)
+
+    @property
+    def adaptive_mean(self) -> float:
+        """The adapting strategy's mean Xi over the transition."""
+        return float(self.adaptive[self.transition].mean())
+
+    def lower_by_more_than(self, margin: float) -> int:
+        """At how many densities of the transition the adapting one is lower by > margin."""
+        return int((self.shortfall > margin).sum())
+
+    @property
+    def median_sem(self) -> float:
+        """The median standard error of the adapting strategy's points over the transition."""
+        return float(self.sem[self.transition].median())
+
+    @property
+    def beats_every_fixed_k(self) -> bool:
+        """Whether its mean Xi over the transition is above that of every single fixed k."""
+        return bool(self.adaptive_mean > self.fixed_means.max())
+
+
+def adaptive_envelope(points: pd.DataFrame) -> Envelope:
+    """Compare the curves of a strategy that adapts k with the best fixed k at each density.
+
+    Args:
+        points: one row per point: ``strategy``, ``k``, ``rho``, ``y`` (Xi) and ``y_sem``,
+            the fixed-k curves and the adapting one(s) at the same densities.
+    """
+    adapting = adapts_k(points)
+    fixed = points[~adapting]
+    by_rho = points[adapting].groupby("rho")
+    adaptive, sem = by_rho["y"].mean(), by_rho["y_sem"].mean()
+    by_k = fixed.pivot_table(index="rho", columns="k", values="y")
+    envelope = by_k.max(axis=1)
+    transition = _in_transition(envelope).intersection(adaptive.index)
+    return Envelope(
+        by_k=by_k,
+        envelope=envelope,
+        adaptive=adaptive,
+        sem=sem,
+        transition=transition,
+        shortfall=envelope[transition] - adaptive[transition],
+        fixed_means=by_k.loc[transition].mean(),
+    )
+
+
+@dataclass(frozen=True)
+class Recovery:
+    """A strategy that adapts k against the fixed k best before and after a failure.
+
+    At each density (x: the density after the failure), the k best before is the fixed k
+    with the highest Xi over the steps before the failure (what a swarm tuned for its old
+    density would keep); the k best after, the one with the highest Xi over the steps after
+    it (what a swarm told the new density would pick).
+
+    Attributes:
+        before: per density (index x), the k best before (``k``) and its Xi after (``y``).
+        after: per density, the k best after and its Xi after.
+        adaptive: the adapting strategy's Xi after, per density.
+        inside: the densities where the k best after is in its transition phase and the
+            adapting strategy has a point: where they are compared (may be empty).
+        gap_after: after - adaptive at those densities (> 0: the adapting one is lower).
+        gap_before: before - adaptive at those densities.
+    """
+
+    before: pd.DataFrame
+    after: pd.DataFrame
+    adaptive: pd.Series
+    inside: pd.Index
+    gap_after: pd.Series
+    gap_before: pd.Series
+
+    RECOVERED = 0.02
+    """The most mean shortfall from the k best after that still counts as recovering."""
+
+    @property
+    def recovers(self) -> bool:
+        """Whether it recovers the best fixed k's Xi at the new density without being told it.
+
+        That is, its mean shortfall from the k best after is at most ``RECOVERED``.
+        """
+        return bool(self.gap_after.mean() <= self.RECOVERED)
+
+
+def failure_recovery(points: pd.DataFrame) -> Recovery:
+    """Compare a strategy that adapts k with the fixed k best before and after a failure.
+
+    Args:
+        points: one row per point: ``strategy``, ``k``, ``x`` (the density after the
+            failure), ``y`` (Xi after it) and ``xi_before`` (Xi before it).
+    """
+    adapting = adapts_k(points)
+    fixed = points[~adapting]
+    adaptive = points[adapting].groupby("x")["y"].mean()
+    before = fixed.loc[fixed.groupby("x")["xi_before"].idxmax()].set_index("x")
+    after = fixed.loc[fixed.groupby("x")["y"].idxmax()].set_index("x")
+    inside = _in_transition(after["y"]).intersection(adaptive.index)
+    return Recovery(
+        before=before,
+        after=after,
+        adaptive=adaptive,
+        inside=inside,
+        gap_after=after.loc[inside, "y"] - adaptive[inside],
+        gap_before=before.loc[inside, "y"] - adaptive[inside],
+    )

@@ -73,3 +73,127 @@ def test_curve_boundaries_gives_each_curve_its_crossings():
     assert bounds["k"].tolist() == [5, 10]
     assert bounds["rho_transition"].iloc[1] == 0.01
     assert bounds["rho_high"].iloc[1] < bounds["rho_high"].iloc[0]
+
+
+def test_k_star_segments_joins_consecutive_densities_of_equal_k_star():
+    optima = pd.DataFrame(
+        {
+            "rho": [0.3, 0.1, 0.2, 0.4, 0.5],  # unsorted: sorted by rho first
+            "k_star": [5, 10, 10, 5, 10],
+            "xi_star": [0.6, 0.2, 0.4, 0.8, 0.9],
+            "theta_star": [0.3, 0.1, 0.3, 0.5, 0.6],
+        }
+    )
+    segments = phases.k_star_segments(optima)
+    assert segments["rho_from"].tolist() == [0.1, 0.3, 0.5]
+    assert segments["rho_to"].tolist() == [0.2, 0.4, 0.5]
+    assert segments["k_star"].tolist() == [10, 5, 10]  # k* = 10 again: a new segment
+    assert segments["xi_star"].tolist() == pytest.approx([0.3, 0.7, 0.9])
+    assert segments["theta_star"].tolist() == pytest.approx([0.2, 0.4, 0.6])
+    assert phases.k_star_segments(optima.iloc[:0]).empty
+
+
+def test_adapts_k_reads_the_strategy_table():
+    points = pd.DataFrame({"strategy": ["adaptive", "baseline", "adaptive_k"]})
+    assert phases.adapts_k(points).tolist() == [False, False, True]
+
+
+def figure_points(curves, rho, **columns):
+    """A figure's points from {(strategy, k): [y at each rho]}, with more columns per point."""
+    return pd.DataFrame(
+        [
+            {"N": 50, "strategy": s, "k": k, "rho": r, "x": r, "y": y, "y_sem": 0.01}
+            | {name: values[(s, k)][i] for name, values in columns.items()}
+            for (s, k), ys in curves.items()
+            for i, (r, y) in enumerate(zip(rho, ys, strict=True))
+        ]
+    )
+
+
+RHO = [0.01, 0.02, 0.03, 0.04]
+
+
+def test_the_envelope_compares_adaptive_k_with_the_best_fixed_k_in_the_transition():
+    curves = {
+        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
+        ("baseline", 10): [0.08, 0.40, 0.50, 0.90],
+        ("adaptive_k", 10): [0.07, 0.39, 0.55, 0.96],
+    }
+    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
+    assert envelope.envelope.tolist() == pytest.approx([0.08, 0.40, 0.60, 0.97])
+    # the transition (0.1 <= Xi < 0.95) of the envelope is rho = 0.02, 0.03
+    assert envelope.compared and envelope.transition.tolist() == [0.02, 0.03]
+    assert envelope.shortfall.tolist() == pytest.approx([0.01, 0.05])
+    assert envelope.shortfall.idxmax() == 0.03
+    assert (envelope.lower_by_more_than(0.02), envelope.lower_by_more_than(0.04)) == (1, 1)
+    assert envelope.median_sem == pytest.approx(0.01)
+    assert envelope.adaptive_mean == pytest.approx(0.47)
+    assert envelope.fixed_means.to_dict() == pytest.approx({5: 0.45, 10: 0.45})
+    assert envelope.beats_every_fixed_k
+
+
+def test_the_envelope_says_so_when_adaptive_k_is_lower_or_not_comparable():
+    curves = {
+        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
+        ("adaptive", 10): [0.08, 0.40, 0.50, 0.90],
+        ("adaptive_k", 10): [0.02, 0.20, 0.35, 0.80],
+    }
+    lower = phases.adaptive_envelope(figure_points(curves, RHO))
+    assert lower.shortfall.tolist() == pytest.approx([0.20, 0.25])
+    assert lower.lower_by_more_than(0.04) == 2
+    assert not lower.beats_every_fixed_k
+    # no fixed curve in its transition phase, or no adaptive_k curve: nothing to compare
+    flat = {("adaptive", 5): [0.0] * 4, ("adaptive_k", 10): [0.5] * 4}
+    assert not phases.adaptive_envelope(figure_points(flat, RHO)).compared
+    alone = {key: ys for key, ys in curves.items() if key[0] == "adaptive"}
+    none = phases.adaptive_envelope(figure_points(alone, RHO))
+    assert not none.compared and none.adaptive.empty
+    assert none.envelope.tolist() == pytest.approx([0.08, 0.40, 0.60, 0.97])
+
+
+def failure_points(adaptive):
+    """Two fixed k and adaptive_k after a failure: k = 5 best before at 0.01, k = 10 at 0.02;
+    the reverse after; at 0.03 the best after is in its high phase."""
+    curves = {
+        ("adaptive", 5): [0.30, 0.50, 0.97],
+        ("adaptive", 10): [0.60, 0.40, 0.90],
+        ("adaptive_k", 10): adaptive,
+    }
+    before = {("adaptive", 5): [0.9, 0.2, 0.5], ("adaptive", 10): [0.5, 0.8, 0.6]}
+    before[("adaptive_k", 10)] = [0.0, 0.0, 0.0]
+    return figure_points(curves, RHO[:3], xi_before=before)
+
+
+def test_failure_recovery_finds_the_k_best_before_and_after_and_the_gaps():
+    recovery = phases.failure_recovery(failure_points([0.59, 0.45, 0.99]))
+    assert recovery.before["k"].tolist() == [5, 10, 10]
+    assert recovery.after["k"].tolist() == [10, 5, 5]
+    assert recovery.inside.tolist() == [0.01, 0.02]  # 0.03: the best after is in its high phase
+    assert recovery.gap_after.tolist() == pytest.approx([0.01, 0.05])
+    assert recovery.gap_before.tolist() == pytest.approx([-0.29, -0.05])
+    assert not recovery.recovers  # mean shortfall 0.03 > 0.02
+
+
+def test_failure_recovery_recovers_when_adaptive_k_matches_the_k_best_after():
+    recovery = phases.failure_recovery(failure_points([0.62, 0.50, 0.80]))
+    assert recovery.gap_after.tolist() == pytest.approx([-0.02, 0.0])
+    assert recovery.recovers
+    flat = failure_points([0.5, 0.5, 0.5]).assign(y=0.0)
+    assert phases.failure_recovery(flat).inside.empty
+
+
+def test_the_report_lines_format_the_envelope():
+    from swarm_abm import figures
+
+    curves = {
+        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
+        ("adaptive", 10): [0.08, 0.40, 0.50, 0.90],
+        ("adaptive_k", 10): [0.07, 0.39, 0.55, 0.96],
+    }
+    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
+    text = "\n".join(figures._envelope_lines(envelope, 50, "(a)"))
+    assert "(2 densities)" in text
+    assert "mean +0.030, worst +0.050 (at rho = 0.03)" in text
+    assert "more than 0.02: 1, by more than 0.04: 1 (of 2)" in text
+    assert "adaptive_k 0.470; fixed k=5: 0.450, k=10: 0.450" in text
+    assert "beats every single fixed k on average: True" in text

@@ -399,36 +399,6 @@ def test_a_worker_killed_mid_sweep_loses_no_runs(tmp_path, cluster):
     assert pids[0] not in client.run(os.getpid).values()  # that worker did die
 
 
-def test_the_adaptive_k_report_compares_with_the_best_fixed_k_in_the_transition():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot
-
-    rho = [0.01, 0.02, 0.03, 0.04]
-    curves = {
-        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
-        ("adaptive", 10): [0.08, 0.40, 0.50, 0.90],
-        ("adaptive_k", 10): [0.07, 0.39, 0.55, 0.96],
-    }
-    points = pd.DataFrame(
-        [
-            {"N": 50, "strategy": s, "k": k, "rho": r, "y": y, "y_sem": 0.01}
-            for (s, k), ys in curves.items()
-            for r, y in zip(rho, ys, strict=True)
-        ]
-    )
-    figure, ax = pyplot.subplots()
-    text = "\n".join(figures._envelope(ax, points, "(a)"))
-    pyplot.close(figure)
-    # envelope 0.08, 0.40, 0.60, 0.97: the transition (0.1 <= Xi < 0.95) is rho = 0.02, 0.03
-    assert "(2 densities)" in text
-    assert "mean +0.030, worst +0.050 (at rho = 0.03)" in text
-    assert "more than 0.02: 1, by more than 0.04: 1 (of 2)" in text
-    assert "adaptive_k 0.470; fixed k=5: 0.450, k=10: 0.450" in text
-    assert "beats every single fixed k on average: True" in text
-
-
 def test_the_published_curves_ship_with_the_package_and_load_by_name():
     from swarm_abm import figures
 
