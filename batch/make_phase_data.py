@@ -1,10 +1,11 @@
 """Precompute the dashboard's phase-diagram curves for the default settings.
 
 Writes ``swarm_abm/data/phase_curve.csv``: Xi(rho) for the defaults (the ``kfamily``
-preset: N = 50, k = 10, memory = 0, R_max = 7, v_target = 0.15), adaptive and baseline
-strategies, at the paper's widths L = 10^0.6 ... 10^2.65. The runs are the ones the
-dashboard would compute for the same settings (``swarm_abm.runs.curve_runs``), only more
-densities and longer.
+preset: N = 50, k = 10, memory = 0, R_max = 7, v_target = 0.15), each strategy (adaptive,
+baseline, adaptive_k), at 40 of the paper's 125 widths L = 10^0.6 ... 10^2.65. The runs are
+the ones the dashboard would compute for the same settings (``swarm_abm.runs.curve_runs``),
+only more densities and longer, and they are a sweep's runs: each row is the one a sweep of
+the same point, seed (base seed 0, replicate 0) and T stores (``swarm_abm.sweep.run_chunk``).
 
 Usage::
 
@@ -18,9 +19,11 @@ import time
 from pathlib import Path
 
 import pandas as pd
+from tqdm.auto import tqdm
 
-from swarm_abm import STRATEGIES, Params, simulate_many
-from swarm_abm.runs import curve_runs
+from swarm_abm import STRATEGIES, Params
+from swarm_abm.runs import curve_runs, run_all
+from swarm_abm.sweep import chunks, run_chunk
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "swarm_abm" / "data" / "phase_curve.csv"
@@ -37,13 +40,16 @@ def main() -> None:
 
     runs = []
     for strategy in STRATEGIES:
-        params = Params(strategy=strategy)  # the dashboard's defaults: the reference preset
-        runs += curve_runs(params, args.densities)
+        params = Params(strategy=strategy)  # the dashboard's defaults: the kfamily preset
+        runs += curve_runs(params, args.densities, args.steps)
     start = time.perf_counter()
-    frame = simulate_many(runs, args.steps, engine="fast", processes=args.processes)
+    rows = []
+    with tqdm(total=len(runs), unit="run") as bar:
+        for _, done in run_all(run_chunk, [(chunk,) for chunk in chunks(runs)], args.processes):
+            rows += done
+            bar.update(len(done))
     wall = time.perf_counter() - start
-    # The wall time of each run differs from machine to machine: keep it out of the data.
-    frame = frame.drop(columns=["wall_time"]).sort_values(["strategy", "rho"])
+    frame = pd.DataFrame(rows).sort_values(["strategy", "rho"])
     args.out.parent.mkdir(parents=True, exist_ok=True)
     frame.to_csv(args.out, index=False)
     print(f"{len(runs)} runs x {args.steps:,} steps in {wall:.1f} s -> {args.out}")

@@ -8,9 +8,10 @@ import threading
 import weakref
 
 import numpy as np
+import pandas as pd
 import pytest
 
-from swarm_abm import Params, SwarmModel
+from swarm_abm import Params, SwarmModel, sweep
 from swarm_abm.dashboard import curves
 from swarm_abm.dashboard.__main__ import command
 from swarm_abm.dashboard.curves import Curve, density_curve, shipped_curve
@@ -34,7 +35,8 @@ from swarm_abm.dashboard.settings import (
     slider_value,
     with_preset,
 )
-from swarm_abm.paper import LOG10_WIDTHS
+from swarm_abm.paper import LOG10_WIDTHS, PAPER_WIDTHS, QUICK, thin
+from swarm_abm.runs import curve_runs, curve_widths
 
 
 def settings(**changes):
@@ -139,6 +141,17 @@ def test_the_shipped_curves_are_found_for_the_default_settings_only():
     assert shipped_curve(Params.paper()) is None
 
 
+def test_the_shipped_curves_are_a_sweeps_runs_at_the_paper_widths():
+    for strategy in ("adaptive", "adaptive_k"):
+        curve = shipped_curve(Params(strategy=strategy))
+        assert set(curve["L"]) <= set(PAPER_WIDTHS)
+        steps = int(curve["steps"].iloc[0])
+        runs = curve_runs(Params(strategy=strategy), len(curve), steps)
+        assert sorted(curve["key"]) == sorted(run.key for run in runs)
+        assert sorted(curve["seed"]) == sorted(run.seed for run in runs)
+        assert (curve["replicate"] == 0).all()
+
+
 def test_a_shipped_curve_is_not_computed():
     curve = density_curve(Params(L=12.0), progress=lambda done, total: pytest.fail("computed"))
     assert "shipped" in curve.source
@@ -161,6 +174,27 @@ def test_a_curve_is_computed_with_its_progress_then_kept(small_curves):
     assert (curve.points["steps"] == 50).all()
     assert "3 densities x 50 steps, computed here" in curve.source
     assert density_curve(Params(N=7, k=3, L=9.0), progress=lambda *a: pytest.fail()) is curve
+
+
+def test_a_curve_point_is_the_stored_sweep_run_of_the_same_point(small_curves, tmp_path):
+    params = Params(N=7, k=3, strategy="adaptive_k")
+    curve = density_curve(params)
+    # a sweep of the same points: the paper's widths (a quick sweep's are curve_widths(17)),
+    # base seed 0, replicate 0, the same T
+    widths = curve_widths(3)
+    assert widths == [PAPER_WIDTHS[0], PAPER_WIDTHS[62], PAPER_WIDTHS[-1]]
+    assert curve_widths(QUICK["widths"]) == thin(PAPER_WIDTHS, quick=True)
+    runs = sweep.make_runs(sweep.expand({"L": widths}, base=params), seeds=1, steps=50)
+    store = sweep.Store(tmp_path / "runs.sqlite")
+    stored = sweep.sweep(runs, store, processes=1, progress=False, say=None)
+    store.close()
+    stored = stored.sort_values("rho", ignore_index=True)
+    points = curve.points
+    assert set(points["seed"]) == {sweep.run_seed(r.params, 0, 0) for r in runs}
+    assert points["key"].tolist() == stored["key"].tolist()
+    columns = [c for c in points.columns if c != "failure_step"]  # None here, NaN there
+    pd.testing.assert_frame_equal(points[columns], stored[columns], check_dtype=False)
+    assert stored["failure_step"].isna().all() and points["failure_step"].isna().all()
 
 
 def test_a_cancelled_curve_stops_and_is_not_kept(small_curves):

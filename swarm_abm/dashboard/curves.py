@@ -2,7 +2,9 @@
 
 Curves are plain data, the same for every tab, so the server keeps one cache of them and
 computes one at a time (a class asking for thirty curves at once would otherwise share the
-cores thirty ways and wait thirty times as long for each).
+cores thirty ways and wait thirty times as long for each). A curve's runs are a sweep's
+(:func:`swarm_abm.runs.curve_runs`: the paper's widths, the sweep's seeds and rows), so a
+point of a curve is the stored run of a sweep of the same point and T.
 """
 
 from __future__ import annotations
@@ -17,9 +19,10 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
-from swarm_abm import Params, run_row
+from swarm_abm import Params
 from swarm_abm.params import stored_fields
 from swarm_abm.runs import curve_runs
+from swarm_abm.sweep import run_chunk
 
 SHIPPED_CURVE = "phase_curve.csv"
 """The precomputed curves in ``swarm_abm/data`` (made by ``batch/make_phase_data.py``)."""
@@ -121,17 +124,17 @@ def density_curve(
             shipped, f"{len(shipped)} densities x {steps:,} steps, shipped with the package"
         )
     steps = page_curve_steps(key.N)
-    runs = curve_runs(key, PAGE_CURVE_DENSITIES)
+    runs = curve_runs(key, PAGE_CURVE_DENSITIES, steps)
     with _curve_lock:
         if key not in _curves:
             rows = []
-            for done, (run_params, seed) in enumerate(runs):
+            for done, run in enumerate(runs):
                 if cancel is not None and cancel.is_set():
                     return None
                 if progress is not None:
                     progress(done, len(runs))
-                rows.append(run_row(run_params, seed, steps, engine="fast"))
-            points = pd.DataFrame(rows).drop(columns="wall_time")
+                rows += run_chunk([run])  # a sweep's row of the same run
+            points = pd.DataFrame(rows)
             _curves[key] = Curve(
                 points.sort_values("rho").reset_index(drop=True),
                 f"{len(runs)} densities x {steps:,} steps, computed here",

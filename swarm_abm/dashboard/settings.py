@@ -96,9 +96,10 @@ TEACHING_PRESETS: dict[str, dict[str, Any]] = {
     "Baseline (L = 20)": {"N": 50, "L": 20.0, "strategy": "baseline"},
 }
 """What each teaching button sets (on top of ``DEFAULTS`` with :data:`TEACHING_PRESET`, k = 10,
-seed 1). On that preset (20,000 steps, measured with the dashboard's curve runs) Xi is
-about 0.01 at L = 100, 0.46 at L = 40 and 1.0 at L = 15; at L = 20 the adaptive strategy
-tracks almost always (Xi ~ 1.0) and the baseline about a third of the time (Xi ~ 0.38)."""
+seed 1). On that preset (20,000 steps, one run each with a sweep's seed, base 0 and
+replicate 0, as the dashboard's curves run) Xi is about 0.02 at L = 100, 0.44 at L = 40 and
+1.0 at L = 15; at L = 20 the adaptive strategy tracks almost always (Xi ~ 1.0) and the
+baseline about a third of the time (Xi ~ 0.35)."""
 
 
 def slider_position(spec: Input, value: float) -> float:
