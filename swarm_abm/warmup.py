@@ -23,15 +23,17 @@ def cases() -> list[dict]:
     ]
 
 
-def warm_up(out=None) -> float:
+def warm_up(out=None, todo: list[dict] | None = None) -> float:
     """Build and step every case of :func:`cases`; return the seconds it took.
 
     Args:
         out: a text stream for the progress lines (default: ``sys.stdout``).
+        todo: the cases to step (default: all of :func:`cases`; the dashboard steps only
+            its engine's).
     """
     out = sys.stdout if out is None else out
     start = time.perf_counter()
-    todo = cases()
+    todo = cases() if todo is None else todo
     for number, case in enumerate(todo, 1):
         print(
             f"warm-up {number}/{len(todo)}: {case['engine']} engine, {case['strategy']} "

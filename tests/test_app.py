@@ -18,11 +18,14 @@ import numpy as np
 import pytest
 from playwright.sync_api import expect
 
-from swarm_abm.dashboard.harness import chromium, open_tab, served
+from swarm_abm.dashboard.harness import READY_TIMEOUT_MS, chromium, open_tab, served
+from swarm_abm.dashboard.warming import MESSAGE
 
 pytestmark = pytest.mark.slow  # a browser and a server per module
 
 TIMEOUT_MS = 30_000
+"""Each action's wait once the page is ready; open_tab waits for the server's warm-up of the
+compiled code (the page's #model-ready) with a timeout of its own, READY_TIMEOUT_MS."""
 
 
 @pytest.fixture(scope="module")
@@ -283,5 +286,25 @@ def test_the_installed_command_serves_the_page_without_app_py(browser, tmp_path)
         try:
             assert tab.locator("svg#arena circle.tracker").count() == 50
             assert tab.title() == "swarm_abm: search and track"
+        finally:
+            context.close()
+
+
+def test_a_cold_cache_says_it_is_compiling_then_steps(browser, tmp_path):
+    # An empty compile cache: the server's warm-up compiles (tens of seconds), and the page
+    # says so, with Play and Step disabled, until it is done.
+    env = {"NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    with served(log=tmp_path / "solara.log", env=env) as (url, _):
+        context, tab = open_tab(browser, url, TIMEOUT_MS, wait_ready=False)
+        try:
+            tab.wait_for_selector(".model-compiling", timeout=READY_TIMEOUT_MS)
+            assert MESSAGE in tab.inner_text(".model-compiling")
+            expect(tab.get_by_role("button", name="Step", exact=True)).to_be_disabled()
+            expect(tab.get_by_role("button", name="Play", exact=True)).to_be_disabled()
+            tab.wait_for_selector("#model-ready", state="attached", timeout=READY_TIMEOUT_MS)
+            assert tab.locator(".model-compiling").count() == 0
+            tab.get_by_role("button", name="Step", exact=True).click()
+            tab.wait_for_function("document.querySelector('#step-count').innerText !== '0'")
+            assert tab.page_errors == []
         finally:
             context.close()

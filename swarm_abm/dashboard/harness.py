@@ -46,6 +46,9 @@ CHROMIUM_ARGS = [
     "--disable-sync",
 ]
 _PR_SET_PDEATHSIG = 1
+READY_TIMEOUT_MS = 900_000
+"""How long :func:`open_tab` waits for the page's ``#model-ready`` (the server's warm-up of
+the compiled code: a second on a warm cache, minutes on a cold one on a slow, busy machine)."""
 
 
 def free_port() -> int:
@@ -73,7 +76,7 @@ def _raise_on_sigterm() -> None:
         signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
 
 
-def wait_for_server(url: str, process: subprocess.Popen, timeout: float = 90) -> None:
+def wait_for_server(url: str, process: subprocess.Popen, timeout: float = 300) -> None:
     """Wait until the server answers at ``url``.
 
     Raises:
@@ -111,6 +114,7 @@ def served(
     cwd: Path = ROOT,
     log: Path | None = None,
     command: list[str] | None = None,
+    env: dict[str, str] | None = None,
 ) -> Iterator[tuple[str, subprocess.Popen]]:
     """Serve the dashboard on a free loopback port; yields its URL and the process.
 
@@ -120,6 +124,7 @@ def served(
         log: where its output goes (default: nowhere).
         command: the command instead of ``solara run APP``; host, port and
             ``--production --no-open --no-check-version`` are added to it.
+        env: variables set for the server on top of this process's (``NUMBA_CACHE_DIR``).
     """
     _raise_on_sigterm()
     port = free_port()
@@ -134,6 +139,7 @@ def served(
         process = subprocess.Popen(
             argv,
             cwd=cwd,
+            env={**os.environ, **env} if env else None,
             stdout=out,
             stderr=subprocess.STDOUT,
             start_new_session=True,  # its own process group: stopped with all its children
@@ -166,8 +172,20 @@ def chromium() -> Iterator:
             browser.close()
 
 
-def open_tab(browser, url: str, timeout_ms: float = 30_000, viewport=None):
-    """A new tab (its own session) on ``url``, once the arena is drawn.
+def open_tab(
+    browser,
+    url: str,
+    timeout_ms: float = 30_000,
+    viewport=None,
+    ready_timeout_ms: float = READY_TIMEOUT_MS,
+    wait_ready: bool = True,
+):
+    """A new tab (its own session) on ``url``, once the arena is drawn and the model is ready.
+
+    Ready is the page's ``#model-ready`` marker: the server's warm-up of the compiled code is
+    done (the page said it was compiling until then), so a first Step does not compile. That
+    wait has its own generous ``ready_timeout_ms``; ``timeout_ms`` is every later action's.
+    With ``wait_ready=False`` it returns once the page has loaded, perhaps still compiling.
 
     Requests that do not go to this machine are aborted and listed in ``tab.blocked``;
     script errors are listed in ``tab.page_errors``, answers >= 400 in ``tab.failed``.
@@ -190,8 +208,10 @@ def open_tab(browser, url: str, timeout_ms: float = 30_000, viewport=None):
     tab.route("**/*", route)
     tab.on("pageerror", lambda error: tab.page_errors.append(str(error)))
     tab.on("response", lambda r: tab.failed.append(r.url) if r.status >= 400 else None)
-    tab.goto(url)
-    tab.wait_for_selector("svg#arena circle.tracker")
+    tab.goto(url, timeout=ready_timeout_ms)
+    if wait_ready:
+        tab.wait_for_selector("#model-ready", state="attached", timeout=ready_timeout_ms)
+        tab.wait_for_selector("svg#arena circle.tracker")
     return context, tab
 
 

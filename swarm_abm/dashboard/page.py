@@ -22,6 +22,7 @@ import solara.server.settings
 from swarm_abm import Params
 from swarm_abm.params import PARAMETERS, STRATEGY
 
+from . import warming
 from .curves import PAGE_CURVE_DENSITIES, curve_key, density_curve, page_curve_steps
 from .player import LiveWidget
 from .settings import (
@@ -43,6 +44,9 @@ from .settings import (
 TITLE = "swarm_abm: search and track"
 CURVE_NICE = 10
 """How much lower than the play the curve's thread runs (a Unix nice value)."""
+
+# Compiled code warmed now, in the background: the first tab need not wait for a compile.
+warming.WARMING.start()
 
 # A classroom server should not report its use to a third party: solara's default sends
 # usage statistics to Mixpanel. SOLARA_TELEMETRY_MIXPANEL_ENABLE=True turns it back on.
@@ -205,8 +209,11 @@ def _read_by(name: str, strategy: str) -> bool:
 
 
 @solara.component
-def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
-    """The running model: its buttons, the live view and the curve of its settings."""
+def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None], ready: bool = True):
+    """The running model: its buttons, the live view and the curve of its settings.
+
+    Until ``ready`` (the compiled code warmed), Play, Step and "Lose half" are disabled.
+    """
     playing, set_playing = solara.use_state(False)
     widget = solara.use_ref(None)  # the LiveWidget: Step runs a frame in it, not a render
     steps_per_frame, set_steps_per_frame = solara.use_state(DEFAULT_STEPS_PER_FRAME)
@@ -227,12 +234,13 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
             on_click=lambda: set_playing(not playing),
             color="primary",
             classes=["play-button"],
+            disabled=not ready,
         )
         solara.Button(
             "Step",
             icon_name="mdi-skip-next",
             on_click=lambda: widget.current.advance(),
-            disabled=playing,
+            disabled=playing or not ready,
         )
         solara.Button("Reset", icon_name="mdi-restore", on_click=on_reset)
         solara.Button(
@@ -240,6 +248,7 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
             icon_name="mdi-account-multiple-minus",
             on_click=lambda: widget.current.lose_half(),
             classes=["lose-half"],
+            disabled=not ready,
         )
         solara.Select(
             "steps per frame",
@@ -249,6 +258,8 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
             style={"max-width": "140px"},
         )
         solara.Text(f"seed {seed}", style={"color": "#555"})
+        if ready:  # what the browser tests wait for
+            rv.Html(tag="span", attributes={"id": "model-ready"}, style_="display:none")
     if result.state == solara.ResultState.ERROR:
         solara.Error(f"Could not compute the phase diagram: {result.error}")
     live = LiveWidget.element(
@@ -270,6 +281,17 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None]):
         widget.current = solara.get_widget(live)
 
     solara.use_effect(remember, [])
+
+
+def use_warmed() -> bool:
+    """Whether the server's compiled code is warm; the component renders again once it is."""
+    warm = warming.WARMING.start()
+
+    def wait() -> bool:
+        return warm.wait()  # blocks in C: nothing to cancel intrusively
+
+    solara.use_thread(wait, dependencies=[warm], intrusive_cancel=False)
+    return warm.ready
 
 
 @solara.component
@@ -310,6 +332,17 @@ def Page():
         "N trackers (slower than the target) search an L x L arena and track the target "
         "together, each talking to its k nearest neighbours."
     )
+    ready = use_warmed()
+    if not ready:
+        rv.Html(
+            tag="div",
+            class_="model-compiling",
+            style_="display:flex;align-items:center;gap:8px;margin:8px 0;font-weight:bold",
+            children=[
+                rv.ProgressCircular(indeterminate=True, size=20, width=3, color="primary"),
+                rv.Html(tag="span", children=[warming.MESSAGE]),
+            ],
+        )
     if built.error:
         solara.Error(built.error, classes=["settings-error"])
         return
@@ -318,4 +351,5 @@ def Page():
         built.seed,
         min(selected, built.model.run_params.N - 1) if show_links else None,
         lambda: set_resets(lambda r: r + 1),
+        ready,
     )
