@@ -75,13 +75,20 @@ def load_reference(path: str | Path) -> pd.DataFrame:
     if missing:
         raise ValueError(f"reference: {path} lacks the columns {', '.join(missing)}")
     # Files naming the same curve are averaged: swarm_abm/data/README.md says they differ a little.
-    return frame.groupby(["N", "k", "strategy", "metric", "rho"], as_index=False)["value"].mean()
+    frame = frame.groupby(["N", "k", "strategy", "metric", "rho"], as_index=False)["value"].mean()
+    # A figure that has its own published files draws those instead of a built-in set; a
+    # file the user names is drawn in every figure.
+    frame.attrs["builtin"] = builtin
+    return frame
 
 
 def _reference_setup(p: Params) -> bool:
-    """Whether published curves can be of ``p``: the reference preset but N, k, L, strategy."""
-    d = Params()
-    return dataclasses.replace(p, N=d.N, k=d.k, L=d.L, strategy=d.strategy) == d
+    """Whether published curves can be of ``p``: one of the presets but N, k, L, strategy."""
+    for name in PRESETS:
+        d = Params.preset(name)
+        if dataclasses.replace(p, N=d.N, k=d.k, L=d.L, strategy=d.strategy) == d:
+            return True
+    return False
 
 
 def panel_points(
@@ -196,7 +203,7 @@ def draw(
     figure = FIGURES[name]
     base = base or Params.preset(figure.preset)
     theirs = claims.published_runs([name])
-    if figure.published:
+    if figure.published and reference is not None and reference.attrs.get("builtin"):
         reference = None  # the figure's own files are drawn instead
     out = Path(out)
     n = len(figure.panels)
