@@ -26,7 +26,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from swarm_abm import published, sweep
+from swarm_abm import phases, published, sweep
 from swarm_abm.params import PRESETS, Params
 
 K_SWEEP_FILES = {
@@ -90,7 +90,7 @@ def transition_widths(series: str, every: int) -> list[float]:
     """Every ``every``-th width where the published Xi of ``series`` is in the transition."""
     data = published.load()
     xi = data[(data["series"] == series) & (data["metric"] == "xi")].sort_values("L")
-    inside = xi[(xi["value"] >= 0.1) & (xi["value"] < 0.95)]
+    inside = xi[(xi["value"] >= phases.XI_LOW) & (xi["value"] < phases.XI_HIGH)]
     return [sweep.canonical(float(v)) for v in inside["L"].iloc[::every]]
 
 
@@ -122,8 +122,9 @@ def measure(table: pd.DataFrame) -> dict[str, float]:
         if ours.empty:
             continue
         theirs = published.as_runs([f"{series}_v15_score.csv", f"{series}_v15_engagement.csv"])
-        row[f"fig7_N{n}"] = published.compare_curve(ours, theirs, "k")["xi_mad"]
-        row[f"theta_N{n}"] = published.compare_curve(ours, theirs, "k")["theta_mad"]
+        compared = published.compare_curve(ours, theirs, "k")
+        row[f"fig7_N{n}"] = compared["xi_mad"]
+        row[f"theta_N{n}"] = compared["theta_mad"]
         row[f"kstar_N{n}"] = published.optimum(ours)[0]
         row[f"pub_kstar_N{n}"] = published.optimum(theirs)[0]
     for k, series in DENSITY_FILES.items():

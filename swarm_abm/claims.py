@@ -213,6 +213,19 @@ def _spread(curves: dict[int, tuple[np.ndarray, np.ndarray]]) -> float:
     return float(np.mean(on.max(axis=0) - on.min(axis=0)))
 
 
+def _spreads_along_k(curves: dict[int, tuple[pd.Series, pd.Series]]) -> dict[str, float]:
+    """:func:`_spread` of each N's curve (k, y), against k and against k/N."""
+    return {
+        axis: _spread(
+            {
+                n: ((k / n if axis == "k/N" else k).to_numpy(float), y.to_numpy(float))
+                for n, (k, y) in curves.items()
+            }
+        )
+        for axis in ("k", "k/N")
+    }
+
+
 # -- the checks, in the order of the paper ---------------------------------------------------
 
 CHECKS: list[Callable[[pd.DataFrame], Claim]] = []
@@ -602,15 +615,7 @@ def theta_scales_with_k_over_N(runs: pd.DataFrame) -> Claim:
     average over the k/N they share, and by less than against k.
     """
     sweeps = _k_sweeps(runs, "fig6")
-    spread = {
-        axis: _spread(
-            {
-                n: ((c["k"] / n if axis == "k/N" else c["k"]).to_numpy(float), c["theta"])
-                for n, c in sweeps.items()
-            }
-        )
-        for axis in ("k/N", "k")
-    }
+    spread = _spreads_along_k({n: (c["k"], c["theta"]) for n, c in sweeps.items()})
     return Claim(
         "Fig. 6",
         "Theta depends on k/N (rho = 0.0444): across N = 20..50 the curves differ by at most "
@@ -676,14 +681,10 @@ def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Claim:
     at k = 19 where N = 50's optimum is, so only k/N can compare them).
     """
     optima = _optima(runs, "fig7")
-    spread = {}
-    for axis in ("k/N", "k"):
-        losses = {}
-        for n, o in optima.items():
-            c = o["c"][o["c"]["k"] >= o["k_star"]]
-            x = c["k"] / n if axis == "k/N" else c["k"].astype(float)
-            losses[n] = (x.to_numpy(), (o["xi_star"] - c["xi"]).to_numpy())
-        spread[axis] = _spread(losses)
+    beyond = {n: o["c"][o["c"]["k"] >= o["k_star"]] for n, o in optima.items()}
+    spread = _spreads_along_k(
+        {n: (c["k"], optima[n]["xi_star"] - c["xi"]) for n, c in beyond.items()}
+    )
     return Claim(
         "Fig. 7",
         "Beyond k* (rho = 0.0444), the loss of tracking Xi* - Xi looks alike for every N when "
@@ -715,15 +716,7 @@ def below_k_star_scales_with_k(runs: pd.DataFrame) -> Claim:
     k_max = min(o["k_star"] for o in optima.values())
     below = {n: o["c"][o["c"]["k"] <= k_max] for n, o in optima.items()}
     rising = [_spearman(c["k"], c["xi"]) > 0.8 for c in below.values()]
-    spread = {
-        axis: _spread(
-            {
-                n: ((c["k"] / n if axis == "k/N" else c["k"]).to_numpy(float), c["xi"])
-                for n, c in below.items()
-            }
-        )
-        for axis in ("k", "k/N")
-    }
+    spread = _spreads_along_k({n: (c["k"], c["xi"]) for n, c in below.items()})
     return Claim(
         "Fig. 7",
         "Below k* (rho = 0.0444, k up to the smallest k* of the N), Xi rises with k for every "

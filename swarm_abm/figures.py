@@ -84,11 +84,8 @@ def load_reference(path: str | Path) -> pd.DataFrame:
 
 def _reference_setup(p: Params) -> bool:
     """Whether published curves can be of ``p``: one of the presets but N, k, L, strategy."""
-    for name in PRESETS:
-        d = Params.preset(name)
-        if dataclasses.replace(p, N=d.N, k=d.k, L=d.L, strategy=d.strategy) == d:
-            return True
-    return False
+    d = Params()  # the presets share these four
+    return preset_name(dataclasses.replace(p, N=d.N, k=d.k, L=d.L, strategy=d.strategy)) != "custom"
 
 
 def panel_points(

@@ -42,10 +42,11 @@ step it is made only; Fig. 4c's files are tagged ``nm``) and explore with R up t
 R_max = 7. ``reference``: memory = 20 and R_max = 6, the family of the authors' Julia file
 (Fig. 1's ``1T_k*_50agents`` files). ``paper``: ``reference`` with the weights printed in
 the paper (omega = 1, c = 0.5)."""
+_REFERENCE = {"memory": 20, "R_max": 6.0}
 PRESET_CHANGES = {
     "kfamily": {},
-    "reference": {"memory": 20, "R_max": 6.0},
-    "paper": {"memory": 20, "R_max": 6.0, "w": 1.0, "c": 0.5},
+    "reference": _REFERENCE,
+    "paper": {**_REFERENCE, "w": 1.0, "c": 0.5},
 }
 """Each preset as changes to the defaults."""
 
