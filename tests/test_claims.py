@@ -1,174 +1,441 @@
-"""The claim checks on tables whose answer is known: each verdict can go either way."""
+"""The claim checks on small hand-made tables whose answer is known.
+
+Every check of :data:`swarm_abm.claims.CHECKS` has a table on which it holds, one on which it
+is partly true and one on which it fails (:data:`WORLDS`), and each asserts the exact verdict;
+a check added without its three tables fails :func:`test_every_claim_has_a_table_for_each_verdict`.
+"""
 
 import dataclasses
 import math
 
 import numpy as np
 import pandas as pd
+import pytest
 
 from swarm_abm import claims
 from swarm_abm.paper import PAPER_WIDTHS
 from swarm_abm.params import Params
 
+WIDTHS = PAPER_WIDTHS[::4]
+"""32 of the paper's widths: rho from 2.5e-4 to 3.2 for N = 50."""
 
-def table_of(points):
-    """A sweep's tidy table from (Params, xi, theta) triples, one run each."""
+
+def table(points, xi, theta=lambda p: 0.5, rho_local=lambda p: 2 * p.rho):
+    """A sweep's tidy table: one run per Params, its metrics functions of the Params."""
     rows = []
-    for p, xi, theta in points:
+    for p in points:
+        local = rho_local(p)
         rows.append(
             dataclasses.asdict(p)
-            | {"replicate": 0, "seed": 0, "xi": xi, "theta": theta, "rho": p.rho}
-            | {"rho_local": 2 * p.rho, "delta_rho": p.rho, "steps": 1, "engine": "fast"}
+            | {"replicate": 0, "seed": 0, "xi": xi(p), "theta": theta(p), "rho": p.rho}
+            | {"rho_local": local, "delta_rho": local - p.rho, "steps": 1, "engine": "fast"}
         )
     return pd.DataFrame(rows)
 
 
-def logistic(rho, centre, top=1.0):
-    return top / (1 + math.exp(-(math.log10(rho) - centre) / 0.15))
-
-
-def density_curves(xi_of, theta_of=lambda xi: 1 - xi, ns=(20, 30, 40, 50), ks=(10, 15, 25)):
+def density(ns=(20, 30, 40, 50), ks=(10, 15, 25), strategies=("adaptive",), n_locals=(6,)):
+    """Density curves: every N, k (k <= N - 1), strategy and n_local along :data:`WIDTHS`."""
     return [
-        (p, xi_of(p), theta_of(xi_of(p)))
+        Params(N=n, k=k, L=L, strategy=s, n_local=m)
         for n in ns
         for k in ks
         if k <= n - 1
-        for p in [Params(N=n, k=k, L=L) for L in PAPER_WIDTHS[::4]]
+        for s in strategies
+        for m in n_locals
+        for L in WIDTHS
     ]
 
 
-def test_three_phases_hold_when_every_curve_spans_0_to_1_and_fail_when_it_stops_short():
-    full = table_of(density_curves(lambda p: logistic(p.rho, -1.5)))
-    short = table_of(density_curves(lambda p: logistic(p.rho, -1.5, top=0.9)))
-    assert claims.three_phases(full).verdict == claims.HOLDS
-    assert claims.three_phases(short).verdict == claims.FAILS
+def along_k(rho, ns=(20, 30, 40, 50), ks=None):
+    """k sweeps at density ``rho``: k = 1..N-1 (or ``ks``) for each N."""
+    return [
+        Params(N=n, k=k, L=math.sqrt(n / rho))
+        for n in ns
+        for k in (ks if ks is not None else range(1, n))
+        if k <= n - 1
+    ]
 
 
-def test_transition_start_depends_on_N_only_when_the_curves_shift_with_N():
-    same = table_of(density_curves(lambda p: logistic(p.rho, -1.5)))
-    shifted = table_of(density_curves(lambda p: logistic(p.rho, -1.5 + (p.N - 20) / 30)))
-    assert claims.transition_start_vs_N(same).verdict == claims.HOLDS
-    assert claims.transition_start_vs_N(shifted).verdict == claims.FAILS
+def logistic(rho, centre, width=0.15, top=1.0):
+    """A sigmoid in log10 rho: half of ``top`` at rho = 10^centre."""
+    return top / (1 + math.exp(-(math.log10(rho) - centre) / width))
 
 
-def test_theta_must_fall_as_xi_rises_within_the_transition():
-    ks = (5, 15, 20, 35)
-    falling = table_of(density_curves(lambda p: logistic(p.rho, -1.5), ns=(50,), ks=ks))
-    rising = table_of(
-        density_curves(lambda p: logistic(p.rho, -1.5), lambda xi: xi, ns=(50,), ks=ks)
+def xi_of(p):
+    """The plain density curve: Xi reaches 0.1 at rho ~ 0.015 and 0.95 at 0.1."""
+    return logistic(p.rho, -1.5)
+
+
+# -- one world per claim and verdict ---------------------------------------------------------
+
+N50_K4 = {"ns": (50,), "ks": (5, 15, 20, 35)}  # Figs. 2, 3
+N50_K5 = {"ns": (50,), "ks": (5, 10, 20, 30, 40)}  # Fig. 4a, b
+
+
+def _three_phases(top_of):
+    return table(density(), lambda p: logistic(p.rho, -1.5, top=top_of(p)))
+
+
+def _transition_start(shift_of):
+    return table(density(), lambda p: logistic(p.rho, -1.5 + shift_of(p)))
+
+
+def _clustering(clusters):
+    """Xi of every k; rho_L / rho rises with Xi for the k that ``clusters``, else flat."""
+    return table(
+        density(**N50_K4),
+        xi_of,
+        rho_local=lambda p: p.rho * (1 + 4 * xi_of(p) * clusters(p.k)),
     )
-    assert claims.theta_falls_as_xi_rises(falling).verdict == claims.HOLDS
-    assert claims.theta_falls_as_xi_rises(rising).verdict == claims.FAILS
+
+
+def _theta_falls(falls):
+    """Theta = 1 - Xi for the k that ``falls``, Theta = Xi for the others."""
+    return table(density(**N50_K4), xi_of, lambda p: 1 - xi_of(p) if falls(p.k) else xi_of(p))
+
+
+def _by_width(width_of):
+    """A sigmoid per k, all centred at rho = 0.01, of a width that depends on k."""
+    return table(density(**N50_K5), lambda p: logistic(p.rho, -2, width=width_of(p.k)))
+
+
+def _theta_extremes(theta_35, theta_5):
+    return table(
+        density(**N50_K4),
+        xi_of,
+        lambda p: theta_35(p) if p.k == 35 else theta_5(p) if p.k == 5 else 0.5,
+    )
+
+
+def _low_k_explores(up_to):
+    """Theta falls with k at the densities below ``up_to``, rises with k above."""
+    return table(density(**N50_K5), xi_of, lambda p: 1 - p.k / 50 if p.rho < up_to else p.k / 50)
+
+
+def _crossover_partly():
+    """k = 5 and 10 cross where neither tracks (rho ~ 1e-3); k = 20 crosses both at Xi ~ 0.5."""
+
+    def xi(p):
+        wiggle = (0.03 if p.rho < 1e-3 else -0.03 if p.rho < 2e-3 else 0.0) if p.k == 10 else 0.0
+        return 0.05 + 0.95 * logistic(p.rho, -2, width=0.3 if p.k == 20 else 0.1) + wiggle
+
+    return table(density(ns=(50,), ks=(5, 10, 20)), xi)
+
+
+def _fig4c(best_of, theta_star_of):
+    """Xi peaked along k at ``best_of(rho)``, Theta* there; Theta 0.5 elsewhere."""
+    points = [
+        Params(N=50, k=k, L=math.sqrt(50 / rho))
+        for rho in (0.08, 0.056, 0.041)
+        for k in range(2, 41)
+    ]
+    return table(
+        points,
+        lambda p: 0.9 - abs(p.k - best_of(round(p.rho, 3))) / 100,
+        lambda p: theta_star_of(round(p.rho, 3)) if p.k == best_of(round(p.rho, 3)) else 0.5,
+    )
+
+
+def _explore_by_N(theta_of_N):
+    return table(density(ks=(25,)), xi_of, lambda p: theta_of_N[p.N])
+
+
+def _theta_k_over_N(theta):
+    return table(along_k(0.0444), lambda p: 0.5, theta)
+
+
+def _optimum_plateau():
+    """Xi rises to a plateau at k0 (falling with N) and stays: no interior optimum, and
+    smaller swarms have the higher best Xi and the higher k*."""
+    k0 = {20: 15, 30: 12, 40: 10, 50: 8}
+    return table(along_k(0.0444), lambda p: (0.9 - p.N / 200) * min(p.k, k0[p.N]) / k0[p.N])
+
+
+def _peaked(best, loss, n_scale=lambda n: 1.0):
+    """Xi peaked at k* = ``best(N)``, falling beyond it by ``loss(N, k)``; Xi* grows with N."""
+
+    def xi(p):
+        rise = p.k / best(p.N) if p.k <= best(p.N) else 1.0
+        return (0.5 + p.N / 200) * rise - (loss(p.N, p.k) * n_scale(p.N) if p.k > best(p.N) else 0)
+
+    return table(along_k(0.0444), xi)
+
+
+def _below_k_star(rising_of):
+    """Xi = k / 100 up to k* = 10 + N / 5 for the N that ``rising_of``, else a zigzag."""
+
+    def xi(p):
+        best = 10 + p.N // 5
+        if p.k > best:
+            return best / 100 - (p.k - best) / 200
+        if p.k == best or rising_of(p.N):
+            return p.k / 100
+        return 0.05 + 0.02 * (p.k % 2)
+
+    return table(along_k(0.0444), xi)
+
+
+def _low_density_k(rises):
+    """At rho = 0.02, Xi rises with k for the N that ``rises``, falls with k for the others."""
+    return table(along_k(0.02), lambda p: p.k / 100 if rises(p.N) else 1 - p.k / 100)
+
+
+def _baseline(decades, baseline_floor=0.0):
+    """Adaptive reaches full tracking ``decades`` below the baseline (in log10 rho)."""
+    adaptive = density(ns=(50,), ks=(10,))
+    baseline = density(ns=(50,), ks=(10,), strategies=("baseline",))
+
+    def xi(p):
+        if p.strategy == "adaptive":
+            return logistic(p.rho, -2.0)
+        return max(baseline_floor, logistic(p.rho, -2.0 + decades))
+
+    return table(adaptive + baseline, xi)
+
+
+def _local_by_n(excess_of):
+    """rho_L / rho = 1 + excess_of[n_local] at every density."""
+    return table(
+        density(ns=(50,), ks=(20,), n_locals=(3, 4, 6, 10, 16)),
+        xi_of,
+        rho_local=lambda p: p.rho * (1 + excess_of[p.n_local]),
+    )
+
+
+def _larger_near_high(sign_of_k):
+    """Larger N shifted to lower density (tracks better) where ``sign_of_k`` is +1."""
+    return table(density(), lambda p: logistic(p.rho, -1.5 - sign_of_k(p.k) * (p.N - 20) / 300))
+
+
+HOLDS, PARTLY, FAILS = claims.HOLDS, claims.PARTLY, claims.FAILS
+
+WORLDS = {
+    "three_phases": {
+        HOLDS: lambda: _three_phases(lambda p: 1.0),
+        PARTLY: lambda: _three_phases(lambda p: 0.9 if p.N == 50 else 1.0),
+        FAILS: lambda: _three_phases(lambda p: 0.9),
+    },
+    "transition_start_vs_N": {
+        HOLDS: lambda: _transition_start(lambda p: 0.0),
+        # Only the k = 10 curves shift with N (a factor 10 from N = 20 to 50).
+        PARTLY: lambda: _transition_start(lambda p: (p.N - 20) / 30 if p.k == 10 else 0.0),
+        FAILS: lambda: _transition_start(lambda p: (p.N - 20) / 30),
+    },
+    "clustering_onset": {
+        HOLDS: lambda: _clustering(lambda k: 1.0),
+        PARTLY: lambda: _clustering(lambda k: 1.0 if k == 5 else 0.0),
+        FAILS: lambda: _clustering(lambda k: 0.0),
+    },
+    "theta_falls_as_xi_rises": {
+        HOLDS: lambda: _theta_falls(lambda k: True),
+        PARTLY: lambda: _theta_falls(lambda k: k == 5),
+        FAILS: lambda: _theta_falls(lambda k: False),
+    },
+    "curves_cross": {
+        # Wider with k: higher k starts earlier and reaches 0.95 later.
+        HOLDS: lambda: _by_width(lambda k: 0.1 + k / 200),
+        # Each k shifted to lower density: higher k starts earlier and is full earlier.
+        PARTLY: lambda: table(density(**N50_K5), lambda p: logistic(p.rho, -2 - p.k / 100)),
+        FAILS: lambda: _by_width(lambda k: 0.3 - k / 200),
+    },
+    "theta_extremes": {
+        HOLDS: lambda: _theta_extremes(lambda p: 1 - xi_of(p), lambda p: 0.5),
+        PARTLY: lambda: _theta_extremes(lambda p: 1 - xi_of(p), lambda p: 1 - xi_of(p)),
+        FAILS: lambda: _theta_extremes(lambda p: 0.5, lambda p: 1 - xi_of(p)),
+    },
+    "low_k_explores_more": {
+        HOLDS: lambda: _low_k_explores(math.inf),
+        PARTLY: lambda: _low_k_explores(1.0),  # about 4 in 5 of the tracking densities
+        FAILS: lambda: _low_k_explores(0.0),
+    },
+    "crossover_in_transition": {
+        HOLDS: lambda: _by_width(lambda k: 0.1 + k / 200),
+        PARTLY: _crossover_partly,
+        # Higher k ahead everywhere: no pair crosses.
+        FAILS: lambda: table(density(**N50_K5), lambda p: logistic(p.rho, -2 - p.k / 100)),
+    },
+    "theta_star_constant": {
+        HOLDS: lambda: _fig4c(lambda rho: 10, lambda rho: 0.6),
+        PARTLY: lambda: _fig4c(
+            lambda rho: 10, lambda rho: {0.08: 0.5, 0.056: 0.6, 0.041: 0.7}[rho]
+        ),
+        FAILS: lambda: _fig4c(lambda rho: 10, lambda rho: 10 * rho),
+    },
+    "k_star_falls_with_rho": {
+        HOLDS: lambda: _fig4c(lambda rho: {0.08: 10, 0.056: 15, 0.041: 20}[rho], lambda rho: 0.6),
+        PARTLY: lambda: _fig4c(lambda rho: {0.08: 15, 0.056: 10, 0.041: 20}[rho], lambda rho: 0.6),
+        FAILS: lambda: _fig4c(lambda rho: {0.08: 20, 0.056: 15, 0.041: 10}[rho], lambda rho: 0.6),
+    },
+    "larger_swarms_explore_more": {
+        HOLDS: lambda: _explore_by_N({30: 0.5, 40: 0.6, 50: 0.7}),
+        PARTLY: lambda: _explore_by_N({30: 0.5, 40: 0.7, 50: 0.6}),  # Spearman 0.5
+        FAILS: lambda: _explore_by_N({30: 0.7, 40: 0.6, 50: 0.5}),
+    },
+    "theta_scales_with_k_over_N": {
+        HOLDS: lambda: _theta_k_over_N(lambda p: 1 - p.k / p.N),
+        # A function of k/N but N = 50's 0.1 higher: closer against k/N than k, not within 0.05.
+        PARTLY: lambda: _theta_k_over_N(lambda p: 1 - p.k / p.N + 0.1 * (p.N == 50)),
+        FAILS: lambda: _theta_k_over_N(lambda p: max(0.0, 1 - p.k / 20)),
+    },
+    "optimum_per_size": {
+        HOLDS: lambda: _peaked(lambda n: int(0.3 * n), lambda n, k: (k - 0.3 * n) / 100),
+        # Xi rising to k = N - 1: ordered by N, but no interior optimum.
+        PARTLY: lambda: table(along_k(0.0444), lambda p: p.k / p.N),
+        FAILS: _optimum_plateau,
+    },
+    "losses_scale_with_k_over_N": {
+        HOLDS: lambda: _peaked(lambda n: int(0.3 * n), lambda n, k: (k / n - 0.3) ** 2),
+        PARTLY: lambda: _peaked(
+            lambda n: int(0.3 * n), lambda n, k: (k / n - 0.3) ** 2, lambda n: n / 20
+        ),
+        FAILS: lambda: _peaked(lambda n: 6, lambda n, k: ((k - 6) / 10) ** 2),
+    },
+    "below_k_star_scales_with_k": {
+        HOLDS: lambda: _below_k_star(lambda n: True),
+        # Xi = k / (2N) below k* = N / 2: rises, but a function of k/N.
+        PARTLY: lambda: _peaked(lambda n: n // 2, lambda n, k: (k - n // 2) / 100),
+        FAILS: lambda: _below_k_star(lambda n: n == 20),
+    },
+    "no_optimum_at_low_density": {
+        HOLDS: lambda: _low_density_k(lambda n: True),
+        PARTLY: lambda: _low_density_k(lambda n: n == 20),
+        FAILS: lambda: _low_density_k(lambda n: False),
+    },
+    "xi_rises_with_k_at_low_density": {
+        HOLDS: lambda: _low_density_k(lambda n: True),
+        PARTLY: lambda: _low_density_k(lambda n: n == 20),
+        FAILS: lambda: _low_density_k(lambda n: False),
+    },
+    "baseline_vs_adaptive": {
+        HOLDS: lambda: _baseline(1.0),
+        PARTLY: lambda: _baseline(0.5),  # a factor 3.2
+        FAILS: lambda: _baseline(0.2),
+    },
+    "adaptive_outstrips_baseline": {
+        HOLDS: lambda: _baseline(1.0),
+        PARTLY: lambda: _baseline(0.05),  # never below it, never ahead by 0.2
+        FAILS: lambda: _baseline(-0.5),
+    },
+    "fewer_neighbours_diverge_more": {
+        HOLDS: lambda: _local_by_n({3: 3.0, 4: 2.5, 6: 2.0, 10: 1.5, 16: 1.2}),
+        PARTLY: lambda: _local_by_n({3: 2.0, 4: 3.0, 6: 2.5, 10: 1.2, 16: 1.5}),  # Spearman -0.6
+        FAILS: lambda: _local_by_n({3: 1.2, 4: 1.5, 6: 2.0, 10: 2.5, 16: 3.0}),
+    },
+    "larger_swarms_near_high_phase": {
+        HOLDS: lambda: _larger_near_high(lambda k: 1),
+        PARTLY: lambda: _larger_near_high(lambda k: 1 if k == 10 else -1),
+        FAILS: lambda: _larger_near_high(lambda k: -1),
+    },
+}
+"""For each check (by name), a table for each verdict: the check must give exactly that."""
+
+CHECKS = {check.__name__: check for check in claims.CHECKS}
+
+
+def test_every_claim_has_a_table_for_each_verdict():
+    assert set(WORLDS) == set(CHECKS)
+    for name, worlds in WORLDS.items():
+        assert set(worlds) == {HOLDS, PARTLY, FAILS}, name
+
+
+@pytest.mark.parametrize(
+    ("name", "verdict"), [(name, verdict) for name in WORLDS for verdict in WORLDS[name]]
+)
+def test_each_claim_gives_exactly_the_verdict_of_its_table(name, verdict):
+    claim = CHECKS[name](WORLDS[name][verdict]())
+    assert claim.verdict == verdict, claim.ours
+
+
+# -- the numbers each claim reports ----------------------------------------------------------
 
 
 def test_baseline_factor_is_the_ratio_of_the_densities_of_full_tracking():
-    def world(decades):
-        points = density_curves(lambda p: logistic(p.rho, -2.0), ns=(50,), ks=(10,))
-        base = [
-            (dataclasses.replace(p, strategy="baseline"), logistic(p.rho, -2.0 + decades), 0.5)
-            for p, _, _ in points
-        ]
-        return table_of(points + base)
-
-    far, near = claims.baseline_vs_adaptive(world(1.0)), claims.baseline_vs_adaptive(world(0.2))
-    factor = float(far.ours.rsplit("a factor ", 1)[1].rstrip("."))
-    assert far.verdict == claims.HOLDS and 9 < factor < 11  # one decade, interpolated
-    assert near.verdict == claims.FAILS
+    factor = float(claims.baseline_vs_adaptive(_baseline(1.0)).ours.rsplit("a factor ", 1)[1][:-1])
+    assert 9 < factor < 11  # one decade, interpolated
 
 
-def test_an_optimum_inside_the_k_range_that_grows_with_N():
-    def world(peaked):
-        points = []
-        for n in (20, 30, 40, 50):
-            for k in range(1, n):
-                p = Params(N=n, k=k, L=math.sqrt(n / 0.0444))
-                best = 0.3 * n  # k* and Xi* grow with N
-                xi = (0.5 + n / 200 - ((k - best) / n) ** 2) if peaked else k / n
-                points.append((p, xi, 0.5))
-        return table_of(points)
-
-    assert claims.optimum_per_size(world(peaked=True)).verdict == claims.HOLDS
-    assert claims.optimum_per_size(world(peaked=False)).verdict != claims.HOLDS
-
-
-def test_a_table_without_the_runs_gives_no_data_and_no_report_section():
-    empty = table_of([(Params(N=10, k=3, L=5.0), 0.5, 0.5)])
-    checked = claims.check_all(empty, published=False)
-    assert len(checked) == len(claims.CHECKS) >= 19
-    assert {c.verdict for c in checked} == {claims.NO_DATA}
-    lines = claims.report_lines(checked[:2])
-    assert lines[0].startswith("## The paper's claims, checked")
-    assert sum(line.startswith("| ") for line in lines) == 2 + 1  # header + two rows
-
-
-def test_runs_with_other_settings_are_left_out():
-    points = density_curves(lambda p: logistic(p.rho, -1.5))
-    other = [(dataclasses.replace(p, memory=5), 0.0, 1.0) for p, _, _ in points]
-    table = table_of(points + other)
-    assert len(claims.runs_of(table, Params())) == len(points)
-    assert np.isfinite(table["xi"]).all()
+def test_baseline_that_tracks_at_low_density_fails_however_late_it_is_full():
+    assert claims.baseline_vs_adaptive(_baseline(1.0, baseline_floor=0.2)).verdict == FAILS
 
 
 def test_three_phases_fail_when_a_curve_tracks_at_the_papers_low_boundary():
-    early = table_of(density_curves(lambda p: logistic(p.rho, -3.5)))  # Xi ~0.5 at rho = 3e-4
-    late = table_of(density_curves(lambda p: logistic(p.rho, -0.3)))  # short of 0.95 at 0.32
-    assert claims.three_phases(early).verdict == claims.FAILS
-    assert claims.three_phases(late).verdict == claims.FAILS
+    early = table(density(), lambda p: logistic(p.rho, -3.5))  # Xi ~0.5 at rho = 3e-4
+    late = table(density(), lambda p: logistic(p.rho, -0.3))  # short of 0.95 at 0.32
+    assert claims.three_phases(early).verdict == FAILS
+    assert claims.three_phases(late).verdict == FAILS
 
 
 def test_theta_must_fall_by_enough_not_only_monotonically():
-    ks = (5, 15, 20, 35)
-    xi = lambda p: logistic(p.rho, -1.5)  # noqa: E731
-    flat = table_of(density_curves(xi, lambda x: 1 - 0.05 * x, ns=(50,), ks=ks))
-    assert claims.theta_falls_as_xi_rises(flat).verdict == claims.FAILS
+    flat = table(density(**N50_K4), xi_of, lambda p: 1 - 0.05 * xi_of(p))
+    assert claims.theta_falls_as_xi_rises(flat).verdict == FAILS
 
 
-def k_sweep(xi_of, theta_of=lambda n, k: 1 - k / n, rho=0.0444):
-    return table_of(
-        [
-            (p, xi_of(n, k), theta_of(n, k))
-            for n in (20, 30, 40, 50)
-            for k in range(1, n)
-            for p in [Params(N=n, k=k, L=math.sqrt(n / rho))]
-        ]
-    )
+def test_theta_star_is_read_at_k_star():
+    claim = claims.theta_star_constant(_fig4c(lambda rho: 12, lambda rho: 0.625))
+    assert claim.ours.count("k* = 12, Theta* = 0.625") == 3
 
 
-def test_theta_scaling_with_k_over_N_passes_for_a_function_of_k_over_N_only():
-    of_ratio = k_sweep(lambda n, k: 0.5, lambda n, k: 1 - k / n)
-    of_k = k_sweep(lambda n, k: 0.5, lambda n, k: max(0.0, 1 - k / 20))
-    assert claims.theta_scales_with_k_over_N(of_ratio).verdict == claims.HOLDS
-    assert claims.theta_scales_with_k_over_N(of_k).verdict != claims.HOLDS
+# -- reading the table and the report --------------------------------------------------------
 
 
-def test_fig8_xi_must_rise_with_k_for_every_N():
-    rising = k_sweep(lambda n, k: k / 100, rho=0.02)
-    falling = k_sweep(lambda n, k: 1 - k / 100, rho=0.02)
-    assert claims.xi_rises_with_k_at_low_density(rising).verdict == claims.HOLDS
-    assert claims.xi_rises_with_k_at_low_density(falling).verdict == claims.FAILS
+def test_a_table_without_the_runs_gives_no_data_and_no_report_section():
+    empty = table([Params(N=10, k=3, L=5.0)], lambda p: 0.5)
+    checked = claims.check_all(empty, published=False)
+    assert len(checked) == len(claims.CHECKS) >= 21
+    assert {c.verdict for c in checked} == {claims.NO_DATA}
+    assert {c.published_verdict for c in checked} == {claims.NO_DATA}
+    lines = claims.report_lines(checked[:2])
+    assert lines[0].startswith("## The paper's claims, checked")
+    assert sum(line.startswith("| ") for line in lines) == 1 + 2  # the header, two rows
+    assert lines[-2] == "Verdicts, published data: no data: 2"
 
 
-def test_theta_star_constant_only_when_the_optima_explore_alike():
-    def world(theta_star_of):
-        points = []
-        for rho, best in ((0.08, 10), (0.056, 15), (0.041, 20)):
-            for k in range(2, 41):
-                p = Params(N=50, k=k, L=math.sqrt(50 / rho))
-                theta = theta_star_of(rho) if k == best else 0.5
-                points.append((p, 0.9 - abs(k - best) / 100, theta))
-        return table_of(points)
+def test_a_missing_curve_is_named_in_the_claim():
+    points = [p for p in density(**N50_K4) if p.k != 20]
+    claim = claims.theta_falls_as_xi_rises(table(points, xi_of, lambda p: 1 - xi_of(p)))
+    assert claim.verdict == HOLDS
+    assert claim.ours.endswith("; not in the data: N=50 k=20.")
 
-    assert claims.theta_star_constant(world(lambda rho: 0.6)).verdict == claims.HOLDS
-    assert claims.theta_star_constant(world(lambda rho: 10 * rho)).verdict == claims.FAILS
-    assert claims.k_star_falls_with_rho(world(lambda rho: 0.6)).verdict == claims.HOLDS
+
+def test_the_report_counts_each_verdict_and_escapes_bars_in_quotes():
+    row = claims.Row("Fig. 1", "c", "a | b", "o", HOLDS, "p", PARTLY)
+    lines = claims.report_lines([row, row._replace(verdict=FAILS)])
+    assert '| 1 | Fig. 1 | c | "a \\| b" | o | **holds** | p | **partly** |' in lines
+    assert "Verdicts, ours: holds: 1, does not hold: 1" in lines[-3]
+
+
+def test_runs_with_other_settings_are_left_out():
+    points = density()
+    other = [dataclasses.replace(p, memory=5) for p in points[:10]]
+    runs = table(points + other, xi_of)
+    kept = claims.runs_of(runs, Params())
+    assert len(kept) == len(points)
+    assert (kept["memory"] == Params().memory).all()
+
+
+def test_a_curve_along_k_takes_the_runs_nearest_its_density():
+    runs = table(along_k(0.0444, ns=(50,)) + along_k(0.0450, ns=(50,)), lambda p: p.rho)
+    curve = claims.curve(runs, 50, rho=0.0445)
+    assert np.allclose(curve["xi"], 50 / round(math.sqrt(50 / 0.0444), 12) ** 2)
+    assert list(curve["k"]) == list(range(1, 50))
+    with pytest.raises(claims.MissingRuns):
+        claims.curve(runs, 50, rho=0.05)
+
+
+def test_a_curve_is_the_mean_of_its_replicates_sorted_by_density():
+    points = density(ns=(50,), ks=(10,))
+    runs = pd.concat([table(points, lambda p: 0.2), table(points[::-1], lambda p: 0.6)])
+    curve = claims.curve(runs, 50, 10)
+    assert np.allclose(curve["xi"], 0.4)
+    assert curve["rho"].is_monotonic_increasing
 
 
 def test_every_claim_is_evaluated_on_the_shipped_published_files():
-    rows = claims.check_all(table_of([(Params(N=10, k=3, L=5.0), 0.5, 0.5)]))
+    rows = claims.check_all(table([Params(N=10, k=3, L=5.0)], lambda p: 0.5))
     decided = [r for r in rows if r.published_verdict != claims.NO_DATA]
     assert len(decided) >= 12  # the N = 50 density files, the k sweeps, Fig. 4c, Fig. A1
     # A bar that fails on the paper's own data is a wrong bar.
-    assert all(r.published_verdict != claims.FAILS for r in rows)
+    assert all(r.published_verdict != FAILS for r in rows)
     figures = {r.figure for r in decided}
     assert {"Fig. 3", "Fig. 4c", "Fig. 7", "Fig. A1"} <= figures
 
@@ -177,3 +444,4 @@ def test_claims_read_their_grid_from_the_figure_catalogue():
     assert claims.values("fig3", "k") == [5, 15, 20, 35]
     assert claims.values("fig7", "N") == [20, 30, 40, 50]
     assert [c["rho"] for c in claims.grid("fig4", 2)] == [0.080, 0.056, 0.041]
+    assert claims.grid("fig1", 2) == [{"k": 25, "N": n} for n in (30, 40, 50)]
