@@ -387,7 +387,7 @@ def test_a_table_without_the_runs_gives_no_data_and_no_report_section():
     lines = claims.report_lines(checked[:2])
     assert lines[0].startswith("## The paper's claims, checked")
     assert sum(line.startswith("| ") for line in lines) == 1 + 2  # the header, two rows
-    assert lines[-2] == "Verdicts, published data: no data: 2"
+    assert lines[-2] == "\nVerdicts, published data: no data: 2"
 
 
 def test_a_missing_curve_is_named_in_the_claim():
