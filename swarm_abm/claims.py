@@ -16,6 +16,7 @@ in its claim text ("bar changed: ..."). :func:`report_lines` makes the report's 
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Callable, Sequence
@@ -39,6 +40,14 @@ decade above it (Sect. 4.1)."""
 RHO_RTOL = 0.03
 """A curve at a density rho is the one nearest rho within 3% (the published k sweeps are
 at L = 21.2, 26, 30, 33.5: rho = 0.0444 .. 0.0446)."""
+
+
+class Finding(NamedTuple):
+    """What a check finds on one data set: the claim with its bar, the numbers, the verdict."""
+
+    claim: str
+    ours: str
+    verdict: str
 
 
 class Claim(NamedTuple):
@@ -111,18 +120,19 @@ def curve(
 
 
 def grid(figure: str, panel: int = 0) -> list[dict[str, Any]]:
-    """The curves of a catalogued panel, as their parameters.
+    """The curves of a catalogued panel, as their parameters (fixed ones first).
 
-    Each curve's parameters (fixed ones included), those with k <= N - 1, in the catalogue's order.
+    Those of :meth:`~swarm_abm.paper.Panel.curve_points` (so none with k > N - 1), in the
+    catalogue's order.
     """
+    return [dict(label) for label in _grid(figure, panel)]
+
+
+@functools.cache
+def _grid(figure: str, panel: int) -> tuple[dict[str, Any], ...]:
+    # Cached: building a panel's Params takes a tenth of a second, and each claim asks.
     p = FIGURES[figure].panels[panel]
-    out = []
-    for curves in p.curves if isinstance(p.curves, tuple) else (p.curves,):
-        for combo in itertools.product(*curves.values()):
-            label = {**p.fixed, **dict(zip(curves, combo, strict=True))}
-            if label.get("k", 0) <= label.get("N", math.inf) - 1:
-                out.append(label)
-    return out
+    return tuple({**p.fixed, **label} for label, _ in p.curve_points())
 
 
 def values(figure: str, name: str, panel: int = 0) -> list[Any]:
@@ -172,9 +182,19 @@ def _verdict(fraction: float) -> str:
     return PARTLY if fraction > 0.0 else FAILS
 
 
+def _all(ok: Sequence[bool]) -> str:
+    """Every case of ``ok`` holds: holds; some: partly; none: does not hold."""
+    return _verdict(float(np.mean(ok)))
+
+
 def _both(first: bool, second: bool) -> str:
     """Both hold: holds; one: partly (numpy booleans add as "or", hence the ints)."""
     return _verdict((int(bool(first)) + int(bool(second))) / 2)
+
+
+def _graded(holds: bool, partly: bool) -> str:
+    """The bar ``holds`` met: holds; else the lower bar ``partly``: partly; else does not hold."""
+    return HOLDS if holds else PARTLY if partly else FAILS
 
 
 def _g(value: float) -> str:
@@ -228,16 +248,27 @@ def _spreads_along_k(curves: dict[int, tuple[pd.Series, pd.Series]]) -> dict[str
 
 # -- the checks, in the order of the paper ---------------------------------------------------
 
-CHECKS: list[Callable[[pd.DataFrame], Claim]] = []
+CHECKS: list[Callable[[pd.DataFrame], Finding]] = []
 """Every check, in the order of the paper; each has ``figures`` (the keys of
-:data:`~swarm_abm.paper.FIGURES` whose curves it reads) and ``quote`` (the paper's words)."""
+:data:`~swarm_abm.paper.FIGURES` whose curves it reads), ``label`` (the figure as the report
+names it) and ``quote`` (the paper's words)."""
 
 
-def check(*figures: str, quote: str) -> Callable:
-    """Register a check of the curves of ``figures`` on the paper's sentence ``quote``."""
+def check(*figures: str, quote: str, panel: str = "", cites: Sequence[str] = ()) -> Callable:
+    """Register a check of the curves of ``figures`` on the paper's sentence ``quote``.
 
-    def register(function: Callable[[pd.DataFrame], Claim]) -> Callable[[pd.DataFrame], Claim]:
-        function.figures, function.quote = figures, quote
+    Args:
+        figures: the keys of :data:`~swarm_abm.paper.FIGURES` whose curves it reads (the
+            first one's preset and published files are those it is checked on).
+        quote: the paper's words.
+        panel: the paper's letter of the panel it reads, e.g. ``"a"`` for Fig. 4a.
+        cites: figures its claim names but whose curves it does not read.
+    """
+    numbers = [name.removeprefix("fig") for name in (*cites, *figures)]
+    label = ("Figs. " if len(numbers) > 1 else "Fig. ") + ", ".join(numbers) + panel
+
+    def register(function: Callable[[pd.DataFrame], Finding]) -> Callable:
+        function.figures, function.quote, function.label = figures, quote, label
         CHECKS.append(function)
         return function
 
@@ -268,14 +299,13 @@ def three_phases(runs: pd.DataFrame) -> Claim:
         high = c.loc[c["rho"] >= HIGH_PHASE_RHO, "xi"].min()
         ok.append(low < phases.XI_LOW and high >= phases.XI_HIGH)
         parts.append(f"k={key[0]}, N={key[1]}: {_g(low)} / {_g(high)}")
-    return Claim(
-        "Fig. 1",
+    return Finding(
         f"Three phases: Xi < {phases.XI_LOW} at every rho <= {LOW_PHASE_RHO:g} and Xi >= "
         f"{phases.XI_HIGH} at every rho >= {HIGH_PHASE_RHO:.2g} (N = 20..50, k = 10, 15, 25); "
         "partly: some curves. Bar changed: the end widths alone could not fail.",
         f"highest Xi at rho <= 1e-3 / lowest Xi at rho >= 0.32: {'; '.join(parts)}"
         f"{_missing(labels, found)}.",
-        _verdict(float(np.mean(ok))),
+        _all(ok),
     )
 
 
@@ -295,17 +325,17 @@ def transition_start_vs_N(runs: pd.DataFrame) -> Claim:
         parts.append(
             f"k={k}: " + ", ".join(_g(s) for s in starts) + f" (max/min {spreads[-1]:.2f})"
         )
-    return Claim(
-        "Fig. 1",
+    return Finding(
         "The density where the transition starts (Xi reaches 0.1) hardly depends on N: "
         "for N = 20..50 it stays within a factor 1.5 (partly: within 2).",
         f"rho at Xi = 0.1 for N = 20, 30, 40, 50 (k = 25: N >= 30): {'; '.join(parts)}.",
-        HOLDS if max(spreads) <= 1.5 else PARTLY if min(spreads) <= 2.0 else FAILS,
+        _graded(max(spreads) <= 1.5, min(spreads) <= 2.0),
     )
 
 
 @check(
     "fig2",
+    cites=("fig1",),
     quote="The start of this transition phase can be traced to the ability of agents to "
     "effectively cluster around a point of attraction [...] revealed by the increase in "
     "density difference, $\\Delta \\rho$, [...] versus $\\rho$ (Fig.~\\ref{fig:loc-dens_diff}).",
@@ -323,13 +353,12 @@ def clustering_onset(runs: pd.DataFrame) -> Claim:
         rise = phases.crossing(c["rho"].to_numpy(), ratio / ratio[:5].mean(), 1.5)
         ok.append(math.isfinite(rise) and 0.5 <= rise / start <= 2.0)
         parts.append(f"k={key[1]}: transition {_g(start)}, clustering {_g(rise)}")
-    return Claim(
-        "Figs. 1, 2",
+    return Finding(
         "The transition starts where the trackers start to cluster: the density where Xi "
         "reaches 0.1 and the one where rho_L / rho first exceeds 1.5 times its low-density "
         "level (Delta rho rising faster than rho) lie within a factor 2 (N = 50).",
         f"{'; '.join(parts)}{_missing(labels, found)}.",
-        _verdict(float(np.mean(ok))),
+        _all(ok),
     )
 
 
@@ -360,19 +389,19 @@ def theta_falls_as_xi_rises(runs: pd.DataFrame) -> Claim:
         drop = t["theta"].iloc[0] - t["theta"].iloc[-1] if len(t) > 1 else math.nan
         ok.append(r < -0.8 and drop >= THETA_DROP)
         parts.append(f"k={key[1]}: {_g(r)}, fall {_g(drop)} ({len(t)} densities)")
-    return Claim(
-        "Fig. 3",
+    return Finding(
         "Within the transition phase Theta falls as Xi rises (N = 50): the rank correlation "
         f"of Theta with Xi there is below -0.8 and Theta falls by at least {THETA_DROP} "
         "across it. Bar changed: the correlation alone cannot fail.",
         f"Spearman(Xi, Theta) and the fall of Theta over the transition: {'; '.join(parts)}"
         f"{_missing(labels, found)}.",
-        _verdict(float(np.mean(ok))),
+        _all(ok),
     )
 
 
 @check(
     "fig4",
+    panel="a",
     quote="at the lower end of the transition phase, a higher level of tracking is achieved "
     "with a higher level of connectivity. However, as the density is gradually increased, "
     "the converse becomes true.",
@@ -385,8 +414,7 @@ def curves_cross(runs: pd.DataFrame) -> Claim:
     bounds = [phases.phase_boundaries(*_rho_xi(c)) for c in found.values()]
     starts, fulls = zip(*bounds, strict=True)
     r_start, r_full = _spearman(ks, starts), _spearman(ks, fulls)
-    return Claim(
-        "Fig. 4a",
+    return Finding(
         "Higher k starts the transition at a lower density, lower k reaches full tracking "
         "(Xi = 0.95) at a lower density, so the curves cross (N = 50; each trend a rank "
         "correlation with k beyond 0.8 in size).",
@@ -425,8 +453,7 @@ def theta_extremes(runs: pd.DataFrame) -> Claim:
     low_theta = t_high["theta"].min() if len(t_high) else math.nan
     ok_high = low_theta <= THETA_NEAR_ZERO
     ok_low = len(high) > 0 and high["theta"].min() >= 0.3
-    return Claim(
-        "Fig. 3",
+    return Finding(
         f"At k = {high_k} Theta falls close to zero across the transition (to at most "
         f"{THETA_NEAR_ZERO}); at k = {low_k} the swarm keeps exploring while it tracks well: "
         "Theta >= 0.3 wherever Xi >= 0.8 for 0.08 <= rho <= 1 (N = 50). Bar changed: it was "
@@ -440,6 +467,7 @@ def theta_extremes(runs: pd.DataFrame) -> Claim:
 
 @check(
     "fig4",
+    panel="b",
     quote="Low degrees of connectivity, $k$, are associated with higher levels of exploration "
     "across the density spectrum (Fig.~\\ref{fig:explore-dens}).",
 )
@@ -457,20 +485,20 @@ def low_k_explores_more(runs: pd.DataFrame) -> Claim:
     rows = theta[(xi.max(axis=1) >= phases.XI_LOW)].dropna()
     r = np.array([_spearman(ks, row) for row in rows.to_numpy()])
     share = float(np.mean(r < -0.8)) if r.size else math.nan
-    return Claim(
-        "Fig. 4b",
+    return Finding(
         "Lower k explores more at every density where the swarm tracks at all (max over k of "
         "Xi >= 0.1): the rank correlation of Theta with k is below -0.8 at 90% of those "
         "densities (partly: half).",
         f"k = {', '.join(map(str, ks))}: below -0.8 at {int(np.sum(r < -0.8))} of {r.size} "
         f"densities (median {_g(float(np.nanmedian(r)) if r.size else math.nan)})"
         f"{_missing(labels, found)}.",
-        HOLDS if share >= 0.9 else PARTLY if share >= 0.5 else FAILS,
+        _graded(share >= 0.9, share >= 0.5),
     )
 
 
 @check(
     "fig4",
+    panel="a",
     quote="[Fig. 4a] reveals the existence of a crossover in performance within the "
     "transition region.",
 )
@@ -498,15 +526,14 @@ def crossover_in_transition(runs: pd.DataFrame) -> Claim:
         inside = bool(((at >= phases.XI_LOW) & (at < phases.XI_HIGH)).all())
         ok.append(inside)
         parts.append(f"{low}/{high}: rho {_g(ahead.max())}..{_g(after.min())}")
-    return Claim(
-        "Fig. 4a",
+    return Finding(
         "The crossover lies within the transition: for each pair of k, the density where the "
         "lower k overtakes the higher one (by more than 0.02 each side) has Xi in 0.1..0.95 "
         "(N = 50; partly: some of the crossings; at least half the pairs must cross). Bar "
         "changed: pairs that never cross no longer count against it.",
         f"crossings inside the transition: {sum(ok)} of {len(ok)} crossings, of "
         f"{len(parts)} pairs ({'; '.join(parts)}){_missing(labels, found)}.",
-        _verdict(float(np.mean(ok))) if len(ok) >= len(parts) / 2 else FAILS,
+        _all(ok) if len(ok) >= len(parts) / 2 else FAILS,
     )
 
 
@@ -523,6 +550,7 @@ def _fig4c_optima(runs: pd.DataFrame) -> tuple[list[dict], dict]:
 
 @check(
     "fig4",
+    panel="c",
     quote="while determining the exact position of $\\Theta^*$ requires further study, it "
     "appears to remain constant even as $\\rho$ changes",
 )
@@ -534,19 +562,19 @@ def theta_star_constant(runs: pd.DataFrame) -> Claim:
     optima, missing = _fig4c_optima(runs)
     thetas = [o["theta"] for o in optima]
     spread = max(thetas) - min(thetas)
-    return Claim(
-        "Fig. 4c",
+    return Finding(
         "The optimal exploration ratio Theta* stays about constant across rho = 0.041, 0.056, "
         "0.08 (N = 50): its range (max - min) at most 0.15 (partly: 0.25). Bar changed: 0.1 "
         "failed on the paper's own files (0.129).",
         "; ".join(f"rho={o['rho']}: k* = {o['k']}, Theta* = {o['theta']:.3f}" for o in optima)
         + f"; range {spread:.3f}{missing}.",
-        HOLDS if spread <= 0.15 else PARTLY if spread <= 0.25 else FAILS,
+        _graded(spread <= 0.15, spread <= 0.25),
     )
 
 
 @check(
     "fig4",
+    panel="c",
     quote="[Theta*] appears to remain constant even as $\\rho$ changes, which is connected to "
     "the changes in $k^*$ from one swarm density to the next.",
 )
@@ -559,13 +587,12 @@ def k_star_falls_with_rho(runs: pd.DataFrame) -> Claim:
     optima, missing = _fig4c_optima(runs)
     ks = [o["k"] for o in sorted(optima, key=lambda o: o["rho"])]
     steps = np.diff(ks)
-    return Claim(
-        "Fig. 4c",
+    return Finding(
         "The optimal k* changes with the density: as rho rises through 0.041, 0.056, 0.08 it "
         "never rises and falls overall (N = 50; partly: falls but also rises). Bar changed: "
         "a strict fall at each step failed on the paper's own files.",
         "k* from the lowest density up: " + ", ".join(map(str, ks)) + f"{missing}.",
-        HOLDS if (steps <= 0).all() and ks[-1] < ks[0] else PARTLY if (steps < 0).any() else FAILS,
+        _graded((steps <= 0).all() and ks[-1] < ks[0], (steps < 0).any()),
     )
 
 
@@ -589,12 +616,11 @@ def larger_swarms_explore_more(runs: pd.DataFrame) -> Claim:
     r = np.nanmean([_spearman(list(theta), row) for row in theta.to_numpy()])
     k = next(iter(found))[0]
     means = ", ".join(f"{n}: {theta[n].mean():.3f}" for n in theta)
-    return Claim(
-        "Fig. 5",
+    return Finding(
         "Larger swarms explore more once they track (densities where the mean Xi over N is "
         f">= 0.1, k = {k}): Theta rises with N (mean rank correlation above 0.5).",
         f"mean Theta by N {means}; mean Spearman(N, Theta) {_g(r)}.",
-        HOLDS if r > 0.5 else PARTLY if r > 0 else FAILS,
+        _graded(r > 0.5, r > 0),
     )
 
 
@@ -616,8 +642,7 @@ def theta_scales_with_k_over_N(runs: pd.DataFrame) -> Claim:
     """
     sweeps = _k_sweeps(runs, "fig6")
     spread = _spreads_along_k({n: (c["k"], c["theta"]) for n, c in sweeps.items()})
-    return Claim(
-        "Fig. 6",
+    return Finding(
         "Theta depends on k/N (rho = 0.0444): across N = 20..50 the curves differ by at most "
         "0.05 on average against k/N, and by less than against k.",
         f"mean spread of Theta across N: against k/N {_g(spread['k/N'])}, against k "
@@ -650,8 +675,7 @@ def optimum_per_size(runs: pd.DataFrame) -> Claim:
     xs = [optima[n]["xi_star"] for n in ns]
     ks = [optima[n]["k_star"] for n in ns]
     ordered = bool(np.all(np.diff(xs) > 0)) + bool(np.all(np.diff(ks) >= 0))
-    return Claim(
-        "Fig. 7",
+    return Finding(
         "At rho = 0.0444 every N = 20..50 has an optimal k* inside 1..N-1 (Xi at k = N - 1 "
         "lower by more than 0.02), and smaller swarms have both a lower best Xi and a "
         "lower k*.",
@@ -685,8 +709,7 @@ def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Claim:
     spread = _spreads_along_k(
         {n: (c["k"], optima[n]["xi_star"] - c["xi"]) for n, c in beyond.items()}
     )
-    return Claim(
-        "Fig. 7",
+    return Finding(
         "Beyond k* (rho = 0.0444), the loss of tracking Xi* - Xi looks alike for every N when "
         f"plotted against k/N: across N = 20..50 it differs by at most {LOSS_SPREAD} on "
         "average over the k/N they share, and by less than against k where they share a "
@@ -717,8 +740,7 @@ def below_k_star_scales_with_k(runs: pd.DataFrame) -> Claim:
     below = {n: o["c"][o["c"]["k"] <= k_max] for n, o in optima.items()}
     rising = [_spearman(c["k"], c["xi"]) > 0.8 for c in below.values()]
     spread = _spreads_along_k({n: (c["k"], c["xi"]) for n, c in below.items()})
-    return Claim(
-        "Fig. 7",
+    return Finding(
         "Below k* (rho = 0.0444, k up to the smallest k* of the N), Xi rises with k for every "
         "N (rank correlation above 0.8) and depends on k, not k/N: the curves of N = 20..50 "
         "differ less against k than against k/N.",
@@ -744,12 +766,11 @@ def no_optimum_at_low_density(runs: pd.DataFrame) -> Claim:
         r = _spearman(c["k"], c["xi"])
         ok.append(optima[n]["k_star"] >= n - 3 and r > 0.8)
         parts.append(f"N={n}: best k = {optima[n]['k_star']} of {n - 1}, Spearman(k, Xi) {_g(r)}")
-    return Claim(
-        "Fig. 8",
+    return Finding(
         "At rho = 0.02, Xi of N = 20 and N = 30 keeps rising with k, with no optimum: the "
         "best k is within 2 of N - 1 and Xi rises with k (rank correlation above 0.8).",
         f"{'; '.join(parts)}.",
-        _verdict(float(np.mean(ok))),
+        _all(ok),
     )
 
 
@@ -766,12 +787,11 @@ def xi_rises_with_k_at_low_density(runs: pd.DataFrame) -> Claim:
     """
     sweeps = _k_sweeps(runs, "fig8")
     r = {n: _spearman(c["k"], c["xi"]) for n, c in sweeps.items()}
-    return Claim(
-        "Fig. 8",
+    return Finding(
         "At rho = 0.02 Xi still rises with k for every N = 20..50: the rank correlation of Xi "
         "with k over k = 1..N-1 is above 0.8 (partly: for some N).",
         "Spearman(k, Xi): " + ", ".join(f"N={n}: {_g(v)}" for n, v in r.items()) + ".",
-        _verdict(float(np.mean([v > 0.8 for v in r.values()]))),
+        _all([v > 0.8 for v in r.values()]),
     )
 
 
@@ -791,19 +811,14 @@ def baseline_vs_adaptive(runs: pd.DataFrame) -> Claim:
         phases.crossing(*_rho_xi(baseline), phases.XI_HIGH),
     )
     ratio = full[1] / full[0] if math.isfinite(full[1]) else math.inf
-    return Claim(
-        "Fig. 9",
+    return Finding(
         f"The baseline (memoryless, constant repulsion, k = {k}) is as poor as the adaptive "
         "strategy at low density (both Xi < 0.1), and the adaptive strategy reaches full "
         "tracking at a density almost ten times lower (a factor of at least 5; partly: 2).",
         f"mean Xi at the 5 lowest densities: adaptive {low[0]:.3f}, baseline {low[1]:.3f}; "
         f"Xi = 0.95 at rho = {_g(full[0])} (adaptive), {_g(full[1])} (baseline): "
         f"a factor {_g(ratio)}.",
-        HOLDS
-        if max(low) < phases.XI_LOW and ratio >= 5
-        else PARTLY
-        if max(low) < phases.XI_LOW and ratio >= 2
-        else FAILS,
+        _graded(max(low) < phases.XI_LOW and ratio >= 5, max(low) < phases.XI_LOW and ratio >= 2),
     )
 
 
@@ -823,8 +838,7 @@ def adaptive_outstrips_baseline(runs: pd.DataFrame) -> Claim:
     baseline = curve(runs, 50, k, strategy="baseline").set_index("rho")["xi"]
     lead = (adaptive - baseline).dropna()
     worst, best = lead.min(), lead.max()
-    return Claim(
-        "Fig. 9",
+    return Finding(
         f"The adaptive strategy outstrips the baseline as the density rises (k = {k}): never "
         "below it by more than 0.02, above it by more than 0.2 somewhere.",
         f"adaptive minus baseline: lowest {_g(worst)}, highest {_g(best)} (at rho = "
@@ -851,15 +865,14 @@ def fewer_neighbours_diverge_more(runs: pd.DataFrame) -> Claim:
         low = c[c["rho"] <= LOW_PHASE_RHO]
         ratio[key[2]] = float(np.mean(np.log10(low["rho_local"] / low["rho"])))
     r = _spearman(list(ratio), list(ratio.values()))
-    return Claim(
-        "Fig. A1",
+    return Finding(
         "At low density (rho <= 1e-3) rho_L overestimates rho more the fewer neighbours it is "
         "computed from: the mean log10(rho_L / rho) falls with n_local (rank correlation "
         "below -0.8).",
         "mean log10(rho_L / rho) by n_local: "
         + ", ".join(f"{n}: {v:.2f}" for n, v in ratio.items())
         + f"; Spearman {_g(r)}{_missing(labels, found)}.",
-        HOLDS if r < -0.8 else PARTLY if r < 0 else FAILS,
+        _graded(r < -0.8, r < 0),
     )
 
 
@@ -885,12 +898,11 @@ def larger_swarms_near_high_phase(runs: pd.DataFrame) -> Claim:
         ok.append(r > 0.5)
         means = ", ".join(f"{n}: {xi[n].mean():.3f}" for n in xi)
         parts.append(f"k={k}: mean Xi by N {means}; mean Spearman(N, Xi) {_g(r)}")
-    return Claim(
-        "Fig. 1",
+    return Finding(
         "Near the high-density phase (densities where the mean Xi over N is 0.7..0.95) "
         "larger swarms track better: Xi rises with N (mean rank correlation above 0.5).",
         f"{'; '.join(parts)}.",
-        _verdict(float(np.mean(ok))),
+        _all(ok),
     )
 
 
@@ -905,19 +917,13 @@ def published_runs(figures: Sequence[str], base: Params | None = None) -> pd.Dat
     return pub.as_runs(files, base)
 
 
-def evaluate(check_: Callable[[pd.DataFrame], Claim], runs: pd.DataFrame) -> Claim:
+def evaluate(check_: Callable[[pd.DataFrame], Finding], runs: pd.DataFrame) -> Claim:
     """A check's claim on ``runs``, or a ``no data`` claim naming what is missing."""
     try:
-        return check_(runs)
+        return Claim(check_.label, *check_(runs))
     except MissingRuns as missing:
         summary = (check_.__doc__ or check_.__name__).splitlines()[0]
-        return Claim(_figure_label(check_), summary, f"runs missing: {missing}", NO_DATA)
-
-
-def _figure_label(check_: Callable) -> str:
-    return ", ".join(
-        "Fig. " + name.removeprefix("fig") for name in getattr(check_, "figures", ("-",))
-    )
+        return Claim(check_.label, summary, f"runs missing: {missing}", NO_DATA)
 
 
 def check_all(table: pd.DataFrame, base: Params | None = None, published: bool = True) -> list[Row]:

@@ -445,3 +445,15 @@ def test_claims_read_their_grid_from_the_figure_catalogue():
     assert claims.values("fig7", "N") == [20, 30, 40, 50]
     assert [c["rho"] for c in claims.grid("fig4", 2)] == [0.080, 0.056, 0.041]
     assert claims.grid("fig1", 2) == [{"k": 25, "N": n} for n in (30, 40, 50)]
+
+
+def test_each_claim_is_labelled_with_its_figure_and_panel():
+    labels = {check.__name__: check.label for check in claims.CHECKS}
+    assert labels["three_phases"] == "Fig. 1"
+    assert labels["clustering_onset"] == "Figs. 1, 2"
+    assert labels["curves_cross"] == "Fig. 4a"
+    assert labels["low_k_explores_more"] == "Fig. 4b"
+    assert labels["theta_star_constant"] == "Fig. 4c"
+    assert labels["fewer_neighbours_diverge_more"] == "Fig. A1"
+    rows = claims.check_all(table([Params(N=10, k=3, L=5.0)], lambda p: 0.5), published=False)
+    assert [r.figure for r in rows] == list(labels.values())
