@@ -1,5 +1,5 @@
 # One command each: `make run` sets up and runs the main job, `make test` sets up and tests.
-.PHONY: setup run test lint sweep bench docs docs-serve
+.PHONY: setup run test lint sweep bench docs docs-serve mutants
 
 setup:
 	bash scripts/setup.sh
@@ -24,3 +24,7 @@ docs: setup
 
 docs-serve: setup
 	.venv/bin/mkdocs serve
+
+# Mutation testing of metrics, phases, published, claims and algorithms (slow: not in CI).
+mutants: setup
+	bash scripts/mutants.sh

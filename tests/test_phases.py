@@ -197,3 +197,31 @@ def test_the_report_lines_format_the_envelope():
     assert "more than 0.02: 1, by more than 0.04: 1 (of 2)" in text
     assert "adaptive_k 0.470; fixed k=5: 0.450, k=10: 0.450" in text
     assert "beats every single fixed k on average: True" in text
+
+
+def test_crossing_counts_a_point_exactly_at_the_level_as_reached():
+    rho = [0.001, 0.01, 0.1, 1.0]
+    # Xi touches 0.1 at rho = 0.01 and stays there: the level is reached at 0.01, not 0.1.
+    assert phases.crossing(rho, [0.0, 0.1, 0.1, 0.5], 0.1) == pytest.approx(0.01)
+    assert math.isnan(phases.crossing(rho, [0.0, 0.05, 0.05, 0.05], 0.1))
+    assert phases.crossing(rho, [0.0, 0.1, 0.0, 0.0], 0.1) == pytest.approx(0.01)
+    assert phases.crossing(rho[::-1], [0.5, 0.1, 0.1, 0.0], 0.1) == pytest.approx(0.01)
+
+
+def test_point_means_are_means_of_the_replicates_not_medians():
+    table = runs_table([(50, 0.01, 5, 0.1, 0.9), (50, 0.01, 5, 0.2, 0.8), (50, 0.01, 5, 0.9, 0.1)])
+    means = phases.point_means(table, ["N", "rho", "k"])
+    assert means["xi"].tolist() == pytest.approx([0.4])
+    assert means["theta"].tolist() == pytest.approx([0.6])
+    assert means["n"].tolist() == [3]
+
+
+def recovery(gaps):
+    empty = pd.Series(dtype=float)
+    return phases.Recovery(empty, empty, empty, pd.Index([]), pd.Series(gaps), empty)
+
+
+def test_recovery_is_judged_on_the_mean_gap_not_the_largest():
+    assert recovery([0.0, 0.03, 0.0]).recovers  # mean 0.01
+    assert recovery([0.02, 0.02]).recovers  # exactly RECOVERED
+    assert not recovery([0.05, 0.0]).recovers  # mean 0.025
