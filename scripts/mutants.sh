@@ -62,6 +62,9 @@ EOF
             "$PY/cosmic-ray" init cosmic-ray.toml "$session"
             "$PY/cr-filter-operators" "$session" cosmic-ray.toml
         fi
+        # The covering tests must pass on the module as it is, or every mutant looks killed.
+        nice -n 15 "$PY/cosmic-ray" baseline cosmic-ray.toml ||
+            { echo "mutants: $m: the covering tests fail without a mutant" >&2; exit 1; }
         nice -n 15 "$PY/cosmic-ray" exec cosmic-ray.toml "$session"
     )
     "$PY/cr-report" "$session" --show-diff >"mutants/$m.txt"
