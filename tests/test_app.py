@@ -101,8 +101,16 @@ def test_play_runs_and_pause_stops(page):
     page.get_by_role("button", name="Pause", exact=True).click()
     page.wait_for_selector("button:has-text('Play')")
     paused_at = step_count(page)
-    page.wait_for_timeout(500)
-    assert step_count(page) == paused_at
+    # Not a wait for "nothing happens": a Step is answered after any frame still queued, so
+    # two Steps that each add the same frame show that no play loop adds frames of its own.
+    page.get_by_role("button", name="Step", exact=True).click()
+    page.wait_for_function(f"document.querySelector('#step-count').innerText !== '{paused_at}'")
+    frame = step_count(page) - paused_at
+    page.get_by_role("button", name="Step", exact=True).click()
+    page.wait_for_function(
+        f"document.querySelector('#step-count').innerText !== '{paused_at + frame}'"
+    )
+    assert step_count(page) == paused_at + 2 * frame
 
 
 def arena(tab, name: str) -> str:
@@ -204,9 +212,13 @@ def test_each_tab_has_its_own_model(page, server, browser):
     try:
         page.get_by_role("button", name="Step", exact=True).click()
         page.wait_for_function("document.querySelector('#step-count').innerText !== '0'")
-        other.wait_for_timeout(300)
-        assert step_count(other) == 0
-        assert step_count(page) > 0
+        frame = step_count(page)
+        # The other tab's own Step is answered after anything the first tab's could have sent
+        # it: if the models were shared it would show two frames, not one.
+        other.get_by_role("button", name="Step", exact=True).click()
+        other.wait_for_function("document.querySelector('#step-count').innerText !== '0'")
+        assert step_count(other) == frame
+        assert step_count(page) == frame
     finally:
         other_context.close()
 

@@ -268,14 +268,17 @@ def test_the_phase_diagram_marks_the_live_swarm():
 def test_history_stays_bounded_and_even_over_a_long_run():
     model = SwarmModel(N=10, L=10.0, k=3, seed=1, engine="fast")
     history = History(capacity=16)
+    xi_at = {}  # the model's own Xi after each step, to check the kept points against
     for _ in range(1000):
         model.advance(1)
         history.record(model)
+        xi_at[model.steps] = model.xi
     steps, xi = history.series("xi")
     assert 8 <= len(steps) < 16
     assert len(set(np.diff(steps))) == 1  # evenly spaced
     assert steps[-1] > 900  # ... over the whole run so far
-    assert xi[-1] == pytest.approx(history.values["xi"][-1])
+    assert xi.tolist() == [xi_at[step] for step in steps]
+    assert len(set(xi.tolist())) > 1
 
 
 def test_the_live_widget_plays_frames_without_growing_the_datacollector():

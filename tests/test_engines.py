@@ -219,7 +219,9 @@ def test_the_compile_cache_is_named_by_the_compiled_modules_source(tmp_path):
     assert swarm_abm.source_digest(tmp_path) == before  # no compiled code changed
     (tmp_path / "rule.py").write_text("@njit\ndef f():\n    return 2\n")
     assert swarm_abm.source_digest(tmp_path) != before
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        pytest.skip("NUMBA_CACHE_DIR is set: the user's cache folder is used")
+    cache = Path(kernel.run._cache._cache_path)
+    if os.environ.get("NUMBA_CACHE_DIR"):  # the user's folder is used as it is
+        assert cache.is_relative_to(Path(os.environ["NUMBA_CACHE_DIR"]).resolve())
+        return
     digest = swarm_abm.source_digest(Path(swarm_abm.__file__).parent)
-    assert f"numba-{digest}" in Path(kernel.run._cache._cache_path).parts
+    assert f"numba-{digest}" in cache.parts

@@ -3,6 +3,7 @@ import math
 import numpy as np
 import pytest
 from conftest import hand_built
+from test_metrics import local_densities
 
 from swarm_abm import ENGINES, REPORTERS, Params, SwarmModel, simulate, trajectory
 from swarm_abm import algorithms as alg
@@ -222,9 +223,24 @@ def test_datacollector_logs_the_named_columns_every_step(engine):
     assert list(frame.columns) == list(REPORTERS)
     assert len(frame) == 26  # step 0, then every step
     assert model.steps == 25
-    assert set(frame["covered"].dropna()) <= {0.0, 1.0}
-    assert frame["xi"].iloc[-1] == pytest.approx(frame["covered"].iloc[1:].mean())
-    assert frame["theta"].iloc[-1] == pytest.approx(frame["explore_fraction"].iloc[1:].mean())
+    # Each column against the run's trajectory: step t measures the state step t - 1 left.
+    tr = trajectory(Params(N=10, L=6.0, k=3), steps=25, seed=1, engine=engine)
+    x, target = tr["tracker_positions"][:-1], tr["target_positions"][:-1, None, :]
+    covered = (np.linalg.norm(x - target, axis=2) <= model.params.r_detect).any(axis=1)
+    exploring = (~tr["modes"][:-1]).mean(axis=1)
+    each = [local_densities(positions, 6) for positions in x]
+    density = [np.nanmean(d) for d in each]
+    pooled = np.cumsum([np.nansum(d) for d in each]) / np.cumsum(
+        [np.isfinite(d).sum() for d in each]
+    )
+    steps = np.arange(1, 26)
+    assert frame["covered"].iloc[1:].tolist() == covered.astype(float).tolist()
+    assert frame["explore_fraction"].iloc[1:].to_numpy() == pytest.approx(exploring)
+    assert frame["local_density"].iloc[1:].to_numpy() == pytest.approx(density, rel=1e-12)
+    assert frame["xi"].iloc[1:].to_numpy() == pytest.approx(np.cumsum(covered) / steps)
+    assert frame["theta"].iloc[1:].to_numpy() == pytest.approx(np.cumsum(exploring) / steps)
+    assert frame["rho_local"].iloc[1:].to_numpy() == pytest.approx(pooled, rel=1e-12)
+    assert 0 < covered.sum() < 25 or 0 < exploring.sum() < 25  # not a constant run
     assert list(model.summary()) == ["xi", "theta", "rho", "rho_local", "delta_rho", "steps"]
 
 

@@ -359,7 +359,8 @@ def test_an_output_folder_that_cannot_be_written_is_one_line_exit_2(tmp_path):
 
 @pytest.fixture(scope="module")
 def cluster():
-    distributed = pytest.importorskip("distributed")
+    import distributed  # a declared dependency: missing, it fails, it does not skip
+
     with (
         distributed.LocalCluster(
             n_workers=2,

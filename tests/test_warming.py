@@ -85,14 +85,22 @@ def test_the_warm_up_is_started_once():
 
 EMPTY_CACHE = textwrap.dedent(
     """
+    import threading
+
     import ipyvuetify as v
     import solara
-    from swarm_abm.dashboard import page, warming
+    from swarm_abm.dashboard import warming
+
+    # The warm-up is held until the page has been drawn, however fast this machine compiles.
+    gate, work = threading.Event(), warming.WARMING.work
+    warming.WARMING.work = lambda: (gate.wait(), work())
+    from swarm_abm.dashboard import page  # starts the warm-up
     from swarm_abm.dashboard.settings import DEFAULTS, build
 
-    assert not warming.WARMING.ready, "an empty cache compiles: seconds, not instant"
     _box, rc = solara.render(page.Page(), handle_error=False)
     rc.find(v.Html, class_="model-compiling").assert_single()
+    assert not warming.WARMING.ready
+    gate.set()
     assert warming.WARMING.wait(900) and warming.WARMING.error is None
     rc.find(v.Html, attributes={"id": "model-ready"}).wait_for(timeout=30)
     rc.find(v.Html, class_="model-compiling").assert_empty()
