@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import pandas as pd
@@ -225,3 +226,37 @@ def test_recovery_is_judged_on_the_mean_gap_not_the_largest():
     assert recovery([0.0, 0.03, 0.0]).recovers  # mean 0.01
     assert recovery([0.02, 0.02]).recovers  # exactly RECOVERED
     assert not recovery([0.05, 0.0]).recovers  # mean 0.025
+
+
+def test_a_best_xi_of_exactly_xi_high_is_past_the_crossover():
+    # k = 20 is best at 0.05 too, but with Xi* = 0.95 that density is in the high phase.
+    best = {0.01: (40, 0.5), 0.02: (20, 0.7), 0.05: (20, phases.XI_HIGH), 0.1: (5, 0.99)}
+    points = [
+        (50, rho, k, xi if k == k_best else xi - 0.05, 0.5)
+        for rho, (k_best, xi) in best.items()
+        for k in (5, 20, 40)
+    ]
+    assert phases.crossover_region(runs_table(points)) == (0.02, 0.02)
+
+
+def test_optimal_k_gives_exactly_its_documented_columns():
+    table = runs_table([(50, 0.01, 5, 0.2, 0.9), (50, 0.01, 10, 0.5, 0.6)])
+    optima = phases.optimal_k(table)
+    assert list(optima.columns) == ["N", "rho", "k_star", "xi_star", "theta_star", "n_k"]
+    assert optima.index.tolist() == [0]
+
+
+def test_lower_by_more_than_is_strict_and_the_comparisons_are_frozen():
+    curves = {
+        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
+        ("adaptive_k", 10): [0.05, 0.28, 0.6, 0.97],
+    }
+    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
+    assert envelope.shortfall.tolist() == pytest.approx([0.02, 0.0])
+    margin = float(envelope.shortfall.iloc[0])
+    assert envelope.lower_by_more_than(margin) == 0
+    assert envelope.lower_by_more_than(margin - 1e-9) == 1
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        envelope.shortfall = None
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        recovery([0.0]).gap_after = None
