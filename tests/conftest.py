@@ -6,7 +6,11 @@ from swarm_abm import ENGINES, Params, SwarmModel
 
 @pytest.fixture(autouse=True)
 def strict_numerics():
-    """Fail on any floating-point error instead of carrying a NaN along."""
+    """Fail on any floating-point error of numpy instead of carrying a NaN along.
+
+    It does not reach numba-compiled code (an ``@njit`` function returns inf and NaN under it
+    silently): tests/test_properties.py checks the fast engine's state for NaN and inf instead.
+    """
     with np.errstate(all="raise"):
         yield
 

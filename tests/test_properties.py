@@ -81,3 +81,17 @@ def test_the_fast_engine_leaves_no_nan_or_inf_in_its_state(run):
     assert (np.isnan(s.attraction[:, 0]) == ~s.tracking).all()
     assert ((s.density == -1.0) | (np.isfinite(s.density) & (s.density > 0))).all()
     assert ((s.k >= 1) & (s.k <= params.N - 1)).all()
+
+
+def test_errstate_does_not_reach_compiled_code_so_the_checks_above_are_needed():
+    from numba import njit
+
+    @njit
+    def scale(a, b):
+        return a * b - a * b
+
+    # Under the suite's errstate numpy raises on an overflow; compiled code gives NaN silently.
+    big = np.float64(1e308)
+    with np.testing.assert_raises(FloatingPointError):
+        big * np.float64(10.0)
+    assert math.isnan(scale(1e308, 10.0))
