@@ -44,9 +44,16 @@ def test_scripts_and_make_targets_named_exist(page):
 
 
 @pytest.mark.parametrize("number", range(len(blocks(README, "python"))))
-def test_readme_python_block_runs(number):
+def test_readme_python_block_runs_and_prints_what_it_says(number, capsys):
     code = blocks(README, "python")[number]
     exec(compile(code, f"README.md python block {number}", "exec"), {"__name__": "__main__"})
+    printed = capsys.readouterr().out
+    assert printed.strip(), "the block prints nothing"
+    assert "nan" not in printed.lower()
+    # A comment showing a printed dict ("# {'xi': ..., ...}") names keys the output must have.
+    for shown in re.findall(r"^# (\{.*\})$", code, re.MULTILINE):
+        for key in re.findall(r"'(\w+)':", shown):
+            assert f"'{key}': " in printed, f"README block {number} does not print {key!r}"
 
 
 @pytest.mark.slow
