@@ -15,14 +15,15 @@ ROOT=$PWD
 PY=$ROOT/.venv/bin
 
 declare -A TESTS=(
-    [metrics]="tests/test_model.py tests/test_metrics.py tests/test_failure.py"
+    [metrics]="tests/test_metrics.py"
     [phases]="tests/test_phases.py tests/test_claims.py"
     [published]="tests/test_published.py tests/test_claims.py"
     [claims]="tests/test_claims.py"
     [algorithms]="tests/test_model.py tests/test_engines.py tests/test_strategies.py tests/test_golden.py"
 )
 # The compiled modules run as plain Python (the same results bit for bit, docs/development.md):
-# a mutant of them would otherwise recompile every function, a minute each.
+# a mutant of them would otherwise recompile every function, a minute each. Their tests are
+# those that stay quick without the compiler (small swarms, few steps).
 declare -A ENV=([metrics]="NUMBA_DISABLE_JIT=1" [algorithms]="NUMBA_DISABLE_JIT=1")
 
 modules=("$@")
