@@ -19,7 +19,7 @@ declare -A TESTS=(
     [phases]="tests/test_phases.py tests/test_claims.py"
     [published]="tests/test_published.py tests/test_claims.py"
     [claims]="tests/test_claims.py"
-    [algorithms]="tests/test_model.py tests/test_engines.py tests/test_strategies.py tests/test_golden.py"
+    [algorithms]="tests/test_algorithms.py tests/test_properties.py tests/test_golden.py -k 'not N1000'"
 )
 # The compiled modules run as plain Python (the same results bit for bit, docs/development.md):
 # a mutant of them would otherwise recompile every function, a minute each. Their tests are
