@@ -260,3 +260,42 @@ def test_lower_by_more_than_is_strict_and_the_comparisons_are_frozen():
         envelope.shortfall = None
     with pytest.raises(dataclasses.FrozenInstanceError):
         recovery([0.0]).gap_after = None
+
+
+def test_the_transition_of_the_envelope_includes_xi_low_and_excludes_xi_high():
+    curves = {
+        ("adaptive", 5): [0.05, phases.XI_LOW, 0.60, phases.XI_HIGH],
+        ("adaptive_k", 10): [0.05, 0.10, 0.60, 0.95],
+    }
+    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
+    assert envelope.transition.tolist() == [0.02, 0.03]
+
+
+def test_adaptive_k_that_only_equals_the_best_fixed_k_does_not_beat_it():
+    curves = {("adaptive", 5): [0.05, 0.30, 0.60, 0.97], ("adaptive_k", 10): [0.05, 0.3, 0.6, 0.97]}
+    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
+    assert envelope.adaptive_mean == envelope.fixed_means.max()
+    assert not envelope.beats_every_fixed_k
+
+
+def test_a_best_xi_of_exactly_xi_low_is_in_the_transition():
+    best = {0.01: (20, phases.XI_LOW), 0.02: (20, 0.5), 0.05: (5, 0.8)}
+    points = [
+        (50, rho, k, xi if k == k_best else xi - 0.05, 0.5)
+        for rho, (k_best, xi) in best.items()
+        for k in (5, 20, 40)
+    ]
+    assert phases.crossover_region(runs_table(points)) == (0.01, 0.02)
+
+
+def test_no_crossover_when_only_one_end_of_it_is_found():
+    # k* is never the largest k, nor anything but the smallest: the low end only.
+    points = [(50, rho, k, 0.5 - k / 100, 0.5) for rho in (0.01, 0.02) for k in (5, 20, 40)]
+    low, high = phases.crossover_region(runs_table(points))
+    assert math.isnan(low) and math.isnan(high)
+
+
+def test_point_means_come_sorted_by_the_point():
+    table = runs_table([(50, 0.1, 5, 0.9, 0.1), (20, 0.01, 5, 0.2, 0.8), (50, 0.01, 5, 0.4, 0.6)])
+    means = phases.point_means(table, ["N", "rho"])
+    assert list(zip(means["N"], means["rho"], strict=True)) == [(20, 0.01), (50, 0.01), (50, 0.1)]
