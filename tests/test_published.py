@@ -49,3 +49,34 @@ def test_mad_along_k_uses_the_k_both_curves_have_and_the_optimum_breaks_ties_low
     assert published.optimum(theirs) == (2, 0.6, 0.7)
     assert published.optimum(ours) == (4, 0.9, 0.3)
     assert math.isnan(published.compare_curve(ours, theirs.iloc[:0], "k")["xi_mad"])
+
+
+def test_published_runs_carry_delta_rho_as_rho_local_minus_rho():
+    runs = published.as_runs(["50agents_ne_k15_v15_density.csv"])
+    assert len(runs) > 100 and (runs["replicate"] == 0).all()
+    assert runs["delta_rho"].to_numpy() == pytest.approx(
+        (runs["rho_local"] - runs["rho"]).to_numpy()
+    )
+    assert (runs["rho"] == runs["N"] / runs["L"] ** 2).all()
+
+
+def test_along_k_compares_only_the_k_both_have_never_interpolating():
+    theirs = pd.DataFrame({"k": [1, 3], "xi": [0.2, 0.6], "theta": [0.9, 0.5]})
+    ours = pd.DataFrame({"k": [2], "xi": [0.4], "theta": [0.7]})
+    out = published.compare_curve(ours, theirs, "k")
+    assert out["points"] == 0 and math.isnan(out["xi_mad"])
+    one = published.compare_curve(ours, theirs.assign(k=[2, 5]), "k")
+    assert one["points"] == 1 and one["xi_mad"] == pytest.approx(0.2)
+    alone = published.compare_curve(ours, theirs.iloc[:1].assign(k=[2]), "k")
+    assert alone["points"] == 1 and alone["xi_mad"] == pytest.approx(0.2)
+
+
+def test_a_density_curve_is_compared_only_inside_the_published_range():
+    theirs = pd.DataFrame({"rho": [0.001, 0.01, 0.1], "xi": [0.1, 0.5, 0.95], "theta": [1, 1, 1]})
+    ours = pd.DataFrame({"rho": [0.0005, 0.001, 0.1, 0.2], "xi": [0.0, 0.2, 0.9, 1.0]})
+    out = published.compare_curve(ours, theirs, "rho")
+    assert out["points"] == 2  # 0.0005 and 0.2 lie outside
+    assert out["xi_mad"] == pytest.approx(0.075)
+    # Xi = 0.1 exactly is in the transition; ours has no Theta: NaN, not an error.
+    assert out["transition_points"] == 1
+    assert math.isnan(out["theta_mad"])
