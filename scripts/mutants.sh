@@ -68,7 +68,23 @@ EOF
             { echo "mutants: $m: the covering tests fail without a mutant" >&2; exit 1; }
         nice -n 15 "$PY/cosmic-ray" exec cosmic-ray.toml "$session"
     )
-    "$PY/cr-report" "$session" --show-diff >"mutants/$m.txt"
+    "$PY/cr-report" "$session" --show-diff --surviving-only >"mutants/$m.txt"
     rm -rf "$work"
-    echo "mutants: $m: $(tail -n 3 "mutants/$m.txt" | tr '\n' ' ')"
+    # The share killed of the mutants run (cr-report counts the filtered ones as done).
+    "$PY/cosmic-ray" dump "$session" >"$work.json"
+    "$PY/python" - "$m" "$work.json" <<'PY'
+import collections, json, sys
+
+outcomes = collections.Counter()
+for line in open(sys.argv[2]):
+    job, result = json.loads(line)
+    if result is None:
+        outcomes["pending"] += 1
+    elif result["worker_outcome"] != "skipped":
+        outcomes[result["test_outcome"] or result["worker_outcome"]] += 1
+run = outcomes["killed"] + outcomes["survived"]
+share = 100 * outcomes["killed"] / max(run, 1)
+print(f"mutants: {sys.argv[1]}: {outcomes['killed']} of {run} killed ({share:.1f} %);", dict(outcomes))
+PY
+    rm -f "$work.json"
 done
