@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Mutation testing with cosmic-ray: `make mutants` (all five modules) or
-# `bash scripts/mutants.sh phases published` (some). Not in CI: it runs the covering tests once
-# per mutant, about an hour per 500 mutants on 2 cores.
+# `bash scripts/mutants.sh phases published` (some); `bash scripts/mutants.sh --again phases`
+# runs the surviving mutants again, on the tests as they are now. Not in CI: it runs the
+# covering tests once per mutant, 5 to 30 s each on the project's 2 cores.
 #
 # Each module is mutated in a scratch copy of the repository (the work tree is never touched),
 # one mutant at a time, and only the test files that cover it run (`-x`: the first failure
@@ -26,6 +27,8 @@ declare -A TESTS=(
 # those that stay quick without the compiler (small swarms, few steps).
 declare -A ENV=([metrics]="NUMBA_DISABLE_JIT=1" [algorithms]="NUMBA_DISABLE_JIT=1")
 
+again=""
+if [ "${1:-}" = "--again" ]; then again=1; shift; fi
 modules=("$@")
 [ $# -gt 0 ] || modules=(metrics phases published claims algorithms)
 mkdir -p mutants
@@ -62,6 +65,11 @@ EOF
         if [ ! -f "$session" ]; then
             "$PY/cosmic-ray" init cosmic-ray.toml "$session"
             "$PY/cr-filter-operators" "$session" cosmic-ray.toml
+        elif [ -n "$again" ]; then
+            # The survivors become pending again: exec runs them on the tests as they are now.
+            "$PY/python" -c 'import sqlite3, sys
+with sqlite3.connect(sys.argv[1]) as db:
+    db.execute("DELETE FROM work_results WHERE test_outcome = ?", ("SURVIVED",))' "$session"
         fi
         # The covering tests must pass on the module as it is, or every mutant looks killed.
         nice -n 15 "$PY/cosmic-ray" baseline cosmic-ray.toml ||
