@@ -457,3 +457,37 @@ def test_each_claim_is_labelled_with_its_figure_and_panel():
     assert labels["fewer_neighbours_diverge_more"] == "Fig. A1"
     rows = claims.check_all(table([Params(N=10, k=3, L=5.0)], lambda p: 0.5), published=False)
     assert [r.figure for r in rows] == list(labels.values())
+
+
+# -- every published curve against ours ------------------------------------------------------
+
+K_SWEEP_SERIES = [
+    "20agents_ne21r2_v15",
+    "30agents_ne26_v15",
+    "40agents_ne30_v15",
+    "50agents_ne33r5_v15",
+]
+
+
+def test_published_curves_compared_with_themselves_differ_by_nothing():
+    from swarm_abm import published
+    from swarm_abm.paper import FIGURES
+
+    ours = published.as_runs(FIGURES["fig7"].published, Params.preset("kfamily"))
+    compared = claims.curve_comparisons(ours.drop(columns=["series", "sweep"])).set_index("series")
+    assert len(compared) == 19 and compared.index.is_unique
+    assert "50agents_ne_k20_v15_e10_r3" not in compared.index  # rho_L only: a diagnostic
+    sweeps = compared.loc[K_SWEEP_SERIES]
+    assert (sweeps[["xi_mad", "theta_mad", "xi_mad_transition"]] == 0).all().all()
+    assert sweeps["points"].tolist() == [19, 29, 39, 49]
+    assert sweeps["figures"].unique().tolist() == ["fig6, fig7"]
+    assert sweeps["preset"].unique().tolist() == ["kfamily"]
+    assert sweeps["curve"].iloc[0] == "N=20 strategy=adaptive n_local=6 rho=0.0445"
+    for name in ("k_star", "xi_star", "theta_star"):
+        assert sweeps[f"{name}_ours"].tolist() == sweeps[f"{name}_published"].tolist()
+    assert sweeps["k_star_ours"].tolist() == [10, 15, 16, 19]
+    # The reference preset's curves have no runs of ours here: NaN, their optimum still given.
+    assert compared.loc["1T_k10_50agents_v15", ["xi_mad", "points"]].isna().all()
+    assert compared.loc["1T_k10_50agents_v15", "figures"] == "fig1, fig5, fig9, published"
+    assert compared.loc["50agents_ne25_v15_nm", "k_star_published"] == 10
+    assert math.isnan(compared.loc["50agents_ne25_v15_nm", "k_star_ours"])
