@@ -384,6 +384,9 @@ def test_a_table_without_the_runs_gives_no_data_and_no_report_section():
     assert len(checked) == len(claims.CHECKS) >= 21
     assert {c.verdict for c in checked} == {claims.NO_DATA}
     assert {c.published_verdict for c in checked} == {claims.NO_DATA}
+    assert checked[0].claim == claims.three_phases.__doc__.splitlines()[0]
+    assert checked[0].ours.startswith("runs missing: 0 of the 11 curves (need 1)")
+    assert checked[0].published == "-"
     lines = claims.report_lines(checked[:2])
     assert lines[0].startswith("## The paper's claims, checked")
     assert sum(line.startswith("| ") for line in lines) == 1 + 2  # the header, two rows
@@ -407,6 +410,7 @@ def test_the_report_counts_each_verdict_and_escapes_bars_in_quotes():
 def test_runs_with_other_settings_are_left_out():
     points = density()
     other = [dataclasses.replace(p, memory=5) for p in points[:10]]
+    other += [dataclasses.replace(p, failure_step=100) for p in points[:10]]
     runs = table(points + other, xi_of)
     kept = claims.runs_of(runs, Params())
     assert len(kept) == len(points)
@@ -438,6 +442,11 @@ def test_every_claim_is_evaluated_on_the_shipped_published_files():
     assert all(r.published_verdict != FAILS for r in rows)
     figures = {r.figure for r in decided}
     assert {"Fig. 3", "Fig. 4c", "Fig. 7", "Fig. A1"} <= figures
+    # Where our runs are missing the row takes the claim's full text from the published side.
+    fig3 = next(r for r in rows if r.quote == claims.theta_falls_as_xi_rises.quote)
+    assert fig3.verdict == claims.NO_DATA and fig3.published_verdict == HOLDS
+    assert fig3.claim.startswith("Within the transition phase Theta falls as Xi rises")
+    assert fig3.published.startswith("Spearman(Xi, Theta)")
 
 
 def test_claims_read_their_grid_from_the_figure_catalogue():
@@ -491,3 +500,9 @@ def test_published_curves_compared_with_themselves_differ_by_nothing():
     assert compared.loc["1T_k10_50agents_v15", "figures"] == "fig1, fig5, fig9, published"
     assert compared.loc["50agents_ne25_v15_nm", "k_star_published"] == 10
     assert math.isnan(compared.loc["50agents_ne25_v15_nm", "k_star_ours"])
+
+
+def test_check_all_reads_each_figures_preset_unless_told_a_base():
+    runs = WORLDS["three_phases"][HOLDS]()  # kfamily runs; Fig. 1 is of the reference preset
+    assert claims.check_all(runs, published=False)[0].verdict == claims.NO_DATA
+    assert claims.check_all(runs, base=Params(), published=False)[0].verdict == HOLDS
