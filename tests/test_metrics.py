@@ -32,6 +32,8 @@ def test_record_step_sums_each_metric_and_leaves_out_undefined_densities():
 def test_the_last_local_density_is_the_mean_over_the_trackers_that_have_one():
     _, last = recorded([(1, 0.0, [1.0, -1.0, 5.0, -1.0])])
     assert last[m.LAST_LOCAL_DENSITY] == 3.0
+    _, one = recorded([(1, 0.0, [-1.0, 7.0])])
+    assert one[m.LAST_LOCAL_DENSITY] == 7.0
     _, none = recorded([(1, 0.0, [-1.0, -1.0])])
     assert math.isnan(none[m.LAST_LOCAL_DENSITY])
 
@@ -74,14 +76,22 @@ def test_around_failure_splits_the_sums_at_the_failure():
 
 
 def test_coverage_counts_a_tracker_exactly_at_r_detect():
-    x = np.array([[3.0, 4.0], [10.0, 10.0]])
-    assert m.coverage(x, np.array([0.0, 0.0]), 5.0) == 1
-    assert m.coverage(x, np.array([0.0, 0.0]), 4.999) == 0
+    x = np.array([[10.0, 10.0], [4.0, 6.0]])
+    assert m.coverage(x, np.array([1.0, 2.0]), 5.0) == 1  # (3, 4) away
+    assert m.coverage(x, np.array([1.0, 2.0]), 4.999) == 0
+    assert m.coverage(x, np.array([2.0, 1.0]), 5.0) == 0  # (2, 5) away
 
 
 def test_explore_fraction_is_the_share_not_tracking():
     assert m.explore_fraction(np.array([True, False, False, False])) == 0.75
     assert m.explore_fraction(np.array([True, True])) == 0.0
+
+
+def test_local_density_is_minus_one_where_every_neighbour_sits_on_the_tracker():
+    assert m.local_density(np.zeros(6), 6) == -1.0
+    assert m.local_density(np.array([0.0, 0.0, 4.0]), 3) == pytest.approx(
+        4 / (math.pi * (2 / 3) ** 2)
+    )
 
 
 @pytest.mark.parametrize("n_local", [1, 3, 6])
