@@ -1,10 +1,11 @@
 """The paper's findings, each checked on our runs and on the published data, side by side.
 
 Each check reads the curves of one of the paper's figures (its grid of N, k and densities
-from :data:`swarm_abm.paper.FIGURES`) from a table of runs and returns a :class:`Claim`:
-what the paper says (in our words, with its figure), the numbers, and ``holds``, ``partly``
-or ``does not hold``. The bar that turns the numbers into a verdict is stated in each
-claim's text, so a reader can disagree with a bar and still use the numbers.
+from :data:`swarm_abm.paper.FIGURES`) from a table of runs and returns a :class:`Finding`:
+what the paper says (in our words), the numbers, and ``holds``, ``partly`` or ``does not
+hold``. The bar that turns the numbers into a verdict is stated in each claim's text, so a
+reader can disagree with a bar and still use the numbers. :func:`check` registers a check
+with its figure (the report's label, e.g. "Fig. 4a", comes from it) and the paper's words.
 
 :func:`check_all` runs every check twice with the same code: on our runs (those of each
 figure's preset) and on the authors' published files that the figure plots
