@@ -80,6 +80,8 @@ def test_coverage_counts_a_tracker_exactly_at_r_detect():
     assert m.coverage(x, np.array([1.0, 2.0]), 5.0) == 1  # (3, 4) away
     assert m.coverage(x, np.array([1.0, 2.0]), 4.999) == 0
     assert m.coverage(x, np.array([2.0, 1.0]), 5.0) == 0  # (2, 5) away
+    many = np.array([[9.0, 9.0], [8.0, 8.0], [7.0, 7.0], [0.5, 0.0]])  # the last one covers
+    assert m.coverage(many, np.array([0.0, 0.0]), 1.0) == 1
 
 
 def test_explore_fraction_is_the_share_not_tracking():
