@@ -34,6 +34,8 @@ def test_the_last_local_density_is_the_mean_over_the_trackers_that_have_one():
     assert last[m.LAST_LOCAL_DENSITY] == 3.0
     _, one = recorded([(1, 0.0, [-1.0, 7.0])])
     assert one[m.LAST_LOCAL_DENSITY] == 7.0
+    _, zero = recorded([(1, 0.0, [0.0, 2.0])])  # only -1 means undefined
+    assert zero[m.LAST_LOCAL_DENSITY] == 1.0
     _, none = recorded([(1, 0.0, [-1.0, -1.0])])
     assert math.isnan(none[m.LAST_LOCAL_DENSITY])
 
