@@ -50,10 +50,13 @@ def stored_rows(path):
 def wait_for_rows(path, minimum, process, timeout=120):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
+        # Whether it had ended before the rows were read: a sweep that stores its last rows
+        # and exits between the two looks finished with rows missing otherwise.
+        ended = process is not None and process.poll() is not None
         rows = stored_rows(path)
         if rows >= minimum:
             return rows
-        assert process is None or process.poll() is None, "the sweep ended too early"
+        assert not ended, "the sweep ended before storing a row"
         time.sleep(0.02)
     raise AssertionError(f"fewer than {minimum} rows after {timeout} s")
 
