@@ -80,3 +80,5 @@ def test_a_density_curve_is_compared_only_inside_the_published_range():
     # Xi = 0.1 exactly is in the transition; ours has no Theta: NaN, not an error.
     assert out["transition_points"] == 1
     assert math.isnan(out["theta_mad"])
+    nothing = published.compare_curve(ours, theirs.iloc[:0], "rho")
+    assert math.isnan(nothing["xi_mad"]) and nothing["points"] == 0
