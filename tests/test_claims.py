@@ -506,3 +506,58 @@ def test_check_all_reads_each_figures_preset_unless_told_a_base():
     runs = WORLDS["three_phases"][HOLDS]()  # kfamily runs; Fig. 1 is of the reference preset
     assert claims.check_all(runs, published=False)[0].verdict == claims.NO_DATA
     assert claims.check_all(runs, base=Params(), published=False)[0].verdict == HOLDS
+
+
+# -- at the bars -----------------------------------------------------------------------------
+
+RHOS = (1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3)
+
+
+def curves_table(xi_by_k, rhos=RHOS, theta=lambda p: 0.5):
+    """N = 50 density curves given point by point: k -> Xi at each of ``rhos``."""
+    points = [Params(N=50, k=k, L=math.sqrt(50 / rho)) for k in xi_by_k for rho in rhos]
+    xi = {
+        (k, round(50 / math.sqrt(50 / rho) ** 2, 12)): v
+        for k in xi_by_k
+        for rho, v in zip(rhos, xi_by_k[k], strict=True)
+    }
+    return table(points, lambda p: xi[(p.k, round(p.rho, 12))], theta)
+
+
+def test_two_curves_are_enough_for_a_crossover_and_its_ends_are_read_per_density():
+    # k = 20 leads at 3e-3 (Xi 0.06 there: below the transition), k = 5 from 1e-2 on.
+    crossing = curves_table(
+        {5: [0.0, 0.02, 0.3, 0.6, 0.9, 1.0], 20: [0.0, 0.06, 0.2, 0.5, 0.8, 1.0]}
+    )
+    claim = claims.crossover_in_transition(crossing)
+    assert claim.verdict == FAILS, claim.ours  # the one crossing starts outside the transition
+    inside = curves_table({5: [0.0, 0.02, 0.3, 0.6, 0.9, 1.0], 20: [0.0, 0.1, 0.2, 0.5, 0.8, 1.0]})
+    assert claims.crossover_in_transition(inside).verdict == HOLDS  # Xi = 0.1 is inside
+
+
+def test_theta_must_fall_with_xi_not_merely_end_lower():
+    # Across the transition Theta ends 0.5 below where it starts but zigzags on the way.
+    zigzag = [1.0, 0.2, 0.9, 0.3, 0.8, 0.5]
+
+    def theta(p):
+        xi = xi_of(p)
+        return zigzag[min(int((xi - 0.1) / 0.85 * 6), 5)] if 0.1 <= xi < 0.95 else 0.5
+
+    claim = claims.theta_falls_as_xi_rises(table(density(**N50_K4), xi_of, theta))
+    assert (
+        "Spearman(Xi, Theta) and the fall of Theta over the transition: k=5: -0.257, fall 0.5"
+        in claim.ours
+    )
+    assert claim.verdict == FAILS, claim.ours
+
+
+def test_the_best_k_within_two_of_n_minus_1_is_no_optimum():
+    # The best k is N - 3 (within 2 of N - 1) and Xi rises with k to there.
+    world = table(along_k(0.02), lambda p: min(p.k, p.N - 3) / 100 - (p.k > p.N - 3) * 0.001)
+    claim = claims.no_optimum_at_low_density(world)
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_factor_between_2_and_5_is_partly():
+    claim = claims.baseline_vs_adaptive(_baseline(0.4))  # a factor 2.5
+    assert claim.verdict == PARTLY, claim.ours
