@@ -544,10 +544,7 @@ def test_theta_must_fall_with_xi_not_merely_end_lower():
         return zigzag[min(int((xi - 0.1) / 0.85 * 6), 5)] if 0.1 <= xi < 0.95 else 0.5
 
     claim = claims.theta_falls_as_xi_rises(table(density(**N50_K4), xi_of, theta))
-    assert (
-        "Spearman(Xi, Theta) and the fall of Theta over the transition: k=5: -0.257, fall 0.5"
-        in claim.ours
-    )
+    assert "k=5: -0.058, fall 0.5 (6 densities)" in claim.ours  # -0.8 < r < 0.8
     assert claim.verdict == FAILS, claim.ours
 
 
