@@ -558,3 +558,12 @@ def test_the_best_k_within_two_of_n_minus_1_is_no_optimum():
 def test_a_factor_between_2_and_5_is_partly():
     claim = claims.baseline_vs_adaptive(_baseline(0.4))  # a factor 2.5
     assert claim.verdict == PARTLY, claim.ours
+
+
+def test_as_poor_at_low_density_means_the_five_lowest_densities():
+    sixth = sorted({p.rho for p in density(ns=(50,), ks=(10,))})[5]
+    world = _baseline(1.0)
+    world.loc[(world["rho"] == sixth) & (world["strategy"] == "adaptive"), "xi"] = 0.6
+    claim = claims.baseline_vs_adaptive(world)
+    assert claim.verdict == HOLDS, claim.ours
+    assert "adaptive 0.000, baseline 0.000" in claim.ours
