@@ -567,3 +567,36 @@ def test_as_poor_at_low_density_means_the_five_lowest_densities():
     claim = claims.baseline_vs_adaptive(world)
     assert claim.verdict == HOLDS, claim.ours
     assert "adaptive 0.000, baseline 0.000" in claim.ours
+
+
+def test_curves_that_meet_without_the_lower_k_overtaking_do_not_cross():
+    meet = curves_table({5: [0.0, 0.02, 0.3, 0.6, 0.9, 1.0], 20: [0.0, 0.1, 0.4, 0.6, 0.9, 1.0]})
+    claim = claims.crossover_in_transition(meet)
+    assert claim.verdict == FAILS and "5/20: no crossing" in claim.ours, claim.ours
+
+
+def test_a_weak_fall_of_theta_with_k_is_not_enough():
+    weak = {5: 0.5, 10: 0.7, 20: 0.4, 30: 0.6, 40: 0.3}  # Spearman(k, Theta) = -0.5
+    claim = claims.low_k_explores_more(table(density(**N50_K5), xi_of, lambda p: weak[p.k]))
+    assert claim.verdict == FAILS and "(median -0.5)" in claim.ours, claim.ours
+
+
+def test_the_baseline_is_named_for_its_own_low_density_xi():
+    claim = claims.baseline_vs_adaptive(_baseline(1.0, baseline_floor=0.05))
+    assert claim.verdict == HOLDS and "adaptive 0.000, baseline 0.050" in claim.ours
+
+
+def test_three_neighbour_counts_are_enough_for_fig_a1():
+    world = table(
+        density(ns=(50,), ks=(20,), n_locals=(3, 6, 16)),
+        xi_of,
+        rho_local=lambda p: p.rho * (1 + 10 / p.n_local),
+    )
+    claim = claims.fewer_neighbours_diverge_more(world)
+    assert claim.verdict == HOLDS, claim.ours
+    assert "not in the data: N=50 k=20 n_local=4, N=50 k=20 n_local=10" in claim.ours
+
+
+def test_larger_swarms_near_the_high_phase_reads_all_three_panels():
+    claim = claims.larger_swarms_near_high_phase(_larger_near_high(lambda k: -1 if k == 25 else 1))
+    assert claim.verdict == PARTLY, claim.ours
