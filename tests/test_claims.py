@@ -422,6 +422,8 @@ def test_a_curve_along_k_takes_the_runs_nearest_its_density():
     curve = claims.curve(runs, 50, rho=0.0445)
     assert np.allclose(curve["xi"], 50 / round(math.sqrt(50 / 0.0444), 12) ** 2)
     assert list(curve["k"]) == list(range(1, 50))
+    higher = claims.curve(runs, 50, rho=0.0449)  # the nearest is the higher density now
+    assert np.allclose(higher["xi"], 50 / math.sqrt(50 / 0.0450) ** 2)
     with pytest.raises(claims.MissingRuns):
         claims.curve(runs, 50, rho=0.05)
 
@@ -600,3 +602,32 @@ def test_three_neighbour_counts_are_enough_for_fig_a1():
 def test_larger_swarms_near_the_high_phase_reads_all_three_panels():
     claim = claims.larger_swarms_near_high_phase(_larger_near_high(lambda k: -1 if k == 25 else 1))
     assert claim.verdict == PARTLY, claim.ours
+
+
+def test_adaptive_ahead_by_exactly_0_2_is_not_ahead_by_more():
+    points = [
+        Params(N=50, k=10, L=math.sqrt(50 / rho), strategy=s)
+        for s in ("adaptive", "baseline")
+        for rho in (1e-3, 1e-2, 0.1)
+    ]
+    behind = {("baseline", 1e-2): 0.3}  # 0.5 - 0.3 is 0.2 exactly
+    world = table(points, lambda p: behind.get((p.strategy, round(p.rho, 12)), 0.5))
+    claim = claims.adaptive_outstrips_baseline(world)
+    assert "highest 0.2 " in claim.ours and claim.verdict == PARTLY, claim.ours
+
+
+def test_two_swarm_sizes_are_enough_for_the_start_of_the_transition():
+    points = [p for p in density() if not (p.k == 25 and p.N == 30)]
+    claim = claims.transition_start_vs_N(table(points, xi_of))
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_theta_star_needs_two_densities():
+    world = _fig4c(lambda rho: 10, lambda rho: 0.6)
+    with pytest.raises(claims.MissingRuns):
+        claims.theta_star_constant(world[np.isclose(world["rho"], 0.08)])
+
+
+def test_larger_swarms_explore_more_names_its_k():
+    claim = claims.larger_swarms_explore_more(_explore_by_N({30: 0.5, 40: 0.6, 50: 0.7}))
+    assert "k = 25" in claim.claim
