@@ -631,3 +631,25 @@ def test_theta_star_needs_two_densities():
 def test_larger_swarms_explore_more_names_its_k():
     claim = claims.larger_swarms_explore_more(_explore_by_N({30: 0.5, 40: 0.6, 50: 0.7}))
     assert "k = 25" in claim.claim
+
+
+def test_three_phases_names_each_curve_by_k_and_n():
+    claim = claims.three_phases(WORLDS["three_phases"][HOLDS]())
+    assert "k=10, N=20: " in claim.ours and "k=25, N=50: " in claim.ours
+
+
+def test_a_transition_start_within_a_factor_2_but_not_1_5_is_partly():
+    shift = math.log10(1.8) / 30  # a factor 1.8 from N = 20 to N = 50, in every panel
+    claim = claims.transition_start_vs_N(_transition_start(lambda p: (p.N - 20) * shift))
+    assert (
+        claim.verdict == PARTLY
+        and "k=10: 0.0144, 0.0176, 0.0214, 0.0261 (max/min 1.81)" in claim.ours
+    )
+
+
+def test_the_fifth_lowest_density_counts_at_low_density():
+    fifth = sorted({p.rho for p in density(ns=(50,), ks=(10,))})[4]
+    world = _baseline(1.0)
+    world.loc[(world["rho"] == fifth) & (world["strategy"] == "adaptive"), "xi"] = 0.6
+    claim = claims.baseline_vs_adaptive(world)
+    assert claim.verdict == FAILS and "adaptive 0.120" in claim.ours, claim.ours
