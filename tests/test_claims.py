@@ -484,7 +484,8 @@ def test_published_curves_compared_with_themselves_differ_by_nothing():
     from swarm_abm import published
     from swarm_abm.paper import FIGURES
 
-    ours = published.as_runs(FIGURES["fig7"].published, Params.preset("kfamily"))
+    files = FIGURES["fig7"].published + tuple(f for f in FIGURES["fig4"].published if "_nm_" in f)
+    ours = published.as_runs(files, Params.preset("kfamily"))
     compared = claims.curve_comparisons(ours.drop(columns=["series", "sweep"])).set_index("series")
     assert len(compared) == 19 and compared.index.is_unique
     assert "50agents_ne_k20_v15_e10_r3" not in compared.index  # rho_L only: a diagnostic
@@ -500,8 +501,11 @@ def test_published_curves_compared_with_themselves_differ_by_nothing():
     # The reference preset's curves have no runs of ours here: NaN, their optimum still given.
     assert compared.loc["1T_k10_50agents_v15", ["xi_mad", "points"]].isna().all()
     assert compared.loc["1T_k10_50agents_v15", "figures"] == "fig1, fig5, fig9, published"
-    assert compared.loc["50agents_ne25_v15_nm", "k_star_published"] == 10
-    assert math.isnan(compared.loc["50agents_ne25_v15_nm", "k_star_ours"])
+    # Fig. 4c's k sweeps are ours at the catalogue's density nearest each file's.
+    k_nm = compared.loc[["50agents_ne25_v15_nm", "50agents_ne30_v15_nm", "50agents_ne35_v15_nm"]]
+    assert (k_nm["xi_mad"] == 0).all() and k_nm["k_star_ours"].tolist() == [10, 15, 20]
+    # In the catalogue's order: Fig. 2's k = 5, 15, 20, 35 after Fig. 1's three.
+    assert list(compared.index[3:7]) == [f"50agents_ne_k{k}_v15" for k in (5, 15, 20, 35)]
 
 
 def test_check_all_reads_each_figures_preset_unless_told_a_base():
@@ -653,3 +657,22 @@ def test_the_fifth_lowest_density_counts_at_low_density():
     world.loc[(world["rho"] == fifth) & (world["strategy"] == "adaptive"), "xi"] = 0.6
     claim = claims.baseline_vs_adaptive(world)
     assert claim.verdict == FAILS and "adaptive 0.120" in claim.ours, claim.ours
+
+
+def test_fig_a1_reports_the_mean_log_ratio_of_rho_l_to_rho():
+    claim = claims.fewer_neighbours_diverge_more(WORLDS["fewer_neighbours_diverge_more"][HOLDS]())
+    # log10(1 + excess): log10(4), log10(3.5), log10(3), log10(2.5), log10(2.2)
+    assert "3: 0.60, 4: 0.54, 6: 0.48, 10: 0.40, 16: 0.34" in claim.ours
+
+
+def test_equal_k_star_of_two_sizes_still_counts_as_ordered():
+    best = {20: 6, 30: 9, 40: 9, 50: 15}
+    world = _peaked(lambda n: best[n], lambda n, k: (k - best[n]) / 100)
+    claim = claims.optimum_per_size(world)
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_theta_star_range_of_exactly_0_15_holds():
+    thetas = {0.08: 0.01, 0.056: 0.16, 0.041: 0.16}  # 0.16 - 0.01 is 0.15 exactly
+    claim = claims.theta_star_constant(_fig4c(lambda rho: 10, thetas.get))
+    assert claim.verdict == HOLDS and "range 0.150" in claim.ours, claim.ours
