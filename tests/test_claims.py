@@ -504,6 +504,9 @@ def test_published_curves_compared_with_themselves_differ_by_nothing():
     # Fig. 4c's k sweeps are ours at the catalogue's density nearest each file's.
     k_nm = compared.loc[["50agents_ne25_v15_nm", "50agents_ne30_v15_nm", "50agents_ne35_v15_nm"]]
     assert (k_nm["xi_mad"] == 0).all() and k_nm["k_star_ours"].tolist() == [10, 15, 20]
+    fig7_only = published.as_runs(FIGURES["fig7"].published, Params.preset("kfamily"))
+    without = claims.curve_comparisons(fig7_only.drop(columns=["series", "sweep"]))
+    assert without.set_index("series").loc["50agents_ne25_v15_nm", ["k_star_ours"]].isna().all()
     # In the catalogue's order: Fig. 2's k = 5, 15, 20, 35 after Fig. 1's three.
     assert list(compared.index[3:7]) == [f"50agents_ne_k{k}_v15" for k in (5, 15, 20, 35)]
 
@@ -676,3 +679,28 @@ def test_a_theta_star_range_of_exactly_0_15_holds():
     thetas = {0.08: 0.01, 0.056: 0.16, 0.041: 0.16}  # 0.16 - 0.01 is 0.15 exactly
     claim = claims.theta_star_constant(_fig4c(lambda rho: 10, thetas.get))
     assert claim.verdict == HOLDS and "range 0.150" in claim.ours, claim.ours
+
+
+def test_a_crossover_at_xi_0_95_is_past_the_transition():
+    at_095 = curves_table({5: [0.0, 0.0, 0.3, 0.95, 1.0, 1.0], 20: [0.0, 0.0, 0.4, 0.9, 1.0, 1.0]})
+    claim = claims.crossover_in_transition(at_095)
+    assert claim.verdict == FAILS and "5/20: rho 0.01..0.03" in claim.ours, claim.ours
+
+
+def test_no_optimum_names_the_best_k_of_n_minus_1():
+    claim = claims.no_optimum_at_low_density(WORLDS["no_optimum_at_low_density"][HOLDS]())
+    assert "N=20: best k = 19 of 19" in claim.ours and "N=30: best k = 29 of 29" in claim.ours
+
+
+def test_low_k_keeps_exploring_only_where_it_tracks_well():
+    # k = 5 tracks later (Xi < 0.8 at part of 0.08..1) and explores little only there.
+    def xi(p):
+        return logistic(p.rho, -0.9) if p.k == 5 else xi_of(p)
+
+    def theta(p):
+        if p.k == 35:
+            return 1 - xi_of(p)
+        return 0.1 if p.k == 5 and xi(p) < 0.8 else 0.5
+
+    claim = claims.theta_extremes(table(density(**N50_K4), xi, theta))
+    assert claim.verdict == HOLDS, claim.ours
