@@ -704,3 +704,22 @@ def test_low_k_keeps_exploring_only_where_it_tracks_well():
 
     claim = claims.theta_extremes(table(density(**N50_K4), xi, theta))
     assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_panel_without_densities_near_the_high_phase_does_not_stop_the_others():
+    def xi(p):
+        return 0.5 if p.k == 10 else logistic(p.rho, -1.5 - (p.N - 20) / 300)
+
+    claim = claims.larger_swarms_near_high_phase(table(density(), xi))
+    assert claim.verdict == PARTLY and claim.ours.startswith("k=10: no densities;"), claim.ours
+
+
+def test_a_baseline_that_never_tracks_fully_is_an_infinite_factor_behind():
+    adaptive = density(ns=(50,), ks=(10,))
+    baseline = density(ns=(50,), ks=(10,), strategies=("baseline",))
+    world = table(
+        adaptive + baseline,
+        lambda p: logistic(p.rho, -2.0, top=1.0 if p.strategy == "adaptive" else 0.9),
+    )
+    claim = claims.baseline_vs_adaptive(world)
+    assert claim.verdict == HOLDS and "nan (baseline)" in claim.ours, claim.ours
