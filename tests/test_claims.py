@@ -723,3 +723,16 @@ def test_a_baseline_that_never_tracks_fully_is_an_infinite_factor_behind():
     )
     claim = claims.baseline_vs_adaptive(world)
     assert claim.verdict == HOLDS and "nan (baseline)" in claim.ours, claim.ours
+
+
+def test_theta_falling_with_n_somewhat_fails_fig_5():
+    claim = claims.larger_swarms_explore_more(_explore_by_N({30: 0.6, 40: 0.7, 50: 0.5}))
+    assert claim.verdict == FAILS and "Spearman(N, Theta) -0.5" in claim.ours, claim.ours
+
+
+def test_the_baselines_fifth_lowest_density_counts_too():
+    fifth = sorted({p.rho for p in density(ns=(50,), ks=(10,))})[4]
+    world = _baseline(1.0)
+    world.loc[(world["rho"] == fifth) & (world["strategy"] == "baseline"), "xi"] = 0.6
+    claim = claims.baseline_vs_adaptive(world)
+    assert claim.verdict == FAILS and "baseline 0.120" in claim.ours, claim.ours
