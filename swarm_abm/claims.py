@@ -199,7 +199,7 @@ def _graded(holds: bool, partly: bool) -> str:
 
 
 def _g(value: float) -> str:
-    return "nan" if not math.isfinite(value) else f"{value:.3g}"
+    return f"{value:.3g}"  # nan, inf and -inf as such
 
 
 def _rho_xi(points: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:

@@ -722,7 +722,7 @@ def test_a_baseline_that_never_tracks_fully_is_an_infinite_factor_behind():
         lambda p: logistic(p.rho, -2.0, top=1.0 if p.strategy == "adaptive" else 0.9),
     )
     claim = claims.baseline_vs_adaptive(world)
-    assert claim.verdict == HOLDS and "nan (baseline)" in claim.ours, claim.ours
+    assert claim.verdict == HOLDS and "nan (baseline): a factor inf." in claim.ours, claim.ours
 
 
 def test_theta_falling_with_n_somewhat_fails_fig_5():
