@@ -3,7 +3,7 @@
 Writes ``swarm_abm/data/phase_curve.csv``: Xi(rho) for the defaults (the ``kfamily``
 preset: N = 50, k = 10, memory = 0, R_max = 7, v_target = 0.15), each strategy (adaptive,
 baseline, adaptive_k), at 40 of the paper's 125 widths L = 10^0.6 ... 10^2.65. The runs are
-the ones the dashboard would compute for the same settings (``swarm_abm.runs.curve_runs``),
+the ones the dashboard would compute for the same settings (``swarm_abm.paper.curve_runs``),
 only more densities and longer, and they are a sweep's runs: each row is the one a sweep of
 the same point, seed (base seed 0, replicate 0) and T stores (``swarm_abm.sweep.run_chunk``).
 
@@ -22,7 +22,8 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from swarm_abm import STRATEGIES, Params
-from swarm_abm.runs import curve_runs, run_all
+from swarm_abm.paper import curve_runs
+from swarm_abm.runs import run_all
 from swarm_abm.sweep import chunks, run_chunk
 
 ROOT = Path(__file__).resolve().parent.parent

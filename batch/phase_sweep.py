@@ -1,7 +1,7 @@
 """Phase diagrams of the swarm: the paper's figures, or any grid of runs.
 
     python batch/phase_sweep.py                  # every figure at the paper's scale
-    python batch/phase_sweep.py --quick --figure fig4 --reference published
+    python batch/phase_sweep.py --quick --figure fig4 --compare published
     python batch/phase_sweep.py grid --N 20 50 --k 10 15 --L 10 20 40 --seeds 3 --out runs.csv
 
 Finished runs go to an SQLite store (``OUT/runs.sqlite``, or beside the grid's CSV); started
@@ -136,10 +136,11 @@ def parse(argv: list[str]) -> argparse.Namespace:
         )
         parser.add_argument("--quick", action="store_true", help="a reduced sweep (~2 minutes)")
         parser.add_argument(
-            "--reference",
+            "--compare",
             metavar="FILE",
-            help="published curves to compare with: 'published' (the authors' N = 50 curves, "
-            "shipped) or a tidy CSV",
+            help="also compare every figure's curves with these: 'published' (the authors' "
+            "N = 50 curves, shipped) or a tidy CSV with columns N, k, strategy, rho, metric, "
+            "value",
         )
         parser.add_argument("--out", type=Path, default=Path("phase_diagrams"), help="a folder")
         parser.add_argument(
@@ -201,11 +202,11 @@ def main(argv: list[str]) -> int:
     args = parse(argv)
     try:
         runs = plan(args)
-        reference = None
-        if args.command == "figures" and args.reference:
+        compared = None
+        if args.command == "figures" and args.compare:
             from swarm_abm import figures
 
-            reference = figures.load_reference(args.reference)
+            compared = figures.load_compared(args.compare)
     except ValueError as error:
         fail(str(error))
     if args.command == "grid":
@@ -238,7 +239,7 @@ def main(argv: list[str]) -> int:
 
     names = args.figure or list(paper.FIGURES)
     results = {
-        name: figures.draw(name, table, args.out, reference, args.quick, base_of(args), args.steps)
+        name: figures.draw(name, table, args.out, compared, args.quick, base_of(args), args.steps)
         for name in dict.fromkeys(names)
     }
     scale = paper.QUICK if args.quick else paper.FULL
@@ -258,8 +259,8 @@ def main(argv: list[str]) -> int:
             "stopped part-way (the same command without --draw-only resumes it)"
         )
     checked = claims.check_all(table, base_of(args))
-    compared = claims.curve_comparisons(table)
-    report = figures.write_report(args.out, results, settings, args.reference, checked, compared)
+    comparisons = claims.curve_comparisons(table)
+    report = figures.write_report(args.out, results, settings, args.compare, checked, comparisons)
     print(f"wrote {len(results)} figures (PNG, SVG, CSV) and {report}")
     return 0
 

@@ -5,7 +5,7 @@ the points it plots (replicate means, their standard error and count), with the 
 files that the paper plots in it (the catalogue's ``published``) drawn dashed beside ours.
 Every number of the report (per-curve differences, k*, the claims' verdicts, adaptive_k's
 envelope) is computed in :mod:`swarm_abm.claims` and :mod:`swarm_abm.published`; this module
-draws and writes. Another tidy CSV of curves (``reference``) can be compared as well.
+draws and writes. Another tidy CSV of curves (``--compare FILE``) can be compared as well.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from . import claims, phases
+from . import claims, phases, published
 from .claims import NO_DATA
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .paper import FIGURES, LEGACY_PUBLISHED, QUICK, Panel
@@ -46,43 +46,44 @@ LABELS = {
     "rho_after": r"density after the failure $\rho'$",
     "xi_after": r"tracking performance after the failure $\Xi'$",
 }
-REFERENCE_COLUMNS = ("N", "k", "strategy", "rho", "metric", "value")
+COMPARED_COLUMNS = ("N", "k", "strategy", "rho", "metric", "value")
+"""The columns of a file of curves to compare ours with (``--compare FILE``)."""
+
+SHIPPED_CURVES = "published"
+"""``--compare published``: the four N = 50 curves first compared with
+(:data:`swarm_abm.paper.LEGACY_PUBLISHED`, read from :data:`swarm_abm.published.DATA`)."""
 
 
-REFERENCES = {"published": Path(__file__).parent / "data" / "published.csv"}
-"""Built-in reference curves by name: ``published``, the four N = 50 curves first compared
-with (:data:`swarm_abm.paper.LEGACY_PUBLISHED`, from data/published.csv)."""
-
-
-def load_reference(path: str | Path) -> pd.DataFrame:
-    """Published curves: a tidy CSV with columns N, k, strategy, rho, metric, value.
+def load_compared(path: str | Path) -> pd.DataFrame:
+    """Curves to compare ours with: a tidy CSV with columns N, k, strategy, rho, metric, value.
 
     Args:
-        path: a file, or the name of a built-in set (:data:`REFERENCES`: ``published``).
+        path: a file, or :data:`SHIPPED_CURVES` (``published``).
 
     Raises:
         ValueError: if the file cannot be read or lacks a column.
     """
-    builtin = str(path) in REFERENCES
-    path = REFERENCES.get(str(path), path)
+    shipped = str(path) == SHIPPED_CURVES
     try:
-        frame = pd.read_csv(path)
-        if builtin:
+        if shipped:
+            frame = published.load()
             frame = frame[frame["file"].isin(LEGACY_PUBLISHED)]
+        else:
+            frame = pd.read_csv(path)
     except (OSError, ValueError) as error:
-        raise ValueError(f"reference: cannot read {path}: {error}") from error
-    missing = [c for c in REFERENCE_COLUMNS if c not in frame.columns]
+        raise ValueError(f"compare: cannot read {path}: {error}") from error
+    missing = [c for c in COMPARED_COLUMNS if c not in frame.columns]
     if missing:
-        raise ValueError(f"reference: {path} lacks the columns {', '.join(missing)}")
+        raise ValueError(f"compare: {path} lacks the columns {', '.join(missing)}")
     # Files naming the same curve are averaged: swarm_abm/data/README.md says they differ a little.
     frame = frame.groupby(["N", "k", "strategy", "metric", "rho"], as_index=False)["value"].mean()
-    # A figure that has its own published files draws those instead of a built-in set; a
+    # A figure that has its own published files draws those instead of the shipped set; a
     # file the user names is drawn in every figure.
-    frame.attrs["builtin"] = builtin
+    frame.attrs["shipped"] = shipped
     return frame
 
 
-def _reference_setup(p: Params) -> bool:
+def _published_setup(p: Params) -> bool:
     """Whether published curves can be of ``p``: one of the presets but N, k, L, strategy."""
     d = Params()  # the presets share these four
     return preset_name(dataclasses.replace(p, N=d.N, k=d.k, L=d.L, strategy=d.strategy)) != "custom"
@@ -118,7 +119,7 @@ def panel_points(
                     "curve": curve,
                     **{f: getattr(p, f) for f in ("N", "k", "L", "strategy", "n_local", "memory")},
                     "rho": p.rho,
-                    "reference_setup": _reference_setup(p),
+                    "published_setup": _published_setup(p),
                     **{m: means[m] for m in metrics},
                     "x_name": panel.x,
                     "x": means["theta"] if x is None else x,
@@ -136,36 +137,20 @@ def _point(values: Iterable[Any]) -> tuple:
     return tuple(None if isinstance(v, float) and math.isnan(v) else v for v in values)
 
 
-def _reference_curve(
-    reference: pd.DataFrame | None, curve: pd.DataFrame, metric: str
+def _compared_curve(
+    compared: pd.DataFrame | None, curve: pd.DataFrame, metric: str
 ) -> pd.DataFrame | None:
-    """The published curve of one of our density curves, if the reference has it."""
-    if reference is None or curve.empty or not curve["reference_setup"].all():
+    """The curve of ``compared`` (rho, ``metric``) of one of our density curves, if it has it."""
+    if compared is None or curve.empty or not curve["published_setup"].all():
         return None
     first = curve.iloc[0]
-    ref = reference[
-        (reference["N"] == first["N"])
-        & (reference["k"] == first["k"])
-        & (reference["strategy"] == first["strategy"])
-        & (reference["metric"] == metric)
+    ref = compared[
+        (compared["N"] == first["N"])
+        & (compared["k"] == first["k"])
+        & (compared["strategy"] == first["strategy"])
+        & (compared["metric"] == metric)
     ].sort_values("rho")
-    return ref if not ref.empty else None
-
-
-def mean_abs_difference(curve: pd.DataFrame, ref: pd.DataFrame, metric: str) -> tuple[float, int]:
-    """Mean |ours - published| over our densities in the published range, and their count.
-
-    The published curve is interpolated linearly in log rho (at the paper's widths both
-    curves have the same densities and nothing is interpolated).
-    """
-    ref = ref.dropna(subset=["value"])
-    log_ref = np.log(ref["rho"].to_numpy())
-    log_ours = np.log(curve["rho"].to_numpy())
-    inside = (log_ours >= log_ref.min() - 1e-9) & (log_ours <= log_ref.max() + 1e-9)
-    if not inside.any():
-        return math.nan, 0
-    published = np.interp(log_ours[inside], log_ref, ref["value"].to_numpy())
-    return float(np.mean(np.abs(curve[metric].to_numpy()[inside] - published))), int(inside.sum())
+    return ref.rename(columns={"value": metric})[["rho", metric]] if not ref.empty else None
 
 
 def preset_name(base: Params) -> str:
@@ -177,7 +162,7 @@ def draw(
     name: str,
     table: pd.DataFrame,
     out: str | Path,
-    reference: pd.DataFrame | None = None,
+    compared: pd.DataFrame | None = None,
     quick: bool = False,
     base: Params | None = None,
     steps: int | None = None,
@@ -188,20 +173,20 @@ def draw(
         name: a key of :data:`swarm_abm.paper.FIGURES`.
         table: the sweep's tidy table (rows of runs this figure does not use are ignored).
         out: the output folder.
-        reference: published curves (see :func:`load_reference`), drawn dashed beside ours.
+        compared: curves to compare ours with (see :func:`load_compared`), drawn dashed.
         quick: the figure's reduced grid (as the sweep was run).
         base: the parameters the figure does not set (default: the figure's preset).
         steps: T of the sweep (default: the scale's), which places a failure.
 
     Returns:
         ``points`` (the CSV's table), ``analysis`` (Markdown lines for the report) and
-        ``comparisons`` (one row per curve and metric compared with the reference).
+        ``comparisons`` (one row per curve and metric compared with ``compared``).
     """
     figure = FIGURES[name]
     base = base or Params.preset(figure.preset)
     theirs = claims.published_runs([name])
-    if figure.published and reference is not None and reference.attrs.get("builtin"):
-        reference = None  # the figure's own files are drawn instead
+    if figure.published and compared is not None and compared.attrs.get("shipped"):
+        compared = None  # the figure's own files are drawn instead
     out = Path(out)
     n = len(figure.panels)
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.8), squeeze=False)
@@ -221,7 +206,7 @@ def draw(
                 "tab:red" if name in adapting else colour
                 for colour, name in zip(colours, curves, strict=True)
             ]
-        labelled_reference = False
+        labelled_published = False
         for colour, curve_name in zip(colours, curves, strict=True):
             curve = points[points["curve"] == curve_name].sort_values("x")
             ax.plot(curve["x"], curve["y"], "o-", ms=2.5, lw=1.2, color=colour, label=curve_name)
@@ -234,31 +219,33 @@ def draw(
                     alpha=0.2,
                     lw=0,
                 )
-            labelled_reference |= _draw_published(
-                ax, panel, curve, theirs, colour, not labelled_reference
+            labelled_published |= _draw_published(
+                ax, panel, curve, theirs, colour, not labelled_published
             )
             if panel.x != "rho":
                 continue
             for metric in sorted({panel.y, *TOLERANCE}):
-                ref = _reference_curve(reference, curve, metric)
+                ref = _compared_curve(compared, curve, metric)
                 if ref is None:
                     continue
-                mad, count = mean_abs_difference(curve, ref, metric)
+                difference = published.compare_curve(curve, ref, "rho", (metric,))
                 comparisons.append(
                     {"figure": name, "curve": f"N={curve['N'].iloc[0]}, k={curve['k'].iloc[0]}"}
                     | {"strategy": curve["strategy"].iloc[0], "metric": metric}
-                    | {"mad": mad, "points": count, "tolerance": TOLERANCE.get(metric, math.nan)}
+                    | {"mad": difference[f"{metric}_mad"]}
+                    | {"points": difference[f"{metric}_points"]}
+                    | {"tolerance": TOLERANCE.get(metric, math.nan)}
                 )
                 if metric == panel.y:
                     ax.plot(
                         ref["rho"],
-                        ref["value"],
+                        ref[metric],
                         "--",
                         lw=1.0,
                         color=colour,
-                        label=None if labelled_reference else "published (dashed)",
+                        label=None if labelled_published else "published (dashed)",
                     )
-                    labelled_reference = True
+                    labelled_published = True
         analysis += _marks(ax, panel, points, table, tag)
         if panel.x in ("rho", "rho_after"):
             ax.set_xscale("log")
@@ -462,17 +449,17 @@ def _k_star_lines(segments: pd.DataFrame) -> list[str]:
     return [*lines, ""]
 
 
-def _reference_label(reference: str | None) -> str:
-    if str(reference) in REFERENCES:
-        return f"the authors' published curves (`--reference {reference}`: swarm_abm/data)"
-    return str(reference)
+def _compared_label(path: str | None) -> str:
+    if str(path) == SHIPPED_CURVES:
+        return f"the authors' published curves (`--compare {path}`: swarm_abm/data)"
+    return str(path)
 
 
 def write_report(
     out: str | Path,
     results: Mapping[str, Mapping[str, Any]],
     settings: Mapping[str, Any],
-    reference_path: str | None = None,
+    compared_path: str | None = None,
     checked: Sequence[claims.Row] = (),
     compared: pd.DataFrame | None = None,
 ) -> Path:
@@ -482,7 +469,7 @@ def write_report(
         out: the output folder (where the figures are).
         results: figure name -> what :func:`draw` returned.
         settings: what the sweep ran (T, seeds, densities, ...), listed at the top.
-        reference_path: the published curves compared, if any.
+        compared_path: the file of curves compared with ours (``--compare``), if any.
         checked: the paper's claims checked on the sweep and on the published data
             (:func:`claims.check_all`); left out when none of them has data.
         compared: every published curve against ours (:func:`claims.curve_comparisons`).
@@ -497,7 +484,7 @@ def write_report(
     if comparisons:
         table = pd.concat(comparisons).drop_duplicates(["curve", "strategy", "metric"])
         lines += [
-            f"## Reproduction: mean absolute difference from {_reference_label(reference_path)}",
+            f"## Reproduction: mean absolute difference from {_compared_label(compared_path)}",
             "",
             "| curve | strategy | metric | mean abs. difference | densities | bar | within |",
             "|---|---|---|---|---|---|---|",

@@ -129,18 +129,49 @@ FULL = {"steps": PAPER_STEPS, "seeds": 3}
 """The paper's scale (with 3 seeds per point where the paper has one)."""
 
 
+def spaced(values: Sequence[Any], count: int) -> list[Any]:
+    """``count`` of the values, evenly spaced in the list, both ends kept (all if fewer)."""
+    values = list(values)
+    if len(values) <= count:
+        return values
+    picks = np.linspace(0, len(values) - 1, count).round().astype(int)
+    return [values[i] for i in sorted(set(picks))]
+
+
 def thin(values: Sequence[Any], quick: bool) -> list[Any]:
-    """All values, or under ``quick`` a few of them, evenly spaced, both ends kept.
+    """All values, or under ``quick`` a few of them (:func:`spaced`).
 
     A few: ``QUICK['widths']`` of the paper's widths, ``QUICK['k_values']`` of anything else.
     """
     values = list(values)
     if not quick:
         return values
-    n = QUICK["widths"] if values == list(PAPER_WIDTHS) else QUICK["k_values"]
-    if len(values) <= n:
-        return values
-    return [values[i] for i in sorted(set(np.linspace(0, len(values) - 1, n).round().astype(int)))]
+    return spaced(values, QUICK["widths"] if values == list(PAPER_WIDTHS) else QUICK["k_values"])
+
+
+def curve_widths(densities: int) -> list[float]:
+    """``densities`` of the paper's widths, as :func:`thin` picks them (:func:`spaced`).
+
+    So ``curve_widths(QUICK["widths"])`` are a quick sweep's widths.
+
+    Raises:
+        ValueError: unless ``densities`` >= 2.
+    """
+    if densities < 2:
+        raise ValueError(f"densities: got {densities}, expected at least 2")
+    return spaced(PAPER_WIDTHS, densities)
+
+
+def curve_runs(params: Params, densities: int, steps: int, engine: str = "fast") -> list[Run]:
+    """The runs of a density curve: ``params`` at ``densities`` of the paper's widths.
+
+    A sweep's runs (one replicate, base seed 0), so a point of the dashboard's curves (and
+    of those shipped with it, ``batch/make_phase_data.py``) is the run a sweep of the same
+    point makes: same parameters, same seed and, run by
+    [`run_chunk`][swarm_abm.sweep.run_chunk], the same row.
+    """
+    points = expand({"L": curve_widths(densities)}, base=params)
+    return make_runs(points, seeds=1, steps=steps, engine=engine, base_seed=0)
 
 
 FIXED_K = (5, 10, 15, 20, 25, 30, 35, 40)

@@ -12,6 +12,7 @@ files that differ only by the metric word (``_score``: Xi, ``_engagement``: Thet
 :mod:`swarm_abm.claims` evaluates the paper's claims on the published data with the code it
 uses on ours; :func:`compare_curve` gives the differences of one of our curves from a
 published one (over all points and over the transition), :func:`optimum` the best k.
+:data:`DATA` is the file and :func:`load` its one reader.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from . import phases
+from .metrics import RUN_METRICS
 from .params import Params
 
 DATA = Path(__file__).parent / "data" / "published.csv"
@@ -110,44 +112,56 @@ def as_runs(files: Iterable[str], base: Params | None = None, data: pd.DataFrame
 
 
 def optimum(points: pd.DataFrame) -> tuple[int, float, float]:
-    """k*, Xi* and Theta* of a curve along k.
+    """k*, Xi* and Theta* of one curve along k: :func:`swarm_abm.phases.optimal_k` of it.
 
-    The k of the highest Xi (a tie: the smallest k),
-    its Xi and the Theta there (the paper's Sect. 4.2).
+    The k of the highest Xi (a tie: the smallest k), its Xi and the Theta there (the
+    paper's Sect. 4.2).
     """
-    points = points.dropna(subset=["xi"]).sort_values("k", kind="stable")
-    best = points.loc[points["xi"].idxmax()]
-    return int(best["k"]), float(best["xi"]), float(best.get("theta", math.nan))
+    curve = points.dropna(subset=["xi"]).assign(curve=0)
+    for metric in RUN_METRICS:  # optimal_k averages them all
+        if metric not in curve:
+            curve[metric] = math.nan
+    best = phases.optimal_k(curve, ["curve"]).iloc[0]
+    return int(best["k_star"]), float(best["xi_star"]), float(best["theta_star"])
 
 
-def compare_curve(ours: pd.DataFrame, published: pd.DataFrame, along: str) -> dict[str, float]:
-    """How far one of our curves lies from a published one.
+def compare_curve(
+    ours: pd.DataFrame,
+    published: pd.DataFrame,
+    along: str,
+    metrics: tuple[str, ...] = ("xi", "theta"),
+) -> dict[str, float]:
+    """How far one of our curves lies from a published one: the one comparison of curves.
 
     Args:
-        ours: our curve (replicate means): columns ``along``, xi, theta.
+        ours: our curve (replicate means): columns ``along`` and the metrics.
         published: the published curve: the same columns (NaN where a file is missing).
         along: ``rho`` (a density curve: the published curve is interpolated linearly in log
             rho at our densities inside its range) or ``k`` (the k both have).
+        metrics: the metrics compared.
 
     Returns:
-        ``xi_mad`` and ``theta_mad``: the mean absolute differences over all the points;
-        ``xi_mad_transition`` and ``theta_mad_transition``: over the points where the
-        published Xi is in the transition (``phases.XI_LOW`` <= Xi < ``phases.XI_HIGH``);
-        ``points`` and ``transition_points``, their counts. NaN where there is nothing.
+        For each metric M: ``M_mad``, the mean absolute difference over the points both
+        curves have, ``M_points`` their count, and ``M_mad_transition``, the mean over the
+        points where the published Xi is in the transition (``phases.XI_LOW`` <= Xi <
+        ``phases.XI_HIGH``); ``points`` and ``transition_points``: the points where the
+        published curve has Xi, and those of them in the transition. NaN where there is
+        nothing.
     """
     out: dict[str, float] = {}
     ours = ours.sort_values(along)
     published = published.sort_values(along)
     x = ours[along].to_numpy(dtype=float)
     values = {}
-    for metric in ("xi", "theta"):
+    for metric in {"xi", *metrics}:
         ref = published.dropna(subset=[metric]) if metric in published else published.iloc[:0]
         values[metric] = _on(x, ref[along].to_numpy(dtype=float), ref[metric].to_numpy(), along)
     transition = (values["xi"] >= phases.XI_LOW) & (values["xi"] < phases.XI_HIGH)
-    for metric in ("xi", "theta"):
+    for metric in metrics:
         mine = ours[metric].to_numpy(dtype=float) if metric in ours else np.full(len(x), np.nan)
         difference = np.abs(mine - values[metric])
         out[f"{metric}_mad"] = _mean(difference)
+        out[f"{metric}_points"] = int(np.isfinite(difference).sum())
         out[f"{metric}_mad_transition"] = _mean(difference[transition])
     out["points"] = int(np.isfinite(values["xi"]).sum())
     out["transition_points"] = int(transition.sum())

@@ -102,41 +102,6 @@ def run_row(params: Params, seed: int, steps: int, engine: str = "fast") -> dict
     return row(params, seed, result, engine, wall_time=time.perf_counter() - start)
 
 
-def curve_widths(densities: int) -> list[float]:
-    """``densities`` of the paper's widths (:data:`swarm_abm.paper.PAPER_WIDTHS`).
-
-    Evenly spaced in the list, both ends kept, as :func:`swarm_abm.paper.thin` thins them
-    (so ``curve_widths(QUICK["widths"])`` are a quick sweep's widths); all of them if
-    ``densities`` is at least their number.
-
-    Raises:
-        ValueError: unless ``densities`` >= 2.
-    """
-    from .paper import PAPER_WIDTHS  # paper imports the sweeps, which import this module
-
-    if densities < 2:
-        raise ValueError(f"densities: got {densities}, expected at least 2")
-    n = len(PAPER_WIDTHS)
-    if densities >= n:
-        return list(PAPER_WIDTHS)
-    indices = sorted(set(np.linspace(0, n - 1, densities).round().astype(int)))
-    return [PAPER_WIDTHS[i] for i in indices]
-
-
-def curve_runs(params: Params, densities: int, steps: int, engine: str = "fast") -> list[Any]:
-    """The runs of a density curve: ``params`` at ``densities`` of the paper's widths.
-
-    A sweep's runs (:class:`swarm_abm.sweep.Run`, one replicate, base seed 0), so a point of
-    the dashboard's curves (and of those shipped with it, ``batch/make_phase_data.py``) is
-    the run a sweep of the same point makes: same parameters, same seed and, run by
-    :func:`swarm_abm.sweep.run_chunk`, the same row.
-    """
-    from .sweep import expand, make_runs  # the sweeps import this module
-
-    points = expand({"L": curve_widths(densities)}, base=params)
-    return make_runs(points, seeds=1, steps=steps, engine=engine, base_seed=0)
-
-
 def run_all(
     function: Callable[..., Any], jobs: Sequence[tuple], processes: int | None = None
 ) -> Iterator[tuple[int, Any]]:

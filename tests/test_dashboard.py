@@ -35,8 +35,7 @@ from swarm_abm.dashboard.settings import (
     slider_value,
     with_preset,
 )
-from swarm_abm.paper import LOG10_WIDTHS, PAPER_WIDTHS, QUICK, thin
-from swarm_abm.runs import curve_runs, curve_widths
+from swarm_abm.paper import LOG10_WIDTHS, PAPER_WIDTHS, QUICK, curve_runs, curve_widths, thin
 
 
 def settings(**changes):

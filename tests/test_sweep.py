@@ -134,14 +134,14 @@ def test_run_chunk_gives_the_result_of_simulate_for_each_seed():
         assert row["steps"] == 500
 
 
-def test_mean_abs_difference_interpolates_the_published_curve_in_log_rho():
-    from swarm_abm.figures import mean_abs_difference
+def test_a_density_curve_is_compared_in_log_rho_inside_the_published_range():
+    from swarm_abm.published import compare_curve
 
-    published = pd.DataFrame({"rho": [0.01, 1.0], "value": [0.0, 1.0]})
+    published = pd.DataFrame({"rho": [0.01, 1.0], "xi": [0.0, 1.0]})
     ours = pd.DataFrame({"rho": [0.001, 0.01, 0.1, 1.0], "xi": [0.5, 0.1, 0.5, 0.9]})
-    mad, count = mean_abs_difference(ours, published, "xi")
-    assert count == 3  # 0.001 lies outside the published range
-    assert mad == pytest.approx((0.1 + 0.0 + 0.1) / 3)
+    out = compare_curve(ours, published, "rho", ("xi",))
+    assert out["xi_points"] == 3  # 0.001 lies outside the published range
+    assert out["xi_mad"] == pytest.approx((0.1 + 0.0 + 0.1) / 3)
 
 
 def test_store_keeps_each_run_once(tmp_path):
@@ -289,7 +289,7 @@ def test_quick_figures_write_png_svg_csv_and_a_report(tmp_path):
     ).to_csv(reference, index=False)
     result = cli(
         "--figure", "fig9", "--quick", "--steps", "200", "--out", str(out),
-        "--reference", str(reference),
+        "--compare", str(reference),
     )  # fmt: skip
     assert result.returncode == 0, result.stderr
     for suffix in ("png", "svg", "csv"):
@@ -325,7 +325,7 @@ def stored(tmp_path_factory):
         (["grid", "--N", "20", "--k", "30"], "k: got 30, expected an integer in 1..N-1"),
         (["grid", "--L", "0.5"], "L: got 0.5, expected a number > 2 * wall_margin"),
         (["grid", "--steps", "0"], "--steps: got '0', expected an integer >= 1"),
-        (["--reference", "/nonexistent/published.csv"], "reference: cannot read"),
+        (["--compare", "/nonexistent/published.csv"], "compare: cannot read"),
         (["grid", "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1"], "cannot reach"),
     ],
 )
@@ -402,10 +402,10 @@ def test_a_worker_killed_mid_sweep_loses_no_runs(tmp_path, cluster):
 def test_the_published_curves_ship_with_the_package_and_load_by_name():
     from swarm_abm import figures
 
-    reference = figures.load_reference("published")
-    curves = reference.groupby(["N", "k", "metric"]).size()
-    assert set(reference["k"]) == {5, 10, 15, 20} and set(reference["N"]) == {50}
-    assert {"xi", "theta"} <= set(reference["metric"])
+    shipped = figures.load_compared("published")
+    curves = shipped.groupby(["N", "k", "metric"]).size()
+    assert set(shipped["k"]) == {5, 10, 15, 20} and set(shipped["N"]) == {50}
+    assert {"xi", "theta"} <= set(shipped["metric"])
     assert curves.loc[(50, 10, "xi")] == 125  # one value per width of the density sweep
 
 
