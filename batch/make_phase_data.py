@@ -21,7 +21,7 @@ from pathlib import Path
 import pandas as pd
 from tqdm.auto import tqdm
 
-from swarm_abm import STRATEGIES, Params
+from swarm_abm import Params, strategies
 from swarm_abm.paper import curve_runs
 from swarm_abm.runs import run_all
 from swarm_abm.sweep import chunks, run_chunk
@@ -40,7 +40,7 @@ def main() -> None:
     args = parser.parse_args()
 
     runs = []
-    for strategy in STRATEGIES:
+    for strategy in strategies():
         params = Params(strategy=strategy)  # the dashboard's defaults: the kfamily preset
         runs += curve_runs(params, args.densities, args.steps)
     start = time.perf_counter()

@@ -74,21 +74,42 @@ def positive(text: str) -> int:
     return value
 
 
-def common(parser: argparse.ArgumentParser) -> None:
-    """Options of both commands."""
-    parser.add_argument("--engine", choices=ENGINES, default="fast", help="default: fast")
+def common(parser: argparse.ArgumentParser, grid: bool) -> None:
+    """Options of both commands (``grid``: of the grid command)."""
+    scale = "Default: 3." if grid else f"Default: {paper.FULL['seeds']}, or 1 with --quick."
+    steps = f"{paper.PAPER_STEPS}" + ("." if grid else f", or {paper.QUICK['steps']} with --quick.")
+    parser.add_argument(
+        "--engine", choices=ENGINES, default="fast", help="The engine of every run. Default: fast."
+    )
     parser.add_argument(
         "--preset",
         choices=PRESETS,
-        help="default: each figure's own (the family of the files it plots); grid: kfamily",
+        help="The parameters the grid does not set. Default: kfamily."
+        if grid
+        else "The parameters the figures do not set. Default: each figure's own (the family "
+        "of the files it plots).",
     )
-    parser.add_argument("--seeds", type=positive, help="replicates per point")
-    parser.add_argument("--steps", type=positive, help="T of every run")
-    parser.add_argument("--base-seed", type=int, default=0, help="the sweep's base seed (0)")
-    parser.add_argument("--processes", type=positive, help="local processes (default: all cores)")
-    parser.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask scheduler")
-    parser.add_argument("--connect-timeout", type=float, default=10.0, help="seconds (10)")
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--seeds", type=positive, help=f"Replicates per point. {scale}")
+    parser.add_argument("--steps", type=positive, help=f"T of every run. Default: {steps}")
+    parser.add_argument(
+        "--base-seed", type=int, default=0, help="The sweep's base seed. Default: 0."
+    )
+    parser.add_argument(
+        "--processes", type=positive, help="Local worker processes. Default: one per core."
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="Run on the Dask scheduler at this address (tcp://HOST:8786) instead.",
+    )
+    parser.add_argument(
+        "--connect-timeout",
+        type=float,
+        default=10.0,
+        metavar="SECONDS",
+        help="How long to wait for the scheduler. Default: 10.",
+    )
+    parser.add_argument("--no-progress", action="store_true", help="Show no progress bar.")
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -99,9 +120,15 @@ def parse(argv: list[str]) -> argparse.Namespace:
             prog="phase_sweep.py grid",
             description="Run a cartesian grid of runs.",
         )
-        common(parser)
+        common(parser, grid=True)
         width = parser.add_mutually_exclusive_group()
-        width.add_argument("--rho", type=numbers, nargs="+", help="densities: L = sqrt(N / rho)")
+        width.add_argument(
+            "--rho",
+            type=numbers,
+            nargs="+",
+            help="Densities instead of widths: L = sqrt(N / rho). E.g. 0.01 0.1, or "
+            "0.001:1:25 for 25 densities log-spaced from 0.001 to 1.",
+        )
         # One option per parameter (Params' own description), each taking a list of values.
         cli.add_parameters(
             parser,
@@ -111,11 +138,21 @@ def parse(argv: list[str]) -> argparse.Namespace:
             helps={
                 "N": "e.g. 20 50 or 20..50",
                 "k": "e.g. 10 15 or 1..49",
-                "L": "widths, e.g. 10 20 or 4:400:25",
+                "L": "e.g. 10 20, or 4:400:25 for 25 widths log-spaced from 4 to 400",
             },
+            base=Params.preset(cli.preset_of(argv[1:])),
         )
-        parser.add_argument("--out", type=Path, default=Path("runs.csv"), help="(runs.csv)")
-        parser.add_argument("--store", type=Path, help="default: OUT with suffix .sqlite")
+        parser.add_argument(
+            "--out",
+            type=Path,
+            default=Path("runs.csv"),
+            help="The CSV of the runs, one row each. Default: runs.csv.",
+        )
+        parser.add_argument(
+            "--store",
+            type=Path,
+            help="The results store. Default: OUT with the suffix .sqlite.",
+        )
         args = parser.parse_args(argv[1:])
         args.command = "grid"
     else:
@@ -123,31 +160,41 @@ def parse(argv: list[str]) -> argparse.Namespace:
             name="phase_sweep",
             prog="phase_sweep.py",
             description=__doc__.split("\n")[0],
-            epilog="Any other grid: phase_sweep.py grid --help",
+            epilog="Any other grid of runs: phase_sweep.py grid --help",
         )
-        common(parser)
+        common(parser, grid=False)
         parser.add_argument(
             "--figure",
             action="extend",
             nargs="+",
             choices=list(paper.FIGURES),
             metavar="NAME",
-            help=f"figures to draw (default: all): {', '.join(paper.FIGURES)}",
+            help=f"The figures to draw: {', '.join(paper.FIGURES)}. Default: all of them.",
         )
-        parser.add_argument("--quick", action="store_true", help="a reduced sweep (~2 minutes)")
+        parser.add_argument(
+            "--quick",
+            action="store_true",
+            help=f"A reduced sweep: T = {paper.QUICK['steps']}, {paper.QUICK['seeds']} seed, "
+            f"{paper.QUICK['widths']} densities per curve, {paper.QUICK['k_values']} k per curve.",
+        )
         parser.add_argument(
             "--compare",
             metavar="FILE",
-            help="also compare every figure's curves with these: 'published' (the authors' "
-            "N = 50 curves, shipped) or a tidy CSV with columns N, k, strategy, rho, metric, "
-            "value",
+            help="Also compare every figure's curves with these: published (the authors' "
+            "N = 50 curves, shipped), or a tidy CSV with the columns N, k, strategy, rho, "
+            "metric, value.",
         )
-        parser.add_argument("--out", type=Path, default=Path("phase_diagrams"), help="a folder")
+        parser.add_argument(
+            "--out",
+            type=Path,
+            default=Path("phase_diagrams"),
+            help="The folder of the figures, the report and the store. Default: phase_diagrams.",
+        )
         parser.add_argument(
             "--draw-only",
             action="store_true",
-            help="run nothing: draw the figures and the report from the runs already stored "
-            "(a sweep stopped part-way; started again without this, it resumes)",
+            help="Run nothing: draw the figures and the report from the runs already stored "
+            "(of a sweep stopped part-way; started again without this, it resumes).",
         )
         args = parser.parse_args(argv)
         args.command = "figures"

@@ -33,13 +33,12 @@ if not os.environ.get("NUMBA_CACHE_DIR"):
 from .agents import Target, Tracker  # noqa: E402  (after the cache is set)
 from .metrics import REPORTERS  # noqa: E402
 from .model import SwarmModel  # noqa: E402
-from .params import ENGINES, STRATEGIES, Params  # noqa: E402
+from .params import ENGINES, Params, strategies  # noqa: E402
 from .runs import run_row, simulate, simulate_many, trajectory  # noqa: E402
 
 __all__ = [
     "ENGINES",
     "REPORTERS",
-    "STRATEGIES",
     "Params",
     "SwarmModel",
     "Target",
@@ -48,5 +47,6 @@ __all__ = [
     "simulate",
     "simulate_many",
     "source_digest",
+    "strategies",
     "trajectory",
 ]

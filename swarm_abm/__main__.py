@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import sys
 
-from .cli import Parser, add_parameters, fail
+from .cli import Parser, add_parameters, fail, preset_of
 from .params import ENGINES, PRESETS, Params
 from .runs import simulate
 
@@ -17,13 +17,29 @@ PROG = "python -m swarm_abm"
 
 def main(argv: list[str] | None = None) -> int:
     """Parse the command line, run the model once, print the summary."""
-    parser = Parser(prog=PROG, description=__doc__.split("\n")[0])
-    # Given values change the preset; the rest keep it.
-    add_parameters(parser, {int: int, float: float})
-    parser.add_argument("--preset", choices=PRESETS, default=PRESETS[0])
-    parser.add_argument("--steps", type=int, default=20_000)
-    parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--engine", choices=ENGINES, default="fast")
+    argv = sys.argv[1:] if argv is None else argv
+    preset = preset_of(argv)
+    parser = Parser(prog=PROG, description="One run of the model, its metrics printed.")
+    parser.add_argument(
+        "--preset",
+        choices=PRESETS,
+        default=PRESETS[0],
+        help=f"The set of constants the options change. Default: {PRESETS[0]}.",
+    )
+    parser.add_argument(
+        "--steps", type=int, default=20_000, help="Steps T of the run. Default: 20000."
+    )
+    parser.add_argument(
+        "--seed", type=int, default=1, help="Seed of the run's random numbers. Default: 1."
+    )
+    parser.add_argument(
+        "--engine",
+        choices=ENGINES,
+        default="fast",
+        help="fast (compiled) or mesa (agent by agent, the same run). Default: fast.",
+    )
+    # Given values change the preset; the rest keep it (the help gives its values).
+    add_parameters(parser, {int: int, float: float}, base=Params.preset(preset))
     args = vars(parser.parse_args(argv))
     preset, steps, seed, engine = (args.pop(key) for key in ("preset", "steps", "seed", "engine"))
     try:

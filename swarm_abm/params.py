@@ -23,6 +23,8 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+import types
+import typing
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -105,8 +107,10 @@ STRATEGY: dict[str, Strategy] = {
 }
 """Every strategy, by name: the one table of them. :func:`add_strategy` adds one."""
 
-STRATEGIES = tuple(STRATEGY)
-"""The names of the package's own strategies (``adaptive``, ``baseline``, ``adaptive_k``)."""
+
+def strategies() -> tuple[str, ...]:
+    """The names of every strategy, those :func:`add_strategy` added among them."""
+    return tuple(STRATEGY)
 
 
 def add_strategy(strategy: Strategy) -> Strategy:
@@ -231,7 +235,7 @@ class Params:
     r_detect: float = param(1.0, "a tracker sees the target at distance <= r_detect", low=0)
     memory: int = param(
         0,
-        "steps a sighting stays usable (t_mem): it is usable for memory + 1 steps",
+        "steps a sighting stays usable after the step it is made in (t_mem)",
         low=0,
         needs="memory",
     )
@@ -263,14 +267,16 @@ class Params:
     n_local: int = param(
         6, "neighbours used for the local density (at most N - 1)", low=1, kernel=False
     )
-    waypoint_reach: float = param(1.5, "the target renews its waypoint this close to it", low=0)
-    waypoint_timeout: int = param(200, "... or after this many steps", low=1)
+    waypoint_reach: float = param(
+        1.5, "the target picks a new waypoint once it is this close to it", low=0
+    )
+    waypoint_timeout: int = param(
+        200, "the target picks a new waypoint after this many steps at the latest", low=1
+    )
     wall_margin: float = param(
         0.5, "trackers are kept this far inside the walls", low=0, kernel=False
     )
-    strategy: str = param(
-        "adaptive", "the trackers' strategy (STRATEGY)", choices=STRATEGY, kernel=False
-    )
+    strategy: str = param("adaptive", "the trackers' strategy", choices=STRATEGY, kernel=False)
     theta_target: float = param(
         0.55,
         "the exploring fraction heard around a tracker at which it keeps its starting k",
@@ -292,7 +298,8 @@ class Params:
     )
     k_adapted_for: str = param(
         "explorers",
-        "who listens to its adapted k: explorers (trackers to at most the starting k) or all",
+        "who follows the adapted k: the explorers (a tracker that tracks keeps at most the "
+        "starting k) or all trackers",
         choices=K_ADAPTED_FOR,
         needs="adapts_k",
         kernel=False,
@@ -300,7 +307,7 @@ class Params:
     )
     failure_step: int | None = param(
         None,
-        "after this many steps, failure_fraction of the trackers fail (None: never)",
+        "the step after which failure_fraction of the trackers fail (none: no failure)",
         low=0,
         kernel=False,
         before=None,
@@ -456,24 +463,26 @@ class Spec(NamedTuple):
         )
 
     def allowed(self, p: Params | None = None) -> str:
-        """What the parameter may be, in words (with the values of ``p``'s other fields)."""
+        """What the parameter may be, in words.
+
+        A bound on another field reads as that field's name, and, given ``p``, with its
+        value there too (``an integer in 1..N-1 = 1..19``).
+        """
         if self.choices is not None:
             return f"one of {', '.join(self.choices)}"
         kind = "an integer" if self.kind is int else "a number"
         low, high = (_bound_text(b, p) for b in (self.low, self.high))
         if low is not None and high is not None:
-            if isinstance(self.low, Bound) or isinstance(self.high, Bound):
-                text, value = zip(low, high, strict=True)
-                words = f"{kind} in {text[0]}..{text[1]} = {value[0]}..{value[1]}"
-            else:
-                words = f"{kind} in {low[1]}..{high[1]}"
+            words = f"{kind} in {low[0]}..{high[0]}"
+            if (low[0], high[0]) != (low[1], high[1]):
+                words += f" = {low[1]}..{high[1]}"
         elif low is not None:
-            sign = ">" if self.above else ">="
-            bound = f"{low[0]} = {low[1]}" if isinstance(self.low, Bound) else low[1]
-            words = f"{kind} {sign} {bound}"
+            words = f"{kind} {'>' if self.above else '>='} {low[0]}"
+            if low[0] != low[1]:
+                words += f" = {low[1]}"
         else:
             words = kind
-        return f"{words} or None" if self.optional else words
+        return f"{words}, or none" if self.optional else words
 
     def check_type(self, value: Any) -> None:
         """Raise a ValueError unless ``value`` is of the parameter's kind."""
@@ -502,7 +511,8 @@ class Spec(NamedTuple):
             raise ValueError(f"{self.name}: got {value!r}, expected {self.allowed(p)}")
 
 
-_KINDS = {"int": (int, False), "int | None": (int, True), "float": (float, False)}
+_KINDS = (int, float, str)
+"""The kinds a parameter can be, each also ``KIND | None`` (None: an optional value)."""
 
 
 def describe() -> tuple[Spec, ...]:
@@ -510,8 +520,26 @@ def describe() -> tuple[Spec, ...]:
     return _SPECS
 
 
-def _spec(field: dataclasses.Field) -> Spec:
-    kind, optional = _KINDS.get(field.type, (str, False))
+def kind_of(annotation: Any) -> tuple[type, bool]:
+    """A field's kind (:data:`_KINDS`) and whether it may be None, from its annotation.
+
+    Raises:
+        TypeError: for an annotation that is none of ``int``, ``float``, ``str``, each
+            optionally ``| None``.
+    """
+    union = typing.get_origin(annotation) in (typing.Union, types.UnionType)
+    args = typing.get_args(annotation) if union else (annotation,)
+    kinds = [a for a in args if a is not type(None)]
+    if len(kinds) != 1 or kinds[0] not in _KINDS:
+        raise TypeError(
+            f"a parameter is int, float or str (or one of them | None), not {annotation}"
+        )
+    return kinds[0], len(kinds) < len(args)
+
+
+def spec_of(field: dataclasses.Field, annotation: Any) -> Spec:
+    """The :class:`Spec` of a field made by :func:`param`, of type ``annotation``."""
+    kind, optional = kind_of(annotation)
     return Spec(
         name=field.name,
         kind=kind,
@@ -533,7 +561,8 @@ def _bound_text(bound: float | Bound | None, p: Params | None) -> tuple[str, str
     return f"{bound:g}", f"{bound:g}"
 
 
-_SPECS = tuple(_spec(f) for f in dataclasses.fields(Params))
+_HINTS = typing.get_type_hints(Params)
+_SPECS = tuple(spec_of(f, _HINTS[f.name]) for f in dataclasses.fields(Params))
 PARAMETERS = {spec.name: spec for spec in _SPECS}
 """Every parameter's :class:`Spec`, by name."""
 

@@ -11,7 +11,7 @@ import sys
 import time
 
 from .model import SwarmModel
-from .params import ENGINES, STRATEGIES
+from .params import ENGINES, strategies
 
 
 def cases() -> list[dict]:
@@ -19,7 +19,7 @@ def cases() -> list[dict]:
     return [
         {"engine": engine, "strategy": strategy, "failure_step": 5, "failure_fraction": 0.5}
         for engine in ENGINES
-        for strategy in STRATEGIES
+        for strategy in strategies()
     ]
 
 

@@ -143,8 +143,11 @@ def test_every_parameter_is_described_with_its_bounds_and_strategies():
     for spec in PARAMETERS.values():
         assert spec.meaning and spec.allowed()
         assert set(spec.strategies) <= set(STRATEGY)
-    assert PARAMETERS["memory"].strategies == ("adaptive", "adaptive_k")
-    assert PARAMETERS["theta_target"].strategies == ("adaptive_k",)
+    # (a strategy added later may read them too)
+    assert {"adaptive", "adaptive_k"} <= set(PARAMETERS["memory"].strategies)
+    assert "baseline" not in PARAMETERS["memory"].strategies
+    assert PARAMETERS["theta_target"].strategies[:1] == ("adaptive_k",)
+    assert "adaptive" not in PARAMETERS["theta_target"].strategies
     assert PARAMETERS["N"].default == Params.N
 
 
@@ -159,3 +162,53 @@ def test_the_model_signature_lists_every_parameter_with_its_default():
     assert SwarmModel(Params(N=12, k=3), L=8.0).params == Params(N=12, k=3, L=8.0)
     with pytest.raises(TypeError, match="not a parameter: Nn"):
         SwarmModel(Nn=3)
+
+
+def test_an_optional_float_parameter_is_checked_and_is_an_option_that_takes_none():
+    import argparse
+    import dataclasses
+
+    from swarm_abm.cli import add_parameters
+    from swarm_abm.params import param, spec_of
+
+    @dataclasses.dataclass(frozen=True)
+    class Extra:
+        delay: float | None = param(None, "a pause before the start (none: no pause)", low=0)
+
+    (field,) = dataclasses.fields(Extra)
+    spec = spec_of(field, float | None)
+    assert (spec.kind, spec.optional) == (float, True)
+    spec.check_type(None)
+    spec.check_type(1.5)
+    with pytest.raises(ValueError, match="delay: got 'soon', expected a number"):
+        spec.check_type("soon")
+    with pytest.raises(ValueError, match="expected a number >= 0, or none"):
+        spec.check_value(Extra(-1.0))
+    parser = argparse.ArgumentParser()
+    add_parameters(parser, {float: float}, specs=[spec], base=Extra())
+    assert vars(parser.parse_args(["--delay", "2.5"])) == {"delay": 2.5}
+    assert vars(parser.parse_args(["--delay", "none"])) == {"delay": None}
+    assert "Default: none." in parser.format_help()
+
+
+def test_a_parameter_of_another_kind_is_refused_when_it_is_declared():
+    from swarm_abm.params import kind_of
+
+    assert kind_of(int | None) == (int, True) and kind_of(str) == (str, False)
+    with pytest.raises(TypeError, match="int, float or str"):
+        kind_of(list[int])
+
+
+def test_every_help_line_is_sentences_with_the_preset_in_uses_values():
+    from swarm_abm.__main__ import PROG  # noqa: F401  (the command whose help this is)
+    from swarm_abm.cli import help_text
+    from swarm_abm.params import PARAMETERS
+
+    for preset in ("kfamily", "reference"):
+        p = Params.preset(preset)
+        for spec in PARAMETERS.values():
+            text = help_text(spec, getattr(p, spec.name))
+            assert text[0].isupper() and text.endswith("."), text
+            assert " = " not in text and "None" not in text, text
+    memory = PARAMETERS["memory"]
+    assert help_text(memory, Params.preset("reference").memory).endswith("Default: 20.")

@@ -30,7 +30,10 @@ def test_a_toy_strategy_added_from_a_test_runs_the_same_on_both_engines(toy):
 
 
 def test_the_flags_of_the_packages_strategies():
-    flags = {s.name: (s.adaptive_repulsion, s.memory, s.adapts_k) for s in STRATEGY.values()}
+    own = ("adaptive", "baseline", "adaptive_k")  # a strategy added later leaves them alone
+    flags = {
+        n: (STRATEGY[n].adaptive_repulsion, STRATEGY[n].memory, STRATEGY[n].adapts_k) for n in own
+    }
     assert flags == {
         "adaptive": (True, True, False),
         "baseline": (False, False, False),
