@@ -15,10 +15,9 @@ from .agents import Target, Tracker
 from .algorithms import KernelParams, Swarm, TargetState
 from .metrics import (
     FAILURE_METRICS,
-    LAST_COVERED,
-    LAST_EXPLORE_FRACTION,
-    LAST_LOCAL_DENSITY,
+    LOCAL_DENSITY_COUNT,
     REPORTERS,
+    STEP_METRICS,
     STEPS,
     around_failure,
     coverage,
@@ -50,6 +49,39 @@ def initial_state(p: Params, rng: np.random.Generator) -> dict[str, np.ndarray]:
 def _lists(p: Params) -> Lists:
     """Neighbour lists long enough for every k a tracker of ``p`` may use."""
     return Lists.new(p.N, max(p.k_most, p.n_local_used), p.L)
+
+
+def new_swarm(p: Params, x: np.ndarray) -> Swarm:
+    """The trackers' state at the start, at positions ``x``: the one place it is made.
+
+    A strategy's new per-tracker field (a field of :class:`~swarm_abm.algorithms.Swarm`)
+    gets its starting value here; rows leave it as they leave every field
+    (:meth:`SwarmModel.remove_trackers`).
+    """
+    n = p.N
+    return Swarm(
+        x=x,
+        v=np.zeros((n, 2)),
+        tracking=np.zeros(n, dtype=np.bool_),
+        R=np.full(n, p.R_start),
+        seen_t=np.full(n, -1, dtype=np.int64),
+        seen_p=np.zeros((n, 2)),
+        attraction=np.full((n, 2), np.nan),
+        density=np.full(n, -1.0),
+        k=np.full(n, p.k, dtype=np.int64),
+        k_level=np.full(n, float(p.k)),
+    )
+
+
+_TOTALS = LOCAL_DENSITY_COUNT + 1
+"""Slots of the running sums (``metrics``' layout of ``totals``: STEPS .. LOCAL_DENSITY_COUNT)."""
+_LAST = len(STEP_METRICS)
+"""Slots of the last step's values (``metrics``' layout of ``last``, as STEP_METRICS)."""
+
+
+def _reported(source: str, name: str, doc: str) -> property:
+    """A metric of the model as an attribute: ``name`` of what method ``source`` returns."""
+    return property(lambda model: getattr(model, source)()[name], doc=doc)
 
 
 class SwarmModel(mesa.Model):
@@ -93,60 +125,53 @@ class SwarmModel(mesa.Model):
         unknown = set(fields) - set(PARAMETERS)
         if unknown:
             raise TypeError(f"SwarmModel: not a parameter: {', '.join(sorted(unknown))}")
-        params = (params or Params()).replace(**fields) if fields else (params or Params())
+        params = (params or Params()).replace(**fields)
         self.engine = check_engine(engine)
         check_count("steps", steps, allow_none=True, minimum=0)
         check_count("collect_every", collect_every, minimum=1)
         super().__init__(rng=seed)
         self.run_params = params
-        self.params = params
-        self.kernel_params = KernelParams.of(params)
         self.run_steps = steps
         self.collect_every = collect_every
-
-        init = initial_state(params, self.rng)
-        half = params.L / 2
-        self.space = ContinuousSpace(
-            [[-half, half], [-half, half]], torus=False, random=self.random, n_agents=params.N + 1
-        )
-        N = params.N
-        for i in range(N):
-            Tracker(self, self.space, i, init["trackers"][i])
-        self.trackers = self.agents_by_type[Tracker]  # in creation order: the update order
-        self.target = Target(self, self.space, init["target"])
-        # A view of the space's own array (sized N + 1 above, so never reallocated): the
-        # agents' positions and the engines' state are one memory.
-        positions = self.space.agent_positions
-        self.swarm = Swarm(
-            x=positions[:N],
-            v=np.zeros((N, 2)),
-            tracking=np.zeros(N, dtype=np.bool_),
-            R=np.full(N, params.R_start),
-            seen_t=np.full(N, -1, dtype=np.int64),
-            seen_p=np.zeros((N, 2)),
-            attraction=np.full((N, 2), np.nan),
-            density=np.full(N, -1.0),
-            k=np.full(N, params.k, dtype=np.int64),
-            k_level=np.full(N, float(params.k)),
-        )
-        self.target_state = TargetState(
-            position=positions[N],
-            heading=init["heading"],
-            waypoint=init["waypoint"],
-            timer=np.zeros(1, dtype=np.int64),
-        )
-        self.totals = np.zeros(5)
-        self.last = np.full(3, np.nan)
-        self.lists = _lists(params)
-        self.original_index = np.arange(N)
+        self._place(params, initial_state(params, self.rng))
+        self.totals = np.zeros(_TOTALS)
+        self.last = np.full(_LAST, np.nan)
+        self.original_index = np.arange(params.N)
         """Each row's tracker as numbered at the start (rows close up when trackers leave)."""
         self.at_failure: np.ndarray | None = None
         """The running sums when the trackers failed (None before ``failure_step``)."""
-
         reporters = REPORTERS if params.failure_step is None else (*REPORTERS, *FAILURE_METRICS)
         self.datacollector = mesa.DataCollector(model_reporters={r: r for r in reporters})
         self.running = steps is None or steps > 0
         self.datacollector.collect(self)
+
+    def _place(self, p: Params, init: dict[str, np.ndarray]) -> None:
+        """The space, the agents and their state arrays, at the initial state ``init``."""
+        half = p.L / 2
+        self.space = ContinuousSpace(
+            [[-half, half], [-half, half]], torus=False, random=self.random, n_agents=p.N + 1
+        )
+        for i in range(p.N):
+            Tracker(self, self.space, i, init["trackers"][i])
+        self.trackers = self.agents_by_type[Tracker]  # in creation order: the update order
+        self.target = Target(self, self.space, init["target"])
+        # Views of the space's own array (sized N + 1 above, so never reallocated): the
+        # agents' positions and the engines' state are one memory.
+        positions = self.space.agent_positions
+        self.swarm = new_swarm(p, positions[: p.N])
+        self.target_state = TargetState(
+            position=positions[p.N],
+            heading=init["heading"],
+            waypoint=init["waypoint"],
+            timer=np.zeros(1, dtype=np.int64),
+        )
+        self._describe(p)
+
+    def _describe(self, p: Params) -> None:
+        """Make ``p`` the swarm as it is now: its parameters, as the engines read them."""
+        self.params = p
+        self.kernel_params = KernelParams.of(p)
+        self.lists = _lists(p)
 
     @classmethod
     def from_params(cls, params: Params, seed: int | None = None, **options: Any) -> SwarmModel:
@@ -221,22 +246,12 @@ class SwarmModel(mesa.Model):
             trackers[i].index = row
         m = len(keep)
         positions = self.space.agent_positions  # closed up: the survivors, then the target
-        self.swarm = Swarm(
-            x=positions[:m],
-            v=old.v[keep],
-            tracking=old.tracking[keep],
-            R=old.R[keep],
-            seen_t=old.seen_t[keep],
-            seen_p=old.seen_p[keep],
-            attraction=old.attraction[keep],
-            density=old.density[keep],
-            k=np.minimum(old.k[keep], m - 1),
-            k_level=np.minimum(old.k_level[keep], m - 1.0),
+        rows = Swarm(*(field[keep] for field in old))  # every field, whatever a strategy adds
+        self.swarm = rows._replace(
+            x=positions[:m], k=np.minimum(rows.k, m - 1), k_level=np.minimum(rows.k_level, m - 1.0)
         )
         self.target_state = target._replace(position=positions[m])
-        self.params = now
-        self.kernel_params = KernelParams.of(now)
-        self.lists = _lists(now)
+        self._describe(now)
         self.original_index = self.original_index[keep]
 
     def _mesa_step(self) -> None:
@@ -265,70 +280,44 @@ class SwarmModel(mesa.Model):
         """Swarm density N / L^2 of the swarm as it is now (lower after a loss)."""
         return self.params.rho
 
-    @property
-    def covered(self) -> float:
-        """cov(t) of the last step (NaN before the first)."""
-        return float(self.last[LAST_COVERED])
+    def last_step(self) -> dict[str, float]:
+        """The last step's values (:data:`~swarm_abm.metrics.STEP_METRICS`; NaN before it)."""
+        return dict(zip(STEP_METRICS, map(float, self.last), strict=True))
 
-    @property
-    def explore_fraction(self) -> float:
-        """Fraction of trackers exploring in the last step."""
-        return float(self.last[LAST_EXPLORE_FRACTION])
+    def running_metrics(self) -> dict[str, float]:
+        """Xi, Theta, rho_L and Delta rho so far (:func:`~swarm_abm.metrics.running`)."""
+        return running(self.totals, self.rho)
 
-    @property
-    def local_density(self) -> float:
-        """Mean local density over the trackers in the last step."""
-        return float(self.last[LAST_LOCAL_DENSITY])
-
-    @property
-    def xi(self) -> float:
-        """Running tracking performance Xi."""
-        return running(self.totals, self.rho)["xi"]
-
-    @property
-    def theta(self) -> float:
-        """Running exploration ratio Theta."""
-        return running(self.totals, self.rho)["theta"]
-
-    @property
-    def rho_local(self) -> float:
-        """Running mean local density rho_L."""
-        return running(self.totals, self.rho)["rho_local"]
-
-    @property
-    def delta_rho(self) -> float:
-        """Running density difference rho_L - rho."""
-        return running(self.totals, self.rho)["delta_rho"]
-
-    def _around_failure(self) -> dict[str, float]:
+    def around_failure(self) -> dict[str, float]:
+        """The metrics of :data:`~swarm_abm.metrics.FAILURE_METRICS` so far."""
         at_failure = self.totals if self.at_failure is None else self.at_failure
         p = self.run_params
         return around_failure(self.totals, at_failure, p.rho, p.rho_after)
 
-    @property
-    def xi_before(self) -> float:
-        """Xi over the steps before the failure (so far, while it is to come)."""
-        return self._around_failure()["xi_before"]
-
-    @property
-    def theta_before(self) -> float:
-        """Theta over the steps before the failure (so far, while it is to come)."""
-        return self._around_failure()["theta_before"]
-
-    @property
-    def xi_after(self) -> float:
-        """Xi over the steps since the failure (NaN before it)."""
-        return self._around_failure()["xi_after"]
-
-    @property
-    def theta_after(self) -> float:
-        """Theta over the steps since the failure (NaN before it)."""
-        return self._around_failure()["theta_after"]
-
-    @property
-    def rho_after(self) -> float:
-        """The density of the trackers that remain after the failure."""
-        return self._around_failure()["rho_after"]
+    covered = _reported("last_step", "covered", "cov(t) of the last step (NaN before the first).")
+    explore_fraction = _reported(
+        "last_step", "explore_fraction", "Fraction of trackers exploring in the last step."
+    )
+    local_density = _reported(
+        "last_step", "local_density", "Mean local density over the trackers in the last step."
+    )
+    xi = _reported("running_metrics", "xi", "Running tracking performance Xi.")
+    theta = _reported("running_metrics", "theta", "Running exploration ratio Theta.")
+    rho_local = _reported("running_metrics", "rho_local", "Running mean local density rho_L.")
+    delta_rho = _reported("running_metrics", "delta_rho", "Running density difference rho_L - rho.")
+    xi_before = _reported(
+        "around_failure", "xi_before", "Xi before the failure (so far, while it is to come)."
+    )
+    theta_before = _reported(
+        "around_failure", "theta_before", "Theta before the failure (so far, while it is to come)."
+    )
+    xi_after = _reported("around_failure", "xi_after", "Xi since the failure (NaN before it).")
+    theta_after = _reported(
+        "around_failure", "theta_after", "Theta since the failure (NaN before it)."
+    )
+    rho_after = _reported(
+        "around_failure", "rho_after", "The density of the trackers that remain after the failure."
+    )
 
     def summary(self) -> dict[str, float]:
         """xi, theta, rho, rho_local, delta_rho and steps of the run so far: its row's metrics.
@@ -340,7 +329,7 @@ class SwarmModel(mesa.Model):
         """
         result = summary(self.totals, self.run_params.rho)
         if self.run_params.failure_step is not None:
-            result |= self._around_failure()
+            result |= self.around_failure()
         return result
 
 
