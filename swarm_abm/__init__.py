@@ -1,7 +1,7 @@
 """swarm_abm: a robot swarm that searches for and tracks a target faster than any of its robots.
 
 After Kwa, Philippot and Bouffanais, "Effect of Swarm Density on Collective Tracking
-Performance". The model's semantics: docs/model.md (the ``reference`` preset).
+Performance". The model's semantics: docs/model.md (the defaults are the ``kfamily`` preset).
 """
 
 import hashlib

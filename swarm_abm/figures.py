@@ -29,7 +29,7 @@ from . import claims, phases, published
 from .claims import NO_DATA
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .paper import FIGURES, LEGACY_PUBLISHED, QUICK, Panel
-from .params import PRESETS, Params
+from .params import Params, preset_name
 from .sweep import FIELDS
 
 TOLERANCE = {"xi": 0.03, "theta": 0.04}
@@ -85,8 +85,7 @@ def load_compared(path: str | Path) -> pd.DataFrame:
 
 def _published_setup(p: Params) -> bool:
     """Whether published curves can be of ``p``: one of the presets but N, k, L, strategy."""
-    d = Params()  # the presets share these four
-    return preset_name(dataclasses.replace(p, N=d.N, k=d.k, L=d.L, strategy=d.strategy)) != "custom"
+    return preset_name(p, own=("N", "k", "L", "strategy")) != "custom"
 
 
 def panel_points(
@@ -151,11 +150,6 @@ def _compared_curve(
         & (compared["metric"] == metric)
     ].sort_values("rho")
     return ref.rename(columns={"value": metric})[["rho", metric]] if not ref.empty else None
-
-
-def preset_name(base: Params) -> str:
-    """The name of the preset that ``base`` is, or ``"custom"``."""
-    return next((name for name in PRESETS if Params.preset(name) == base), "custom")
 
 
 def draw(

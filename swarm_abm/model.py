@@ -93,7 +93,7 @@ class SwarmModel(mesa.Model):
     give the same run for the same seed.
 
     Args:
-        params: the model's parameters (default: ``Params()``, the reference preset).
+        params: the model's parameters (default: ``Params()``, the ``kfamily`` preset).
         steps: stop (``running = False``) after this many steps; None runs on.
         engine: ``"mesa"`` (default) or ``"fast"``.
         collect_every: model steps per call of :meth:`step`; the DataCollector records

@@ -157,7 +157,7 @@ def param(
     """A field of :class:`Params`, with what the rest of the package derives from it.
 
     Args:
-        default: the reference preset's value.
+        default: the value of the defaults (the ``kfamily`` preset).
         meaning: one line for a help text, a form's tooltip, a docstring.
         low: the least value allowed (a number or a :class:`Bound`), None for none.
         high: the largest value allowed, None for none.
@@ -606,6 +606,19 @@ def stored_fields(row: dict[str, Any]) -> dict[str, Any]:
 
 def _missing(value: Any) -> bool:
     return value is None or (isinstance(value, float) and math.isnan(value))
+
+
+def preset_name(p: Params, own: tuple[str, ...] = ()) -> str:
+    """The name of the preset that ``p`` is, or ``"custom"``.
+
+    Args:
+        p: the parameters.
+        own: fields ``p`` may set as it likes (it is then the preset with those values).
+    """
+    for name in PRESETS:
+        if Params.preset(name, **{f: getattr(p, f) for f in own}) == p:
+            return name
+    return "custom"
 
 
 def check_engine(engine: str) -> str:

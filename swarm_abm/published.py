@@ -68,8 +68,8 @@ def as_runs(files: Iterable[str], base: Params | None = None, data: pd.DataFrame
     """The published points of ``files`` as rows of a sweep's table.
 
     One row per series and point (its Xi, Theta and rho_L from the series' files, NaN where a
-    series has no file of a metric), with every parameter column of ``base`` (default: the
-    reference preset) but N, k, L, n_local and strategy, which come from the files. A figure
+    series has no file of a metric), with every parameter column of ``base`` (default: ``Params()``,
+    the ``kfamily`` preset) but N, k, L, n_local and strategy, which come from the files. A figure
     that lists two series of the same curve gets the first one listed.
 
     Args:

@@ -104,7 +104,7 @@ def expand(
         grid: parameter name -> one value or a list of values. Besides the fields of
             :class:`Params`, ``rho`` fixes the density: L = sqrt(N / rho).
         base: the values of every parameter the grid does not name (default: ``Params()``,
-            the reference preset).
+            the ``kfamily`` preset).
         skip_invalid_k: leave out combinations with k > N - 1 (paper Fig. 1 has k = 25 for
             N = 20..50; Fig. 6 has k = 1..N-1), so one k list serves several N.
 

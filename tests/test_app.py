@@ -308,3 +308,54 @@ def test_a_cold_cache_says_it_is_compiling_then_steps(browser, tmp_path):
             assert tab.page_errors == []
         finally:
             context.close()
+
+
+def in_view(tab, selector: str) -> bool:
+    """Whether the element is inside the viewport as the page opened (no scrolling)."""
+    box, view = tab.locator(selector).first.bounding_box(), tab.viewport_size
+    return (
+        box is not None
+        and box["x"] >= 0
+        and box["x"] + box["width"] <= view["width"] + 0.5
+        and box["y"] + box["height"] <= view["height"]
+    )
+
+
+def test_on_a_phone_it_opens_on_the_swarm_and_play_runs_it(server, browser):
+    context, tab = open_tab(browser, server, TIMEOUT_MS, viewport={"width": 390, "height": 844})
+    try:
+        # the swarm first: Play, the arena (as wide as the screen at most) and Xi in view
+        for selector in ("button.play-button", "svg#arena", "td:text('Xi (tracking performance)')"):
+            assert in_view(tab, selector), selector
+        settings = tab.get_by_label("N, trackers")
+        expect(settings).to_be_hidden()
+        # Play is pressed as a finger would: a click that lands on it, nothing over it
+        tab.get_by_role("button", name="Play", exact=True).click()
+        tab.wait_for_function("Number(document.querySelector('#step-count').innerText) >= 20")
+        tab.get_by_role("button", name="Pause", exact=True).click()
+        # the settings a tap away, and away again
+        tab.get_by_role("button", name="Settings", exact=True).click()
+        expect(settings).to_be_visible()
+        set_input(tab, "N, trackers", "12")
+        wait_arena(tab, "n", "12")
+        tab.get_by_role("button", name="Hide settings", exact=True).click()
+        expect(settings).to_be_hidden()
+        assert tab.page_errors == []
+    finally:
+        context.close()
+
+
+def test_on_a_tablet_the_settings_sit_beside_the_swarm(server, browser):
+    context, tab = open_tab(browser, server, TIMEOUT_MS, viewport={"width": 820, "height": 1180})
+    try:
+        expect(tab.get_by_label("N, trackers")).to_be_visible()
+        expect(tab.get_by_role("button", name="Settings", exact=True)).to_be_hidden()
+        for selector in ("button.play-button", "svg#arena"):
+            assert in_view(tab, selector), selector
+        settings = tab.locator("#settings").bounding_box()
+        arena = tab.locator("svg#arena").bounding_box()
+        assert settings["x"] + settings["width"] <= arena["x"], "beside, not over it"
+        tab.get_by_role("button", name="Step", exact=True).click()
+        tab.wait_for_function("document.querySelector('#step-count').innerText !== '0'")
+    finally:
+        context.close()

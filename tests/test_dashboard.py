@@ -45,7 +45,7 @@ def settings(**changes):
 # -- settings -------------------------------------------------------------------------------
 
 
-def test_the_default_settings_are_the_reference_defaults():
+def test_the_default_settings_are_the_packages_defaults():
     assert params_of(DEFAULTS) == Params()
     built = build(DEFAULTS)
     assert built.error is None
@@ -343,3 +343,17 @@ def test_under_adaptive_k_a_histogram_counts_every_trackers_k():
     assert len(heights) == 2 and max(heights) == 36.0 and min(heights) == 12.0
     assert 'class="k-histogram" data-trackers="20"' in metrics_html(model, None)
     assert "k-histogram" not in metrics_html(SwarmModel(N=20, L=10.0, k=4, seed=1), None)
+
+
+def test_the_curve_caption_names_the_memory_in_use_and_the_preset():
+    baseline = Params.preset("reference", strategy="baseline")  # memory 20, unused
+    widget = LiveWidget(model=SwarmModel(baseline, seed=1), curve=density_curve(baseline))
+    assert "baseline, no memory" in widget.caption and "preset reference" in widget.caption
+    widget.model = SwarmModel(Params(k=12, memory=3), seed=1)  # (the caption's curve kept)
+    assert "memory=3" in widget.caption and "custom settings" in widget.caption
+    widget.close()
+
+
+def test_a_plot_of_one_step_says_step():
+    assert ">1 step<" in line_plot_svg("p", "Xi", np.array([1]), np.array([0.5]), (0, 1), "red")
+    assert ">2 steps<" in line_plot_svg("p", "Xi", np.array([2]), np.array([0.5]), (0, 1), "red")

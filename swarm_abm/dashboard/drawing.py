@@ -149,7 +149,7 @@ def line_plot_svg(
     for v in (low, (low + high) / 2, high):
         parts.append(_tick(fmt(v), x0 - 4, float(sy(v)) + 3, "end"))
     parts.append(_tick("0", x0, _H - 8, "start"))
-    parts.append(_tick(f"{s_max:,} steps", x1, _H - 8, "end"))
+    parts.append(_tick(f"{s_max:,} step{'s' if s_max != 1 else ''}", x1, _H - 8, "end"))
     if reference is not None and low <= reference <= high:
         y = float(sy(reference))
         parts.append(

@@ -294,6 +294,65 @@ def use_warmed() -> bool:
     return warm.ready
 
 
+NARROW_PX = 760
+"""Below this width (a phone; a tablet held upright is wider) the page is one column: the
+swarm first, the settings behind a button at its top."""
+
+_CSS = f"""
+.swarm-page {{ display: flex; gap: 20px; align-items: flex-start; padding: 8px 12px; }}
+.swarm-settings {{ flex: 0 0 300px; max-width: 300px; }}
+.swarm-settings .v-btn-toggle {{ flex-wrap: wrap; }}
+.swarm-main {{ flex: 1 1 auto; min-width: 0; display: flex; flex-direction: column; gap: 8px; }}
+.settings-toggle {{ display: none !important; }}
+@media (max-width: {NARROW_PX - 1}px) {{
+  .swarm-page {{ flex-direction: column; gap: 8px; padding: 4px 8px; }}
+  .swarm-settings {{ display: none; flex: 0 0 auto; max-width: none; width: 100%; }}
+  .swarm-settings.open {{ display: block; }}
+  .swarm-main {{ width: 100%; }}
+  .settings-toggle {{ display: inline-flex !important; }}
+}}
+"""
+"""The page's layout: a column of settings beside the panels, or on a narrow screen the
+panels alone, with the settings a tap away (the Settings button) above them."""
+
+
+@solara.component
+def Settings(
+    settings: dict[str, Any],
+    on_settings: Callable[[Callable], None],
+    n: int,
+    show_links: bool,
+    on_show_links: Callable[[bool], None],
+    selected: int,
+    on_selected: Callable[[int], None],
+    on_teach: Callable[[str], None],
+):
+    """The settings column: the model's inputs, the links of one tracker, the class presets."""
+    solara.HTML(tag="h3", unsafe_innerHTML="Model")
+    Controls(settings, on_settings)
+    solara.Checkbox(
+        label="show k-nearest links of one tracker", value=show_links, on_value=on_show_links
+    )
+    if show_links:
+        solara.SliderInt(
+            "tracker", value=min(selected, n - 1), min=0, max=n - 1, on_value=on_selected
+        )
+    solara.HTML(tag="h3", unsafe_innerHTML="For a class", style={"margin-top": "12px"})
+    with solara.Row(style={"flex-wrap": "wrap"}):
+        for name in TEACHING_PRESETS:
+            solara.Button(name, on_click=functools.partial(on_teach, name), small=True)
+    solara.Text("docs/teaching.md says what to look at in each.")
+
+
+def panel(name: str) -> rv.Html:
+    """A panel of the page's main column (element id ``panel-NAME``), in the order made.
+
+    ``with panel("live"): ...`` puts what is drawn inside it into that panel; a new view of
+    the model is one more such block in :func:`Page`.
+    """
+    return rv.Html(tag="section", attributes={"id": f"panel-{name}"}, class_="swarm-panel")
+
+
 @solara.component
 def Page():
     """The dashboard: one model per browser session."""
@@ -301,6 +360,7 @@ def Page():
     resets, set_resets = solara.use_state(0)
     show_links, set_show_links = solara.use_state(False)
     selected, set_selected = solara.use_state(0)
+    settings_open, set_settings_open = solara.use_state(False)  # on a narrow screen
 
     built = solara.use_memo(lambda: build(settings), [tuple(settings.items()), resets])
 
@@ -309,47 +369,55 @@ def Page():
         set_resets(lambda r: r + 1)
 
     solara.Title(TITLE)
-    with solara.Sidebar():
-        solara.HTML(tag="h3", unsafe_innerHTML="Model")
-        Controls(settings, set_settings)
-        n = built.model.run_params.N if built.model else 2
-        solara.Checkbox(
-            label="show k-nearest links of one tracker",
-            value=show_links,
-            on_value=set_show_links,
-        )
-        if show_links:
-            solara.SliderInt(
-                "tracker", value=min(selected, n - 1), min=0, max=n - 1, on_value=set_selected
-            )
-        solara.HTML(tag="h3", unsafe_innerHTML="For a class", style={"margin-top": "12px"})
-        with solara.Row(style={"flex-wrap": "wrap"}):
-            for name in TEACHING_PRESETS:
-                solara.Button(name, on_click=functools.partial(teach, name), small=True)
-        solara.Text("docs/teaching.md says what to look at in each.")
-
-    solara.Text(
-        "N trackers (slower than the target) search an L x L arena and track the target "
-        "together, each talking to its k nearest neighbours."
-    )
+    solara.Style(_CSS)
     ready = use_warmed()
-    if not ready:
-        rv.Html(
-            tag="div",
-            class_="model-compiling",
-            style_="display:flex;align-items:center;gap:8px;margin:8px 0;font-weight:bold",
-            children=[
-                rv.ProgressCircular(indeterminate=True, size=20, width=3, color="primary"),
-                rv.Html(tag="span", children=[warming.MESSAGE]),
-            ],
-        )
-    if built.error:
-        solara.Error(built.error, classes=["settings-error"])
-        return
-    Live(
-        built.model,
-        built.seed,
-        min(selected, built.model.run_params.N - 1) if show_links else None,
-        lambda: set_resets(lambda r: r + 1),
-        ready,
-    )
+    with rv.Html(tag="div", class_="swarm-page"):
+        with rv.Html(
+            tag="aside",
+            attributes={"id": "settings"},
+            class_="swarm-settings" + (" open" if settings_open else ""),
+        ):
+            Settings(
+                settings,
+                set_settings,
+                built.model.run_params.N if built.model else 2,
+                show_links,
+                set_show_links,
+                selected,
+                set_selected,
+                teach,
+            )
+        with rv.Html(tag="main", class_="swarm-main"):
+            with solara.Row(style={"align-items": "center", "flex-wrap": "wrap"}):
+                solara.Button(
+                    "Hide settings" if settings_open else "Settings",
+                    icon_name="mdi-close" if settings_open else "mdi-tune",
+                    on_click=lambda: set_settings_open(not settings_open),
+                    classes=["settings-toggle"],
+                    outlined=True,
+                )
+                solara.Text(
+                    "N trackers (slower than the target) search an L x L arena and track the "
+                    "target together, each talking to its k nearest neighbours."
+                )
+            if not ready:
+                rv.Html(
+                    tag="div",
+                    class_="model-compiling",
+                    style_="display:flex;align-items:center;gap:8px;margin:8px 0;font-weight:bold",
+                    children=[
+                        rv.ProgressCircular(indeterminate=True, size=20, width=3, color="primary"),
+                        rv.Html(tag="span", children=[warming.MESSAGE]),
+                    ],
+                )
+            if built.error:
+                solara.Error(built.error, classes=["settings-error"])
+                return
+            with panel("live"):
+                Live(
+                    built.model,
+                    built.seed,
+                    min(selected, built.model.run_params.N - 1) if show_links else None,
+                    lambda: set_resets(lambda r: r + 1),
+                    ready,
+                )

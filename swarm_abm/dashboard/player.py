@@ -23,6 +23,7 @@ import numpy as np
 import traitlets
 
 from swarm_abm import SwarmModel
+from swarm_abm.params import preset_name
 from swarm_abm.phases import phase_of_xi
 
 from .curves import curve_xi_at
@@ -141,7 +142,7 @@ def plots_html(history: History, rho: float) -> str:
 _TEMPLATE = """
 <template>
   <div class="swarm-live" style="display:flex;flex-wrap:wrap;gap:16px">
-    <div style="flex:5 1 340px;min-width:300px">
+    <div style="flex:5 1 340px;min-width:min(300px,100%)">
       <div v-if="error" class="model-error error--text" style="margin:8px 0">{{ error }}</div>
       <div v-html="arena" style="contain:content"></div>
       <div style="font-size:13px">
@@ -152,7 +153,7 @@ _TEMPLATE = """
       </div>
       <div v-html="metrics" style="contain:content"></div>
     </div>
-    <div style="flex:4 1 300px;min-width:300px">
+    <div style="flex:4 1 300px;min-width:min(300px,100%)">
       <div v-html="plots" style="contain:content"></div>
       <div v-if="!diagram" class="curve-computing" :data-done="curve_done"
         :data-total="curve_total" style="max-width:420px;margin:12px 0">
@@ -316,9 +317,11 @@ class LiveWidget(ipyvue.VueTemplate):
                 self.diagram = phase_diagram_svg(curve, rho)
                 self.marker = live_marker_svg(curve, rho, model.xi)
                 p = model.run_params  # the settings the curve is of
+                memory = f"memory={p.memory_steps}" if p.memory_steps else "no memory"
+                preset = preset_name(p, own=("N", "k", "L", "strategy"))
                 self.caption = (
-                    f"N={p.N}, k={p.k}, {p.strategy}, memory={p.memory}, "
-                    f"v_target={p.v_target:g}: {curve.source}. "
-                    "Red line: this swarm's rho; dot: its live Xi."
+                    f"N={p.N}, k={p.k}, {p.strategy}, {memory}, v_target={p.v_target:g}, "
+                    + (f"preset {preset}" if preset != "custom" else "custom settings")
+                    + f": {curve.source}. Red line: this swarm's rho; dot: its live Xi."
                 )
             self.frame += 1
