@@ -347,7 +347,8 @@ def test_under_adaptive_k_a_histogram_counts_every_trackers_k():
 
 def test_the_curve_caption_names_the_memory_in_use_and_the_preset():
     baseline = Params.preset("reference", strategy="baseline")  # memory 20, unused
-    widget = LiveWidget(model=SwarmModel(baseline, seed=1), curve=density_curve(baseline))
+    shipped = density_curve(Params(strategy="baseline"))  # any curve: the caption is the model's
+    widget = LiveWidget(model=SwarmModel(baseline, seed=1), curve=shipped)
     assert "baseline, no memory" in widget.caption and "preset reference" in widget.caption
     widget.model = SwarmModel(Params(k=12, memory=3), seed=1)  # (the caption's curve kept)
     assert "memory=3" in widget.caption and "custom settings" in widget.caption
