@@ -8,6 +8,7 @@ site_dir: site
 use_directory_urls: false
 exclude_docs: |
   *.sqlite
+  hooks.py
   fidelity/*.py
   fidelity/*.patch
 theme:
@@ -17,6 +18,8 @@ theme:
     - navigation.sections
     - navigation.indexes
     - content.code.copy
+hooks:
+  - docs/hooks.py
 plugins:
   - search
   - offline
@@ -29,6 +32,9 @@ plugins:
           paths: [.]
           options:
             docstring_style: google
+            # [`name`][] in a docstring is found from where the docstring is.
+            scoped_crossrefs: true
+            relative_crossrefs: true
             # numba's functions take untyped arrays by design: no warning for a missing type.
             docstring_options:
               warn_missing_types: false

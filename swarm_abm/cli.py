@@ -1,7 +1,7 @@
-"""Command-line options made from :class:`~swarm_abm.params.Params`'s own description.
+"""Command-line options made from [`Params`][swarm_abm.params.Params]'s own description.
 
 ``python -m swarm_abm`` and ``batch/phase_sweep.py grid`` take one option per parameter;
-both are generated here from :func:`swarm_abm.params.describe`, so a new parameter is an
+both are generated here from [`swarm_abm.params.describe`][], so a new parameter is an
 option of both without being named in either.
 """
 
@@ -58,7 +58,7 @@ def add_parameters(
         groups: an argparse group to put a parameter's option in, by name.
         helps: a help text to use instead of the parameter's meaning, by name.
         base: the parameters whose values the help gives as defaults (default: ``Params()``).
-        specs: the parameters (default: every one, :func:`swarm_abm.params.describe`).
+        specs: the parameters (default: every one, [`swarm_abm.params.describe`][]).
     """
     groups, helps = groups or {}, helps or {}
     base = base or Params()

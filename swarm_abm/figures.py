@@ -1,10 +1,10 @@
 """The paper's figures from a sweep's tidy table, and a Markdown reproduction report.
 
-Each figure of :data:`swarm_abm.paper.FIGURES` is written as PNG and SVG with a tidy CSV of
+Each figure of [`swarm_abm.paper.FIGURES`][] is written as PNG and SVG with a tidy CSV of
 the points it plots (replicate means, their standard error and count), with the authors'
 files that the paper plots in it (the catalogue's ``published``) drawn dashed beside ours.
 Every number of the report (per-curve differences, k*, the claims' verdicts, adaptive_k's
-envelope) is computed in :mod:`swarm_abm.claims` and :mod:`swarm_abm.published`; this module
+envelope) is computed in [`swarm_abm.claims`][] and [`swarm_abm.published`][]; this module
 draws and writes. Another tidy CSV of curves (``--compare FILE``) can be compared as well.
 """
 
@@ -51,14 +51,14 @@ COMPARED_COLUMNS = ("N", "k", "strategy", "rho", "metric", "value")
 
 SHIPPED_CURVES = "published"
 """``--compare published``: the four N = 50 curves first compared with
-(:data:`swarm_abm.paper.LEGACY_PUBLISHED`, read from :data:`swarm_abm.published.DATA`)."""
+([`swarm_abm.paper.LEGACY_PUBLISHED`][], read from [`swarm_abm.published.DATA`][])."""
 
 
 def load_compared(path: str | Path) -> pd.DataFrame:
     """Curves to compare ours with: a tidy CSV with columns N, k, strategy, rho, metric, value.
 
     Args:
-        path: a file, or :data:`SHIPPED_CURVES` (``published``).
+        path: a file, or [`SHIPPED_CURVES`][] (``published``).
 
     Raises:
         ValueError: if the file cannot be read or lacks a column.
@@ -164,10 +164,10 @@ def draw(
     """Draw figure ``name`` from a sweep's table; write ``out/NAME.png``, ``.svg``, ``.csv``.
 
     Args:
-        name: a key of :data:`swarm_abm.paper.FIGURES`.
+        name: a key of [`swarm_abm.paper.FIGURES`][].
         table: the sweep's tidy table (rows of runs this figure does not use are ignored).
         out: the output folder.
-        compared: curves to compare ours with (see :func:`load_compared`), drawn dashed.
+        compared: curves to compare ours with (see [`load_compared`][]), drawn dashed.
         quick: the figure's reduced grid (as the sweep was run).
         base: the parameters the figure does not set (default: the figure's preset).
         steps: T of the sweep (default: the scale's), which places a failure.
@@ -349,7 +349,7 @@ def _marks(ax, panel: Panel, points: pd.DataFrame, table: pd.DataFrame, tag: str
 
 
 def _failure(ax, points: pd.DataFrame, tag: str) -> list[str]:
-    """Draw the fixed k best before and after a failure (:func:`phases.failure_recovery`)."""
+    """Draw the fixed k best before and after a failure ([`phases.failure_recovery`][])."""
     recovery = phases.failure_recovery(points)
     before, after = recovery.before, recovery.after
     ax.plot(before.index, before["y"], "k--", lw=1.2, label="k best before the failure")
@@ -401,7 +401,7 @@ def _failure_lines(recovery: phases.Recovery, n: int, tag: str) -> list[str]:
 
 
 def _envelope(ax, points: pd.DataFrame, tag: str) -> list[str]:
-    """Draw the best fixed-k curve (:func:`phases.adaptive_envelope`); Markdown lines."""
+    """Draw the best fixed-k curve ([`phases.adaptive_envelope`][]); Markdown lines."""
     envelope = phases.adaptive_envelope(points)
     ax.plot(
         envelope.envelope.index, envelope.envelope.to_numpy(), "k:", lw=1.6, label="best fixed k"
@@ -433,7 +433,7 @@ def _envelope_lines(envelope: phases.Envelope, n: int, tag: str) -> list[str]:
 
 
 def _k_star_lines(segments: pd.DataFrame) -> list[str]:
-    """k* along the densities (:func:`phases.k_star_segments`): Markdown lines."""
+    """k* along the densities ([`phases.k_star_segments`][]): Markdown lines."""
     lines = ["Optimal k* per density (runs of equal k*):", ""]
     lines += ["| rho from | rho to | k* | Xi* | Theta* (mean) |", "|---|---|---|---|---|"]
     lines += [
@@ -461,12 +461,12 @@ def write_report(
 
     Args:
         out: the output folder (where the figures are).
-        results: figure name -> what :func:`draw` returned.
+        results: figure name -> what [`draw`][] returned.
         settings: what the sweep ran (T, seeds, densities, ...), listed at the top.
         compared_path: the file of curves compared with ours (``--compare``), if any.
         checked: the paper's claims checked on the sweep and on the published data
-            (:func:`claims.check_all`); left out when none of them has data.
-        compared: every published curve against ours (:func:`claims.curve_comparisons`).
+            ([`claims.check_all`][]); left out when none of them has data.
+        compared: every published curve against ours ([`claims.curve_comparisons`][]).
 
     Returns:
         The report's path.

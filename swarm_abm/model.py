@@ -54,9 +54,9 @@ def _lists(p: Params) -> Lists:
 def new_swarm(p: Params, x: np.ndarray) -> Swarm:
     """The trackers' state at the start, at positions ``x``: the one place it is made.
 
-    A strategy's new per-tracker field (a field of :class:`~swarm_abm.algorithms.Swarm`)
+    A strategy's new per-tracker field (a field of [`Swarm`][swarm_abm.algorithms.Swarm])
     gets its starting value here; rows leave it as they leave every field
-    (:meth:`SwarmModel.remove_trackers`).
+    ([`SwarmModel.remove_trackers`][]).
     """
     n = p.N
     return Swarm(
@@ -79,9 +79,9 @@ _LAST = len(STEP_METRICS)
 """Slots of the last step's values (``metrics``' layout of ``last``, as STEP_METRICS)."""
 
 
-def _reported(source: str, name: str, doc: str) -> property:
+def _reported(source: str, name: str) -> property:
     """A metric of the model as an attribute: ``name`` of what method ``source`` returns."""
-    return property(lambda model: getattr(model, source)()[name], doc=doc)
+    return property(lambda model: getattr(model, source)()[name], doc=f"{source}()[{name!r}]")
 
 
 class SwarmModel(mesa.Model):
@@ -96,20 +96,20 @@ class SwarmModel(mesa.Model):
         params: the model's parameters (default: ``Params()``, the ``kfamily`` preset).
         steps: stop (``running = False``) after this many steps; None runs on.
         engine: ``"mesa"`` (default) or ``"fast"``.
-        collect_every: model steps per call of :meth:`step`; the DataCollector records
+        collect_every: model steps per call of [`step`][]; the DataCollector records
             once per call. Large values let the fast engine run at compiled speed under
             ``mesa.batch_run``; ``model.steps`` always counts model steps.
         seed: seed of the model's numpy Generator, the only source of randomness.
-        **fields: any field of :class:`~swarm_abm.params.Params` (N, L, k, strategy, ...),
+        **fields: any field of [`Params`][swarm_abm.params.Params] (N, L, k, strategy, ...),
             changing ``params``: the keyword arguments ``mesa.batch_run`` and a Solara
             page pass. The signature lists them all, with their defaults.
 
     Attributes:
-        params: the swarm as it is now (after :meth:`remove_trackers`, its N and k).
+        params: the swarm as it is now (after [`remove_trackers`][], its N and k).
         run_params: the parameters the run was started with (its row and its key).
 
     Raises:
-        ValueError: for any invalid parameter (see :class:`~swarm_abm.params.Params`).
+        ValueError: for any invalid parameter (see [`Params`][swarm_abm.params.Params]).
     """
 
     def __init__(
@@ -131,6 +131,7 @@ class SwarmModel(mesa.Model):
         check_count("collect_every", collect_every, minimum=1)
         super().__init__(rng=seed)
         self.run_params = params
+        """The parameters the run was started with (its row and its key)."""
         self.run_steps = steps
         self.collect_every = collect_every
         self._place(params, initial_state(params, self.rng))
@@ -225,8 +226,8 @@ class SwarmModel(mesa.Model):
         others keep their state and their order, in rows closed up as Mesa's space closes
         up its position array; the Mesa agents of the lost ones are removed. A k above the
         N - 1 that remain is lowered to N - 1 (no tracker can hear more trackers than there
-        are). Afterwards :attr:`params` describes the swarm as it is now
-        (:meth:`Params.losing`: its N, its k), and so do :attr:`rho`, :attr:`delta_rho` and
+        are). Afterwards [`params`][] describes the swarm as it is now
+        ([`Params.losing`][]: its N, its k), and so do [`rho`][], [`delta_rho`][] and
         the other running metrics. ``failure_step`` calls this; the dashboard's button
         does too.
 
@@ -281,51 +282,54 @@ class SwarmModel(mesa.Model):
         return self.params.rho
 
     def last_step(self) -> dict[str, float]:
-        """The last step's values (:data:`~swarm_abm.metrics.STEP_METRICS`; NaN before it)."""
+        """The last step's values (metrics' [`STEP_METRICS`][swarm_abm.metrics.STEP_METRICS]).
+
+        NaN before the first step.
+        """
         return dict(zip(STEP_METRICS, map(float, self.last), strict=True))
 
     def running_metrics(self) -> dict[str, float]:
-        """Xi, Theta, rho_L and Delta rho so far (:func:`~swarm_abm.metrics.running`)."""
+        """Xi, Theta, rho_L and Delta rho so far ([`running`][swarm_abm.metrics.running])."""
         return running(self.totals, self.rho)
 
     def around_failure(self) -> dict[str, float]:
-        """The metrics of :data:`~swarm_abm.metrics.FAILURE_METRICS` so far."""
+        """The metrics of [`FAILURE_METRICS`][swarm_abm.metrics.FAILURE_METRICS] so far."""
         at_failure = self.totals if self.at_failure is None else self.at_failure
         p = self.run_params
         return around_failure(self.totals, at_failure, p.rho, p.rho_after)
 
-    covered = _reported("last_step", "covered", "cov(t) of the last step (NaN before the first).")
-    explore_fraction = _reported(
-        "last_step", "explore_fraction", "Fraction of trackers exploring in the last step."
-    )
-    local_density = _reported(
-        "last_step", "local_density", "Mean local density over the trackers in the last step."
-    )
-    xi = _reported("running_metrics", "xi", "Running tracking performance Xi.")
-    theta = _reported("running_metrics", "theta", "Running exploration ratio Theta.")
-    rho_local = _reported("running_metrics", "rho_local", "Running mean local density rho_L.")
-    delta_rho = _reported("running_metrics", "delta_rho", "Running density difference rho_L - rho.")
-    xi_before = _reported(
-        "around_failure", "xi_before", "Xi before the failure (so far, while it is to come)."
-    )
-    theta_before = _reported(
-        "around_failure", "theta_before", "Theta before the failure (so far, while it is to come)."
-    )
-    xi_after = _reported("around_failure", "xi_after", "Xi since the failure (NaN before it).")
-    theta_after = _reported(
-        "around_failure", "theta_after", "Theta since the failure (NaN before it)."
-    )
-    rho_after = _reported(
-        "around_failure", "rho_after", "The density of the trackers that remain after the failure."
-    )
+    covered = _reported("last_step", "covered")
+    """cov(t) of the last step (NaN before the first)."""
+    explore_fraction = _reported("last_step", "explore_fraction")
+    """Fraction of trackers exploring in the last step."""
+    local_density = _reported("last_step", "local_density")
+    """Mean local density over the trackers in the last step."""
+    xi = _reported("running_metrics", "xi")
+    """Running tracking performance Xi."""
+    theta = _reported("running_metrics", "theta")
+    """Running exploration ratio Theta."""
+    rho_local = _reported("running_metrics", "rho_local")
+    """Running mean local density rho_L."""
+    delta_rho = _reported("running_metrics", "delta_rho")
+    """Running density difference rho_L - rho."""
+    xi_before = _reported("around_failure", "xi_before")
+    """Xi before the failure (so far, while it is to come)."""
+    theta_before = _reported("around_failure", "theta_before")
+    """Theta before the failure (so far, while it is to come)."""
+    xi_after = _reported("around_failure", "xi_after")
+    """Xi since the failure (NaN before it)."""
+    theta_after = _reported("around_failure", "theta_after")
+    """Theta since the failure (NaN before it)."""
+    rho_after = _reported("around_failure", "rho_after")
+    """The density of the trackers that remain after the failure."""
 
     def summary(self) -> dict[str, float]:
         """xi, theta, rho, rho_local, delta_rho and steps of the run so far: its row's metrics.
 
         rho (and so delta_rho) is the density the run started with, N / L^2 of
-        :attr:`run_params` (the row's N and L). With a failure (``failure_step``), also
+        [`run_params`][] (the row's N and L). With a failure (``failure_step``), also
         xi_before, theta_before, xi_after, theta_after and rho_after, the density after it
-        (:data:`swarm_abm.metrics.FAILURE_METRICS`).
+        ([`swarm_abm.metrics.FAILURE_METRICS`][]).
         """
         result = summary(self.totals, self.run_params.rho)
         if self.run_params.failure_step is not None:

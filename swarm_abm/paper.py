@@ -2,8 +2,8 @@
 
 T, the arena widths of the density sweeps, the fixed connectivities adaptive_k is compared
 with, the figure catalogue (each figure a list of panels, each panel curves of one metric
-against density or k), and the quick and full scales. :func:`figure_runs` turns figures into
-the runs of a sweep (:mod:`swarm_abm.sweep` executes and stores them; :mod:`swarm_abm.figures`
+against density or k), and the quick and full scales. [`figure_runs`][] turns figures into
+the runs of a sweep ([`swarm_abm.sweep`][] executes and stores them; [`swarm_abm.figures`][]
 draws them).
 """
 
@@ -67,7 +67,7 @@ class Panel:
     def curve_points(
         self, quick: bool = False, base: Params | None = None, steps: int | None = None
     ) -> list[tuple[dict[str, Any], list[Params]]]:
-        """Each curve's parameters (its label) and the points along it (see :func:`expand`).
+        """Each curve's parameters (its label) and the points along it (see [`expand`][]).
 
         ``steps`` is T (default: the scale's), which places a failure (``fail_at``).
         """
@@ -139,7 +139,7 @@ def spaced(values: Sequence[Any], count: int) -> list[Any]:
 
 
 def thin(values: Sequence[Any], quick: bool) -> list[Any]:
-    """All values, or under ``quick`` a few of them (:func:`spaced`).
+    """All values, or under ``quick`` a few of them ([`spaced`][]).
 
     A few: ``QUICK['widths']`` of the paper's widths, ``QUICK['k_values']`` of anything else.
     """
@@ -150,7 +150,7 @@ def thin(values: Sequence[Any], quick: bool) -> list[Any]:
 
 
 def curve_widths(densities: int) -> list[float]:
-    """``densities`` of the paper's widths, as :func:`thin` picks them (:func:`spaced`).
+    """``densities`` of the paper's widths, as [`thin`][] picks them ([`spaced`][]).
 
     So ``curve_widths(QUICK["widths"])`` are a quick sweep's widths.
 
@@ -350,10 +350,10 @@ def figure_runs(
     """The runs that figures ``names`` need (each run once, however many figures share it).
 
     Args:
-        names: keys of :data:`FIGURES`.
-        quick: the reduced sweep (:data:`QUICK`) instead of the paper's scale (:data:`FULL`).
+        names: keys of [`FIGURES`][].
+        quick: the reduced sweep ([`QUICK`][]) instead of the paper's scale ([`FULL`][]).
         seeds: replicates per point (default 3, or 1 under ``quick``).
-        steps: T (default 100,000, or :data:`QUICK`'s under ``quick``).
+        steps: T (default 100,000, or [`QUICK`][]'s under ``quick``).
         engine: ``"fast"`` or ``"mesa"``.
         base_seed: the sweep's base seed.
         base: the parameters the figures do not set (default: each figure's ``preset``).

@@ -1,21 +1,21 @@
 """The model's parameters and strategies: the one place where each is described.
 
-Every parameter is one field of :class:`Params`, declared with :func:`param`: its default,
+Every parameter is one field of [`Params`][], declared with [`param`][]: its default,
 its bounds, what it means and which strategies use it. The model's constructor, the
-compiled code's :class:`~swarm_abm.algorithms.KernelParams`, the command lines
+compiled code's ``swarm_abm.algorithms.KernelParams``, the command lines
 (``python -m swarm_abm``, ``batch/phase_sweep.py grid``) and the dashboard's inputs are
 all derived from these fields, so a new numeric parameter is one line here (and its use).
 
-Every strategy is one :class:`Strategy` record in :data:`STRATEGY`: which of the paper's
+Every strategy is one [`Strategy`][] record in [`STRATEGY`][]: which of the paper's
 mechanisms it switches on, and the fields only it reads. The rest of the package asks the
 record (``params.rules.memory``), never compares the strategy's name.
 
-A run's identity (what makes a stored run the same run) is :meth:`Params.identity`, with
-the one table of how rows stored by older versions read (:data:`LATER_FIELDS`).
+A run's identity (what makes a stored run the same run) is [`Params.identity`][], with
+the one table of how rows stored by older versions read ([`LATER_FIELDS`][]).
 
-Names are those of docs/model.md; the defaults are the ``kfamily`` preset (:data:`PRESETS`),
+Names are those of docs/model.md; the defaults are the ``kfamily`` preset ([`PRESETS`][]),
 which reproduces the family of the authors' files that the paper's connectivity figures
-plot (docs/fidelity.md). :meth:`Params.preset` gives the others.
+plot (docs/fidelity.md). [`Params.preset`][] gives the others.
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ from typing import Any, NamedTuple
 
 MODEL_VERSION = 1
 """The version of the model's behaviour. Runs stored so far are version 1; a change of
-behaviour (not of speed) raises it, which gives every run a new key (:meth:`Params.identity`)."""
+behaviour (not of speed) raises it, which gives every run a new key ([`Params.identity`][])."""
 
 ENGINES = ("mesa", "fast")
 """``mesa``: the step run agent by agent in Python. ``fast``: the same step compiled by numba."""
@@ -67,7 +67,7 @@ class Strategy:
             and R_max, starting at R_min); otherwise it stays at R_max.
         memory: a sighting stays usable for ``memory`` steps; otherwise for none.
         adapts_k: each tracker adapts its own k
-            (:func:`swarm_abm.algorithms.adapt_connectivity`); otherwise every tracker
+            ([`swarm_abm.algorithms.adapt_connectivity`][]); otherwise every tracker
             keeps ``k``.
         fields: the Params fields only this strategy reads: they name its runs only.
     """
@@ -105,16 +105,16 @@ STRATEGY: dict[str, Strategy] = {
         ),
     )
 }
-"""Every strategy, by name: the one table of them. :func:`add_strategy` adds one."""
+"""Every strategy, by name: the one table of them. [`add_strategy`][] adds one."""
 
 
 def strategies() -> tuple[str, ...]:
-    """The names of every strategy, those :func:`add_strategy` added among them."""
+    """The names of every strategy, those [`add_strategy`][] added among them."""
     return tuple(STRATEGY)
 
 
 def add_strategy(strategy: Strategy) -> Strategy:
-    """Add a strategy to :data:`STRATEGY` (its fields must be fields of :class:`Params`).
+    """Add a strategy to [`STRATEGY`][] (its fields must be fields of [`Params`][]).
 
     Raises:
         ValueError: if the name is taken or a field is not a parameter.
@@ -154,21 +154,21 @@ def param(
     kernel: bool = True,
     before: Any = ALWAYS,
 ) -> Any:
-    """A field of :class:`Params`, with what the rest of the package derives from it.
+    """A field of [`Params`][], with what the rest of the package derives from it.
 
     Args:
         default: the value of the defaults (the ``kfamily`` preset).
         meaning: one line for a help text, a form's tooltip, a docstring.
-        low: the least value allowed (a number or a :class:`Bound`), None for none.
+        low: the least value allowed (a number or a [`Bound`][]), None for none.
         high: the largest value allowed, None for none.
         above: the value must be strictly above ``low``.
         choices: the values allowed for a text field.
-        needs: the :class:`Strategy` flag the field is read under (``"memory"``,
+        needs: the [`Strategy`][] flag the field is read under (``"memory"``,
             ``"adaptive_repulsion"``, ``"adapts_k"``); None: read by every strategy.
         kernel: a number the compiled code reads under the field's own name
-            (:class:`~swarm_abm.algorithms.KernelParams`).
-        before: the value every run had before the field existed (:data:`LATER_FIELDS`);
-            :data:`ALWAYS` for the fields that named runs from the start. A new field
+            (``swarm_abm.algorithms.KernelParams``).
+        before: the value every run had before the field existed ([`LATER_FIELDS`][]);
+            [`ALWAYS`][] for the fields that named runs from the start. A new field
             gives it (usually its default: what the model did before it).
     """
     metadata = {
@@ -201,13 +201,13 @@ FAILURE_FIELDS = ("failure_step", "failure_fraction")
 class Params:
     """Every parameter of the model, validated on construction.
 
-    Each field is described where it is declared (:func:`param`: default, bounds, meaning,
-    the strategy flag it is read under); :func:`describe` lists them. In short: N trackers
+    Each field is described where it is declared ([`param`][]: default, bounds, meaning,
+    the strategy flag it is read under); [`describe`][] lists them. In short: N trackers
     in a square of width L, each talking to its k nearest; speeds v_max and v_target;
     detection radius r_detect; memory t_mem; the attraction weights w (omega) and c; the
     adaptive repulsion between R_min and R_max (steps dR_explore, dR_track; exponent d);
     n_local neighbours for the local density; the target's waypoints (waypoint_reach,
-    waypoint_timeout); the wall margin; the strategy (:data:`STRATEGY`) and
+    waypoint_timeout); the wall margin; the strategy ([`STRATEGY`][]) and
     ``adaptive_k``'s rule (theta_target, k_gain, k_window, k_adapted_for); a failure of
     failure_fraction of the trackers after failure_step steps (docs/model.md, "Failures").
 
@@ -327,7 +327,7 @@ class Params:
 
     @classmethod
     def preset(cls, name: str, **changes: Any) -> Params:
-        """Params of a named preset (:data:`PRESETS`; ``"kfamily"`` is the defaults)."""
+        """Params of a named preset ([`PRESETS`][]; ``"kfamily"`` is the defaults)."""
         if name not in PRESETS:
             raise ValueError(f"preset: got {name!r}, expected one of {', '.join(PRESETS)}")
         return cls(**{**PRESET_CHANGES[name], **changes})
@@ -341,7 +341,7 @@ class Params:
 
         Every field and the model's version, but for a strategy's own fields in a run of
         another strategy (they change nothing there), a failure's fields in a run without
-        one, and a field (or version) at the value of :data:`LATER_FIELDS` (so that runs
+        one, and a field (or version) at the value of [`LATER_FIELDS`][] (so that runs
         stored before it existed keep their keys).
         """
         fields = dataclasses.asdict(self) | {"model_version": version}
@@ -359,7 +359,7 @@ class Params:
 
     @property
     def rules(self) -> Strategy:
-        """The record of this strategy (:data:`STRATEGY`)."""
+        """The record of this strategy ([`STRATEGY`][])."""
         return STRATEGY[self.strategy]
 
     @property
@@ -432,7 +432,7 @@ class Params:
 
 
 class Spec(NamedTuple):
-    """A parameter as :func:`param` describes it (see there for the meaning of each)."""
+    """A parameter as [`param`][] describes it (see there for the meaning of each)."""
 
     name: str
     kind: type
@@ -516,12 +516,12 @@ _KINDS = (int, float, str)
 
 
 def describe() -> tuple[Spec, ...]:
-    """Every parameter of :class:`Params`, in order, as :func:`param` describes it."""
+    """Every parameter of [`Params`][], in order, as [`param`][] describes it."""
     return _SPECS
 
 
 def kind_of(annotation: Any) -> tuple[type, bool]:
-    """A field's kind (:data:`_KINDS`) and whether it may be None, from its annotation.
+    """A field's kind (``_KINDS``) and whether it may be None, from its annotation.
 
     Raises:
         TypeError: for an annotation that is none of ``int``, ``float``, ``str``, each
@@ -538,7 +538,7 @@ def kind_of(annotation: Any) -> tuple[type, bool]:
 
 
 def spec_of(field: dataclasses.Field, annotation: Any) -> Spec:
-    """The :class:`Spec` of a field made by :func:`param`, of type ``annotation``."""
+    """The [`Spec`][] of a field made by [`param`][], of type ``annotation``."""
     kind, optional = kind_of(annotation)
     return Spec(
         name=field.name,
@@ -564,7 +564,7 @@ def _bound_text(bound: float | Bound | None, p: Params | None) -> tuple[str, str
 _HINTS = typing.get_type_hints(Params)
 _SPECS = tuple(spec_of(f, _HINTS[f.name]) for f in dataclasses.fields(Params))
 PARAMETERS = {spec.name: spec for spec in _SPECS}
-"""Every parameter's :class:`Spec`, by name."""
+"""Every parameter's [`Spec`][], by name."""
 
 LATER_FIELDS: dict[str, Any] = {
     **{spec.name: spec.before for spec in _SPECS if spec.before is not ALWAYS},
@@ -573,16 +573,16 @@ LATER_FIELDS: dict[str, Any] = {
 """How rows stored before a field existed read: the value every such run had.
 
 The one table of the history of a run's identity (made from each field's ``before``,
-:func:`param`, and the model's first version). A field (or the version) at its value here
-does not name a run (:meth:`Params.identity`), so the runs stored before it existed keep
-their keys; a row without the field reads as this value (:func:`stored_fields`)."""
+[`param`][], and the model's first version). A field (or the version) at its value here
+does not name a run ([`Params.identity`][]), so the runs stored before it existed keep
+their keys; a row without the field reads as this value ([`stored_fields`][])."""
 
 
 def stored_fields(row: dict[str, Any]) -> dict[str, Any]:
-    """The fields of a stored row as today's :class:`Params` reads them.
+    """The fields of a stored row as today's [`Params`][] reads them.
 
     A field the row lacks (it was stored before the field existed) reads as the value of
-    :data:`LATER_FIELDS`, or else today's default; a strategy's own fields in a row of
+    [`LATER_FIELDS`][], or else today's default; a strategy's own fields in a row of
     another strategy read as today's defaults (they do not name such a run, so whatever
     defaults it was stored with, it then still matches its point).
     """

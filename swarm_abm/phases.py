@@ -11,14 +11,14 @@ the target at all, *high density* those where it tracks it almost always, and th
 The boundaries of a curve are the densities where Xi first reaches each level
 (interpolated linearly in log rho between the two densities around the crossing).
 
-From a sweep's tidy table, :func:`curve_boundaries` gives the boundaries of every curve,
-:func:`optimal_k` the best connectivity k* per density with the Theta there (Theta*), and
-:func:`crossover_region` the densities where k* swings from the largest k to the smallest,
-:func:`k_star_segments` the runs of equal k* along the densities.
+From a sweep's tidy table, [`curve_boundaries`][] gives the boundaries of every curve,
+[`optimal_k`][] the best connectivity k* per density with the Theta there (Theta*), and
+[`crossover_region`][] the densities where k* swings from the largest k to the smallest,
+[`k_star_segments`][] the runs of equal k* along the densities.
 
-From a figure's points (one row per point of a curve), :func:`adaptive_envelope` compares a
-strategy that adapts k with the best fixed k at each density, and :func:`failure_recovery`
-with the fixed k best before and after a failure. :mod:`swarm_abm.figures` draws these
+From a figure's points (one row per point of a curve), [`adaptive_envelope`][] compares a
+strategy that adapts k with the best fixed k at each density, and [`failure_recovery`][]
+with the fixed k best before and after a failure. [`swarm_abm.figures`][] draws these
 numbers and writes them into its report; nothing is computed there.
 """
 
@@ -79,7 +79,7 @@ def point_means(runs: pd.DataFrame, by: Sequence[str]) -> pd.DataFrame:
     """The metrics averaged over the replicates of each point, with their count ``n``.
 
     Args:
-        runs: a sweep's tidy table (columns of :data:`swarm_abm.sweep.COLUMNS`).
+        runs: a sweep's tidy table (columns of [`swarm_abm.sweep.COLUMNS`][]).
         by: the columns that name a point, e.g. ``("N", "k", "rho")``.
     """
     groups = runs.groupby(list(by), sort=True)
@@ -136,7 +136,7 @@ def crossover_region(runs: pd.DataFrame, by: Sequence[str] = ("N",)) -> tuple[fl
 def curve_boundaries(
     runs: pd.DataFrame, by: Sequence[str] = ("N", "k", "strategy")
 ) -> pd.DataFrame:
-    """The phase boundaries (see :func:`phase_boundaries`) of every density curve.
+    """The phase boundaries (see [`phase_boundaries`][]) of every density curve.
 
     Args:
         runs: a sweep's tidy table of density curves (several L per curve).
@@ -158,7 +158,7 @@ def k_star_segments(optima: pd.DataFrame) -> pd.DataFrame:
     """k* along the densities, as runs of equal k* (consecutive densities sharing it).
 
     Args:
-        optima: :func:`optimal_k` of density curves (columns rho, k_star, xi_star, theta_star).
+        optima: [`optimal_k`][] of density curves (columns rho, k_star, xi_star, theta_star).
 
     Returns:
         One row per run, in order of rho: ``rho_from``, ``rho_to`` (its first and last

@@ -8,11 +8,11 @@ files that differ only by the metric word (``_score``: Xi, ``_engagement``: Thet
 ``_density``: rho_L), e.g. ``50agents_ne_k5_v15_score_e10.csv`` and
 ``50agents_ne_k5_v15_engagement_e10.csv`` are the series ``50agents_ne_k5_v15_e10``.
 
-:func:`as_runs` turns files into rows shaped like a sweep's runs, so that
-:mod:`swarm_abm.claims` evaluates the paper's claims on the published data with the code it
-uses on ours; :func:`compare_curve` gives the differences of one of our curves from a
-published one (over all points and over the transition), :func:`optimum` the best k.
-:data:`DATA` is the file and :func:`load` its one reader.
+[`as_runs`][] turns files into rows shaped like a sweep's runs, so that
+[`swarm_abm.claims`][] evaluates the paper's claims on the published data with the code it
+uses on ours; [`compare_curve`][] gives the differences of one of our curves from a
+published one (over all points and over the transition), [`optimum`][] the best k.
+[`DATA`][] is the file and [`load`][] its one reader.
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ def as_runs(files: Iterable[str], base: Params | None = None, data: pd.DataFrame
     Args:
         files: the authors' file names.
         base: the parameters the files do not name.
-        data: the published points (default: :func:`load`).
+        data: the published points (default: [`load`][]).
     """
     base = base or Params()
     data = load() if data is None else data
@@ -112,7 +112,7 @@ def as_runs(files: Iterable[str], base: Params | None = None, data: pd.DataFrame
 
 
 def optimum(points: pd.DataFrame) -> tuple[int, float, float]:
-    """k*, Xi* and Theta* of one curve along k: :func:`swarm_abm.phases.optimal_k` of it.
+    """k*, Xi* and Theta* of one curve along k: [`swarm_abm.phases.optimal_k`][] of it.
 
     The k of the highest Xi (a tie: the smallest k), its Xi and the Theta there (the
     paper's Sect. 4.2).

@@ -37,7 +37,7 @@ def simulate(params: Params, steps: int, seed: int, engine: str = "fast") -> dic
         engine: ``"fast"`` (compiled) or ``"mesa"`` (agent by agent).
 
     Returns:
-        The dict of :meth:`SwarmModel.summary`: xi, theta, rho, rho_local, delta_rho, steps.
+        The dict of [`SwarmModel.summary`][]: xi, theta, rho, rho_local, delta_rho, steps.
     """
     model = SwarmModel.from_params(params, seed=seed, engine=check_engine(engine), steps=steps)
     while model.t < steps:
@@ -51,7 +51,7 @@ def trajectory(params: Params, steps: int, seed: int, engine: str = "fast") -> d
     Returns:
         ``tracker_positions`` (steps + 1, N, 2), ``target_positions`` (steps + 1, 2),
         ``modes`` (steps + 1, N; True where tracking), ``repulsion_radius`` (steps + 1, N),
-        all starting with the initial state, and ``summary`` (as :func:`simulate`). Trackers
+        all starting with the initial state, and ``summary`` (as [`simulate`][]). Trackers
         are numbered as at the start; after a failure, a lost tracker's position and radius
         are NaN and its mode False.
     """
@@ -86,8 +86,8 @@ def row(
     Args:
         params: the run's parameters.
         seed: the run's seed.
-        summary: its metrics, as :meth:`SwarmModel.summary` gives them
-            (:data:`swarm_abm.metrics.SUMMARY`).
+        summary: its metrics, as [`SwarmModel.summary`][] gives them
+            ([`swarm_abm.metrics.SUMMARY`][]).
         engine: the engine that ran it.
         **extra: further columns (a sweep's replicate and key, a wall time).
     """
@@ -96,7 +96,7 @@ def row(
 
 
 def run_row(params: Params, seed: int, steps: int, engine: str = "fast") -> dict[str, Any]:
-    """Run the model and return its :func:`row`, with the run's wall time."""
+    """Run the model and return its [`row`][], with the run's wall time."""
     start = time.perf_counter()
     result = simulate(params, steps, seed, engine)
     return row(params, seed, result, engine, wall_time=time.perf_counter() - start)
@@ -172,7 +172,7 @@ def simulate_many(
         progress: show a progress bar.
 
     Returns:
-        A DataFrame with the columns of :func:`run_row`.
+        A DataFrame with the columns of [`run_row`][].
     """
     check_engine(engine)
     jobs = [(params, seed, steps, engine) for params, seed in runs]

@@ -1,12 +1,12 @@
 """Sweeps: grids of runs, their seeds, a durable results store, local and Dask execution.
 
-A sweep is a list of :class:`Run` s. Each run's seed is derived from a base seed and the
-run's parameters and replicate number (:func:`run_seed`), so the same run gets the same seed
-in any order, process or machine, and its key (:attr:`Run.key`) names it in the results
+A sweep is a list of [`Run`][] s. Each run's seed is derived from a base seed and the
+run's parameters and replicate number ([`run_seed`][]), so the same run gets the same seed
+in any order, process or machine, and its key ([`Run.key`][]) names it in the results
 store. Runs of one point (same parameters, steps and engine; different replicates) form a
-chunk that one task runs (:func:`run_chunk`); the local path runs the
+chunk that one task runs ([`run_chunk`][]); the local path runs the
 chunks on a pool of worker processes, the Dask path submits the same function to a cluster.
-Each finished chunk is written to the :class:`Store` at once, in one transaction, so a sweep
+Each finished chunk is written to the [`Store`][] at once, in one transaction, so a sweep
 killed at any moment and started again ends with exactly the rows of an uninterrupted one.
 """
 
@@ -70,7 +70,7 @@ class Run:
     Args:
         params: the model's parameters.
         replicate: the replicate number of this point (0, 1, ...).
-        seed: the run's seed (see :func:`run_seed`).
+        seed: the run's seed (see [`run_seed`][]).
         steps: T.
         engine: ``"fast"`` or ``"mesa"``.
     """
@@ -102,7 +102,7 @@ def expand(
 
     Args:
         grid: parameter name -> one value or a list of values. Besides the fields of
-            :class:`Params`, ``rho`` fixes the density: L = sqrt(N / rho).
+            [`Params`][], ``rho`` fixes the density: L = sqrt(N / rho).
         base: the values of every parameter the grid does not name (default: ``Params()``,
             the ``kfamily`` preset).
         skip_invalid_k: leave out combinations with k > N - 1 (paper Fig. 1 has k = 25 for
@@ -174,8 +174,8 @@ def chunks(runs: Iterable[Run]) -> list[list[Run]]:
 def run_chunk(chunk: Sequence[Run]) -> list[dict[str, Any]]:
     """Run the replicates of one point and return their tidy rows.
 
-    Each run is :func:`swarm_abm.runs.simulate` (the model run to T, its row's metrics
-    from :meth:`SwarmModel.summary`), so a sweep's row is the row of any other run of the
+    Each run is [`swarm_abm.runs.simulate`][] (the model run to T, its row's metrics
+    from [`SwarmModel.summary`][]), so a sweep's row is the row of any other run of the
     same parameters and seed. The same function runs chunks locally and on a Dask cluster.
     """
     rows = []
@@ -331,7 +331,7 @@ def sweep(
     progress: bool = True,
     say: Callable[[str], None] | None = print,
 ) -> pd.DataFrame:
-    """Run a sweep (see :func:`execute`), print a summary line and return its tidy table."""
+    """Run a sweep (see [`execute`][]), print a summary line and return its tidy table."""
     stats = execute(runs, store, processes, client, progress)
     if say:
         say(

@@ -24,11 +24,11 @@ def cases() -> list[dict]:
 
 
 def warm_up(out=None, todo: list[dict] | None = None) -> float:
-    """Build and step every case of :func:`cases`; return the seconds it took.
+    """Build and step every case of [`cases`][]; return the seconds it took.
 
     Args:
         out: a text stream for the progress lines (default: ``sys.stdout``).
-        todo: the cases to step (default: all of :func:`cases`; the dashboard steps only
+        todo: the cases to step (default: all of [`cases`][]; the dashboard steps only
             its engine's).
     """
     out = sys.stdout if out is None else out

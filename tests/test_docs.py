@@ -65,3 +65,17 @@ def test_citation_names_the_paper_and_the_licence_file_exists():
     for author in ("Kwa", "Philippot", "Bouffanais"):
         assert author in citation
     assert "MIT License" in (ROOT / "LICENSE").read_text()
+
+
+def test_a_sphinx_role_left_in_a_docstring_fails_the_docs_build(caplog):
+    sys.path.insert(0, str(ROOT / "docs"))
+    import hooks
+
+    page = type("Page", (), {"file": type("File", (), {"src_uri": "api/x.md"})()})()
+    html = '<h2 id="swarm_abm.runs">runs</h2><p>see :func:<code>simulate</code></p>'
+    with caplog.at_level("WARNING", logger="mkdocs.hooks.raw_roles"):
+        hooks.on_page_content(html, page, None, None)
+        assert "a raw Sphinx role in swarm_abm.runs" in caplog.text
+        caplog.clear()
+        hooks.on_page_content(html.replace(":func:", ""), page, None, None)
+        assert caplog.text == ""

@@ -1,8 +1,10 @@
 """The dashboard: ``solara run swarm_abm.dashboard`` (or ``swarm-dashboard``, or app.py).
 
-A package of five seams: :mod:`.settings` (the inputs and the model they build),
-:mod:`.curves` (the phase diagram's curves), :mod:`.drawing` (SVG of a frame),
-:mod:`.player` (the live view, stepped frame by frame) and :mod:`.page` (the components).
+A package of five seams: [`settings`][swarm_abm.dashboard.settings] (the inputs and the
+model they build), [`curves`][swarm_abm.dashboard.curves] (the phase diagram's curves),
+[`drawing`][swarm_abm.dashboard.drawing] (SVG of a frame),
+[`player`][swarm_abm.dashboard.player] (the live view, stepped frame by frame) and
+[`page`][swarm_abm.dashboard.page] (the components).
 """
 
 import solara

@@ -3,7 +3,7 @@
 Curves are plain data, the same for every tab, so the server keeps one cache of them and
 computes one at a time (a class asking for thirty curves at once would otherwise share the
 cores thirty ways and wait thirty times as long for each). A curve's runs are a sweep's
-(:func:`swarm_abm.paper.curve_runs`: the paper's widths, the sweep's seeds and rows), so a
+([`swarm_abm.paper.curve_runs`][]: the paper's widths, the sweep's seeds and rows), so a
 point of a curve is the stored run of a sweep of the same point and T.
 """
 

@@ -187,7 +187,7 @@ def _diagram_y(xi):
 def phase_diagram_svg(curve: Curve, rho: float) -> str:
     """Xi against rho (log axis) with the phase bands and a line at this swarm's rho.
 
-    The same for every frame of a model (the live Xi is :func:`live_marker_svg`), so it is
+    The same for every frame of a model (the live Xi is [`live_marker_svg`][]), so it is
     built once and the browser is sent it once.
     """
     points = curve.points

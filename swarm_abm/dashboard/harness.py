@@ -4,14 +4,14 @@
 ``chromium()`` launches Debian's headless Chromium through Playwright; ``open_tab()``
 opens a tab with every request that does not go to this machine aborted. Both context
 managers end what they started however the ``with`` block ends: normally, by an
-exception (a failing test), by Ctrl-C, or by SIGTERM (which :func:`served` turns into an
+exception (a failing test), by Ctrl-C, or by SIGTERM (which [`served`][] turns into an
 exception, so that the ``finally`` blocks run). The server also gets SIGTERM if this
 process dies outright (``kill -9``), from the kernel (``PR_SET_PDEATHSIG``).
 
 Used by ``tests/test_app.py``, ``tests/test_harness.py`` and ``batch/bench_dashboard.py``
 (``from swarm_abm.dashboard.harness import ...``). Process and memory figures come from
-psutil (:func:`rss_mb`, :func:`cpu_seconds`, :func:`descendants`, :func:`alive`). Serving
-``app.py`` needs a checkout of the repository (:data:`ROOT`).
+psutil ([`rss_mb`][], [`cpu_seconds`][], [`descendants`][], [`alive`][]). Serving
+``app.py`` needs a checkout of the repository ([`ROOT`][]).
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ CHROMIUM_ARGS = [
 ]
 _PR_SET_PDEATHSIG = 1
 READY_TIMEOUT_MS = 900_000
-"""How long :func:`open_tab` waits for the page's ``#model-ready`` (the server's warm-up of
+"""How long [`open_tab`][] waits for the page's ``#model-ready`` (the server's warm-up of
 the compiled code: a second on a warm cache, minutes on a cold one on a slow, busy machine)."""
 
 

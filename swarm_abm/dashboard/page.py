@@ -1,10 +1,11 @@
 """The page: the model's inputs (sidebar), the live view and the phase-diagram curve.
 
-Every model lives inside a component (:func:`Page`), so each browser session (tab) gets its
+Every model lives inside a component ([`Page`][]), so each browser session (tab) gets its
 own; nothing model-like is built at module level. The only module-level state is the cache
-of phase-diagram curves (:mod:`.curves`), which are plain data and the same for everyone.
-Inputs are bounded (:data:`.settings.INPUTS`) and every invalid combination is turned into
-a message in the page; the page has no code console.
+of phase-diagram curves ([`curves`][swarm_abm.dashboard.curves]), which are plain data and
+the same for everyone. Inputs are bounded
+([`settings.INPUTS`][swarm_abm.dashboard.settings.INPUTS]) and every invalid combination is
+turned into a message in the page; the page has no code console.
 """
 
 from __future__ import annotations
@@ -148,7 +149,7 @@ def NumberInput(
 
 @solara.component
 def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
-    """The model's inputs, one per row of :data:`INPUTS`; k is kept within 1..N-1."""
+    """The model's inputs, one per row of [`INPUTS`][]; k is kept within 1..N-1."""
     drafts, set_drafts = solara.use_state({})
 
     def change(**fields: Any) -> None:
@@ -348,7 +349,7 @@ def panel(name: str) -> rv.Html:
     """A panel of the page's main column (element id ``panel-NAME``), in the order made.
 
     ``with panel("live"): ...`` puts what is drawn inside it into that panel; a new view of
-    the model is one more such block in :func:`Page`.
+    the model is one more such block in [`Page`][].
     """
     return rv.Html(tag="section", attributes={"id": f"panel-{name}"}, class_="swarm-panel")
 

@@ -1,6 +1,6 @@
 """The live view of one model: its buttons, arena, plots, numbers and phase diagram.
 
-A frame is not a render of the page. :class:`LiveWidget` is one widget that holds the model,
+A frame is not a render of the page. [`LiveWidget`][] is one widget that holds the model,
 steps it and sets the few strings a frame changes (arena, plots, numbers, diagram); the
 widget library sends only those. The page's components re-render only when an input, the
 curve or its progress changes. (Re-rendering the whole live component per frame cost the

@@ -1,8 +1,8 @@
 """The dashboard's inputs: one table, and the model it builds from their values.
 
-:data:`INPUTS` is the one table of the page's inputs. The controls are drawn from it, the
+[`INPUTS`][] is the one table of the page's inputs. The controls are drawn from it, the
 defaults come from it, and it bounds what a shared server accepts. What makes a valid
-model stays where it lives, in :class:`swarm_abm.Params`: the table only adds what a page
+model stays where it lives, in [`swarm_abm.Params`][]: the table only adds what a page
 needs on top (a label, where a slider starts and ends, how it is scaled).
 """
 
@@ -95,7 +95,7 @@ TEACHING_PRESETS: dict[str, dict[str, Any]] = {
     "Adaptive (L = 20)": {"N": 50, "L": 20.0, "strategy": "adaptive"},
     "Baseline (L = 20)": {"N": 50, "L": 20.0, "strategy": "baseline"},
 }
-"""What each teaching button sets (on top of ``DEFAULTS`` with :data:`TEACHING_PRESET`, k = 10,
+"""What each teaching button sets (on top of ``DEFAULTS`` with [`TEACHING_PRESET`][], k = 10,
 seed 1). On that preset (20,000 steps, one run each with a sweep's seed, base 0 and
 replicate 0, as the dashboard's curves run) Xi is about 0.02 at L = 100, 0.44 at L = 40 and
 1.0 at L = 15; at L = 20 the adaptive strategy tracks almost always (Xi ~ 1.0) and the

@@ -2,9 +2,9 @@
 
 The first step of a model compiles numba code unless the cache has it (``scripts/setup.sh``
 fills it; an edit of a compiled module or a fresh install empties it): a minute or more on a
-slow machine. The server starts :data:`WARMING` when the dashboard is imported; it steps the
-tiny models of :func:`swarm_abm.warmup.cases` that the page's fast engine uses. On a warm cache
-that only loads, in about a second. While it runs the page shows :data:`MESSAGE` and Play,
+slow machine. The server starts [`WARMING`][] when the dashboard is imported; it steps the
+tiny models of [`swarm_abm.warmup.cases`][] that the page's fast engine uses. On a warm cache
+that only loads, in about a second. While it runs the page shows [`MESSAGE`][] and Play,
 Step and "Lose half the swarm" are disabled; once done the page carries ``#model-ready``
 (what the browser tests wait for).
 """
@@ -31,8 +31,8 @@ class Warming:
     """One background warm-up: started once, waited for by every page.
 
     Args:
-        work: what warms (default :func:`warm_dashboard`); its exception is kept in
-            :attr:`error` and the page goes on (the model then reports it when stepped).
+        work: what warms (default [`warm_dashboard`][]); its exception is kept in
+            [`error`][] and the page goes on (the model then reports it when stepped).
     """
 
     def __init__(self, work: Callable[[], object] | None = None) -> None:
@@ -70,4 +70,4 @@ class Warming:
 
 
 WARMING = Warming()
-"""The server's warm-up (started by :mod:`.page` at import)."""
+"""The server's warm-up (started by [`page`][swarm_abm.dashboard.page] at import)."""
