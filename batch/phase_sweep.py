@@ -263,9 +263,15 @@ def main(argv: list[str]) -> int:
     else:
         store_path = args.out / "runs.sqlite"
     try:
-        store = sweep.Store(store_path)
+        # The scheduler first: a command that cannot reach it leaves no store behind.
         client = sweep.connect(args.scheduler, args.connect_timeout) if args.scheduler else None
     except OSError as error:
+        fail(str(error))
+    try:
+        store = sweep.Store(store_path)
+    except OSError as error:
+        if client is not None:
+            client.close()
         fail(str(error))
     try:
         if getattr(args, "draw_only", False):
@@ -279,7 +285,11 @@ def main(argv: list[str]) -> int:
         if client is not None:
             client.close()
     if args.command == "grid":
-        table.drop(columns="key").to_csv(args.out, index=False)
+        # In the grid's order (the store's is by key); floats to 12 digits, as canonical()
+        # rounds the grid's values: the digits below are the sums' rounding, not the model.
+        order = {run.key: i for i, run in enumerate(runs)}
+        table = table.sort_values("key", key=lambda keys: keys.map(order), ignore_index=True)
+        table.drop(columns="key").to_csv(args.out, index=False, float_format="%.12g")
         print(f"wrote {args.out} ({len(table)} rows)")
         return 0
     from swarm_abm import claims, figures
@@ -308,7 +318,8 @@ def main(argv: list[str]) -> int:
     checked = claims.check_all(table, base_of(args))
     comparisons = claims.curve_comparisons(table)
     report = figures.write_report(args.out, results, settings, args.compare, checked, comparisons)
-    print(f"wrote {len(results)} figures (PNG, SVG, CSV) and {report}")
+    figures_written = f"{len(results)} figure{'s' if len(results) != 1 else ''}"
+    print(f"wrote {figures_written} (PNG, SVG, CSV) and {report}")
     return 0
 
 

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from .metrics import FAILURE_METRICS, RUN_METRICS
 from .params import Params
 from .sweep import Run, expand, make_runs
 
@@ -34,14 +35,22 @@ DENSITY_SWEEP = {"L": PAPER_WIDTHS}
 """Along a density curve: the paper's 125 widths."""
 
 
+PANEL_X = ("rho", "k", "k_over_N", "theta", "rho_after")
+"""What a panel's curves run along ([`Panel`][])."""
+PANEL_Y = (*RUN_METRICS, *FAILURE_METRICS)
+"""What a panel plots: a run's metric."""
+PANEL_MARKS = ("phases", "crossover", "optimum", "diagonal", "envelope", "failure")
+"""What a panel may mark ([`Panel`][])."""
+
+
 @dataclass(frozen=True)
 class Panel:
     """One panel of a figure: curves of ``y`` against ``x``.
 
     Args:
-        x: ``rho``, ``k``, ``k_over_N`` or ``theta`` (then each point is one run's mean
-            Theta and Xi: paper Fig. 4c).
-        y: a metric: ``xi``, ``theta``, ``delta_rho`` or ``rho_local``.
+        x: ``rho``, ``k``, ``k_over_N``, ``theta`` (then each point is one run's mean
+            Theta and Xi: paper Fig. 4c) or ``rho_after`` (the density after a failure).
+        y: a metric: ``xi``, ``theta``, ``delta_rho``, ``rho_local`` or one of a failure's.
         fixed: parameters fixed in the panel (``rho`` fixes L = sqrt(N / rho)).
         curves: parameter -> values; each combination is one curve. A tuple of such
             mappings gives the union of their curves.
@@ -63,6 +72,17 @@ class Panel:
     along: Mapping[str, Sequence[Any]] = dataclasses.field(default_factory=lambda: DENSITY_SWEEP)
     marks: tuple[str, ...] = ()
     fail_at: float | None = None
+
+    def __post_init__(self) -> None:
+        for name, value, allowed in (
+            ("x", self.x, PANEL_X),
+            ("y", self.y, PANEL_Y),
+            *(("marks", mark, PANEL_MARKS) for mark in self.marks),
+        ):
+            if value not in allowed:
+                raise ValueError(
+                    f"Panel {name}: got {value!r}, expected one of {', '.join(allowed)}"
+                )
 
     def curve_points(
         self, quick: bool = False, base: Params | None = None, steps: int | None = None

@@ -1,5 +1,6 @@
 import math
 import os
+import re
 import signal
 import sqlite3
 import subprocess
@@ -230,6 +231,12 @@ def test_grid_writes_one_row_per_run_and_a_rerun_runs_nothing(tmp_path):
         table.columns
     )
     assert set(table["engine"]) == {"fast"} and set(table["steps"]) == {300}
+    # in the grid's order (the parameters' order, N, L, k; then the replicate), 12 digits
+    assert list(table["N"]) == [10] * 8 + [16] * 8
+    assert list(table["L"][:8]) == [5.0] * 4 + [9.0] * 4
+    assert list(table["k"][:4]) == [3, 3, 5, 5] and list(table["replicate"][:2]) == [0, 1]
+    text = (tmp_path / "runs.csv").read_text()
+    assert not re.search(r"\d\.\d{13,}", text), "a float with more than 12 digits"
     again = cli("grid", *SMALL_GRID, "--out", str(tmp_path / "runs.csv"))
     assert again.returncode == 0
     assert "16 runs: 0 run now, 16 already stored" in again.stdout
@@ -311,6 +318,17 @@ def stored(tmp_path_factory):
     folder = tmp_path_factory.mktemp("stored")
     table = grid_table(folder, *SMALL_GRID)
     return folder, table
+
+
+@pytest.mark.slow
+def test_a_scheduler_that_cannot_be_reached_leaves_no_store_behind(tmp_path):
+    out = tmp_path / "new"
+    result = cli(
+        "grid", "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1",
+        "--out", str(out / "runs.csv"),
+    )  # fmt: skip
+    assert result.returncode == 2 and "cannot reach" in result.stderr
+    assert not out.exists()
 
 
 @pytest.mark.slow
@@ -421,3 +439,10 @@ def test_draw_only_runs_nothing_and_says_how_much_of_the_sweep_it_drew(tmp_path)
     assert ran.returncode == 0, ran.stderr
     assert stored_rows(out / "runs.sqlite") == 34  # 2 curves x 17 widths x 1 seed
     assert "stopped part-way" not in (out / "report.md").read_text()
+
+
+def test_a_panel_with_a_typo_is_refused_where_it_is_written():
+    with pytest.raises(ValueError, match="Panel x: got 'rh', expected one of rho, k"):
+        paper.Panel("rh", "xi", {"N": 50}, {"k": (5,)})
+    with pytest.raises(ValueError, match="Panel marks: got 'phase'"):
+        paper.Panel("rho", "xi", {"N": 50}, {"k": (5,)}, marks=("phase",))
