@@ -1,6 +1,5 @@
 import math
 import os
-import re
 import signal
 import sqlite3
 import subprocess
@@ -235,8 +234,8 @@ def test_grid_writes_one_row_per_run_and_a_rerun_runs_nothing(tmp_path):
     assert list(table["N"]) == [10] * 8 + [16] * 8
     assert list(table["L"][:8]) == [5.0] * 4 + [9.0] * 4
     assert list(table["k"][:4]) == [3, 3, 5, 5] and list(table["replicate"][:2]) == [0, 1]
-    text = (tmp_path / "runs.csv").read_text()
-    assert not re.search(r"\d\.\d{13,}", text), "a float with more than 12 digits"
+    for value in filter(math.isfinite, table.select_dtypes("float").to_numpy().ravel()):
+        assert float(f"{value:.12g}") == value, f"{value!r} has more than 12 digits"
     again = cli("grid", *SMALL_GRID, "--out", str(tmp_path / "runs.csv"))
     assert again.returncode == 0
     assert "16 runs: 0 run now, 16 already stored" in again.stdout
