@@ -1,10 +1,12 @@
 """The README and the documentation pages: their commands work as written from the clone."""
 
+import os
 import re
 import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -79,3 +81,52 @@ def test_a_sphinx_role_left_in_a_docstring_fails_the_docs_build(caplog):
         caplog.clear()
         hooks.on_page_content(html.replace(":func:", ""), page, None, None)
         assert caplog.text == ""
+
+
+@pytest.mark.slow
+def test_the_cluster_commands_of_the_sweeps_page_run_as_written(tmp_path):
+    """docs/sweeps.md's cluster block, with HOST this machine (and a free port, a tmp out)."""
+    import signal
+    import socket
+    import time
+
+    from swarm_abm.dashboard.harness import free_port
+
+    (block,) = [b for b in blocks(ROOT / "docs" / "sweeps.md", "bash") if "dask scheduler" in b]
+    port = str(free_port())
+    lines = [
+        line.split("#")[0].strip()
+        .replace("HOST", "127.0.0.1")
+        .replace("8786", port)
+        .replace("runs/cluster.csv", str(tmp_path / "cluster.csv"))
+        for line in block.replace("\\\n", " ").splitlines()
+    ]  # fmt: skip
+    background = [line.removesuffix("&").split() for line in lines if line.endswith("&")]
+    (sweep_line,) = [line.split() for line in lines if line and not line.endswith("&")]
+    assert [b[1] for b in background] == ["scheduler", "worker"]
+    started = []
+    try:
+        for argv in background:
+            started.append(
+                subprocess.Popen(
+                    argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                    start_new_session=True,
+                )
+            )  # fmt: skip
+            if argv[1] == "scheduler":  # the worker needs it up
+                deadline = time.monotonic() + 120
+                while True:
+                    try:
+                        socket.create_connection(("127.0.0.1", int(port)), timeout=1).close()
+                        break
+                    except OSError:
+                        assert time.monotonic() < deadline, "the scheduler did not start"
+                        time.sleep(0.5)
+        done = subprocess.run(sweep_line, cwd=ROOT, capture_output=True, text=True, timeout=600)
+        assert done.returncode == 0, done.stderr
+        assert "6 runs: 6 run now" in done.stdout
+        assert len(pd.read_csv(tmp_path / "cluster.csv")) == 6
+    finally:
+        for process in started:
+            os.killpg(process.pid, signal.SIGTERM)
+            process.wait(timeout=60)
