@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Set up the project's environment in .venv from scratch: a Python >= 3.12, the package with
-# its test and docs tools, its compiled code (cached) and, for the browser tests, Debian's
-# Chromium. Safe to run again.
+# its test and docs tools (and altair, for Mesa's SolaraViz), its compiled code (cached)
+# and, for the browser tests, Debian's Chromium. Safe to run again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -28,7 +28,7 @@ if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c 'import sys; sys.exit(sys.
     "$PYTHON" -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
-.venv/bin/python -m pip install --quiet -e ".[test,docs]"
+.venv/bin/python -m pip install --quiet -e ".[test,docs,viz]"
 
 # Compile every numba function once and cache it, so that neither the dashboard's first step
 # nor the first test waits a minute for the compiler (on a warm cache this takes seconds).

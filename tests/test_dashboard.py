@@ -6,6 +6,7 @@ import gc
 import re
 import threading
 import weakref
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -358,3 +359,22 @@ def test_the_curve_caption_names_the_memory_in_use_and_the_preset():
 def test_a_plot_of_one_step_says_step():
     assert ">1 step<" in line_plot_svg("p", "Xi", np.array([1]), np.array([0.5]), (0, 1), "red")
     assert ">2 steps<" in line_plot_svg("p", "Xi", np.array([2]), np.array([0.5]), (0, 1), "red")
+
+
+def test_the_solaraviz_example_of_the_dashboard_page_runs_and_renders():
+    import solara
+
+    page = Path(__file__).resolve().parent.parent / "docs" / "dashboard.md"
+    (code,) = re.findall(r"```python\n(.*?)```", page.read_text(), re.DOTALL)
+    names: dict = {"__name__": "viz"}
+    exec(compile(code, "docs/dashboard.md (SolaraViz)", "exec"), names)
+    model = names["model"]
+    solara.render(names["page"], handle_error=False)  # the space and the Xi plot drawn
+    for _ in range(20):
+        model.step()
+    assert model.steps == 20 and 0 <= model.xi <= 1
+    assert len(model.datacollector.get_model_vars_dataframe()["xi"]) == 21
+    # the sliders' names are SwarmModel's own keyword arguments
+    slider = {n: v for n, v in names["model_params"].items() if isinstance(v, dict)}
+    other = SwarmModel(**{n: v["value"] for n, v in slider.items()}, L=30.0, seed=1)
+    assert (other.params.N, other.params.k) == (50, 10)

@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 from swarm_abm import warmup
 
-MESSAGE = "Compiling the model (once after an install or an edit, about a minute)..."
+MESSAGE = "Compiling the model (once after an install or an edit, 20 s or so)..."
 """What the page says while the compiled code is warmed."""
 
 
