@@ -2,8 +2,8 @@
 
 T, the arena widths of the density sweeps, the fixed connectivities adaptive_k is compared
 with, the figure catalogue (each figure a list of panels, each panel curves of one metric
-against density or k), and the quick and full scales. :func:`figure_runs` turns figures into
-the runs of a sweep (:mod:`swarm_abm.sweep` executes and stores them; :mod:`swarm_abm.figures`
+against density or k), and the quick and full scales. [`figure_runs`][] turns figures into
+the runs of a sweep ([`swarm_abm.sweep`][] executes and stores them; [`swarm_abm.figures`][]
 draws them).
 """
 
@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from .metrics import FAILURE_METRICS, RUN_METRICS
 from .params import Params
 from .sweep import Run, expand, make_runs
 
@@ -34,14 +35,22 @@ DENSITY_SWEEP = {"L": PAPER_WIDTHS}
 """Along a density curve: the paper's 125 widths."""
 
 
+PANEL_X = ("rho", "k", "k_over_N", "theta", "rho_after")
+"""What a panel's curves run along ([`Panel`][])."""
+PANEL_Y = (*RUN_METRICS, *FAILURE_METRICS)
+"""What a panel plots: a run's metric."""
+PANEL_MARKS = ("phases", "crossover", "optimum", "diagonal", "envelope", "failure")
+"""What a panel may mark ([`Panel`][])."""
+
+
 @dataclass(frozen=True)
 class Panel:
     """One panel of a figure: curves of ``y`` against ``x``.
 
     Args:
-        x: ``rho``, ``k``, ``k_over_N`` or ``theta`` (then each point is one run's mean
-            Theta and Xi: paper Fig. 4c).
-        y: a metric: ``xi``, ``theta``, ``delta_rho`` or ``rho_local``.
+        x: ``rho``, ``k``, ``k_over_N``, ``theta`` (then each point is one run's mean
+            Theta and Xi: paper Fig. 4c) or ``rho_after`` (the density after a failure).
+        y: a metric: ``xi``, ``theta``, ``delta_rho``, ``rho_local`` or one of a failure's.
         fixed: parameters fixed in the panel (``rho`` fixes L = sqrt(N / rho)).
         curves: parameter -> values; each combination is one curve. A tuple of such
             mappings gives the union of their curves.
@@ -64,10 +73,21 @@ class Panel:
     marks: tuple[str, ...] = ()
     fail_at: float | None = None
 
+    def __post_init__(self) -> None:
+        for name, value, allowed in (
+            ("x", self.x, PANEL_X),
+            ("y", self.y, PANEL_Y),
+            *(("marks", mark, PANEL_MARKS) for mark in self.marks),
+        ):
+            if value not in allowed:
+                raise ValueError(
+                    f"Panel {name}: got {value!r}, expected one of {', '.join(allowed)}"
+                )
+
     def curve_points(
         self, quick: bool = False, base: Params | None = None, steps: int | None = None
     ) -> list[tuple[dict[str, Any], list[Params]]]:
-        """Each curve's parameters (its label) and the points along it (see :func:`expand`).
+        """Each curve's parameters (its label) and the points along it (see [`expand`][]).
 
         ``steps`` is T (default: the scale's), which places a failure (``fail_at``).
         """
@@ -129,18 +149,49 @@ FULL = {"steps": PAPER_STEPS, "seeds": 3}
 """The paper's scale (with 3 seeds per point where the paper has one)."""
 
 
+def spaced(values: Sequence[Any], count: int) -> list[Any]:
+    """``count`` of the values, evenly spaced in the list, both ends kept (all if fewer)."""
+    values = list(values)
+    if len(values) <= count:
+        return values
+    picks = np.linspace(0, len(values) - 1, count).round().astype(int)
+    return [values[i] for i in sorted(set(picks))]
+
+
 def thin(values: Sequence[Any], quick: bool) -> list[Any]:
-    """All values, or under ``quick`` a few of them, evenly spaced, both ends kept.
+    """All values, or under ``quick`` a few of them ([`spaced`][]).
 
     A few: ``QUICK['widths']`` of the paper's widths, ``QUICK['k_values']`` of anything else.
     """
     values = list(values)
     if not quick:
         return values
-    n = QUICK["widths"] if values == list(PAPER_WIDTHS) else QUICK["k_values"]
-    if len(values) <= n:
-        return values
-    return [values[i] for i in sorted(set(np.linspace(0, len(values) - 1, n).round().astype(int)))]
+    return spaced(values, QUICK["widths"] if values == list(PAPER_WIDTHS) else QUICK["k_values"])
+
+
+def curve_widths(densities: int) -> list[float]:
+    """``densities`` of the paper's widths, as [`thin`][] picks them ([`spaced`][]).
+
+    So ``curve_widths(QUICK["widths"])`` are a quick sweep's widths.
+
+    Raises:
+        ValueError: unless ``densities`` >= 2.
+    """
+    if densities < 2:
+        raise ValueError(f"densities: got {densities}, expected at least 2")
+    return spaced(PAPER_WIDTHS, densities)
+
+
+def curve_runs(params: Params, densities: int, steps: int, engine: str = "fast") -> list[Run]:
+    """The runs of a density curve: ``params`` at ``densities`` of the paper's widths.
+
+    A sweep's runs (one replicate, base seed 0), so a point of the dashboard's curves (and
+    of those shipped with it, ``batch/make_phase_data.py``) is the run a sweep of the same
+    point makes: same parameters, same seed and, run by
+    [`run_chunk`][swarm_abm.sweep.run_chunk], the same row.
+    """
+    points = expand({"L": curve_widths(densities)}, base=params)
+    return make_runs(points, seeds=1, steps=steps, engine=engine, base_seed=0)
 
 
 FIXED_K = (5, 10, 15, 20, 25, 30, 35, 40)
@@ -319,10 +370,10 @@ def figure_runs(
     """The runs that figures ``names`` need (each run once, however many figures share it).
 
     Args:
-        names: keys of :data:`FIGURES`.
-        quick: the reduced sweep (:data:`QUICK`) instead of the paper's scale (:data:`FULL`).
+        names: keys of [`FIGURES`][].
+        quick: the reduced sweep ([`QUICK`][]) instead of the paper's scale ([`FULL`][]).
         seeds: replicates per point (default 3, or 1 under ``quick``).
-        steps: T (default 100,000, or :data:`QUICK`'s under ``quick``).
+        steps: T (default 100,000, or [`QUICK`][]'s under ``quick``).
         engine: ``"fast"`` or ``"mesa"``.
         base_seed: the sweep's base seed.
         base: the parameters the figures do not set (default: each figure's ``preset``).

@@ -1,21 +1,21 @@
 """The model's parameters and strategies: the one place where each is described.
 
-Every parameter is one field of :class:`Params`, declared with :func:`param`: its default,
+Every parameter is one field of [`Params`][], declared with [`param`][]: its default,
 its bounds, what it means and which strategies use it. The model's constructor, the
-compiled code's :class:`~swarm_abm.algorithms.KernelParams`, the command lines
+compiled code's ``swarm_abm.algorithms.KernelParams``, the command lines
 (``python -m swarm_abm``, ``batch/phase_sweep.py grid``) and the dashboard's inputs are
 all derived from these fields, so a new numeric parameter is one line here (and its use).
 
-Every strategy is one :class:`Strategy` record in :data:`STRATEGY`: which of the paper's
+Every strategy is one [`Strategy`][] record in [`STRATEGY`][]: which of the paper's
 mechanisms it switches on, and the fields only it reads. The rest of the package asks the
 record (``params.rules.memory``), never compares the strategy's name.
 
-A run's identity (what makes a stored run the same run) is :meth:`Params.identity`, with
-the one table of how rows stored by older versions read (:data:`LATER_FIELDS`).
+A run's identity (what makes a stored run the same run) is [`Params.identity`][], with
+the one table of how rows stored by older versions read ([`LATER_FIELDS`][]).
 
-Names are those of docs/model.md; the defaults are the ``kfamily`` preset (:data:`PRESETS`),
+Names are those of docs/model.md; the defaults are the ``kfamily`` preset ([`PRESETS`][]),
 which reproduces the family of the authors' files that the paper's connectivity figures
-plot (docs/fidelity.md). :meth:`Params.preset` gives the others.
+plot (docs/fidelity.md). [`Params.preset`][] gives the others.
 """
 
 from __future__ import annotations
@@ -23,13 +23,15 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
+import types
+import typing
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 MODEL_VERSION = 1
 """The version of the model's behaviour. Runs stored so far are version 1; a change of
-behaviour (not of speed) raises it, which gives every run a new key (:meth:`Params.identity`)."""
+behaviour (not of speed) raises it, which gives every run a new key ([`Params.identity`][])."""
 
 ENGINES = ("mesa", "fast")
 """``mesa``: the step run agent by agent in Python. ``fast``: the same step compiled by numba."""
@@ -65,7 +67,7 @@ class Strategy:
             and R_max, starting at R_min); otherwise it stays at R_max.
         memory: a sighting stays usable for ``memory`` steps; otherwise for none.
         adapts_k: each tracker adapts its own k
-            (:func:`swarm_abm.algorithms.adapt_connectivity`); otherwise every tracker
+            ([`swarm_abm.algorithms.adapt_connectivity`][]); otherwise every tracker
             keeps ``k``.
         fields: the Params fields only this strategy reads: they name its runs only.
     """
@@ -103,14 +105,16 @@ STRATEGY: dict[str, Strategy] = {
         ),
     )
 }
-"""Every strategy, by name: the one table of them. :func:`add_strategy` adds one."""
+"""Every strategy, by name: the one table of them. [`add_strategy`][] adds one."""
 
-STRATEGIES = tuple(STRATEGY)
-"""The names of the package's own strategies (``adaptive``, ``baseline``, ``adaptive_k``)."""
+
+def strategies() -> tuple[str, ...]:
+    """The names of every strategy, those [`add_strategy`][] added among them."""
+    return tuple(STRATEGY)
 
 
 def add_strategy(strategy: Strategy) -> Strategy:
-    """Add a strategy to :data:`STRATEGY` (its fields must be fields of :class:`Params`).
+    """Add a strategy to [`STRATEGY`][] (its fields must be fields of [`Params`][]).
 
     Raises:
         ValueError: if the name is taken or a field is not a parameter.
@@ -150,21 +154,21 @@ def param(
     kernel: bool = True,
     before: Any = ALWAYS,
 ) -> Any:
-    """A field of :class:`Params`, with what the rest of the package derives from it.
+    """A field of [`Params`][], with what the rest of the package derives from it.
 
     Args:
-        default: the reference preset's value.
+        default: the value of the defaults (the ``kfamily`` preset).
         meaning: one line for a help text, a form's tooltip, a docstring.
-        low: the least value allowed (a number or a :class:`Bound`), None for none.
+        low: the least value allowed (a number or a [`Bound`][]), None for none.
         high: the largest value allowed, None for none.
         above: the value must be strictly above ``low``.
         choices: the values allowed for a text field.
-        needs: the :class:`Strategy` flag the field is read under (``"memory"``,
+        needs: the [`Strategy`][] flag the field is read under (``"memory"``,
             ``"adaptive_repulsion"``, ``"adapts_k"``); None: read by every strategy.
         kernel: a number the compiled code reads under the field's own name
-            (:class:`~swarm_abm.algorithms.KernelParams`).
-        before: the value every run had before the field existed (:data:`LATER_FIELDS`);
-            :data:`ALWAYS` for the fields that named runs from the start. A new field
+            (``swarm_abm.algorithms.KernelParams``).
+        before: the value every run had before the field existed ([`LATER_FIELDS`][]);
+            [`ALWAYS`][] for the fields that named runs from the start. A new field
             gives it (usually its default: what the model did before it).
     """
     metadata = {
@@ -197,13 +201,13 @@ FAILURE_FIELDS = ("failure_step", "failure_fraction")
 class Params:
     """Every parameter of the model, validated on construction.
 
-    Each field is described where it is declared (:func:`param`: default, bounds, meaning,
-    the strategy flag it is read under); :func:`describe` lists them. In short: N trackers
+    Each field is described where it is declared ([`param`][]: default, bounds, meaning,
+    the strategy flag it is read under); [`describe`][] lists them. In short: N trackers
     in a square of width L, each talking to its k nearest; speeds v_max and v_target;
     detection radius r_detect; memory t_mem; the attraction weights w (omega) and c; the
     adaptive repulsion between R_min and R_max (steps dR_explore, dR_track; exponent d);
     n_local neighbours for the local density; the target's waypoints (waypoint_reach,
-    waypoint_timeout); the wall margin; the strategy (:data:`STRATEGY`) and
+    waypoint_timeout); the wall margin; the strategy ([`STRATEGY`][]) and
     ``adaptive_k``'s rule (theta_target, k_gain, k_window, k_adapted_for); a failure of
     failure_fraction of the trackers after failure_step steps (docs/model.md, "Failures").
 
@@ -231,7 +235,7 @@ class Params:
     r_detect: float = param(1.0, "a tracker sees the target at distance <= r_detect", low=0)
     memory: int = param(
         0,
-        "steps a sighting stays usable (t_mem): it is usable for memory + 1 steps",
+        "steps a sighting stays usable after the step it is made in (t_mem)",
         low=0,
         needs="memory",
     )
@@ -263,14 +267,16 @@ class Params:
     n_local: int = param(
         6, "neighbours used for the local density (at most N - 1)", low=1, kernel=False
     )
-    waypoint_reach: float = param(1.5, "the target renews its waypoint this close to it", low=0)
-    waypoint_timeout: int = param(200, "... or after this many steps", low=1)
+    waypoint_reach: float = param(
+        1.5, "the target picks a new waypoint once it is this close to it", low=0
+    )
+    waypoint_timeout: int = param(
+        200, "the target picks a new waypoint after this many steps at the latest", low=1
+    )
     wall_margin: float = param(
         0.5, "trackers are kept this far inside the walls", low=0, kernel=False
     )
-    strategy: str = param(
-        "adaptive", "the trackers' strategy (STRATEGY)", choices=STRATEGY, kernel=False
-    )
+    strategy: str = param("adaptive", "the trackers' strategy", choices=STRATEGY, kernel=False)
     theta_target: float = param(
         0.55,
         "the exploring fraction heard around a tracker at which it keeps its starting k",
@@ -292,7 +298,8 @@ class Params:
     )
     k_adapted_for: str = param(
         "explorers",
-        "who listens to its adapted k: explorers (trackers to at most the starting k) or all",
+        "who follows the adapted k: the explorers (a tracker that tracks keeps at most the "
+        "starting k) or all trackers",
         choices=K_ADAPTED_FOR,
         needs="adapts_k",
         kernel=False,
@@ -300,7 +307,7 @@ class Params:
     )
     failure_step: int | None = param(
         None,
-        "after this many steps, failure_fraction of the trackers fail (None: never)",
+        "the step after which failure_fraction of the trackers fail (none: no failure)",
         low=0,
         kernel=False,
         before=None,
@@ -320,7 +327,7 @@ class Params:
 
     @classmethod
     def preset(cls, name: str, **changes: Any) -> Params:
-        """Params of a named preset (:data:`PRESETS`; ``"kfamily"`` is the defaults)."""
+        """Params of a named preset ([`PRESETS`][]; ``"kfamily"`` is the defaults)."""
         if name not in PRESETS:
             raise ValueError(f"preset: got {name!r}, expected one of {', '.join(PRESETS)}")
         return cls(**{**PRESET_CHANGES[name], **changes})
@@ -334,7 +341,7 @@ class Params:
 
         Every field and the model's version, but for a strategy's own fields in a run of
         another strategy (they change nothing there), a failure's fields in a run without
-        one, and a field (or version) at the value of :data:`LATER_FIELDS` (so that runs
+        one, and a field (or version) at the value of [`LATER_FIELDS`][] (so that runs
         stored before it existed keep their keys).
         """
         fields = dataclasses.asdict(self) | {"model_version": version}
@@ -352,7 +359,7 @@ class Params:
 
     @property
     def rules(self) -> Strategy:
-        """The record of this strategy (:data:`STRATEGY`)."""
+        """The record of this strategy ([`STRATEGY`][])."""
         return STRATEGY[self.strategy]
 
     @property
@@ -425,7 +432,7 @@ class Params:
 
 
 class Spec(NamedTuple):
-    """A parameter as :func:`param` describes it (see there for the meaning of each)."""
+    """A parameter as [`param`][] describes it (see there for the meaning of each)."""
 
     name: str
     kind: type
@@ -456,24 +463,26 @@ class Spec(NamedTuple):
         )
 
     def allowed(self, p: Params | None = None) -> str:
-        """What the parameter may be, in words (with the values of ``p``'s other fields)."""
+        """What the parameter may be, in words.
+
+        A bound on another field reads as that field's name, and, given ``p``, with its
+        value there too (``an integer in 1..N-1 = 1..19``).
+        """
         if self.choices is not None:
             return f"one of {', '.join(self.choices)}"
         kind = "an integer" if self.kind is int else "a number"
         low, high = (_bound_text(b, p) for b in (self.low, self.high))
         if low is not None and high is not None:
-            if isinstance(self.low, Bound) or isinstance(self.high, Bound):
-                text, value = zip(low, high, strict=True)
-                words = f"{kind} in {text[0]}..{text[1]} = {value[0]}..{value[1]}"
-            else:
-                words = f"{kind} in {low[1]}..{high[1]}"
+            words = f"{kind} in {low[0]}..{high[0]}"
+            if (low[0], high[0]) != (low[1], high[1]):
+                words += f" = {low[1]}..{high[1]}"
         elif low is not None:
-            sign = ">" if self.above else ">="
-            bound = f"{low[0]} = {low[1]}" if isinstance(self.low, Bound) else low[1]
-            words = f"{kind} {sign} {bound}"
+            words = f"{kind} {'>' if self.above else '>='} {low[0]}"
+            if low[0] != low[1]:
+                words += f" = {low[1]}"
         else:
             words = kind
-        return f"{words} or None" if self.optional else words
+        return f"{words}, or none" if self.optional else words
 
     def check_type(self, value: Any) -> None:
         """Raise a ValueError unless ``value`` is of the parameter's kind."""
@@ -502,16 +511,35 @@ class Spec(NamedTuple):
             raise ValueError(f"{self.name}: got {value!r}, expected {self.allowed(p)}")
 
 
-_KINDS = {"int": (int, False), "int | None": (int, True), "float": (float, False)}
+_KINDS = (int, float, str)
+"""The kinds a parameter can be, each also ``KIND | None`` (None: an optional value)."""
 
 
 def describe() -> tuple[Spec, ...]:
-    """Every parameter of :class:`Params`, in order, as :func:`param` describes it."""
+    """Every parameter of [`Params`][], in order, as [`param`][] describes it."""
     return _SPECS
 
 
-def _spec(field: dataclasses.Field) -> Spec:
-    kind, optional = _KINDS.get(field.type, (str, False))
+def kind_of(annotation: Any) -> tuple[type, bool]:
+    """A field's kind (``_KINDS``) and whether it may be None, from its annotation.
+
+    Raises:
+        TypeError: for an annotation that is none of ``int``, ``float``, ``str``, each
+            optionally ``| None``.
+    """
+    union = typing.get_origin(annotation) in (typing.Union, types.UnionType)
+    args = typing.get_args(annotation) if union else (annotation,)
+    kinds = [a for a in args if a is not type(None)]
+    if len(kinds) != 1 or kinds[0] not in _KINDS:
+        raise TypeError(
+            f"a parameter is int, float or str (or one of them | None), not {annotation}"
+        )
+    return kinds[0], len(kinds) < len(args)
+
+
+def spec_of(field: dataclasses.Field, annotation: Any) -> Spec:
+    """The [`Spec`][] of a field made by [`param`][], of type ``annotation``."""
+    kind, optional = kind_of(annotation)
     return Spec(
         name=field.name,
         kind=kind,
@@ -533,9 +561,10 @@ def _bound_text(bound: float | Bound | None, p: Params | None) -> tuple[str, str
     return f"{bound:g}", f"{bound:g}"
 
 
-_SPECS = tuple(_spec(f) for f in dataclasses.fields(Params))
+_HINTS = typing.get_type_hints(Params)
+_SPECS = tuple(spec_of(f, _HINTS[f.name]) for f in dataclasses.fields(Params))
 PARAMETERS = {spec.name: spec for spec in _SPECS}
-"""Every parameter's :class:`Spec`, by name."""
+"""Every parameter's [`Spec`][], by name."""
 
 LATER_FIELDS: dict[str, Any] = {
     **{spec.name: spec.before for spec in _SPECS if spec.before is not ALWAYS},
@@ -544,16 +573,16 @@ LATER_FIELDS: dict[str, Any] = {
 """How rows stored before a field existed read: the value every such run had.
 
 The one table of the history of a run's identity (made from each field's ``before``,
-:func:`param`, and the model's first version). A field (or the version) at its value here
-does not name a run (:meth:`Params.identity`), so the runs stored before it existed keep
-their keys; a row without the field reads as this value (:func:`stored_fields`)."""
+[`param`][], and the model's first version). A field (or the version) at its value here
+does not name a run ([`Params.identity`][]), so the runs stored before it existed keep
+their keys; a row without the field reads as this value ([`stored_fields`][])."""
 
 
 def stored_fields(row: dict[str, Any]) -> dict[str, Any]:
-    """The fields of a stored row as today's :class:`Params` reads them.
+    """The fields of a stored row as today's [`Params`][] reads them.
 
     A field the row lacks (it was stored before the field existed) reads as the value of
-    :data:`LATER_FIELDS`, or else today's default; a strategy's own fields in a row of
+    [`LATER_FIELDS`][], or else today's default; a strategy's own fields in a row of
     another strategy read as today's defaults (they do not name such a run, so whatever
     defaults it was stored with, it then still matches its point).
     """
@@ -577,6 +606,19 @@ def stored_fields(row: dict[str, Any]) -> dict[str, Any]:
 
 def _missing(value: Any) -> bool:
     return value is None or (isinstance(value, float) and math.isnan(value))
+
+
+def preset_name(p: Params, own: tuple[str, ...] = ()) -> str:
+    """The name of the preset that ``p`` is, or ``"custom"``.
+
+    Args:
+        p: the parameters.
+        own: fields ``p`` may set as it likes (it is then the preset with those values).
+    """
+    for name in PRESETS:
+        if Params.preset(name, **{f: getattr(p, f) for f in own}) == p:
+            return name
+    return "custom"
 
 
 def check_engine(engine: str) -> str:

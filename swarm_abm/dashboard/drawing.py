@@ -149,7 +149,7 @@ def line_plot_svg(
     for v in (low, (low + high) / 2, high):
         parts.append(_tick(fmt(v), x0 - 4, float(sy(v)) + 3, "end"))
     parts.append(_tick("0", x0, _H - 8, "start"))
-    parts.append(_tick(f"{s_max:,} steps", x1, _H - 8, "end"))
+    parts.append(_tick(f"{s_max:,} step{'s' if s_max != 1 else ''}", x1, _H - 8, "end"))
     if reference is not None and low <= reference <= high:
         y = float(sy(reference))
         parts.append(
@@ -187,7 +187,7 @@ def _diagram_y(xi):
 def phase_diagram_svg(curve: Curve, rho: float) -> str:
     """Xi against rho (log axis) with the phase bands and a line at this swarm's rho.
 
-    The same for every frame of a model (the live Xi is :func:`live_marker_svg`), so it is
+    The same for every frame of a model (the live Xi is [`live_marker_svg`][]), so it is
     built once and the browser is sent it once.
     """
     points = curve.points
