@@ -15,7 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from swarm_abm import Params, SwarmModel, trajectory
-from swarm_abm.params import PRESETS, STRATEGIES
+from swarm_abm.params import PRESETS, strategies
 
 
 @st.composite
@@ -27,7 +27,7 @@ def runs(draw):
         N=n,
         k=draw(st.integers(1, n - 1)),
         L=draw(st.floats(1.5, 40.0, allow_nan=False)),
-        strategy=draw(st.sampled_from(STRATEGIES)),
+        strategy=draw(st.sampled_from(strategies())),
         n_local=draw(st.integers(1, n - 1)),
         d=draw(st.integers(1, 8)),
         memory=draw(st.integers(0, 30)),
