@@ -11,7 +11,7 @@ import sys
 import time
 
 from .model import SwarmModel
-from .params import ENGINES, STRATEGIES
+from .params import ENGINES, strategies
 
 
 def cases() -> list[dict]:
@@ -19,16 +19,16 @@ def cases() -> list[dict]:
     return [
         {"engine": engine, "strategy": strategy, "failure_step": 5, "failure_fraction": 0.5}
         for engine in ENGINES
-        for strategy in STRATEGIES
+        for strategy in strategies()
     ]
 
 
 def warm_up(out=None, todo: list[dict] | None = None) -> float:
-    """Build and step every case of :func:`cases`; return the seconds it took.
+    """Build and step every case of [`cases`][]; return the seconds it took.
 
     Args:
         out: a text stream for the progress lines (default: ``sys.stdout``).
-        todo: the cases to step (default: all of :func:`cases`; the dashboard steps only
+        todo: the cases to step (default: all of [`cases`][]; the dashboard steps only
             its engine's).
     """
     out = sys.stdout if out is None else out

@@ -1,12 +1,12 @@
 import pytest
 
 from swarm_abm import warmup
-from swarm_abm.params import ENGINES, STRATEGIES
+from swarm_abm.params import ENGINES, strategies
 
 
 def test_warm_up_covers_every_engine_and_strategy():
     covered = {(case["engine"], case["strategy"]) for case in warmup.cases()}
-    assert covered == {(e, s) for e in ENGINES for s in STRATEGIES}
+    assert covered == {(e, s) for e in ENGINES for s in strategies()}
 
 
 @pytest.mark.slow  # on a cold cache it compiles every function: a minute
