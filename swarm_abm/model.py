@@ -112,6 +112,10 @@ class SwarmModel(mesa.Model):
         ValueError: for any invalid parameter (see [`Params`][swarm_abm.params.Params]).
     """
 
+    reporters: tuple[str, ...] = REPORTERS
+    """The DataCollector's columns, each an attribute of the model (a failure's metrics
+    follow them in a run with one). A subclass adds a metric of its own here."""
+
     def __init__(
         self,
         params: Params | None = None,
@@ -141,8 +145,9 @@ class SwarmModel(mesa.Model):
         """Each row's tracker as numbered at the start (rows close up when trackers leave)."""
         self.at_failure: np.ndarray | None = None
         """The running sums when the trackers failed (None before ``failure_step``)."""
-        reporters = REPORTERS if params.failure_step is None else (*REPORTERS, *FAILURE_METRICS)
-        self.datacollector = mesa.DataCollector(model_reporters={r: r for r in reporters})
+        failure = FAILURE_METRICS if params.failure_step is not None else ()
+        columns = (*self.reporters, *failure)
+        self.datacollector = mesa.DataCollector(model_reporters={r: r for r in columns})
         self.running = steps is None or steps > 0
         self.datacollector.collect(self)
 

@@ -1,10 +1,10 @@
 """The prototype screen of docs/fidelity.md: hypotheses the package does not implement.
 
-    git worktree add /tmp/proto b57501f
-    git -C /tmp/proto apply "$PWD/docs/fidelity/prototype.patch"
-    PYTHONPATH=/tmp/proto T=50000 SEEDS=2 .venv/bin/python docs/fidelity/screen.py NAME memory=0
+    git worktree add ../proto b57501f              # a checkout of b57501f beside this one
+    git -C ../proto apply "$PWD/docs/fidelity/prototype.patch"
+    PYTHONPATH=../proto T=50000 SEEDS=2 .venv/bin/python docs/fidelity/screen.py NAME memory=0
 
-The patch adds the prototype's switches to the package as it was at b57501f (share_window,
+(run from this clone; ``../proto`` is any folder outside it). The patch adds the prototype's switches to the package as it was at b57501f (share_window,
 k_rep, a_scale, k_exp, own_use, own_mem: docs/fidelity.md says what each does); NAME labels
 the result; each ``field=value`` (a JSON value) changes one parameter. Prints one JSON line:
 the Xi (and Theta) MAD against the k sweeps (N = 50 at 8 values of k, N = 20 at 4) and
