@@ -4,8 +4,9 @@
     git -C ../proto apply "$PWD/docs/fidelity/prototype.patch"
     PYTHONPATH=../proto T=50000 SEEDS=2 .venv/bin/python docs/fidelity/screen.py NAME memory=0
 
-(run from this clone; ``../proto`` is any folder outside it). The patch adds the prototype's switches to the package as it was at b57501f (share_window,
-k_rep, a_scale, k_exp, own_use, own_mem: docs/fidelity.md says what each does); NAME labels
+(run from this clone; ``../proto`` is any folder outside it). The patch adds the
+prototype's switches to the package as it was at b57501f (share_window, k_rep, a_scale,
+k_exp, own_use, own_mem: docs/fidelity.md says what each does); NAME labels
 the result; each ``field=value`` (a JSON value) changes one parameter. Prints one JSON line:
 the Xi (and Theta) MAD against the k sweeps (N = 50 at 8 values of k, N = 20 at 4) and
 against three widths of each of the ``ne_k5``, ``ne_k15`` and ``ne_k35`` density files, each
