@@ -1,4 +1,4 @@
-"""The page: the model's inputs (sidebar), the live view and the phase-diagram curve.
+"""The page: the settings (a column, or behind a button on a phone), the live view, the curve.
 
 Every model lives inside a component ([`Page`][]), so each browser session (tab) gets its
 own; nothing model-like is built at module level. The only module-level state is the cache

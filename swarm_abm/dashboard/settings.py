@@ -71,7 +71,7 @@ INPUTS: tuple[Input, ...] = (
     param_input("strategy", "strategy"),
     Input("seed", "seed (blank: random)", "1"),
 )
-"""Every input of the page, in the order the sidebar shows them."""
+"""Every input of the page, in the order the settings column shows them."""
 
 INPUT = {spec.name: spec for spec in INPUTS}
 DEFAULTS: dict[str, Any] = {spec.name: spec.default for spec in INPUTS}
