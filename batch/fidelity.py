@@ -126,24 +126,31 @@ def main(argv: list[str] | None = None) -> None:
     """Run and measure every configuration asked for; print docs/fidelity.md's rows."""
     parser = cli.Parser(name=PROG, description=__doc__.split("\n\n")[0])
     parser.add_argument(
-        "--preset", choices=PRESETS, default=PRESETS[0], help=f"the base (default {PRESETS[0]})"
+        "--preset",
+        choices=PRESETS,
+        default=PRESETS[0],
+        help=f"The parameters --set changes. Default: {PRESETS[0]}.",
     )
     parser.add_argument(
         "--set",
         action="append",
         default=[],
         metavar="NAME=V[,V...]",
-        help="a parameter's values (several --set: every combination)",
+        help="A parameter's values, e.g. c=1,2 (several --set: every combination).",
     )
-    parser.add_argument("--full", action="store_true", help="every k and every width")
-    parser.add_argument("--steps", type=int, default=100_000, help="T of every run (100,000)")
-    parser.add_argument("--seeds", type=int, default=2, help="replicates per point (2)")
-    parser.add_argument("--processes", type=int, default=None, help="default: all cores")
+    parser.add_argument("--full", action="store_true", help="Every k of Fig. 7 and every width.")
+    parser.add_argument(
+        "--steps", type=int, default=100_000, help="T of every run. Default: 100000."
+    )
+    parser.add_argument("--seeds", type=int, default=2, help="Replicates per point. Default: 2.")
+    parser.add_argument(
+        "--processes", type=int, default=None, help="Local worker processes. Default: one per core."
+    )
     parser.add_argument(
         "--store",
         type=Path,
         default=Path("docs/fidelity/runs.sqlite"),
-        help="the results store (docs/fidelity/runs.sqlite)",
+        help="The results store. Default: docs/fidelity/runs.sqlite.",
     )
     args = parser.parse_args(argv)
     if args.steps < 1 or args.seeds < 1:
