@@ -215,18 +215,29 @@ def report(tabs, spf: int, server, args) -> None:
 def main() -> None:
     """Serve the app, drive it, print the figures."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--tabs", type=int, default=1, help="tabs playing at once")
-    parser.add_argument("--seconds", type=float, default=10.0)
-    parser.add_argument("--warmup", type=float, default=3.0)
-    parser.add_argument("--steps-per-frame", type=int, nargs="+", default=[10])
-    parser.add_argument("--n", type=int, default=None, help="swarm size (default: the page's)")
-    parser.add_argument("--soak", type=float, default=0, help="play this many seconds more")
+    parser.add_argument("--tabs", type=int, default=1, help="Tabs playing at once. Default: 1.")
     parser.add_argument(
-        "--cycles", type=int, default=1, help="open, play and close the tabs this many times"
+        "--seconds", type=float, default=10.0, help="Seconds of each measurement. Default: 10."
     )
-    parser.add_argument("--app", default="app.py", help="what solara serves (default app.py)")
     parser.add_argument(
-        "--screenshots", type=Path, default=None, help="write the docs' pictures here instead"
+        "--warmup", type=float, default=3.0, help="Seconds played before it. Default: 3."
+    )
+    parser.add_argument(
+        "--steps-per-frame", type=int, nargs="+", default=[10], help="Each measured. Default: 10."
+    )
+    parser.add_argument("--n", type=int, default=None, help="Swarm size. Default: the page's.")
+    parser.add_argument(
+        "--soak", type=float, default=0, help="Play this many seconds more. Default: 0."
+    )
+    parser.add_argument(
+        "--cycles",
+        type=int,
+        default=1,
+        help="Open, play and close the tabs this many times. Default: 1.",
+    )
+    parser.add_argument("--app", default="app.py", help="What solara serves. Default: app.py.")
+    parser.add_argument(
+        "--screenshots", type=Path, default=None, help="Write the docs' pictures here instead."
     )
     args = parser.parse_args()
 

@@ -20,11 +20,11 @@ from swarm_abm import Params, simulate_many
 def main() -> None:
     """Run both engines over the same seeds and compare their summaries."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, default=20)
-    parser.add_argument("--steps", type=int, default=20_000)
-    parser.add_argument("--N", type=int, default=50)
-    parser.add_argument("--L", type=float, default=25.0)
-    parser.add_argument("--k", type=int, default=15)
+    parser.add_argument("--seeds", type=int, default=20, help="Seeds compared. Default: 20.")
+    parser.add_argument("--steps", type=int, default=20_000, help="T of every run. Default: 20000.")
+    parser.add_argument("--N", type=int, default=50, help="Number of trackers. Default: 50.")
+    parser.add_argument("--L", type=float, default=25.0, help="Width of the arena. Default: 25.")
+    parser.add_argument("--k", type=int, default=15, help="Connectivity. Default: 15.")
     args = parser.parse_args()
     params = Params(N=args.N, L=args.L, k=args.k)
     runs = [(params, seed) for seed in range(args.seeds)]

@@ -31,13 +31,23 @@ TRANSITION = (0.0083, 0.065)
 def main() -> None:
     """Run the fitting grid and print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--theta-target", type=float, nargs="+", default=[0.5, 0.55])
-    parser.add_argument("--k-gain", type=float, nargs="+", default=[50.0, 70.0])
-    parser.add_argument("--k-window", type=int, nargs="+", default=[3_000])
-    parser.add_argument("--k-adapted-for", nargs="+", default=["explorers", "all"])
-    parser.add_argument("--steps", type=int, default=100_000)
-    parser.add_argument("--seeds", type=int, default=2)
-    parser.add_argument("--processes", type=int, default=None)
+    parser.add_argument(
+        "--theta-target", type=float, nargs="+", default=[0.5, 0.55], help="Default: 0.5 0.55."
+    )
+    parser.add_argument(
+        "--k-gain", type=float, nargs="+", default=[50.0, 70.0], help="Default: 50 70."
+    )
+    parser.add_argument("--k-window", type=int, nargs="+", default=[3_000], help="Default: 3000.")
+    parser.add_argument(
+        "--k-adapted-for", nargs="+", default=["explorers", "all"], help="Default: explorers all."
+    )
+    parser.add_argument(
+        "--steps", type=int, default=100_000, help="T of every run. Default: 100000."
+    )
+    parser.add_argument("--seeds", type=int, default=2, help="Replicates per point. Default: 2.")
+    parser.add_argument(
+        "--processes", type=int, default=None, help="Worker processes. Default: one per core."
+    )
     args = parser.parse_args()
     widths = [w for w in PAPER_WIDTHS if TRANSITION[0] <= N / w**2 <= TRANSITION[1]][::3]
     seeds = range(1000, 1000 + args.seeds)

@@ -33,10 +33,16 @@ OUT = ROOT / "swarm_abm" / "data" / "phase_curve.csv"
 def main() -> None:
     """Run the curves and write the CSV."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--densities", type=int, default=40)
-    parser.add_argument("--steps", type=int, default=20_000)
-    parser.add_argument("--processes", type=int, default=None)
-    parser.add_argument("--out", type=Path, default=OUT)
+    parser.add_argument(
+        "--densities", type=int, default=40, help="Densities per curve. Default: 40."
+    )
+    parser.add_argument("--steps", type=int, default=20_000, help="T of every run. Default: 20000.")
+    parser.add_argument(
+        "--processes", type=int, default=None, help="Worker processes. Default: one per core."
+    )
+    parser.add_argument(
+        "--out", type=Path, default=OUT, help="The CSV. Default: swarm_abm/data/phase_curve.csv."
+    )
     args = parser.parse_args()
 
     runs = []
