@@ -15,20 +15,6 @@ log = logging.getLogger("mkdocs.hooks.raw_roles")
 RAW_ROLE = re.compile(r":(?:py:)?(?:func|class|meth|mod|data|attr|exc|obj):(?:`|<code>)")
 HEADING = re.compile(r'<h\d id="(swarm_abm[\w.]*)"')
 
-PENDING: frozenset[str] = frozenset(
-    {
-        "swarm_abm.agents",
-        "swarm_abm.algorithms",
-        "swarm_abm.claims",
-        "swarm_abm.kernel",
-        "swarm_abm.metrics",
-        "swarm_abm.neighbours",
-    }
-)
-"""Modules whose docstrings are being rewritten on other branches (the model's new
-neighbour search, the claims' new structure): their roles are rewritten there, and each
-leaves this set when it is. Every other module's page fails on a role."""
-
 
 def _module(html: str, position: int) -> str:
     """The module whose documentation is at ``position`` of a page (the last heading's)."""
@@ -36,17 +22,11 @@ def _module(html: str, position: int) -> str:
     return headings[-1].group(1) if headings else ""
 
 
-def _pending(name: str) -> bool:
-    return any(name == m or name.startswith(m + ".") for m in PENDING)
-
-
 def on_page_content(html: str, page, config, files) -> str:
-    """Warn of every Sphinx role left on a page (outside the modules still pending)."""
+    """Warn of every Sphinx role left on a page."""
     for match in RAW_ROLE.finditer(html):
         module = _module(html, match.start())
-        if not _pending(module):
-            context = re.sub(r"<[^>]+>", "", html[match.start() : match.start() + 80])
-            log.warning(
-                f"{page.file.src_uri}: a raw Sphinx role in {module or 'the page'}: {context!r}"
-            )
+        context = re.sub(r"<[^>]+>", "", html[match.start() : match.start() + 80])
+        where = module or "the page"
+        log.warning(f"{page.file.src_uri}: a raw Sphinx role in {where}: {context!r}")
     return html

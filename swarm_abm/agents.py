@@ -1,8 +1,8 @@
 """The Mesa agents: trackers and the target, on Mesa's array-backed continuous space.
 
-An agent's state is a row of the model's arrays (:class:`~swarm_abm.algorithms.Swarm`), so
+An agent's state is a row of the model's arrays ([`Swarm`][swarm_abm.algorithms.Swarm]), so
 that the compiled engine can update every agent at once and the agents still read true.
-The behaviour itself lives in :mod:`swarm_abm.algorithms`.
+The behaviour itself lives in [`swarm_abm.algorithms`][].
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ class Tracker(ContinuousSpaceAgent):
     """A robot of the swarm: explores, and tracks the target once it or a neighbour sees it.
 
     Args:
-        model: the :class:`~swarm_abm.model.SwarmModel`.
+        model: the [`SwarmModel`][swarm_abm.model.SwarmModel].
         space: the model's continuous space.
         index: the tracker's row in the model's state arrays (its place in the update order).
         position: the initial position.
@@ -81,7 +81,7 @@ class Target(ContinuousSpaceAgent):
     """The target: faster than any tracker, heading for random waypoints (non-evasive).
 
     Args:
-        model: the :class:`~swarm_abm.model.SwarmModel`.
+        model: the [`SwarmModel`][swarm_abm.model.SwarmModel].
         space: the model's continuous space.
         position: the initial position.
     """

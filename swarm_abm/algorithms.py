@@ -1,16 +1,16 @@
 """The paper's algorithms, one tracker or the target at a time, compiled by numba.
 
 These functions are the model's behaviour. Both engines call them: the Mesa engine from
-the agents' methods, one agent at a time in Python (:mod:`swarm_abm.agents`), and the fast
-engine from one compiled loop (:mod:`swarm_abm.kernel`). So the floating-point operations
+the agents' methods, one agent at a time in Python ([`swarm_abm.agents`][]), and the fast
+engine from one compiled loop ([`swarm_abm.kernel`][]). So the floating-point operations
 and the random draws are the same in both, in the same order, by construction.
 
-State lives in arrays, one row per tracker (:class:`Swarm`), so that the compiled engine can
+State lives in arrays, one row per tracker ([`Swarm`][]), so that the compiled engine can
 update it in place and Mesa agents can read it.
 
 Order of the random draws (all from the model's one ``numpy.random.Generator``):
 
-1. at set-up (:func:`swarm_abm.model.initial_state`): tracker positions (N x 2, row by row),
+1. at set-up ([`swarm_abm.model.initial_state`][]): tracker positions (N x 2, row by row),
    target position (2), target heading (1), first waypoint (2);
 2. in each step: the target's new waypoint (x then y) when it renews it (step 1), then
    one r ~ U(0, 1) for each tracker that has an attraction point, in index order (step 5).
@@ -93,10 +93,10 @@ _KERNEL_FIELDS: dict[str, tuple[type, Callable[[Params], Any]]] = {
 KernelParams = NamedTuple(
     "KernelParams", [(name, kind) for name, (kind, _) in _KERNEL_FIELDS.items()]
 )
-KernelParams.__doc__ = """:class:`~swarm_abm.params.Params` as plain numbers, for compiled code.
+KernelParams.__doc__ = """[`Params`][swarm_abm.params.Params] as plain numbers, for compiled code.
 
-Every numeric Params field marked ``kernel`` (:func:`~swarm_abm.params.param`), under its
-own name, and what :data:`_DERIVED` makes from the others (the strategy's flags among them).
+Every numeric Params field marked ``kernel`` ([`param`][swarm_abm.params.param]), under its
+own name, and what [`_DERIVED`][] makes from the others (the strategy's flags among them).
 ``KernelParams.of(params)`` builds one."""
 
 
@@ -185,7 +185,7 @@ def nearest(x, i, m, idx, d2):
 
     Fills ``idx[:m]`` and ``d2[:m]`` (squared distances) in ascending order of distance,
     ties broken by the lower index. The fast engine finds the same lists faster
-    (:mod:`swarm_abm.neighbours`); this is the definition.
+    ([`swarm_abm.neighbours`][]); this is the definition.
     """
     count = 0
     for j in range(x.shape[0]):
@@ -284,7 +284,7 @@ def repulsion_velocity(i, neighbours, x, R, p):
     k is the number of ``neighbours`` (the tracker's own k under ``adaptive_k``).
 
     The terms are summed in the order of ``neighbours`` (nearest first, as
-    :func:`nearest` lists them). A neighbour at distance 0 (two trackers on one point)
+    [`nearest`][] lists them). A neighbour at distance 0 (two trackers on one point)
     contributes nothing.
     """
     a_R = math.sqrt(math.pi * R[i] * R[i] / neighbours.shape[0])
@@ -310,7 +310,7 @@ def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
     Local density from the n_local nearest, the point of attraction (Algorithm 1) from
     the k nearest, then the velocity: attraction (Eq. 10) plus adaptive repulsion
     (Algorithm 2, Eq. 11), limited to v_max. The new velocity is stored; positions move
-    only after every tracker has steered (:func:`move_tracker`).
+    only after every tracker has steered ([`move_tracker`][]).
     """
     s.density[i] = local_density(nearest_d2, p.n_local)
     neighbours = nearest_idx[: s.k[i]]

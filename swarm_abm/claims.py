@@ -1,18 +1,18 @@
 """The paper's findings, each checked on our runs and on the published data, side by side.
 
 Each check reads the curves of one of the paper's figures (its grid of N, k and densities
-from :data:`swarm_abm.paper.FIGURES`) from a table of runs and returns a :class:`Finding`:
+from [`swarm_abm.paper.FIGURES`][]) from a table of runs and returns a [`Finding`][]:
 what the paper says (in our words), the numbers, and ``holds``, ``partly`` or ``does not
 hold``. The bar that turns the numbers into a verdict is stated in each claim's text, so a
-reader can disagree with a bar and still use the numbers. :func:`check` registers a check
+reader can disagree with a bar and still use the numbers. [`check`][] registers a check
 with its figure (the report's label, e.g. "Fig. 4a", comes from it) and the paper's words.
 
-:func:`check_all` runs every check twice with the same code: on our runs (those of each
+[`check_all`][] runs every check twice with the same code: on our runs (those of each
 figure's preset) and on the authors' published files that the figure plots
-(:func:`swarm_abm.published.as_runs`). A claim whose curves are missing says so
+([`swarm_abm.published.as_runs`][]). A claim whose curves are missing says so
 (``no data``): most published curves exist for N = 50 only. A bar that failed on the
 paper's own data was a wrong bar; each such change is said in the check's docstring and
-in its claim text ("bar changed: ..."). :func:`report_lines` makes the report's table.
+in its claim text ("bar changed: ..."). [`report_lines`][] makes the report's table.
 """
 
 from __future__ import annotations
@@ -96,7 +96,7 @@ def curve(
 ) -> pd.DataFrame:
     """Replicate means along density (``k`` given) or along k (``rho`` given), sorted.
 
-    Along k, the runs are those at the density nearest ``rho`` (within :data:`RHO_RTOL`).
+    Along k, the runs are those at the density nearest ``rho`` (within [`RHO_RTOL`][]).
 
     Raises:
         MissingRuns: if there are no such runs.
@@ -123,7 +123,7 @@ def curve(
 def grid(figure: str, panel: int = 0) -> list[dict[str, Any]]:
     """The curves of a catalogued panel, as their parameters (fixed ones first).
 
-    Those of :meth:`~swarm_abm.paper.Panel.curve_points` (so none with k > N - 1), in the
+    Those of [`curve_points`][swarm_abm.paper.Panel.curve_points] (so none with k > N - 1), in the
     catalogue's order.
     """
     return [dict(label) for label in _grid(figure, panel)]
@@ -156,7 +156,7 @@ def present(
         except MissingRuns:
             continue
     if len(out) < at_least:
-        raise MissingRuns(f"{len(out)} of the {len(labels)} curves (need {at_least})")
+        raise MissingRuns(f"{len(out)} of the {len(labels)} curves present (need {at_least})")
     return out
 
 
@@ -235,7 +235,7 @@ def _spread(curves: dict[int, tuple[np.ndarray, np.ndarray]]) -> float:
 
 
 def _spreads_along_k(curves: dict[int, tuple[pd.Series, pd.Series]]) -> dict[str, float]:
-    """:func:`_spread` of each N's curve (k, y), against k and against k/N."""
+    """[`_spread`][] of each N's curve (k, y), against k and against k/N."""
     return {
         axis: _spread(
             {
@@ -251,7 +251,7 @@ def _spreads_along_k(curves: dict[int, tuple[pd.Series, pd.Series]]) -> dict[str
 
 CHECKS: list[Callable[[pd.DataFrame], Finding]] = []
 """Every check, in the order of the paper; each has ``figures`` (the keys of
-:data:`~swarm_abm.paper.FIGURES` whose curves it reads), ``label`` (the figure as the report
+[`FIGURES`][swarm_abm.paper.FIGURES] whose curves it reads), ``label`` (the figure as the report
 names it) and ``quote`` (the paper's words)."""
 
 
@@ -259,7 +259,7 @@ def check(*figures: str, quote: str, panel: str = "", cites: Sequence[str] = ())
     """Register a check of the curves of ``figures`` on the paper's sentence ``quote``.
 
     Args:
-        figures: the keys of :data:`~swarm_abm.paper.FIGURES` whose curves it reads (the
+        figures: the keys of [`FIGURES`][swarm_abm.paper.FIGURES] whose curves it reads (the
             first one's preset and published files are those it is checked on).
         quote: the paper's words.
         panel: the paper's letter of the panel it reads, e.g. ``"a"`` for Fig. 4a.
@@ -928,7 +928,7 @@ def evaluate(check_: Callable[[pd.DataFrame], Finding], runs: pd.DataFrame) -> C
 
 
 def check_all(table: pd.DataFrame, base: Params | None = None, published: bool = True) -> list[Row]:
-    """Every claim of :data:`CHECKS` on our runs and on the published data, side by side.
+    """Every claim of [`CHECKS`][] on our runs and on the published data, side by side.
 
     Args:
         table: a sweep's tidy table.
@@ -992,7 +992,7 @@ def curve_comparisons(table: pd.DataFrame) -> pd.DataFrame:
     first figure that plots the series.
 
     One row per series: ``series``, ``sweep`` (its family), ``figures``, ``preset``, ``curve``,
-    the differences of :func:`swarm_abm.published.compare_curve` (NaN without our runs), and
+    the differences of [`swarm_abm.published.compare_curve`][] (NaN without our runs), and
     for a k sweep k*, Xi* and Theta* of ours and of the published curve.
     """
     seen: dict[str, dict[str, Any]] = {}

@@ -1,8 +1,8 @@
 """The fast engine: the model's step (the paper's Algorithm 3) as one compiled loop over arrays.
 
-It calls the same functions of :mod:`swarm_abm.algorithms` as the Mesa agents do, in the
+It calls the same functions of [`swarm_abm.algorithms`][] as the Mesa agents do, in the
 same order, so a run is the same run in either engine. What it adds is speed in the one
-place that costs: finding each tracker's nearest others (:mod:`swarm_abm.neighbours`), which
+place that costs: finding each tracker's nearest others ([`swarm_abm.neighbours`][]), which
 gives exactly the brute-force answer, ties included. Positions move only after every
 tracker has steered, so all trackers' lists are brought up to date before the first steers.
 
@@ -26,14 +26,14 @@ def run(s, target, totals, last, n_steps, p, rng, lists):
     """Advance the model ``n_steps`` steps in place (steps 1-6 of docs/model.md each step).
 
     Args:
-        s: the trackers' state (:class:`~swarm_abm.algorithms.Swarm`).
-        target: the target's state (:class:`~swarm_abm.algorithms.TargetState`).
-        totals: running sums of the metrics (:mod:`swarm_abm.metrics` layout); totals[0] is t.
+        s: the trackers' state ([`Swarm`][swarm_abm.algorithms.Swarm]).
+        target: the target's state ([`TargetState`][swarm_abm.algorithms.TargetState]).
+        totals: running sums of the metrics ([`swarm_abm.metrics`][] layout); totals[0] is t.
         last: the last step's covered, explore fraction and mean local density.
         n_steps: how many steps to run.
-        p: :class:`~swarm_abm.algorithms.KernelParams`.
+        p: [`KernelParams`][swarm_abm.algorithms.KernelParams].
         rng: the model's numpy Generator; it is advanced exactly as the Mesa engine would.
-        lists: :class:`~swarm_abm.neighbours.Lists`; the neighbour lists carry over.
+        lists: [`Lists`][swarm_abm.neighbours.Lists]; the neighbour lists carry over.
     """
     n = s.x.shape[0]
     t0 = int(totals[0])

@@ -2,7 +2,7 @@
 
 Per step the model records the coverage cov(t), the fraction of trackers exploring and the
 local density of every tracker; it keeps their running sums in a small ``totals`` array
-that the compiled engine updates in place. :func:`summary` turns the sums into the paper's
+that the compiled engine updates in place. [`summary`][] turns the sums into the paper's
 Xi, Theta, rho_L and Delta rho.
 """
 
@@ -14,15 +14,15 @@ import numpy as np
 from numba import njit
 
 # Layout of the ``totals`` array both engines accumulate into.
-STEPS, COVERED, EXPLORING, LOCAL_DENSITY_SUM, LOCAL_DENSITY_COUNT = range(5)
+STEPS, COVERED, EXPLORING, LOCAL_DENSITY_SUM, LOCAL_DENSITY_COUNT, TOTALS_SIZE = range(6)
 # Layout of the ``last`` array: the values of the most recent step, for the DataCollector.
-LAST_COVERED, LAST_EXPLORE_FRACTION, LAST_LOCAL_DENSITY = range(3)
+LAST_COVERED, LAST_EXPLORE_FRACTION, LAST_LOCAL_DENSITY, LAST_SIZE = range(4)
 
 # The metrics' names, here and nowhere else.
 RUN_METRICS = ("xi", "theta", "rho_local", "delta_rho")
 """A run's metrics: Xi (Eq. 4), Theta (Eq. 5), rho_L (Eq. 7) and Delta rho = rho_L - rho."""
 SUMMARY = ("xi", "theta", "rho", "rho_local", "delta_rho", "steps")
-"""The keys of :func:`summary`: the run's metrics, its density rho = N / L^2 and its T."""
+"""The keys of [`summary`][]: the run's metrics, its density rho = N / L^2 and its T."""
 STEP_METRICS = ("covered", "explore_fraction", "local_density")
 """The most recent step's cov(t), fraction exploring and mean local density."""
 REPORTERS = (*STEP_METRICS, *RUN_METRICS)
@@ -64,7 +64,7 @@ def local_density(nearest_d2, n_local):
 
     Zero distances: when every one of the n_local nearest sits on the tracker's own
     point (Lbar = 0), the density is undefined; this returns -1.0 and the tracker is left
-    out of that step's mean (see :func:`record_step`), so rho_L stays finite.
+    out of that step's mean (see [`record_step`][]), so rho_L stays finite.
     """
     total = 0.0
     for m in range(n_local):

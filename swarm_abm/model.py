@@ -15,10 +15,11 @@ from .agents import Target, Tracker
 from .algorithms import KernelParams, Swarm, TargetState
 from .metrics import (
     FAILURE_METRICS,
-    LOCAL_DENSITY_COUNT,
+    LAST_SIZE,
     REPORTERS,
     STEP_METRICS,
     STEPS,
+    TOTALS_SIZE,
     around_failure,
     coverage,
     explore_fraction,
@@ -71,12 +72,6 @@ def new_swarm(p: Params, x: np.ndarray) -> Swarm:
         k=np.full(n, p.k, dtype=np.int64),
         k_level=np.full(n, float(p.k)),
     )
-
-
-_TOTALS = LOCAL_DENSITY_COUNT + 1
-"""Slots of the running sums (``metrics``' layout of ``totals``: STEPS .. LOCAL_DENSITY_COUNT)."""
-_LAST = len(STEP_METRICS)
-"""Slots of the last step's values (``metrics``' layout of ``last``, as STEP_METRICS)."""
 
 
 def _reported(source: str, name: str) -> property:
@@ -139,8 +134,8 @@ class SwarmModel(mesa.Model):
         self.run_steps = steps
         self.collect_every = collect_every
         self._place(params, initial_state(params, self.rng))
-        self.totals = np.zeros(_TOTALS)
-        self.last = np.full(_LAST, np.nan)
+        self.totals = np.zeros(TOTALS_SIZE)
+        self.last = np.full(LAST_SIZE, np.nan)
         self.original_index = np.arange(params.N)
         """Each row's tracker as numbered at the start (rows close up when trackers leave)."""
         self.at_failure: np.ndarray | None = None

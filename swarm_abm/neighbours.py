@@ -1,8 +1,8 @@
-"""The fast engine's neighbour search: exactly the lists :func:`algorithms.nearest` gives.
+"""The fast engine's neighbour search: exactly the lists [`algorithms.nearest`][] gives.
 
 The k-nearest-neighbour network changes slowly: trackers move at most v_max a step, and
 most steps a tracker's nearest others are the ones of the step before. So each
-tracker keeps a short list of *candidates* (its m nearest plus :data:`SKIN` more, as they
+tracker keeps a short list of *candidates* (its m nearest plus [`SKIN`][] more, as they
 were when the list was last rebuilt) and, each step, only re-measures and re-sorts them.
 The list is proved to still hold the m nearest by a bound, not assumed:
 
@@ -104,7 +104,7 @@ def update(x, k, t, p, lists):
     """Bring every tracker's list up to date for step t (the lists of the definition).
 
     Afterwards the first max(k_i, n_local) entries of row i are tracker i's nearest
-    others, as :func:`algorithms.nearest` orders them. The moves since the last update
+    others, as [`algorithms.nearest`][] orders them. The moves since the last update
     are measured here, whatever made them (a step, the wall clamp of the first step, an
     edit of the positions).
 
@@ -112,8 +112,8 @@ def update(x, k, t, p, lists):
         x: positions (N, 2), as they are for the whole of step t's search.
         k: each tracker's connectivity (N,).
         t: the step.
-        p: :class:`~swarm_abm.algorithms.KernelParams` (n_local, half_width).
-        lists: :class:`Lists`, updated in place.
+        p: [`KernelParams`][swarm_abm.algorithms.KernelParams] (n_local, half_width).
+        lists: [`Lists`][], updated in place.
     """
     n = x.shape[0]
     margin = _ROUNDING * p.half_width
@@ -201,12 +201,12 @@ def rebuild(x, i, m, t, p, lists):
 
 @njit(cache=True, inline="always")
 def nearest_seeded(x, i, m, old, idx, d2, row):
-    """:func:`algorithms.nearest` of m, starting from the ``old`` candidates in ``idx``.
+    """[`algorithms.nearest`][] of m, starting from the ``old`` candidates in ``idx``.
 
-    They come sorted, with this step's distances (:func:`update` has just sorted them),
+    They come sorted, with this step's distances ([`update`][] has just sorted them),
     so the nearest m of them stand as they are and every other tracker is turned away by
     one comparison unless it is nearer than the m-th. Ties are settled as in
-    :func:`algorithms.insert_nearest`. Inserting the old candidates one by one instead,
+    [`algorithms.insert_nearest`][]. Inserting the old candidates one by one instead,
     and marking them with a flag tested for every tracker (a branch mispredicted for
     about half of them), made a rebuild 3-6 times slower (measured at N = 50).
     """
@@ -267,7 +267,7 @@ def _visit_cell(x, i, gx, gy, side, lists, count, m, idx, d2):
 
 @njit(cache=True, inline="always")
 def nearest_in_cells(x, i, m, idx, d2, lists):
-    """:func:`algorithms.nearest` through the cell list: rings of cells around tracker i.
+    """[`algorithms.nearest`][] through the cell list: rings of cells around tracker i.
 
     After ring r, every tracker closer than r h has been seen (tracker i lies inside its
     own cell); the search stops once the m-th nearest found is closer than that.

@@ -385,7 +385,7 @@ def test_a_table_without_the_runs_gives_no_data_and_no_report_section():
     assert {c.verdict for c in checked} == {claims.NO_DATA}
     assert {c.published_verdict for c in checked} == {claims.NO_DATA}
     assert checked[0].claim == claims.three_phases.__doc__.splitlines()[0]
-    assert checked[0].ours.startswith("runs missing: 0 of the 11 curves (need 1)")
+    assert checked[0].ours.startswith("runs missing: 0 of the 11 curves present (need 1)")
     assert checked[0].published == "-"
     lines = claims.report_lines(checked[:2])
     assert lines[0].startswith("## The paper's claims, checked")
