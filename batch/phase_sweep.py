@@ -13,13 +13,14 @@ and sweeps".
 from __future__ import annotations
 
 import argparse
+import datetime
 import math
 import sys
 from pathlib import Path
 from typing import NoReturn
 
 from swarm_abm import cli, paper, sweep
-from swarm_abm.params import ENGINES, PRESETS, Params, describe
+from swarm_abm.params import ENGINES, MODEL_VERSION, PRESETS, Params, describe
 
 
 def Parser(**options) -> argparse.ArgumentParser:
@@ -132,7 +133,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
             nargs="+",
             choices=list(paper.FIGURES),
             metavar="NAME",
-            help=f"figures to draw (default: all): {', '.join(paper.FIGURES)}",
+            help=f"figures to draw (default: all but landscape): {', '.join(paper.FIGURES)}",
         )
         parser.add_argument("--quick", action="store_true", help="a reduced sweep (~2 minutes)")
         parser.add_argument(
@@ -158,7 +159,7 @@ def plan(args: argparse.Namespace) -> list[sweep.Run]:
     base = base_of(args)
     if args.command == "figures":
         return paper.figure_runs(
-            args.figure or list(paper.FIGURES),
+            args.figure or list(paper.DEFAULT_FIGURES),
             args.quick,
             args.seeds,
             args.steps,
@@ -236,14 +237,17 @@ def main(argv: list[str]) -> int:
         return 0
     from swarm_abm import claims, figures
 
-    names = args.figure or list(paper.FIGURES)
+    names = args.figure or list(paper.DEFAULT_FIGURES)
     results = {
         name: figures.draw(name, table, args.out, reference, args.quick, base_of(args), args.steps)
         for name in dict.fromkeys(names)
     }
     scale = paper.QUICK if args.quick else paper.FULL
+    stats = table.attrs.get("stats")
     settings = {
         "command": "python batch/phase_sweep.py " + " ".join(argv),
+        "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+        "model version": MODEL_VERSION,
         "T (steps)": args.steps or scale["steps"],
         "replicates per point": args.seeds or scale["seeds"],
         "densities per curve": densities_per_curve(names, args),
@@ -252,6 +256,11 @@ def main(argv: list[str]) -> int:
         "base seed": args.base_seed,
         "runs": len(runs),
     }
+    if stats is not None:
+        settings["wall time"] = (
+            f"{stats['seconds'] / 60:.1f} min for the {stats['ran']} runs run by this command "
+            f"({stats['done_before']} were already stored)"
+        )
     if len(table) < len(runs):
         settings["runs"] = (
             f"{len(runs)}, of which {len(table)} are stored and drawn here: the sweep was "

@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from . import claims, phases
+from . import claims, landscape, phases
 from .claims import NO_DATA
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .paper import FIGURES, LEGACY_PUBLISHED, QUICK, Panel
@@ -199,6 +199,8 @@ def draw(
     """
     figure = FIGURES[name]
     base = base or Params.preset(figure.preset)
+    if any("landscape" in panel.marks for panel in figure.panels):
+        return draw_landscape(name, table, out, quick, base, steps)
     theirs = claims.published_runs([name])
     if figure.published and reference is not None and reference.attrs.get("builtin"):
         reference = None  # the figure's own files are drawn instead
@@ -569,3 +571,289 @@ def _comparison_lines(compared: pd.DataFrame) -> list[str]:
             f"{counts} | {' | '.join(star)} |"
         )
     return [*lines, ""]
+
+
+# -- the k-rho landscape ---------------------------------------------------------------------
+
+
+def landscape_runs(
+    name: str, table: pd.DataFrame, quick: bool, base: Params, steps: int | None = None
+) -> pd.DataFrame:
+    """The runs of a landscape figure's grid in ``table`` (its N, k, L under ``base``)."""
+    wanted = {
+        (p.N, p.k, p.L)
+        for panel in FIGURES[name].panels
+        for _, curve in panel.curve_points(quick, base, steps)
+        for p in curve
+    }
+    runs = claims.runs_of(table, base)
+    runs = runs[runs["strategy"] == base.strategy]
+    keep = [key in wanted for key in zip(runs["N"], runs["k"], runs["L"], strict=True)]
+    return runs[keep]
+
+
+def draw_landscape(
+    name: str,
+    table: pd.DataFrame,
+    out: str | Path,
+    quick: bool = False,
+    base: Params | None = None,
+    steps: int | None = None,
+) -> dict[str, Any]:
+    """Draw the k-rho landscape; write its table, ridge and figures into ``out``.
+
+    Writes ``NAME.csv`` (:func:`swarm_abm.landscape.points`: the columns of
+    :data:`swarm_abm.landscape.COLUMNS`), ``NAME_ridge.csv`` (:func:`~swarm_abm.landscape.ridge`),
+    and as PNG and SVG: ``NAME`` (heatmaps of Xi over log rho and k per N with the ridge),
+    ``NAME_ridge`` (k*, Xi*, Theta* against rho with their intervals), ``NAME_loss`` (the
+    best single fixed k against the ridge) and ``NAME_law`` (k* against the best candidate
+    law). Every number comes from :mod:`swarm_abm.landscape`.
+
+    Returns:
+        As :func:`draw`: ``points`` (the map), ``analysis`` and ``comparisons`` (empty).
+    """
+    base = base or Params.preset(FIGURES[name].preset)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs = landscape_runs(name, table, quick, base, steps)
+    empty = {"points": pd.DataFrame(columns=landscape.COLUMNS), "comparisons": pd.DataFrame()}
+    if runs.empty:
+        return empty | {"analysis": ["No runs of the landscape are stored.", ""]}
+    points = landscape.points(runs)
+    points.to_csv(out / f"{name}.csv", index=False)
+    ridge = landscape.ridge(runs)
+    ridge.to_csv(out / f"{name}_ridge.csv", index=False)
+    losses = landscape.fixed_k_loss(points, ridge)
+    try:
+        laws = landscape.law_search(ridge)
+    except ValueError:
+        laws = []
+    title = f"{FIGURES[name].title} (preset {preset_name(base)})"
+    if quick:
+        title += f"; REDUCED SWEEP (--quick): T = {steps or QUICK['steps']:,}, 1 seed"
+    sizes = sorted(points["N"].unique())
+    colours = dict(zip(sizes, plt.cm.viridis(np.linspace(0.0, 0.85, len(sizes))), strict=True))
+    _heatmaps(points, ridge, sizes, title, out / name)
+    _ridge_panels(ridge, sizes, colours, title, out / f"{name}_ridge")
+    _loss_panel(losses, colours, title, out / f"{name}_loss")
+    if laws:
+        _law_panel(ridge, laws[0], colours, title, out / f"{name}_law")
+    lines = _landscape_lines(name, points, ridge, losses, laws)
+    return {"points": points, "analysis": lines, "comparisons": pd.DataFrame()}
+
+
+def _save(fig, stem: Path) -> None:
+    fig.tight_layout()
+    for suffix in ("png", "svg"):
+        fig.savefig(stem.with_suffix(f".{suffix}"), dpi=130)
+    plt.close(fig)
+
+
+def _heatmaps(points: pd.DataFrame, ridge: pd.DataFrame, sizes, title: str, stem: Path) -> None:
+    """Xi over (log rho, k) per N; between the k that were run Xi is interpolated along k."""
+    fig, axes = plt.subplots(
+        1, len(sizes), figsize=(4.2 * len(sizes), 3.8), squeeze=False, layout="constrained"
+    )
+    for ax, n in zip(axes[0], sizes, strict=True):
+        part = points[points["N"] == n]
+        ks = np.arange(1, n)
+        by_width = sorted(part.groupby("L"), key=lambda item: -item[0])  # rho rising
+        rho = np.array([width["rho"].iloc[0] for _, width in by_width])
+        grid = np.array(
+            [np.interp(ks, w.sort_values("k")["k"], w.sort_values("k")["xi"]) for _, w in by_width]
+        )
+        log_rho = np.log10(rho)
+        middles = (log_rho[1:] + log_rho[:-1]) / 2
+        edges = np.concatenate(
+            [[2 * log_rho[0] - middles[0]], middles, [2 * log_rho[-1] - middles[-1]]]
+        )
+        mesh = ax.pcolormesh(10**edges, np.arange(0.5, n), grid.T, vmin=0, vmax=1, cmap="viridis")
+        star = ridge[ridge["N"] == n]
+        ax.errorbar(
+            star["rho"],
+            star["k_star"],
+            yerr=[star["k_star"] - star["k_star_low"], star["k_star_high"] - star["k_star"]],
+            fmt="o",
+            ms=3,
+            color="white",
+            mec="k",
+            mew=0.5,
+            ecolor="white",
+            elinewidth=0.8,
+            label="ridge k* (95% interval)",
+        )
+        ax.set_xscale("log")
+        ax.set_xlabel(LABELS["rho"])
+        ax.set_ylabel(LABELS["k"])
+        ax.set_title(f"N = {n}")
+        ax.legend(fontsize=7, loc="lower left")
+    fig.colorbar(mesh, ax=axes[0, -1], label=LABELS["xi"])
+    fig.suptitle(textwrap.fill(title, 62 * len(sizes)), fontsize=9)
+    for suffix in ("png", "svg"):
+        fig.savefig(stem.with_suffix(f".{suffix}"), dpi=130)
+    plt.close(fig)
+
+
+def _ridge_panels(ridge: pd.DataFrame, sizes, colours, title: str, stem: Path) -> None:
+    """k*, Xi* and Theta* against rho for each N, each with its bootstrap interval."""
+    fig, axes = plt.subplots(1, 3, figsize=(13.8, 3.8))
+    names = (("k_star", "$k^*$"), ("xi_star", r"$\Xi^*$"), ("theta_star", r"$\Theta^*$"))
+    for ax, (column, label) in zip(axes, names, strict=True):
+        for n in sizes:
+            part = ridge[ridge["N"] == n]
+            ax.errorbar(
+                part["rho"],
+                part[column],
+                yerr=[part[column] - part[f"{column}_low"], part[f"{column}_high"] - part[column]],
+                fmt="o-",
+                ms=2.5,
+                lw=1.0,
+                capsize=1.5,
+                color=colours[n],
+                label=f"N = {n}",
+            )
+        ax.set_xscale("log")
+        ax.set_xlabel(LABELS["rho"])
+        ax.set_ylabel(label)
+        ax.legend(fontsize=7)
+    axes[0].set_title("best k per density (95% seed-bootstrap interval)", fontsize=9)
+    fig.suptitle(textwrap.fill(title, 186), fontsize=9)
+    _save(fig, stem)
+
+
+def _loss_panel(losses: dict, colours, title: str, stem: Path) -> None:
+    """Xi* - Xi(k) of each N's best single fixed k, at every density of its transition."""
+    fig, ax = plt.subplots(figsize=(5.6, 3.8))
+    for n, fixed in sorted(losses.items()):
+        ax.plot(
+            fixed.loss.index,
+            fixed.loss,
+            "o-",
+            ms=2.5,
+            color=colours[n],
+            label=f"N = {n}, k = {fixed.k}",
+        )
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xscale("log")
+    ax.set_xlabel(LABELS["rho"])
+    ax.set_ylabel(r"$\Xi^* - \Xi(k_{\mathrm{fixed}})$")
+    ax.set_title("What the best single fixed k loses against the ridge", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.suptitle(textwrap.fill(title, 80), fontsize=8)
+    _save(fig, stem)
+
+
+def _law_panel(ridge: pd.DataFrame, law: landscape.Law, colours, title: str, stem: Path) -> None:
+    """k* (as the law's y) against the law's x for each N, with the one fit for all N."""
+    data = landscape.law_points(ridge)
+    fig, ax = plt.subplots(figsize=(5.6, 3.8))
+    for n, part in data.groupby("N"):
+        x = landscape.LAW_X[law.x](part["rho"].to_numpy(float), n)
+        y = landscape.LAW_Y[law.y](part["k_star"].to_numpy(float), n)
+        ax.plot(x, y, "o", ms=3, color=colours[n], label=f"N = {n}")
+    x_all = np.array(
+        [landscape.LAW_X[law.x](r, n) for r, n in zip(data["rho"], data["N"], strict=True)]
+    )
+    x_line = np.geomspace(x_all.min(), x_all.max(), 50)
+    ax.plot(x_line, np.exp(law.a) * x_line**law.b, "k-", lw=1.2, label=law.formula())
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(law.x)
+    ax.set_ylabel(law.y)
+    verdict = "collapses the N" if law.collapses else "does not collapse the N"
+    ax.set_title(f"Best candidate law ({verdict})", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.suptitle(textwrap.fill(title, 80), fontsize=8)
+    _save(fig, stem)
+
+
+def _interval(row, column: str, digits: int) -> str:
+    value, low, high = row[column], row[f"{column}_low"], row[f"{column}_high"]
+    return f"{value:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def _landscape_lines(name, points, ridge, losses, laws) -> list[str]:
+    """The report's text on the landscape: counts, the ridge, the loss, the law search."""
+    inside = landscape.in_transition(ridge)
+    lines = [
+        f"Figures: [{name}_ridge.png]({name}_ridge.png), [{name}_loss.png]({name}_loss.png)"
+        + (f", [{name}_law.png]({name}_law.png)" if laws else "")
+        + f"; the ridge's table: [{name}_ridge.csv]({name}_ridge.csv).",
+        "",
+        f"![ridge]({name}_ridge.png)",
+        "",
+        "| N | densities | in the transition (Xi* 0.1..0.95) | k run per density | "
+        "replicates per point | k* at an edge of the k run |",
+        "|---|---|---|---|---|---|",
+    ]
+    for n, part in ridge.groupby("N"):
+        on = points[points["N"] == n]
+        lines.append(
+            f"| {n} | {len(part)} | {int(inside[part.index].sum())} | "
+            f"{part['n_k'].min()}..{part['n_k'].max()} | {on['n'].min()}..{on['n'].max()} | "
+            f"{int(part['edge'].sum())} |"
+        )
+    lines += [
+        "",
+        "The ridge, per N and density of the transition: k*, Xi* and Theta* with their 95% "
+        f"seed-bootstrap intervals ({landscape.BOOTSTRAP} resamples of each point's seeds):",
+        "",
+        "| N | rho | k* | Xi* | Theta* |",
+        "|---|---|---|---|---|",
+    ]
+    for _, row in ridge[inside].iterrows():
+        k = f"{row['k_star']} [{row['k_star_low']:.0f}, {row['k_star_high']:.0f}]"
+        lines.append(
+            f"| {row['N']} | {row['rho']:.4g} | {k}{' (edge)' if row['edge'] else ''} | "
+            f"{_interval(row, 'xi_star', 3)} | {_interval(row, 'theta_star', 3)} |"
+        )
+    lines += ["", f"![loss]({name}_loss.png)", ""]
+    if losses:
+        lines += [
+            "What a swarm loses by not adapting: the best single fixed k (the highest mean Xi "
+            "over the N's transition among the k run at every density of it) against the ridge:",
+            "",
+            "| N | best fixed k | its mean Xi | ridge's mean Xi* | loss: mean | worst (at rho) |",
+            "|---|---|---|---|---|---|",
+        ]
+        for n, fixed in sorted(losses.items()):
+            lines.append(
+                f"| {n} | {fixed.k} | {fixed.mean_xi:.3f} | {fixed.ridge_mean_xi:.3f} | "
+                f"{fixed.loss.mean():.3f} | {fixed.loss.max():.3f} ({fixed.loss.idxmax():.4g}) |"
+            )
+        lines.append("")
+    if not laws:
+        return [*lines, "The law: too few densities with a placed k* to fit one.", ""]
+    best = laws[0]
+    lines += [
+        f"![law]({name}_law.png)",
+        "",
+        "The law: each candidate log y = a + b log x fitted on the transition densities of "
+        "every N at once, where k* is placed (not at an edge of the k run, below N - 1), "
+        f"against one fit per N. A candidate collapses the N if the one fit's RMS residual is "
+        f"at most {landscape.COLLAPSE} times that of the fits per N and no N's mean residual "
+        "exceeds the one fit's RMS. The coverage N pi r^2 / L^2 = pi r^2 rho is rho times a "
+        "constant: it collapses exactly as rho does.",
+        "",
+        "| law (one fit for all N) | RMS residual (log) | one fit per N | mean residual per N "
+        "| densities | collapses |",
+        "|---|---|---|---|---|---|",
+    ]
+    for law in laws:
+        offsets = ", ".join(f"{n}: {v:+.3f}" for n, v in law.offsets.items())
+        lines.append(
+            f"| {law.formula()} | {law.rms:.3f} | {law.rms_per_n:.3f} | {offsets} | "
+            f"{law.count} | {'yes' if law.collapses else 'no'} |"
+        )
+    found = [law for law in laws if law.collapses]
+    lines += [
+        "",
+        f"Verdict: {found[0].formula()} collapses the four N (RMS residual {found[0].rms:.3f} "
+        f"in log k*, a factor {math.exp(found[0].rms):.2f})."
+        if found
+        else "Verdict: no candidate collapses the four N: k* depends on N in a way none of "
+        f"these laws takes out (the best, {best.formula()}, leaves RMS {best.rms:.3f} against "
+        f"{best.rms_per_n:.3f} for one fit per N).",
+        "",
+    ]
+    return lines

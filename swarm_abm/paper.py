@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -78,7 +79,7 @@ class Panel:
             fixed["failure_step"] = int(self.fail_at * steps)
         out = []
         sets = self.curves if isinstance(self.curves, tuple) else (self.curves,)
-        for curves in sets:
+        for curves in thin(sets, quick):  # the landscape has one curve set per density
             for combo in itertools.product(*curves.values()):
                 label = dict(zip(curves, combo, strict=True))
                 points = expand({**fixed, **label, **along}, base)
@@ -150,6 +151,67 @@ FAILURE_WIDTHS = tuple(w for w in PAPER_WIDTHS if 7 <= w <= 80)[::4]
 remain of 50 are in or near their transition (rho after the failure about 0.004 .. 0.5)."""
 _K1 = range(1, 50)  # k = 1..N-1: expand drops k > N - 1 for the smaller swarms
 _NS = (20, 30, 40, 50)
+
+
+LANDSCAPE_SIZES = (50, 40, 30, 20)
+"""The swarm sizes of the k-rho landscape, N = 50 first (the size adaptive_k is fitted on:
+a map stopped part-way has it)."""
+LANDSCAPE_TRANSITION = {
+    20: (0.011, 0.095),
+    30: (0.009, 0.085),
+    40: (0.0075, 0.08),
+    50: (0.007, 0.075),
+}
+"""Per N, the densities where the best k gives Xi from 0.1 to 0.95, as a pilot placed them
+(T = 20,000, one seed, k coarse, rho = 0.002 .. 0.8 in 24 log steps: docs/landscape.md),
+each end moved outwards a little where the pilot's envelope was noisy."""
+LANDSCAPE_INSIDE, LANDSCAPE_BELOW, LANDSCAPE_ABOVE = 25, 3, 2
+"""Densities of the landscape: 25 log-spaced across each N's transition (its ends
+included), continued in the same steps 3 below it and 2 above it."""
+LANDSCAPE_BASE_K = {
+    20: (1, 2, 4, 7, 10, 13, 16, 19),
+    30: (1, 2, 4, 7, 10, 14, 19, 24, 29),
+    40: (1, 2, 4, 7, 10, 14, 19, 25, 32, 39),
+    50: (1, 2, 4, 7, 10, 14, 19, 25, 32, 40, 49),
+}
+"""The coarse k run at every density of the landscape: the map away from the ridge."""
+RIDGE_GUESS = ({20: 11, 30: 15, 40: 16, 50: 19}, 0.0444, -0.9)
+"""Where the ridge was expected, k* ~ k0 (rho / 0.0444)^-0.9: k0 the full-scale k* of
+Fig. 7 (docs/paper), the slope that of N = 50's k* from rho = 0.02 to 0.08 there."""
+
+
+def ridge_guess(n: int, rho: float) -> float:
+    """The k* expected at density rho for N = n (:data:`RIDGE_GUESS`)."""
+    k0, rho0, slope = RIDGE_GUESS
+    return k0[n] * (rho / rho0) ** slope
+
+
+def landscape_densities(n: int) -> list[float]:
+    """The landscape's densities for N = n (:data:`LANDSCAPE_INSIDE` and around it)."""
+    low, high = LANDSCAPE_TRANSITION[n]
+    step = math.log(high / low) / (LANDSCAPE_INSIDE - 1)
+    steps = range(-LANDSCAPE_BELOW, LANDSCAPE_INSIDE + LANDSCAPE_ABOVE)
+    return [float(f"{low * math.exp(step * i):.12g}") for i in steps]
+
+
+def landscape_k(n: int, rho: float) -> list[int]:
+    """The k run at density rho for N = n.
+
+    The coarse set (:data:`LANDSCAPE_BASE_K`), and inside the transition every k within
+    max(3, 15 %) of the expected k* (:func:`ridge_guess`).
+    """
+    ks = set(LANDSCAPE_BASE_K[n])
+    low, high = LANDSCAPE_TRANSITION[n]
+    if low * (1 - 1e-9) <= rho <= high * (1 + 1e-9):
+        guess = ridge_guess(n, rho)
+        ks |= {k for k in range(1, n) if abs(k - guess) <= max(3.0, 0.15 * guess)}
+    return sorted(ks)
+
+
+def _landscape(n: int) -> Panel:
+    """The landscape of N = n: at each density, its k (one curve set per density)."""
+    curves = tuple({"rho": (rho,), "k": landscape_k(n, rho)} for rho in landscape_densities(n))
+    return Panel("k", "xi", {"N": n}, curves, {}, ("landscape",))
 
 
 def _density(y: str, fixed: dict, curves: dict, marks: tuple[str, ...] = ()) -> Panel:
@@ -293,6 +355,11 @@ FIGURES: dict[str, Figure] = {
         ),
         REFERENCE_PRESET,  # adaptive_k's constants were fitted on this preset
     ),
+    "landscape": Figure(
+        "The k-rho landscape: Xi over density and connectivity, N = 20..50, and its ridge k*",
+        tuple(_landscape(n) for n in LANDSCAPE_SIZES),
+        KFAMILY_PRESET,
+    ),
     "published": Figure(
         "The curves the authors published (N = 50, k = 5, 10, 15, 20), reproduced",
         tuple(_density(y, {"N": 50}, {"k": (5, 10, 15, 20)}, ("phases",)) for y in ("xi", "theta")),
@@ -301,10 +368,14 @@ FIGURES: dict[str, Figure] = {
         "the four curves first compared with (one file each, two families)",
     ),
 }
-"""Every figure of the paper; ``adaptive_k`` and ``failure`` (beyond the paper); and
-``published``: the four N = 50 curves first compared with (swarm_abm/data/published.csv),
-whose runs the paper's figures share;
-``python batch/phase_sweep.py`` draws them all."""
+"""Every figure of the paper; ``adaptive_k``, ``failure`` and ``landscape`` (beyond the
+paper); and ``published``: the four N = 50 curves first compared with
+(swarm_abm/data/published.csv), whose runs the paper's figures share.
+``python batch/phase_sweep.py`` draws all of them but the landscape (:data:`DEFAULT_FIGURES`)."""
+
+DEFAULT_FIGURES = tuple(name for name in FIGURES if name != "landscape")
+"""The figures drawn when none is named. The landscape (4,467 runs at full scale, most of an
+hour on 2 cores) is run by name: ``phase_sweep.py --figure landscape``."""
 
 
 def figure_runs(

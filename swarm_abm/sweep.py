@@ -331,11 +331,16 @@ def sweep(
     progress: bool = True,
     say: Callable[[str], None] | None = print,
 ) -> pd.DataFrame:
-    """Run a sweep (see :func:`execute`), print a summary line and return its tidy table."""
+    """Run a sweep (see :func:`execute`), print a summary line and return its tidy table.
+
+    The table's ``attrs["stats"]`` is what :func:`execute` returned (its wall time).
+    """
     stats = execute(runs, store, processes, client, progress)
     if say:
         say(
             f"{stats['total']} runs: {stats['ran']} run now, {stats['done_before']} already "
             f"stored; {stats['seconds']:.1f} s; store {store.path}"
         )
-    return store.table(run.key for run in runs)
+    table = store.table(run.key for run in runs)
+    table.attrs["stats"] = stats
+    return table

@@ -1,0 +1,263 @@
+"""The k-rho landscape: Xi and Theta over (rho, k), its ridge k*(rho) and the law behind it.
+
+The paper shows slices of Xi(rho, k): k swept at a few densities (Figs. 4c, 7, 8), rho swept
+at a few k (Fig. 4a). The ``landscape`` figure of :data:`swarm_abm.paper.FIGURES` runs the
+whole map for N = 20, 30, 40, 50; this module reads it (one place for every number the
+report, the claims and the dashboard give about it):
+
+- :func:`points`: the map, one row per N, k and density (replicate means and standard
+  errors), the columns of ``docs/landscape/landscape.csv``;
+- :func:`ridge`: per density, the best connectivity k* with Xi* and Theta* there (the
+  paper's Sect. 4.2), each with a seed-bootstrap interval;
+- :func:`fixed_k_loss`: what a swarm loses at each density by keeping the one k that is
+  best on average over its transition, instead of following the ridge;
+- :func:`law_search`: does k* collapse for every N onto one power law of rho, rho N, or
+  does k*/N? Each candidate is fitted on every N at once and against one fit per N.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from .phases import XI_HIGH, XI_LOW
+
+COLUMNS = ("N", "k", "L", "rho", "xi", "theta", "n", "xi_sem", "theta_sem")
+"""The columns of the map's table (``docs/landscape/landscape.csv``)."""
+BOOTSTRAP = 1000
+"""Bootstrap resamples of the seeds behind each interval."""
+INTERVAL = (2.5, 97.5)
+"""The percentiles of an interval: a 95% interval."""
+
+
+def points(runs: pd.DataFrame) -> pd.DataFrame:
+    """The map: one row per N, k and width, with the replicates' means and standard errors.
+
+    Args:
+        runs: a sweep's tidy table of the landscape's runs (one strategy and preset).
+
+    Returns:
+        The columns :data:`COLUMNS`, sorted by N, rho and k (``n`` is the replicates; a
+        standard error of a single replicate is NaN).
+    """
+    groups = runs.groupby(["N", "k", "L"], sort=False)
+    out = groups[["rho", "xi", "theta"]].mean()
+    out["n"] = groups.size()
+    out["xi_sem"] = groups["xi"].sem()
+    out["theta_sem"] = groups["theta"].sem()
+    out = out.reset_index()[list(COLUMNS)]
+    return out.sort_values(["N", "rho", "k"], ignore_index=True)
+
+
+def _replicates(runs: pd.DataFrame) -> dict[tuple[int, float], list[tuple[int, np.ndarray]]]:
+    """Per (N, L): each k's replicate values of (Xi, Theta), an array of shape (n, 2)."""
+    out: dict[tuple[int, float], list[tuple[int, np.ndarray]]] = {}
+    for (n, L, k), rows in runs.groupby(["N", "L", "k"], sort=True):
+        out.setdefault((n, L), []).append((k, rows[["xi", "theta"]].to_numpy(float)))
+    return out
+
+
+def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.DataFrame:
+    """Per N and density, k* = argmax_k Xi, Xi* and Theta* there, with bootstrap intervals.
+
+    k*, Xi* and Theta* are those of the replicate means (a tie goes to the smallest k, as in
+    :func:`swarm_abm.phases.optimal_k`). Their intervals resample the seeds: in each of
+    ``resamples`` rounds every point's replicates are drawn again with replacement and the
+    argmax over k taken anew; an interval is the :data:`INTERVAL` percentiles of the rounds.
+
+    Args:
+        runs: a sweep's tidy table of the landscape's runs.
+        resamples: bootstrap rounds.
+        seed: the bootstrap's random seed (the same table gives the same intervals).
+
+    Returns:
+        One row per N and density, sorted: ``N``, ``L``, ``rho``, ``k_star``, ``xi_star``,
+        ``theta_star``, each with ``_low`` and ``_high``; ``n_k`` (the k compared),
+        ``k_min``, ``k_max`` (the lowest and highest k run there) and ``edge``: k* is the
+        lowest or highest k run there but not 1 or N - 1, so the true optimum may lie
+        beyond the k that were run.
+    """
+    rng = np.random.default_rng(seed)
+    rows = []
+    for (n, L), by_k in _replicates(runs).items():
+        ks = np.array([k for k, _ in by_k])
+        means = np.array([values.mean(axis=0) for _, values in by_k])  # (k, 2)
+        best = int(np.argmax(means[:, 0]))
+        # Each round: every k's replicates drawn again, their means, the argmax over k.
+        draws = np.empty((resamples, len(ks), 2))
+        for j, (_, values) in enumerate(by_k):
+            picks = rng.integers(0, len(values), size=(resamples, len(values)))
+            draws[:, j, :] = values[picks].mean(axis=1)
+        winners = np.argmax(draws[:, :, 0], axis=1)
+        k_draws = ks[winners]
+        xi_draws = draws[np.arange(resamples), winners, 0]
+        theta_draws = draws[np.arange(resamples), winners, 1]
+        row = {"N": n, "L": L, "rho": n / L**2, "k_star": int(ks[best])}
+        row |= {"xi_star": means[best, 0], "theta_star": means[best, 1]}
+        for name, sample in (
+            ("k_star", k_draws),
+            ("xi_star", xi_draws),
+            ("theta_star", theta_draws),
+        ):
+            low, high = np.percentile(sample, INTERVAL)
+            row |= {f"{name}_low": float(low), f"{name}_high": float(high)}
+        k_star = int(ks[best])
+        row |= {"n_k": len(ks), "k_min": int(ks.min()), "k_max": int(ks.max())}
+        row["edge"] = bool(k_star in (ks.min(), ks.max()) and k_star not in (1, n - 1))
+        rows.append(row)
+    return pd.DataFrame(rows).sort_values(["N", "rho"], ignore_index=True)
+
+
+def in_transition(ridge_: pd.DataFrame) -> pd.Series:
+    """Which densities of the ridge are in the transition (XI_LOW <= Xi* < XI_HIGH)."""
+    return (ridge_["xi_star"] >= XI_LOW) & (ridge_["xi_star"] < XI_HIGH)
+
+
+@dataclass(frozen=True)
+class FixedK:
+    """The best single fixed k of one N against the ridge, over the N's transition.
+
+    Attributes:
+        N: the swarm size.
+        k: the fixed k with the highest mean Xi over the transition densities, among the k
+            run at every one of them.
+        loss: per density of the transition (index rho), Xi* - Xi(k): what keeping k loses.
+        mean_xi: its mean Xi over the transition.
+        ridge_mean_xi: the ridge's mean Xi* there.
+    """
+
+    N: int
+    k: int
+    loss: pd.Series
+    mean_xi: float
+    ridge_mean_xi: float
+
+
+def fixed_k_loss(table: pd.DataFrame, ridge_: pd.DataFrame) -> dict[int, FixedK]:
+    """Per N, the best single fixed k over the transition and its loss against the ridge.
+
+    Args:
+        table: :func:`points` of the map.
+        ridge_: :func:`ridge` of the same runs.
+
+    Returns:
+        N -> :class:`FixedK` (only N with transition densities and a k run at all of them).
+    """
+    out = {}
+    for n, part in ridge_[in_transition(ridge_)].groupby("N"):
+        on = table[(table["N"] == n) & table["L"].isin(part["L"])]
+        xi = on.pivot_table(index="L", columns="k", values="xi").dropna(axis=1)
+        if xi.empty:
+            continue
+        k = int(xi.mean().idxmax())
+        star = part.set_index("L")["xi_star"].reindex(xi.index)
+        loss = pd.Series((star - xi[k]).to_numpy(), index=n / xi.index.to_numpy() ** 2)
+        out[int(n)] = FixedK(int(n), k, loss.sort_index(), float(xi[k].mean()), float(star.mean()))
+    return out
+
+
+# -- the law ---------------------------------------------------------------------------------
+
+LAW_X = {"rho": lambda rho, n: rho, "rho N": lambda rho, n: rho * n}
+"""The variables k* is fitted against. The coverage N pi r^2 / L^2 is pi r^2 rho, a constant
+times rho, so it collapses the N exactly as rho does and is not a separate candidate."""
+LAW_Y = {"k*": lambda k, n: k, "k*/N": lambda k, n: k / n}
+"""What is fitted: k* itself or the fraction k*/N."""
+COLLAPSE = 1.25
+"""A candidate collapses the four N if its one fit for all of them has a residual (RMS in
+log) at most this times that of one fit per N, and no N's mean residual exceeds the
+pooled RMS (no swarm size lies systematically off the common curve)."""
+
+
+@dataclass(frozen=True)
+class Law:
+    """One candidate law log y = a + b log x, fitted on every N at once.
+
+    Attributes:
+        y, x: the names of what is fitted (:data:`LAW_Y`, :data:`LAW_X`).
+        a, b: the fit's intercept and slope (natural logs): y = exp(a) x^b.
+        rms: the RMS residual (in log y) of the one fit.
+        rms_per_n: the RMS residual of one fit per N (each its own a and b).
+        offsets: per N, the mean residual of the one fit.
+        count: the densities fitted.
+    """
+
+    y: str
+    x: str
+    a: float
+    b: float
+    rms: float
+    rms_per_n: float
+    offsets: dict[int, float]
+    count: int
+
+    @property
+    def collapses(self) -> bool:
+        """Whether it meets :data:`COLLAPSE`."""
+        return bool(
+            self.rms <= COLLAPSE * self.rms_per_n
+            and max(abs(v) for v in self.offsets.values()) <= self.rms
+        )
+
+    def predict(self, rho: float, n: int) -> float:
+        """k* this law gives at density rho for N trackers."""
+        value = math.exp(self.a) * LAW_X[self.x](rho, n) ** self.b
+        return value * n if self.y == "k*/N" else value
+
+    def formula(self) -> str:
+        """The law as text, e.g. ``k*/N = 0.12 (rho N)^-0.50``."""
+        return f"{self.y} = {math.exp(self.a):.3g} ({self.x})^{self.b:+.3f}"
+
+
+def law_points(ridge_: pd.DataFrame) -> pd.DataFrame:
+    """The ridge's densities a law is fitted on: in the transition, k* placed.
+
+    Left out: k* at an edge of the k run there (:func:`ridge`'s ``edge``) or at N - 1 (Xi
+    still rising with k: no optimum inside 1..N-1).
+    """
+    keep = in_transition(ridge_) & ~ridge_["edge"] & (ridge_["k_star"] < ridge_["N"] - 1)
+    return ridge_[keep]
+
+
+def _fit(x: np.ndarray, y: np.ndarray) -> tuple[float, float, np.ndarray]:
+    b, a = np.polyfit(x, y, 1)
+    return float(a), float(b), y - (a + b * x)
+
+
+def law_search(ridge_: pd.DataFrame) -> list[Law]:
+    """Every candidate of :data:`LAW_Y` x :data:`LAW_X`, best (lowest pooled RMS) first.
+
+    Raises:
+        ValueError: if fewer than two N have at least three densities to fit.
+    """
+    data = law_points(ridge_)
+    sizes = [n for n, part in data.groupby("N") if len(part) >= 3]
+    data = data[data["N"].isin(sizes)]
+    if len(sizes) < 2:
+        raise ValueError(f"law_search: {len(sizes)} swarm sizes with 3 densities, need 2")
+    laws = []
+    for (y_name, y_of), (x_name, x_of) in itertools.product(LAW_Y.items(), LAW_X.items()):
+        x = np.log(x_of(data["rho"].to_numpy(float), data["N"].to_numpy(float)))
+        y = np.log(y_of(data["k_star"].to_numpy(float), data["N"].to_numpy(float)))
+        a, b, residual = _fit(x, y)
+        per_n = np.concatenate(
+            [_fit(x[data["N"].to_numpy() == n], y[data["N"].to_numpy() == n])[2] for n in sizes]
+        )
+        offsets = {int(n): float(residual[data["N"].to_numpy() == n].mean()) for n in sizes}
+        laws.append(
+            Law(
+                y_name,
+                x_name,
+                a,
+                b,
+                float(np.sqrt(np.mean(residual**2))),
+                float(np.sqrt(np.mean(per_n**2))),
+                offsets,
+                len(data),
+            )
+        )
+    return sorted(laws, key=lambda law: law.rms)

@@ -1,0 +1,180 @@
+"""The k-rho landscape: its grid, its analysis (on hand-made tables) and its drawing."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from swarm_abm import figures, landscape, paper
+from swarm_abm.params import Params
+from swarm_abm.sweep import expand, make_runs, run_chunk
+
+
+def runs_table(rows):
+    """A tidy table from (N, L, k, xi, theta) tuples, one run each."""
+    frame = pd.DataFrame(rows, columns=["N", "L", "k", "xi", "theta"])
+    frame["rho"] = frame["N"] / frame["L"] ** 2
+    return frame
+
+
+# -- the grid ----------------------------------------------------------------------------------
+
+
+def test_each_size_has_25_log_spaced_densities_across_its_transition_and_a_few_either_side():
+    for n in paper.LANDSCAPE_SIZES:
+        rho = np.array(paper.landscape_densities(n))
+        low, high = paper.LANDSCAPE_TRANSITION[n]
+        inside = (rho >= low * (1 - 1e-9)) & (rho <= high * (1 + 1e-9))
+        assert inside.sum() == 25
+        assert (rho < low).sum() == paper.LANDSCAPE_BELOW and (rho > high).sum() >= 2
+        assert np.allclose(np.diff(np.log(rho)), np.log(rho[1] / rho[0]))
+
+
+def test_every_k_near_the_expected_ridge_is_run_and_none_above_n_minus_1():
+    n = 50
+    rho = paper.landscape_densities(n)[10]
+    ks = paper.landscape_k(n, rho)
+    guess = paper.ridge_guess(n, rho)
+    near = [k for k in range(1, n) if abs(k - guess) <= 3]
+    assert set(near) <= set(ks) and set(paper.LANDSCAPE_BASE_K[n]) <= set(ks)
+    assert max(ks) <= n - 1
+    outside = paper.landscape_densities(n)[0]  # below the transition: the coarse set only
+    assert paper.landscape_k(n, outside) == sorted(paper.LANDSCAPE_BASE_K[n])
+
+
+def test_the_landscape_is_a_catalogue_figure_of_the_grid_and_not_run_by_default():
+    runs = paper.figure_runs(["landscape"])
+    expected = sum(
+        len(paper.landscape_k(n, rho))
+        for n in paper.LANDSCAPE_SIZES
+        for rho in paper.landscape_densities(n)
+    )
+    assert len(runs) == 3 * expected and {r.steps for r in runs} == {paper.PAPER_STEPS}
+    assert {r.params.N for r in runs} == set(paper.LANDSCAPE_SIZES)
+    assert "landscape" in paper.FIGURES and "landscape" not in paper.DEFAULT_FIGURES
+
+
+# -- the analysis ------------------------------------------------------------------------------
+
+
+def test_points_has_the_documented_columns_means_and_standard_errors():
+    table = runs_table([(50, 10.0, 5, 0.2, 0.9), (50, 10.0, 5, 0.4, 0.7), (50, 10.0, 9, 0.5, 0.6)])
+    points = landscape.points(table)
+    assert tuple(points.columns) == landscape.COLUMNS
+    first = points.iloc[0]
+    assert (first["k"], first["n"], first["xi"]) == (5, 2, pytest.approx(0.3))
+    assert first["xi_sem"] == pytest.approx(0.1) and first["rho"] == pytest.approx(0.5)
+    assert math.isnan(points.iloc[1]["xi_sem"])
+
+
+def test_ridge_takes_the_best_k_and_a_clear_winner_has_a_point_interval():
+    rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6), (7, 0.3)) for _ in range(3)]
+    ridge = landscape.ridge(runs_table(rows), resamples=200)
+    row = ridge.iloc[0]
+    assert row["k_star"] == 5 and row["xi_star"] == pytest.approx(0.6)
+    assert (row["k_star_low"], row["k_star_high"]) == (5, 5)
+    assert not row["edge"]
+
+
+def test_ridge_intervals_span_two_k_the_seeds_cannot_tell_apart():
+    rows = [(50, 10.0, 5, xi, 0.5) for xi in (0.50, 0.60, 0.55)]
+    rows += [(50, 10.0, 6, xi, 0.4) for xi in (0.52, 0.58, 0.56)]
+    rows += [(50, 10.0, 2, 0.1, 0.9)] * 3
+    row = landscape.ridge(runs_table(rows), resamples=500).iloc[0]
+    assert (row["k_star_low"], row["k_star_high"]) == (5, 6)
+    assert row["theta_star_low"] == pytest.approx(0.4) and row["theta_star_high"] == 0.5
+
+
+def test_a_best_k_at_the_top_of_the_k_run_but_below_n_minus_1_is_an_edge():
+    rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6))]
+    assert landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
+    rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (49, 0.6))]
+    assert not landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
+
+
+def test_the_best_single_fixed_k_and_what_it_loses_against_the_ridge():
+    # Two transition densities: k = 5 best at the first, k = 9 at the second; k = 9 is the
+    # better single k on average (0.45 against 0.4); a third density is in the high phase.
+    rows = [
+        (50, 10.0, 5, 0.5, 0.5),
+        (50, 10.0, 9, 0.4, 0.5),
+        (50, 20.0, 5, 0.3, 0.5),
+        (50, 20.0, 9, 0.5, 0.5),
+        (50, 5.0, 5, 0.99, 0.5),
+        (50, 5.0, 9, 0.98, 0.5),
+    ]
+    table = runs_table(rows)
+    fixed = landscape.fixed_k_loss(landscape.points(table), landscape.ridge(table, 10))[50]
+    assert fixed.k == 9 and fixed.mean_xi == pytest.approx(0.45)
+    assert fixed.loss.to_dict() == pytest.approx({50 / 400: 0.0, 50 / 100: 0.1})
+
+
+def _ridge_of(law):
+    """A ridge whose k* follows ``law(rho, n)`` exactly, for N = 20 .. 50 (Xi* 0.5)."""
+    rows = []
+    for n in (20, 30, 40, 50):
+        for rho in np.geomspace(0.01, 0.08, 8):
+            rows.append({"N": n, "rho": rho, "k_star": law(rho, n), "xi_star": 0.5, "edge": False})
+    return pd.DataFrame(rows)
+
+
+def test_a_law_that_holds_for_every_n_is_found_and_one_that_needs_n_is_not():
+    # k*/N = 0.02 rho^-0.5: only the candidates with k*/N collapse it.
+    laws = landscape.law_search(_ridge_of(lambda rho, n: 0.02 * n * rho**-0.5))
+    by_name = {(law.y, law.x): law for law in laws}
+    assert by_name["k*/N", "rho"].collapses
+    assert by_name["k*/N", "rho"].b == pytest.approx(-0.5)
+    assert not by_name["k*", "rho"].collapses
+    assert laws[0].predict(0.04, 30) == pytest.approx(0.02 * 30 * 0.04**-0.5)
+
+
+def test_no_law_collapses_swarm_sizes_that_lie_off_each_other_in_every_form():
+    # k* = c_N rho^-0.5 with c_N out of line with N (none of N^0, N^1, N^b takes it out).
+    scale = {20: 3.0, 30: 1.0, 40: 4.0, 50: 1.5}
+    laws = landscape.law_search(_ridge_of(lambda rho, n: scale[n] * rho**-0.5))
+    assert not any(law.collapses for law in laws)
+
+
+def test_law_search_leaves_out_densities_where_k_star_is_not_placed():
+    ridge = _ridge_of(lambda rho, n: 0.02 * n * rho**-0.5)
+    ridge.loc[0, "k_star"] = 19  # N = 20 at k = N - 1: still rising, no optimum
+    ridge.loc[1, "edge"] = True
+    assert len(landscape.law_points(ridge)) == len(ridge) - 2
+
+
+# -- the drawing -------------------------------------------------------------------------------
+
+
+def test_draw_writes_the_map_with_its_columns_and_the_report_lines(tmp_path):
+    base = Params.preset("kfamily")
+    grid = {n: paper.landscape_densities(n)[10:14] for n in (20, 30)}
+    points = [
+        p for n, rho in grid.items() for p in expand({"N": n, "rho": rho, "k": [2, 6, 12]}, base)
+    ]
+    rows = run_chunk(make_runs(points, 2, 300))
+    table = pd.DataFrame(rows)
+    # The map's runs are found by the figure's own grid: rebuild it to these points.
+    name = "landscape_test"
+    panels = tuple(
+        paper.Panel(
+            "k",
+            "xi",
+            {"N": n},
+            ({"rho": tuple(paper.landscape_densities(n)[10:14]), "k": (2, 6, 12)},),
+            {},
+            ("landscape",),
+        )
+        for n in (20, 30)
+    )
+    paper.FIGURES[name] = paper.Figure("test", panels)
+    try:
+        result = figures.draw(name, table, tmp_path, steps=300)
+    finally:
+        del paper.FIGURES[name]
+    written = pd.read_csv(tmp_path / f"{name}.csv")
+    assert tuple(written.columns) == landscape.COLUMNS and len(written) == 2 * 4 * 3
+    assert (written["n"] == 2).all()
+    for stem in (name, f"{name}_ridge", f"{name}_loss"):
+        assert (tmp_path / f"{stem}.png").exists()
+    assert any("| N | rho | k* | Xi* | Theta* |" in line for line in result["analysis"])
