@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from . import phases
+from . import landscape, phases
 from . import published as pub
 from .metrics import RUN_METRICS
 from .paper import FIGURES
@@ -891,6 +891,114 @@ def larger_swarms_near_high_phase(runs: pd.DataFrame) -> Claim:
         "larger swarms track better: Xi rises with N (mean rank correlation above 0.5).",
         f"{'; '.join(parts)}.",
         _verdict(float(np.mean(ok))),
+    )
+
+
+# -- the k-rho landscape (docs/landscape): every density with a k sweep ----------------------
+# Ours: the landscape's map (and any other k sweep of the kfamily preset in the table); the
+# published data: the k sweeps of Fig. 4c (N = 50 at three densities) and Fig. 7 (N = 20..50
+# at rho = 0.0444). Each check reads the ridge of every such density (swarm_abm.landscape).
+
+THETA_STAR_SPREAD = (0.15, 0.25)
+"""Theta* constant across the transition: its 10-90 percentile range at most 0.15 for each N
+(partly: at most 0.25). The range of Fig. 4c's claim, made robust to single densities."""
+
+
+def _map_ridge(runs: pd.DataFrame, at_least: int = 3) -> dict[int, pd.DataFrame]:
+    """Per N, the ridge at the transition densities with a k sweep (N with >= at_least)."""
+    sweeps = landscape.k_sweeps(runs[runs["strategy"] == "adaptive"])
+    if sweeps.empty:
+        raise MissingRuns("no density with a k sweep")
+    ridge = landscape.ridge(sweeps, resamples=1)
+    ridge = ridge[landscape.in_transition(ridge)]
+    out = {int(n): part for n, part in ridge.groupby("N") if len(part) >= at_least}
+    if not out:
+        raise MissingRuns(f"no N with {at_least} transition densities that have a k sweep")
+    return out
+
+
+@check(
+    "landscape",
+    "fig4",
+    "fig7",
+    quote="while determining the exact position of $\\Theta^*$ requires further study, it "
+    "appears to remain constant even as $\\rho$ changes",
+)
+def theta_star_constant_across_the_map(runs: pd.DataFrame) -> Claim:
+    """Theta* is about constant at every transition density of each N (the map)."""
+    ridges = _map_ridge(runs)
+    parts, spreads = [], []
+    for n, part in ridges.items():
+        low, high = np.percentile(part["theta_star"], (10, 90))
+        spreads.append(high - low)
+        parts.append(
+            f"N={n}: {len(part)} densities, Theta* {part['theta_star'].min():.3f}.."
+            f"{part['theta_star'].max():.3f}, 10-90% range {high - low:.3f}"
+        )
+    holds, partly = THETA_STAR_SPREAD
+    share = np.mean([s <= holds for s in spreads])
+    return Claim(
+        "map, Figs. 4c, 7",
+        "Theta* stays about constant across the whole transition (Xi* 0.1..0.95), at every "
+        f"density with a k sweep: for each N its 10-90 percentile range is at most {holds} "
+        f"(holds for every N; partly: for some, or all within {partly}).",
+        "; ".join(parts) + ".",
+        HOLDS if share == 1 else PARTLY if share > 0 or max(spreads) <= partly else FAILS,
+    )
+
+
+@check(
+    "landscape",
+    "fig4",
+    "fig7",
+    quote="[Theta*] appears to remain constant even as $\\rho$ changes, which is connected to "
+    "the changes in $k^*$ from one swarm density to the next.",
+)
+def k_star_falls_across_the_map(runs: pd.DataFrame) -> Claim:
+    """k* falls as rho rises across the transition, for each N (the map)."""
+    ridges = _map_ridge(runs)
+    r = {n: _spearman(part["rho"], part["k_star"]) for n, part in ridges.items()}
+    parts = [
+        f"N={n}: Spearman(rho, k*) {_g(r[n])}, k* {ridges[n]['k_star'].iloc[0]} at rho "
+        f"{ridges[n]['rho'].iloc[0]:.3g} to {ridges[n]['k_star'].iloc[-1]} at "
+        f"{ridges[n]['rho'].iloc[-1]:.3g}"
+        for n in ridges
+    ]
+    share = float(np.mean([v < -0.8 for v in r.values()]))
+    return Claim(
+        "map, Figs. 4c, 7",
+        "k* falls as rho rises across the transition, for each N: the rank correlation of k* "
+        "with rho below -0.8 (partly: for some N, or below 0 for all).",
+        "; ".join(parts) + ".",
+        HOLDS if share == 1 else PARTLY if share > 0 or all(v < 0 for v in r.values()) else FAILS,
+    )
+
+
+@check(
+    "landscape",
+    "fig4",
+    "fig7",
+    quote="This value of $k^*$ changes depending on the conditions the MRS is operating in.",
+)
+def k_star_law(runs: pd.DataFrame) -> Claim:
+    """k* of every N lies on one law of the map's form (swarm_abm.landscape.LAW)."""
+    ridges = _map_ridge(runs, at_least=1)
+    try:
+        laws = landscape.law_search(pd.concat(ridges.values()))
+    except ValueError as error:
+        raise MissingRuns(str(error)) from None
+    law = next(law for law in laws if (law.y, law.x) == landscape.LAW)
+    offsets = ", ".join(f"{n}: {v:+.3f}" for n, v in law.offsets.items())
+    best = laws[0]
+    return Claim(
+        "map, Figs. 4c, 7",
+        f"k* of every N lies on one law {landscape.LAW[0]} = a ({landscape.LAW[1]})^b (the "
+        "form the map found, refitted on these data): the one fit's RMS residual in log "
+        f"within {landscape.COLLAPSE} times that of one fit per N and no N off it by more "
+        "than that RMS (partly: the form is the best of the candidates but does not collapse).",
+        f"{law.formula()}: RMS {law.rms:.3f} against {law.rms_per_n:.3f} per N; mean "
+        f"residual by N {offsets}; {law.count} densities; best candidate {best.formula()}.",
+        HOLDS if law.collapses else PARTLY if law is best else FAILS,
     )
 
 

@@ -167,6 +167,8 @@ LAW_X = {"rho": lambda rho, n: rho, "rho N": lambda rho, n: rho * n}
 times rho, so it collapses the N exactly as rho does and is not a separate candidate."""
 LAW_Y = {"k*": lambda k, n: k, "k*/N": lambda k, n: k / n}
 """What is fitted: k* itself or the fraction k*/N."""
+LAW = ("k*/N", "rho")
+"""The form of the law the map found (docs/landscape.md): what the claim checks."""
 COLLAPSE = 1.25
 """A candidate collapses the four N if its one fit for all of them has a residual (RMS in
 log) at most this times that of one fit per N, and no N's mean residual exceeds the
@@ -213,6 +215,16 @@ class Law:
         return f"{self.y} = {math.exp(self.a):.3g} ({self.x})^{self.b:+.3f}"
 
 
+def k_sweeps(runs: pd.DataFrame, at_least: int = 8) -> pd.DataFrame:
+    """The runs at the (N, L) where at least ``at_least`` k were run.
+
+    These are the densities whose best k can be read; a density curve's handful of k
+    cannot place it.
+    """
+    counts = runs.groupby(["N", "L"])["k"].transform("nunique")
+    return runs[counts >= at_least]
+
+
 def law_points(ridge_: pd.DataFrame) -> pd.DataFrame:
     """The ridge's densities a law is fitted on: in the transition, k* placed.
 
@@ -231,23 +243,28 @@ def _fit(x: np.ndarray, y: np.ndarray) -> tuple[float, float, np.ndarray]:
 def law_search(ridge_: pd.DataFrame) -> list[Law]:
     """Every candidate of :data:`LAW_Y` x :data:`LAW_X`, best (lowest pooled RMS) first.
 
+    The one fit takes every N's densities (an N with a single density, as in the published
+    k sweeps of Fig. 7, still shows whether it lies on the common curve); the fits per N,
+    the N with at least three.
+
     Raises:
-        ValueError: if fewer than two N have at least three densities to fit.
+        ValueError: with fewer than two N, or none with three densities.
     """
     data = law_points(ridge_)
-    sizes = [n for n, part in data.groupby("N") if len(part) >= 3]
-    data = data[data["N"].isin(sizes)]
-    if len(sizes) < 2:
-        raise ValueError(f"law_search: {len(sizes)} swarm sizes with 3 densities, need 2")
+    sizes = sorted(data["N"].unique())
+    fitted = [n for n, part in data.groupby("N") if len(part) >= 3]
+    if len(sizes) < 2 or not fitted:
+        raise ValueError(
+            f"law_search: {len(sizes)} swarm sizes, {len(fitted)} with 3 densities; need 2 and 1"
+        )
     laws = []
     for (y_name, y_of), (x_name, x_of) in itertools.product(LAW_Y.items(), LAW_X.items()):
         x = np.log(x_of(data["rho"].to_numpy(float), data["N"].to_numpy(float)))
         y = np.log(y_of(data["k_star"].to_numpy(float), data["N"].to_numpy(float)))
         a, b, residual = _fit(x, y)
-        per_n = np.concatenate(
-            [_fit(x[data["N"].to_numpy() == n], y[data["N"].to_numpy() == n])[2] for n in sizes]
-        )
-        offsets = {int(n): float(residual[data["N"].to_numpy() == n].mean()) for n in sizes}
+        of_n = data["N"].to_numpy()
+        per_n = np.concatenate([_fit(x[of_n == n], y[of_n == n])[2] for n in fitted])
+        offsets = {int(n): float(residual[of_n == n].mean()) for n in sizes}
         laws.append(
             Law(
                 y_name,

@@ -169,10 +169,10 @@ LANDSCAPE_INSIDE, LANDSCAPE_BELOW, LANDSCAPE_ABOVE = 25, 3, 2
 """Densities of the landscape: 25 log-spaced across each N's transition (its ends
 included), continued in the same steps 3 below it and 2 above it."""
 LANDSCAPE_BASE_K = {
-    20: (1, 2, 4, 7, 10, 13, 16, 19),
-    30: (1, 2, 4, 7, 10, 14, 19, 24, 29),
-    40: (1, 2, 4, 7, 10, 14, 19, 25, 32, 39),
-    50: (1, 2, 4, 7, 10, 14, 19, 25, 32, 40, 49),
+    20: (1, 3, 6, 10, 14, 19),
+    30: (1, 3, 7, 12, 18, 24, 29),
+    40: (1, 3, 7, 12, 18, 25, 32, 39),
+    50: (1, 3, 7, 12, 18, 25, 32, 40, 49),
 }
 """The coarse k run at every density of the landscape: the map away from the ridge."""
 RIDGE_GUESS = ({20: 11, 30: 15, 40: 16, 50: 19}, 0.0444, -0.9)
@@ -374,7 +374,7 @@ paper); and ``published``: the four N = 50 curves first compared with
 ``python batch/phase_sweep.py`` draws all of them but the landscape (:data:`DEFAULT_FIGURES`)."""
 
 DEFAULT_FIGURES = tuple(name for name in FIGURES if name != "landscape")
-"""The figures drawn when none is named. The landscape (4,467 runs at full scale, most of an
+"""The figures drawn when none is named. The landscape (3,810 runs at full scale, most of an
 hour on 2 cores) is run by name: ``phase_sweep.py --figure landscape``."""
 
 

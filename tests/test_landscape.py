@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import figures, landscape, paper
+from swarm_abm import claims, figures, landscape, paper
 from swarm_abm.params import Params
 from swarm_abm.sweep import expand, make_runs, run_chunk
 
@@ -178,3 +178,59 @@ def test_draw_writes_the_map_with_its_columns_and_the_report_lines(tmp_path):
     for stem in (name, f"{name}_ridge", f"{name}_loss"):
         assert (tmp_path / f"{stem}.png").exists()
     assert any("| N | rho | k* | Xi* | Theta* |" in line for line in result["analysis"])
+
+
+# -- the claims on the map (both ways) ---------------------------------------------------------
+
+
+def _map_runs(k_star, theta_star=lambda rho, n: 0.6):
+    """k sweeps (k = 1..N-1) at 6 transition densities of N = 20, 30, 40: Xi peaks at k_star."""
+    rows = []
+    for n in (20, 30, 40):
+        for rho in np.geomspace(0.01, 0.06, 6):
+            best = k_star(rho, n)
+            xi_star = 0.2 + 5 * rho  # 0.25 .. 0.5: the transition
+            for k in range(1, n):
+                xi = xi_star - 0.002 * (k - best) ** 2
+                theta = theta_star(rho, n) + 0.01 * (best - k)
+                rows.append((n, math.sqrt(n / rho), k, xi, theta))
+    table = runs_table(rows)
+    table["strategy"] = "adaptive"
+    return table
+
+
+def _verdict(check, runs):
+    return claims.evaluate(check, runs).verdict
+
+
+def test_theta_star_constant_holds_for_a_flat_ridge_and_fails_for_a_falling_one():
+    def k_star(rho, n):
+        return round(0.02 * n / rho**0.5)
+
+    flat = _map_runs(k_star)
+    assert _verdict(claims.theta_star_constant_across_the_map, flat) == claims.HOLDS
+    falling = _map_runs(k_star, theta_star=lambda rho, n: 0.9 - 8 * rho)  # 0.82 .. 0.42
+    assert _verdict(claims.theta_star_constant_across_the_map, falling) == claims.FAILS
+
+
+def test_k_star_falls_holds_when_it_falls_and_fails_when_it_rises():
+    falls = _map_runs(lambda rho, n: round(0.02 * n / rho**0.5))
+    assert _verdict(claims.k_star_falls_across_the_map, falls) == claims.HOLDS
+    rises = _map_runs(lambda rho, n: round(1 + 200 * rho * n / 40))
+    assert _verdict(claims.k_star_falls_across_the_map, rises) == claims.FAILS
+
+
+def test_the_law_holds_when_k_star_over_n_is_one_curve_and_fails_when_n_is_off_it():
+    assert landscape.LAW == ("k*/N", "rho")  # the form these cases are built for
+    on_law = _map_runs(lambda rho, n: round(0.04 * n / rho**0.5))
+    assert _verdict(claims.k_star_law, on_law) == claims.HOLDS
+    scale = {20: 0.9, 30: 0.25, 40: 0.6}  # k*/N out of line with N
+    off = _map_runs(lambda rho, n: max(1, round(scale[n] * n * (rho / 0.01) ** -0.5)))
+    assert _verdict(claims.k_star_law, off) == claims.FAILS
+
+
+def test_the_map_claims_have_no_data_without_k_sweeps():
+    runs = _map_runs(lambda rho, n: 5)
+    density_curves = runs[runs["k"].isin((5, 10, 15))]  # three k per density: no sweep
+    for check in (claims.theta_star_constant_across_the_map, claims.k_star_law):
+        assert _verdict(check, density_curves) == claims.NO_DATA
