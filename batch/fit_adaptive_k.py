@@ -1,83 +1,104 @@
-"""Fit adaptive_k's constants (theta_target, k_gain, k_window, k_adapted_for) on N = 50.
+"""Fit adaptive_k's constants (theta_target, k_gain, k_window, k_adapted_for) on the landscape.
 
-    python batch/fit_adaptive_k.py [--theta-target 0.5 0.55] [--k-gain 50 70]
-        [--k-window 1000 3000] [--k-adapted-for explorers all] [--steps 100000] [--seeds 2]
-        [--processes P]
+    python batch/fit_adaptive_k.py [--store docs/landscape/runs.sqlite]
+        [--theta-target 0.5 0.55] [--k-gain 50 70] [--k-window 3000]
+        [--k-adapted-for explorers] [--steps 100000] [--seeds 3] [--processes P]
 
-At every third of the paper's widths inside the N = 50 transition phase (rho = 0.0083 ...
-0.065, 10 widths), it runs the fixed k = 5, 10, ..., 40 and adaptive_k (starting at k = 10)
-for each candidate, and prints, per candidate, the mean Xi over those widths, the mean and
-the worst shortfall from the best fixed k at each width (the upper envelope), and the best
-single fixed k's mean. The constants in swarm_abm/params.py were chosen from such tables
-(README, Beyond the paper, has the runs and what each gave).
+Fits on N = 50 of the k-rho landscape (the default preset), at every other density of its
+transition (``swarm_abm.paper.landscape_transition(50)[::2]``: 13 of 25); the other 12 and
+N = 20, 30, 40 are kept for testing (the ``landscape`` figure runs adaptive_k at all of
+them). Each candidate runs from k = 10 as a sweep's runs (base seed 0, like the figure's) into
+the map's store, so the sweep is resumable and the adopted candidate's runs are the figure's.
+It prints, per candidate, the mean Xi over the fitting densities, the mean and the worst
+shortfall from the ridge (the best of every k the map ran at each density), and the best
+single fixed k's mean. Run the map first: ``phase_sweep.py --figure landscape``.
 """
 
 from __future__ import annotations
 
 import argparse
 import itertools
+import sys
+from pathlib import Path
 
-import numpy as np
-
-from swarm_abm import Params, simulate_many
-from swarm_abm.paper import FIXED_K, PAPER_WIDTHS
+from swarm_abm import Params, landscape, paper, sweep
+from swarm_abm.claims import runs_of
 from swarm_abm.params import ADAPTIVE_K_FIELDS
 
 N = 50
-TRANSITION = (0.0083, 0.065)
-"""The N = 50 transition phase of the fixed-k envelope (Xi from 0.1 to 0.95) at full scale."""
+STORE = Path(__file__).resolve().parent.parent / "docs" / "landscape" / "runs.sqlite"
 
 
-def main() -> None:
-    """Run the fitting grid and print the table."""
+def fitting_densities() -> list[float]:
+    """The densities fitted on: every other of N = 50's transition in the landscape."""
+    return paper.landscape_transition(N)[::2]
+
+
+def main() -> int:
+    """Run the candidates and print the table; returns the exit status."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--store", type=Path, default=STORE)
     parser.add_argument("--theta-target", type=float, nargs="+", default=[0.5, 0.55])
     parser.add_argument("--k-gain", type=float, nargs="+", default=[50.0, 70.0])
     parser.add_argument("--k-window", type=int, nargs="+", default=[3_000])
-    parser.add_argument("--k-adapted-for", nargs="+", default=["explorers", "all"])
-    parser.add_argument("--steps", type=int, default=100_000)
-    parser.add_argument("--seeds", type=int, default=2)
+    parser.add_argument("--k-adapted-for", nargs="+", default=["explorers"])
+    parser.add_argument("--steps", type=int, default=paper.PAPER_STEPS)
+    parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--processes", type=int, default=None)
     args = parser.parse_args()
-    widths = [w for w in PAPER_WIDTHS if TRANSITION[0] <= N / w**2 <= TRANSITION[1]][::3]
-    seeds = range(1000, 1000 + args.seeds)
-    runs = [(Params(N=N, L=L, k=k), s) for L in widths for k in FIXED_K for s in seeds]
-    candidates = itertools.product(
-        args.theta_target, args.k_gain, args.k_window, args.k_adapted_for
+    base = Params.preset(paper.KFAMILY_PRESET)
+    store = sweep.Store(args.store)
+    rho = fitting_densities()
+    fixed = sweep.expand({"N": N, "rho": rho}, base)
+    widths = {p.L for p in fixed}
+    table = runs_of(store.table(), base)
+    table = table[(table["steps"] == args.steps) & (table["N"] == N) & table["L"].isin(widths)]
+    maps = table[table["strategy"] == base.strategy]
+    if maps["L"].nunique() < len(widths):
+        print(f"fit_adaptive_k: the map in {args.store} lacks N = {N} densities", file=sys.stderr)
+        return 2
+    ridge = landscape.ridge(maps, resamples=1)
+    points = []
+    candidates = list(
+        itertools.product(args.theta_target, args.k_gain, args.k_window, args.k_adapted_for)
     )
     for candidate in candidates:
         rule = dict(zip(ADAPTIVE_K_FIELDS, candidate, strict=True))
-        adaptive_k = Params(N=N, k=10, strategy="adaptive_k", **rule)
-        runs += [(adaptive_k.replace(L=L), s) for L in widths for s in seeds]
-    frame = simulate_many(runs, args.steps, processes=args.processes)
-    rule_fields = list(ADAPTIVE_K_FIELDS)
-    # The rule's fields as text (one of them is), "-" for the fixed-k runs: one key per rule.
-    frame[rule_fields] = frame[rule_fields].astype(str)
-    frame.loc[frame["strategy"] != "adaptive_k", rule_fields] = "-"
-    mean = frame.groupby(["L", "strategy", "k", *rule_fields]).xi.mean()
-    fixed = mean.xs("adaptive", level="strategy").droplevel(rule_fields).unstack("k")
-    envelope = fixed.max(axis=1)
-    rho = np.round(N / fixed.index**2, 4).tolist()
-    print(f"N = {N}, T = {args.steps:,}, {args.seeds} seeds, rho = {rho}")
-    print("best fixed k per width:", fixed.idxmax(axis=1).tolist())
-    print("fixed k, mean Xi over the widths:", fixed.mean().round(3).to_dict())
-    print(f"best single k: {fixed.mean().max():.3f}")
-    adaptive = mean.xs("adaptive_k", level="strategy").droplevel("k")
+        points += sweep.expand(
+            {"N": N, "k": 10, "rho": rho}, base.replace(strategy="adaptive_k", **rule)
+        )
+    runs = sweep.make_runs(points, args.seeds, args.steps)
+    frame = sweep.sweep(runs, store, args.processes)
+    print(f"N = {N}, T = {args.steps:,}, {args.seeds} seeds, rho = {[round(r, 4) for r in rho]}")
+    print(f"ridge k* per density: {ridge['k_star'].tolist()}")
     rows = []
-    for candidate, group in adaptive.groupby(level=rule_fields):
-        xi = group.droplevel(rule_fields).reindex(fixed.index)
-        gap = envelope - xi
-        name = " ".join(f"{f}={v}" for f, v in zip(rule_fields, candidate, strict=True))
+    for candidate in candidates:
+        rule = dict(zip(ADAPTIVE_K_FIELDS, candidate, strict=True))
+        mine = frame
+        for field, value in rule.items():
+            mine = mine[mine[field] == value]
+        (c,) = landscape.against_ridge(mine, landscape.points(maps), ridge) or (None,)
+        if c is None:
+            continue
+        name = " ".join(f"{f}={v}" for f, v in rule.items())
         rows.append(
             (
-                xi.mean(),
-                f"{name}: mean Xi {xi.mean():.3f}, shortfall mean {gap.mean():+.3f} worst "
-                f"{gap.max():+.3f}, more than 0.02 short at {(gap > 0.02).sum()} of {len(gap)}",
+                c.xi.mean(),
+                f"{name}: mean Xi {c.xi.mean():.3f}, shortfall from the ridge mean "
+                f"{c.shortfall.mean():+.3f} worst {c.shortfall.max():+.3f} (rho "
+                f"{c.shortfall.idxmax():.4g}), more than 0.02 short at "
+                f"{(c.shortfall > 0.02).sum()} of {len(c.shortfall)}",
             )
+        )
+    if rows and c.fixed is not None:
+        print(
+            f"ridge mean Xi* {(c.xi + c.shortfall).mean():.3f}; best single fixed k over these "
+            f"densities: k = {c.fixed.k}, mean Xi {c.fixed_xi.mean():.3f}"
         )
     for _, line in sorted(rows):
         print(line)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

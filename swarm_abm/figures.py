@@ -581,14 +581,15 @@ def landscape_runs(
 ) -> pd.DataFrame:
     """The runs of a landscape figure's grid in ``table`` (its N, k, L under ``base``)."""
     wanted = {
-        (p.N, p.k, p.L)
+        (p.N, p.k, p.L, p.strategy)
         for panel in FIGURES[name].panels
         for _, curve in panel.curve_points(quick, base, steps)
         for p in curve
     }
     runs = claims.runs_of(table, base)
-    runs = runs[runs["strategy"] == base.strategy]
-    keep = [key in wanted for key in zip(runs["N"], runs["k"], runs["L"], strict=True)]
+    keep = [
+        key in wanted for key in zip(runs["N"], runs["k"], runs["L"], runs["strategy"], strict=True)
+    ]
     return runs[keep]
 
 
@@ -615,7 +616,9 @@ def draw_landscape(
     base = base or Params.preset(FIGURES[name].preset)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    runs = landscape_runs(name, table, quick, base, steps)
+    everything = landscape_runs(name, table, quick, base, steps)
+    adapting = everything[landscape.adapts(everything)]
+    runs = everything[everything["strategy"] == base.strategy]
     empty = {"points": pd.DataFrame(columns=landscape.COLUMNS), "comparisons": pd.DataFrame()}
     if runs.empty:
         return empty | {"analysis": ["No runs of the landscape are stored.", ""]}
@@ -638,7 +641,11 @@ def draw_landscape(
     _loss_panel(losses, colours, title, out / f"{name}_loss")
     if laws:
         _law_panel(ridge, laws[0], colours, title, out / f"{name}_law")
+    compared = landscape.against_ridge(adapting, points, ridge)
+    if compared:
+        _adapting_panels(ridge, compared, title, out / f"{name}_adaptive")
     lines = _landscape_lines(name, points, ridge, losses, laws)
+    lines += _adapting_lines(name, compared)
     return {"points": points, "analysis": lines, "comparisons": pd.DataFrame()}
 
 
@@ -857,3 +864,50 @@ def _landscape_lines(name, points, ridge, losses, laws) -> list[str]:
         "",
     ]
     return lines
+
+
+def _adapting_panels(ridge: pd.DataFrame, compared, title: str, stem: Path) -> None:
+    """Per N: the ridge's Xi*, the best single fixed k and each adapting strategy."""
+    sizes = sorted({c.N for c in compared})
+    fig, axes = plt.subplots(1, len(sizes), figsize=(4.2 * len(sizes), 3.6), squeeze=False)
+    for ax, n in zip(axes[0], sizes, strict=True):
+        star = ridge[(ridge["N"] == n) & landscape.in_transition(ridge)]
+        ax.plot(star["rho"], star["xi_star"], "k-", lw=1.4, label="ridge Xi* (every k)")
+        for c in (c for c in compared if c.N == n):
+            ax.plot(c.xi.index, c.xi, "o-", ms=2.5, color="tab:red", label=c.strategy)
+            if c.fixed is not None:
+                ax.plot(c.fixed_xi.index, c.fixed_xi, "k:", lw=1.2, label=f"fixed k = {c.fixed.k}")
+        ax.set_xscale("log")
+        ax.set_xlabel(LABELS["rho"])
+        ax.set_ylabel(LABELS["xi"])
+        ax.set_title(f"N = {n}")
+        ax.legend(fontsize=7)
+    fig.suptitle(textwrap.fill(title, 62 * len(sizes)), fontsize=9)
+    _save(fig, stem)
+
+
+def _adapting_lines(name: str, compared) -> list[str]:
+    """The report's table of each adapting strategy against the ridge."""
+    if not compared:
+        return ["No strategy that adapts k has runs on the landscape's densities.", ""]
+    lines = [
+        f"![adaptive]({name}_adaptive.png)",
+        "",
+        "Strategies that adapt k against the ridge (the best of every k run at each density), "
+        "at the transition densities they ran at; the bar: within "
+        f"{landscape.BAR[50]} of the ridge at every density for N = 50, "
+        f"{landscape.BAR[20]} for the others:",
+        "",
+        "| strategy | N | densities | mean Xi | ridge's mean Xi* | shortfall: mean | worst (at "
+        "rho) | within the bar | best fixed k: its mean Xi there |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for c in sorted(compared, key=lambda c: (c.strategy, -c.N)):
+        fixed = f"k = {c.fixed.k}: {c.fixed_xi.mean():.3f}" if c.fixed else "-"
+        lines.append(
+            f"| {c.strategy} | {c.N} | {len(c.xi)} | {c.xi.mean():.3f} | "
+            f"{(c.xi + c.shortfall).mean():.3f} | {c.shortfall.mean():+.3f} | "
+            f"{c.shortfall.max():+.3f} ({c.shortfall.idxmax():.4g}) | "
+            f"{'yes' if c.within_bar else 'no'} | {fixed} |"
+        )
+    return [*lines, ""]

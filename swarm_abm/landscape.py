@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from .params import STRATEGY
 from .phases import XI_HIGH, XI_LOW
 
 COLUMNS = ("N", "k", "L", "rho", "xi", "theta", "n", "xi_sem", "theta_sem")
@@ -157,6 +158,78 @@ def fixed_k_loss(table: pd.DataFrame, ridge_: pd.DataFrame) -> dict[int, FixedK]
         star = part.set_index("L")["xi_star"].reindex(xi.index)
         loss = pd.Series((star - xi[k]).to_numpy(), index=n / xi.index.to_numpy() ** 2)
         out[int(n)] = FixedK(int(n), k, loss.sort_index(), float(xi[k].mean()), float(star.mean()))
+    return out
+
+
+def adapts(runs: pd.DataFrame) -> pd.Series:
+    """Which runs are of a strategy that adapts k (its record's ``adapts_k``)."""
+    return runs["strategy"].map(lambda name: STRATEGY[name].adapts_k).astype(bool)
+
+
+BAR = {50: 0.02, 40: 0.03, 30: 0.03, 20: 0.03}
+"""The most a strategy that adapts k may fall short of the ridge at any density of the
+transition: 0.02 for N = 50 (where adaptive_k is fitted), 0.03 for the others."""
+
+
+@dataclass(frozen=True)
+class AgainstRidge:
+    """A strategy that adapts k against the ridge (the envelope over every k of the map).
+
+    Attributes:
+        N: the swarm size.
+        strategy: its name.
+        xi: its mean Xi at each transition density it ran at (index rho).
+        shortfall: Xi* - its Xi there (> 0: it is lower than the best k).
+        fixed: the best single fixed k of this N (:func:`fixed_k_loss`), or None.
+        fixed_xi: that k's Xi at the same densities.
+    """
+
+    N: int
+    strategy: str
+    xi: pd.Series
+    shortfall: pd.Series
+    fixed: FixedK | None
+    fixed_xi: pd.Series
+
+    @property
+    def within_bar(self) -> bool:
+        """Whether it is within :data:`BAR` of the ridge at every density."""
+        return bool((self.shortfall <= BAR.get(self.N, 0.03)).all())
+
+
+def against_ridge(
+    runs: pd.DataFrame, table: pd.DataFrame, ridge_: pd.DataFrame
+) -> list[AgainstRidge]:
+    """Each adapting strategy of ``runs`` against the ridge, per N, at transition densities.
+
+    Args:
+        runs: the runs of the adapting strategies (any k: they start at it).
+        table: :func:`points` of the map (the fixed-k runs).
+        ridge_: :func:`ridge` of the map.
+    """
+    fixed = fixed_k_loss(table, ridge_)
+    inside = ridge_[in_transition(ridge_)]
+    out = []
+    for (n, name), part in runs.groupby(["N", "strategy"]):
+        star = inside[inside["N"] == n].set_index("L")["xi_star"]
+        xi = part.groupby("L")["xi"].mean()
+        widths = xi.index.intersection(star.index)
+        if widths.empty:
+            continue
+        rho = n / widths.to_numpy() ** 2
+        best = fixed.get(int(n))
+        on = table[(table["N"] == n) & (table["k"] == (best.k if best else -1))]
+        fixed_xi = on.set_index("L")["xi"].reindex(widths)
+        out.append(
+            AgainstRidge(
+                int(n),
+                name,
+                pd.Series(xi[widths].to_numpy(), index=rho).sort_index(),
+                pd.Series((star[widths] - xi[widths]).to_numpy(), index=rho).sort_index(),
+                best,
+                pd.Series(fixed_xi.to_numpy(), index=rho).sort_index(),
+            )
+        )
     return out
 
 

@@ -208,6 +208,17 @@ def landscape_k(n: int, rho: float) -> list[int]:
     return sorted(ks)
 
 
+LANDSCAPE_ADAPTING = ("adaptive_k",)
+"""The strategies that adapt k, run at every transition density of the landscape (starting
+at k = 10) and compared there with the ridge (the envelope over every k of the map)."""
+
+
+def landscape_transition(n: int) -> list[float]:
+    """The landscape's densities inside N = n's transition (as the pilot placed it)."""
+    low, high = LANDSCAPE_TRANSITION[n]
+    return [r for r in landscape_densities(n) if low * (1 - 1e-9) <= r <= high * (1 + 1e-9)]
+
+
 def _landscape(n: int) -> Panel:
     """The landscape of N = n: at each density, its k (one curve set per density)."""
     curves = tuple({"rho": (rho,), "k": landscape_k(n, rho)} for rho in landscape_densities(n))
@@ -357,7 +368,21 @@ FIGURES: dict[str, Figure] = {
     ),
     "landscape": Figure(
         "The k-rho landscape: Xi over density and connectivity, N = 20..50, and its ridge k*",
-        tuple(_landscape(n) for n in LANDSCAPE_SIZES),
+        (
+            *(_landscape(n) for n in LANDSCAPE_SIZES),
+            # Run after the map: the strategies that adapt k, against its ridge.
+            *(
+                Panel(
+                    "rho",
+                    "xi",
+                    {"N": n, "k": 10},
+                    {"strategy": LANDSCAPE_ADAPTING},
+                    {"rho": landscape_transition(n)},
+                    ("landscape",),
+                )
+                for n in LANDSCAPE_SIZES
+            ),
+        ),
         KFAMILY_PRESET,
     ),
     "published": Figure(
@@ -374,7 +399,7 @@ paper); and ``published``: the four N = 50 curves first compared with
 ``python batch/phase_sweep.py`` draws all of them but the landscape (:data:`DEFAULT_FIGURES`)."""
 
 DEFAULT_FIGURES = tuple(name for name in FIGURES if name != "landscape")
-"""The figures drawn when none is named. The landscape (3,810 runs at full scale, most of an
+"""The figures drawn when none is named. The landscape (4,110 runs at full scale, most of an
 hour on 2 cores) is run by name: ``phase_sweep.py --figure landscape``."""
 
 

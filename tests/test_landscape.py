@@ -234,3 +234,23 @@ def test_the_map_claims_have_no_data_without_k_sweeps():
     density_curves = runs[runs["k"].isin((5, 10, 15))]  # three k per density: no sweep
     for check in (claims.theta_star_constant_across_the_map, claims.k_star_law):
         assert _verdict(check, density_curves) == claims.NO_DATA
+
+
+def test_an_adapting_strategy_against_the_ridge_and_the_best_single_fixed_k():
+    rows = [
+        (50, 10.0, 5, 0.5, 0.5),
+        (50, 10.0, 9, 0.4, 0.5),
+        (50, 20.0, 5, 0.3, 0.5),
+        (50, 20.0, 9, 0.5, 0.5),
+    ]
+    table = runs_table(rows)
+    table["strategy"] = "adaptive"
+    adapting = runs_table([(50, 10.0, 10, 0.49, 0.5), (50, 20.0, 10, 0.45, 0.5)])
+    adapting["strategy"] = "adaptive_k"
+    assert landscape.adapts(adapting).all() and not landscape.adapts(table).any()
+    ridge = landscape.ridge(table, 10)
+    (c,) = landscape.against_ridge(adapting, landscape.points(table), ridge)
+    assert (c.N, c.strategy, c.fixed.k) == (50, "adaptive_k", 9)
+    assert c.shortfall.to_dict() == pytest.approx({50 / 400: 0.05, 50 / 100: 0.01})
+    assert not c.within_bar  # 0.05 short at rho = 0.125: more than N = 50's 0.02
+    assert c.fixed_xi.mean() == pytest.approx(0.45) and c.xi.mean() == pytest.approx(0.47)
