@@ -254,3 +254,34 @@ def test_an_adapting_strategy_against_the_ridge_and_the_best_single_fixed_k():
     assert c.shortfall.to_dict() == pytest.approx({50 / 400: 0.05, 50 / 100: 0.01})
     assert not c.within_bar  # 0.05 short at rho = 0.125: more than N = 50's 0.02
     assert c.fixed_xi.mean() == pytest.approx(0.45) and c.xi.mean() == pytest.approx(0.47)
+
+
+# -- the dashboard's panel ---------------------------------------------------------------------
+
+
+@pytest.fixture
+def shipped(monkeypatch):
+    """A shipped landscape of N = 20 only: Xi = k / 19 at two densities."""
+    from swarm_abm.dashboard import curves, drawing
+
+    rows = [(20, k, rho, k / 19, 0.5) for rho in (0.01, 0.05) for k in (1, 5, 10, 19)]
+    frame = pd.DataFrame(rows, columns=["N", "k", "rho", "xi", "theta"])
+    monkeypatch.setattr(curves, "_shipped_landscape", lambda: frame)
+    for cached in (curves.shipped_landscape, drawing.landscape_svg):
+        cached.cache_clear()
+    yield drawing
+    for cached in (curves.shipped_landscape, drawing.landscape_svg):
+        cached.cache_clear()
+
+
+def test_the_panel_draws_the_shipped_map_with_its_ridge_and_the_live_point(shipped):
+    svg = shipped.landscape_svg(20)
+    assert svg.startswith('<svg id="landscape"') and svg.count('class="cell"') == 8
+    assert 'class="ridge"' in svg
+    assert 'id="landscape-live"' in shipped.landscape_marker_svg(20, 0.02, 7.5)
+
+
+def test_the_panel_says_so_for_an_n_without_a_map(shipped):
+    text = shipped.landscape_svg(37)
+    assert 'id="landscape"' in text and "No k-rho landscape for N = 37" in text
+    assert "N = 20" in text and shipped.landscape_marker_svg(37, 0.02, 5) == ""

@@ -142,6 +142,34 @@ def density_curve(
     return _curves[key]
 
 
+SHIPPED_LANDSCAPE = "landscape.csv"
+"""The k-rho landscape shipped in ``swarm_abm/data`` (the map of docs/landscape: the
+``kfamily`` preset, N = 20, 30, 40, 50)."""
+
+
+@functools.cache
+def _shipped_landscape() -> pd.DataFrame:
+    path = importlib.resources.files("swarm_abm") / "data" / SHIPPED_LANDSCAPE
+    try:
+        with path.open() as handle:
+            return pd.read_csv(handle)
+    except FileNotFoundError:
+        return pd.DataFrame(columns=["N", "k", "rho", "xi", "theta"])
+
+
+def landscape_sizes() -> list[int]:
+    """The N the shipped landscape has a map for."""
+    return sorted(int(n) for n in _shipped_landscape()["N"].unique())
+
+
+@functools.cache
+def shipped_landscape(n: int) -> pd.DataFrame | None:
+    """The shipped map of N = n (one row per k and density, sorted), or None if none."""
+    frame = _shipped_landscape()
+    rows = frame[frame["N"] == n]
+    return rows.sort_values(["rho", "k"]).reset_index(drop=True) if len(rows) else None
+
+
 def curve_xi_at(curve: Curve, rho: float) -> float:
     """Xi of the curve at density rho, interpolated in log rho (clamped at its ends)."""
     return float(np.interp(math.log10(rho), curve.log_rho, curve.xi))

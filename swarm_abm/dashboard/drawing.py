@@ -16,7 +16,7 @@ from swarm_abm import SwarmModel
 from swarm_abm.algorithms import nearest
 from swarm_abm.phases import PHASES, XI_HIGH, XI_LOW, phase_boundaries, phase_of_xi
 
-from .curves import Curve
+from .curves import Curve, landscape_sizes, shipped_landscape
 
 EXPLORE_COLOUR = "#1f77b4"
 TRACK_COLOUR = "#ff7f0e"
@@ -316,4 +316,122 @@ def k_histogram_svg(ks: np.ndarray, k_most: int, bins: int = 20) -> str:
         f'<text x="0" y="{height + 11}" font-size="10">1</text>'
         f'<text x="{width}" y="{height + 11}" font-size="10" text-anchor="end">{k_most}</text>'
         "</svg>"
+    )
+
+
+_LS_W, _LS_H = 420, 250  # the landscape's size in pixels
+_LS_X0, _LS_X1, _LS_Y0, _LS_Y1 = 48, _LS_W - 60, _LS_H - 30, 24
+
+
+def _viridis(value: float) -> str:
+    """A colour of viridis for 0..1 (five stops, linear between them)."""
+    stops = ((68, 1, 84), (59, 82, 139), (33, 145, 140), (94, 201, 98), (253, 231, 37))
+    x = min(max(float(value), 0.0), 1.0) * (len(stops) - 1)
+    i = min(int(x), len(stops) - 2)
+    f = x - i
+    rgb = (round(a + (b - a) * f) for a, b in zip(stops[i], stops[i + 1], strict=True))
+    return "#{:02x}{:02x}{:02x}".format(*rgb)
+
+
+def _landscape_axes(points) -> tuple[float, float]:
+    log_rho = np.log10(points["rho"].to_numpy(dtype=float))
+    return float(log_rho.min()), float(log_rho.max())
+
+
+def _landscape_xy(points, n: int, log_rho, k):
+    lo, hi = _landscape_axes(points)
+    pad = (hi - lo) / 60
+    x = _LS_X0 + (_LS_X1 - _LS_X0) * (np.asarray(log_rho, dtype=float) - lo + pad) / (
+        hi - lo + 2 * pad
+    )
+    y = _LS_Y0 + (_LS_Y1 - _LS_Y0) * (np.asarray(k, dtype=float) - 0.5) / (n - 1)
+    return x, y
+
+
+@functools.lru_cache(maxsize=16)
+def landscape_svg(n: int) -> str:
+    """The shipped k-rho map of N = n: Xi over (log rho, k) as cells, the ridge k*(rho).
+
+    Element id ``landscape``. For an N the package has no map for, a line that says so
+    (in an element of the same id). Between the k of the map, a cell takes the Xi of the k
+    nearest below it. The same for every frame (the live point is
+    :func:`landscape_marker_svg`).
+    """
+    points = shipped_landscape(n)
+    if points is None:
+        sizes = ", ".join(map(str, landscape_sizes())) or "none"
+        return (
+            '<div id="landscape" class="no-landscape" style="font-size:13px;color:#555">'
+            f"No k-rho landscape for N = {n}: the package ships maps for N = {sizes} "
+            "(docs/landscape).</div>"
+        )
+    parts = [
+        f'<svg id="landscape" class="plot" data-n="{n}" viewBox="0 0 {_LS_W} {_LS_H}" '
+        f'width="100%" style="max-width:{_LS_W}px" xmlns="http://www.w3.org/2000/svg" '
+        'font-family="sans-serif">',
+        f'<text x="{_LS_X0}" y="14" font-size="12" font-weight="bold">'
+        f"The k-rho landscape, N = {n}: Xi over rho and k</text>",
+    ]
+    by_rho = list(points.groupby("rho", sort=True))
+    log_rho = np.log10([rho for rho, _ in by_rho])
+    middles = (log_rho[1:] + log_rho[:-1]) / 2
+    edges = np.concatenate(
+        [[2 * log_rho[0] - middles[0]], middles, [2 * log_rho[-1] - middles[-1]]]
+    )
+    ridge_x, ridge_y = [], []
+    for i, (_, column) in enumerate(by_rho):
+        ks = column["k"].to_numpy()
+        xi = column["xi"].to_numpy()
+        (xa, xb), _ = _landscape_xy(points, n, edges[i : i + 2], [1, 1])
+        for j, k in enumerate(ks):
+            top = ks[j + 1] if j + 1 < len(ks) else n
+            _, (ya, yb) = _landscape_xy(points, n, [0, 0], [k, top])
+            parts.append(
+                f'<rect class="cell" x="{xa:.1f}" y="{yb:.1f}" width="{xb - xa + 0.3:.1f}" '
+                f'height="{ya - yb + 0.3:.1f}" fill="{_viridis(xi[j])}"/>'
+            )
+        best = int(np.argmax(xi))
+        x, y = _landscape_xy(points, n, [log_rho[i]], [ks[best]])
+        ridge_x.append(float(x[0]))
+        ridge_y.append(float(y[0]))
+    parts.append(
+        f'<polyline class="ridge" points="{_points(np.array(ridge_x), np.array(ridge_y))}" '
+        'fill="none" stroke="#fff" stroke-width="1.5"/>'
+    )
+    for e in range(math.ceil(log_rho.min()), math.floor(log_rho.max()) + 1):
+        x, _ = _landscape_xy(points, n, [e], [1])
+        parts.append(_tick(f"1e{e}", float(x[0]), _LS_H - 16, "middle"))
+    for k in sorted({1, (n - 1) // 2, n - 1}):
+        _, y = _landscape_xy(points, n, [0], [k + 0.5])
+        parts.append(_tick(str(k), _LS_X0 - 4, float(y[0]) + 3, "end"))
+    parts.append(_tick("rho", (_LS_X0 + _LS_X1) / 2, _LS_H - 3, "middle"))
+    parts.append(_tick("k", 12, (_LS_Y0 + _LS_Y1) / 2, "middle"))
+    for level in (0.0, 0.5, 1.0):
+        y = _LS_Y0 - (_LS_Y0 - _LS_Y1) * level
+        parts.append(
+            f'<rect x="{_LS_X1 + 14}" y="{y - 8:.1f}" width="12" height="8" '
+            f'fill="{_viridis(level)}"/>'
+        )
+        parts.append(_tick(f"{level:g}", _LS_X1 + 30, y, "start"))
+    parts.append(_tick("Xi", _LS_X1 + 20, _LS_Y1 - 6, "middle"))
+    parts.append("</svg>")
+    return "".join(parts)
+
+
+def landscape_marker_svg(n: int, rho: float, k: float) -> str:
+    """This swarm's (rho, k) on the landscape of N = n (its mean k under adaptive_k).
+
+    Empty if the package has no map for N = n.
+    """
+    points = shipped_landscape(n)
+    if points is None:
+        return ""
+    lo, hi = _landscape_axes(points)
+    log_rho = min(max(math.log10(rho), lo), hi)
+    x, y = _landscape_xy(points, n, [log_rho], [k])
+    return (
+        f'<svg class="plot" viewBox="0 0 {_LS_W} {_LS_H}" width="100%" '
+        f'style="max-width:{_LS_W}px" xmlns="http://www.w3.org/2000/svg">'
+        f'<circle id="landscape-live" cx="{float(x[0]):.1f}" cy="{float(y[0]):.1f}" r="5" '
+        f'fill="{TARGET_COLOUR}" stroke="#000"/></svg>'
     )

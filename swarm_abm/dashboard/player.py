@@ -22,7 +22,7 @@ import ipyvue
 import numpy as np
 import traitlets
 
-from swarm_abm import SwarmModel
+from swarm_abm import Params, SwarmModel
 from swarm_abm.phases import phase_of_xi
 
 from .curves import curve_xi_at
@@ -32,6 +32,8 @@ from .drawing import (
     TARGET_COLOUR,
     TRACK_COLOUR,
     arena_svg,
+    landscape_marker_svg,
+    landscape_svg,
     line_plot_svg,
     live_marker_svg,
     metrics_html,
@@ -165,6 +167,11 @@ _TEMPLATE = """
         <div v-html="marker" style="position:absolute;left:0;top:0;width:100%"></div>
       </div>
       <div v-if="diagram" style="font-size:12px;color:#555">{{ caption }}</div>
+      <div style="position:relative;max-width:420px;contain:content;margin-top:12px">
+        <div v-html="landscape"></div>
+        <div v-html="landscape_marker" style="position:absolute;left:0;top:0;width:100%"></div>
+      </div>
+      <div style="font-size:12px;color:#555">{{ landscape_caption }}</div>
     </div>
   </div>
 </template>
@@ -224,6 +231,9 @@ class LiveWidget(ipyvue.VueTemplate):
     diagram = traitlets.Unicode("").tag(sync=True)
     marker = traitlets.Unicode("").tag(sync=True)
     caption = traitlets.Unicode("").tag(sync=True)
+    landscape = traitlets.Unicode("").tag(sync=True)
+    landscape_marker = traitlets.Unicode("").tag(sync=True)
+    landscape_caption = traitlets.Unicode("").tag(sync=True)
     error = traitlets.Unicode("").tag(sync=True)
     # not synced: Python objects of the page
     model = traitlets.Any(None)
@@ -321,4 +331,23 @@ class LiveWidget(ipyvue.VueTemplate):
                     f"v_target={p.v_target:g}: {curve.source}. "
                     "Red line: this swarm's rho; dot: its live Xi."
                 )
+            self.draw_landscape(model)
             self.frame += 1
+
+    def draw_landscape(self, model: SwarmModel) -> None:
+        """The shipped k-rho map of the swarm's N now, with its (rho, k) as a live point."""
+        n = model.params.N  # fewer after a failure: that N's map, if shipped
+        k = float(model.swarm.k.mean())  # under adaptive_k, each tracker's own: their mean
+        self.landscape = landscape_svg(n)
+        self.landscape_marker = landscape_marker_svg(n, model.rho, k)
+        if not self.landscape_marker:
+            self.landscape_caption = ""
+            return
+        d = Params()
+        mine = model.run_params.replace(N=d.N, k=d.k, L=d.L, strategy=d.strategy)
+        note = "" if mine == d else " These settings are not the default preset's: the map's."
+        self.landscape_caption = (
+            "Shipped map (kfamily preset, T = 100,000, 3 seeds; docs/landscape). White line: "
+            f"the best k at each density; dot: this swarm (rho = {model.rho:.3g}, k = {k:.3g})."
+            + note
+        )
