@@ -803,7 +803,9 @@ def _landscape_lines(name, points, ridge, losses, laws) -> list[str]:
     lines += [
         "",
         "The ridge, per N and density of the transition: k*, Xi* and Theta* with their 95% "
-        f"seed-bootstrap intervals ({landscape.BOOTSTRAP} resamples of each point's seeds):",
+        f"seed-bootstrap intervals ({landscape.BOOTSTRAP} resamples of each point's seeds). "
+        "Xi* is the highest of several noisy means, so it is biased upwards by up to about a "
+        f"point's standard error (median over the map: {points['xi_sem'].median():.3f}).",
         "",
         "| N | rho | k* | Xi* | Theta* |",
         "|---|---|---|---|---|",
@@ -852,6 +854,13 @@ def _landscape_lines(name, points, ridge, losses, laws) -> list[str]:
             f"| {law.formula()} | {law.rms:.3f} | {law.rms_per_n:.3f} | {offsets} | "
             f"{law.count} | {'yes' if law.collapses else 'no'} |"
         )
+    a, b, c, rms = landscape.free_law(ridge)
+    lines += [
+        "",
+        f"Fitted freely, log k* = a + b log rho + c log N: k* = {math.exp(a):.3g} rho^{b:+.3f} "
+        f"N^{c:+.3f} (RMS {rms:.3f}); c = 0 is the law in rho, c = 1 that of k*/N, c = b that "
+        "in rho N.",
+    ]
     found = [law for law in laws if law.collapses]
     lines += [
         "",

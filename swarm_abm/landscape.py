@@ -351,3 +351,28 @@ def law_search(ridge_: pd.DataFrame) -> list[Law]:
             )
         )
     return sorted(laws, key=lambda law: law.rms)
+
+
+def free_law(ridge_: pd.DataFrame) -> tuple[float, float, float, float]:
+    """The law fitted freely: log k* = a + b log rho + c log N, on :func:`law_points`.
+
+    c = 0 is the law in rho, c = 1 the law of k*/N in rho, c = b that in rho N: where the
+    fitted c lies says which way of taking N out comes nearest, whatever the candidates.
+
+    Returns:
+        a, b, c and the RMS residual (in log k*).
+
+    Raises:
+        ValueError: with fewer than two N or four densities.
+    """
+    data = law_points(ridge_)
+    if data["N"].nunique() < 2 or len(data) < 4:
+        raise ValueError("free_law: need two N and four densities")
+    design = np.column_stack(
+        [np.ones(len(data)), np.log(data["rho"].to_numpy(float)), np.log(data["N"].to_numpy(float))]
+    )
+    y = np.log(data["k_star"].to_numpy(float))
+    coefficients, *_ = np.linalg.lstsq(design, y, rcond=None)
+    residual = y - design @ coefficients
+    a, b, c = (float(v) for v in coefficients)
+    return a, b, c, float(np.sqrt(np.mean(residual**2)))

@@ -285,3 +285,9 @@ def test_the_panel_says_so_for_an_n_without_a_map(shipped):
     text = shipped.landscape_svg(37)
     assert 'id="landscape"' in text and "No k-rho landscape for N = 37" in text
     assert "N = 20" in text and shipped.landscape_marker_svg(37, 0.02, 5) == ""
+
+
+def test_the_free_law_finds_the_power_of_n():
+    a, b, c, rms = landscape.free_law(_ridge_of(lambda rho, n: 0.02 * n**0.7 * rho**-0.4))
+    assert (b, c, rms) == pytest.approx((-0.4, 0.7, 0.0), abs=1e-9)
+    assert math.exp(a) == pytest.approx(0.02)
