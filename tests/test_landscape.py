@@ -50,7 +50,10 @@ def test_the_landscape_is_a_catalogue_figure_of_the_grid_and_not_run_by_default(
         for n in paper.LANDSCAPE_SIZES
         for rho in paper.landscape_densities(n)
     )
-    assert len(runs) == 3 * expected and {r.steps for r in runs} == {paper.PAPER_STEPS}
+    adapting = sum(len(paper.landscape_transition(n)) for n in paper.LANDSCAPE_SIZES)
+    assert len(runs) == 3 * (expected + adapting)
+    assert {r.steps for r in runs} == {paper.PAPER_STEPS}
+    assert sum(r.params.strategy == "adaptive_k" for r in runs) == 3 * adapting == 300
     assert {r.params.N for r in runs} == set(paper.LANDSCAPE_SIZES)
     assert "landscape" in paper.FIGURES and "landscape" not in paper.DEFAULT_FIGURES
 
