@@ -1,17 +1,17 @@
 """The k-rho landscape: Xi and Theta over (rho, k), its ridge k*(rho) and the law behind it.
 
 The paper shows slices of Xi(rho, k): k swept at a few densities (Figs. 4c, 7, 8), rho swept
-at a few k (Fig. 4a). The ``landscape`` figure of :data:`swarm_abm.paper.FIGURES` runs the
+at a few k (Fig. 4a). The ``landscape`` figure of [`swarm_abm.paper.FIGURES`][] runs the
 whole map for N = 20, 30, 40, 50; this module reads it (one place for every number the
 report, the claims and the dashboard give about it):
 
-- :func:`points`: the map, one row per N, k and density (replicate means and standard
+- [`points`][]: the map, one row per N, k and density (replicate means and standard
   errors), the columns of ``docs/landscape/landscape.csv``;
-- :func:`ridge`: per density, the best connectivity k* with Xi* and Theta* there (the
+- [`ridge`][]: per density, the best connectivity k* with Xi* and Theta* there (the
   paper's Sect. 4.2), each with a seed-bootstrap interval;
-- :func:`fixed_k_loss`: what a swarm loses at each density by keeping the one k that is
+- [`fixed_k_loss`][]: what a swarm loses at each density by keeping the one k that is
   best on average over its transition, instead of following the ridge;
-- :func:`law_search`: does k* collapse for every N onto one power law of rho, rho N, or
+- [`law_search`][]: does k* collapse for every N onto one power law of rho, rho N, or
   does k*/N? Each candidate is fitted on every N at once and against one fit per N.
 """
 
@@ -42,7 +42,7 @@ def points(runs: pd.DataFrame) -> pd.DataFrame:
         runs: a sweep's tidy table of the landscape's runs (one strategy and preset).
 
     Returns:
-        The columns :data:`COLUMNS`, sorted by N, rho and k (``n`` is the replicates; a
+        The columns [`COLUMNS`][], sorted by N, rho and k (``n`` is the replicates; a
         standard error of a single replicate is NaN).
     """
     groups = runs.groupby(["N", "k", "L"], sort=False)
@@ -66,9 +66,9 @@ def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.D
     """Per N and density, k* = argmax_k Xi, Xi* and Theta* there, with bootstrap intervals.
 
     k*, Xi* and Theta* are those of the replicate means (a tie goes to the smallest k, as in
-    :func:`swarm_abm.phases.optimal_k`). Their intervals resample the seeds: in each of
+    [`swarm_abm.phases.optimal_k`][]). Their intervals resample the seeds: in each of
     ``resamples`` rounds every point's replicates are drawn again with replacement and the
-    argmax over k taken anew; an interval is the :data:`INTERVAL` percentiles of the rounds.
+    argmax over k taken anew; an interval is the [`INTERVAL`][] percentiles of the rounds.
 
     Args:
         runs: a sweep's tidy table of the landscape's runs.
@@ -142,11 +142,11 @@ def fixed_k_loss(table: pd.DataFrame, ridge_: pd.DataFrame) -> dict[int, FixedK]
     """Per N, the best single fixed k over the transition and its loss against the ridge.
 
     Args:
-        table: :func:`points` of the map.
-        ridge_: :func:`ridge` of the same runs.
+        table: [`points`][] of the map.
+        ridge_: [`ridge`][] of the same runs.
 
     Returns:
-        N -> :class:`FixedK` (only N with transition densities and a k run at all of them).
+        N -> [`FixedK`][] (only N with transition densities and a k run at all of them).
     """
     out = {}
     for n, part in ridge_[in_transition(ridge_)].groupby("N"):
@@ -180,7 +180,7 @@ class AgainstRidge:
         strategy: its name.
         xi: its mean Xi at each transition density it ran at (index rho).
         shortfall: Xi* - its Xi there (> 0: it is lower than the best k).
-        fixed: the best single fixed k of this N (:func:`fixed_k_loss`), or None.
+        fixed: the best single fixed k of this N ([`fixed_k_loss`][]), or None.
         fixed_xi: that k's Xi at the same densities.
     """
 
@@ -193,7 +193,7 @@ class AgainstRidge:
 
     @property
     def within_bar(self) -> bool:
-        """Whether it is within :data:`BAR` of the ridge at every density."""
+        """Whether it is within [`BAR`][] of the ridge at every density."""
         return bool((self.shortfall <= BAR.get(self.N, 0.03)).all())
 
 
@@ -204,8 +204,8 @@ def against_ridge(
 
     Args:
         runs: the runs of the adapting strategies (any k: they start at it).
-        table: :func:`points` of the map (the fixed-k runs).
-        ridge_: :func:`ridge` of the map.
+        table: [`points`][] of the map (the fixed-k runs).
+        ridge_: [`ridge`][] of the map.
     """
     fixed = fixed_k_loss(table, ridge_)
     inside = ridge_[in_transition(ridge_)]
@@ -253,7 +253,7 @@ class Law:
     """One candidate law log y = a + b log x, fitted on every N at once.
 
     Attributes:
-        y, x: the names of what is fitted (:data:`LAW_Y`, :data:`LAW_X`).
+        y, x: the names of what is fitted ([`LAW_Y`][], [`LAW_X`][]).
         a, b: the fit's intercept and slope (natural logs): y = exp(a) x^b.
         rms: the RMS residual (in log y) of the one fit.
         rms_per_n: the RMS residual of one fit per N (each its own a and b).
@@ -272,7 +272,7 @@ class Law:
 
     @property
     def collapses(self) -> bool:
-        """Whether it meets :data:`COLLAPSE`."""
+        """Whether it meets [`COLLAPSE`][]."""
         return bool(
             self.rms <= COLLAPSE * self.rms_per_n
             and max(abs(v) for v in self.offsets.values()) <= self.rms
@@ -301,7 +301,7 @@ def k_sweeps(runs: pd.DataFrame, at_least: int = 8) -> pd.DataFrame:
 def law_points(ridge_: pd.DataFrame) -> pd.DataFrame:
     """The ridge's densities a law is fitted on: in the transition, k* placed.
 
-    Left out: k* at an edge of the k run there (:func:`ridge`'s ``edge``) or at N - 1 (Xi
+    Left out: k* at an edge of the k run there ([`ridge`][]'s ``edge``) or at N - 1 (Xi
     still rising with k: no optimum inside 1..N-1).
     """
     keep = in_transition(ridge_) & ~ridge_["edge"] & (ridge_["k_star"] < ridge_["N"] - 1)
@@ -314,22 +314,20 @@ def _fit(x: np.ndarray, y: np.ndarray) -> tuple[float, float, np.ndarray]:
 
 
 def law_search(ridge_: pd.DataFrame) -> list[Law]:
-    """Every candidate of :data:`LAW_Y` x :data:`LAW_X`, best (lowest pooled RMS) first.
+    """Every candidate of [`LAW_Y`][] x [`LAW_X`][], best (lowest pooled RMS) first.
 
-    The one fit takes every N's densities (an N with a single density, as in the published
-    k sweeps of Fig. 7, still shows whether it lies on the common curve); the fits per N,
-    the N with at least three.
+    Fitted on the N with at least three densities where k* is placed ([`law_points`][]).
 
     Raises:
-        ValueError: with fewer than two N, or none with three densities.
+        ValueError: if fewer than two N have three such densities (the published k sweeps
+            of Fig. 7 have one density per N: they cannot tell one law from one per N).
     """
     data = law_points(ridge_)
-    sizes = sorted(data["N"].unique())
     fitted = [n for n, part in data.groupby("N") if len(part) >= 3]
-    if len(sizes) < 2 or not fitted:
-        raise ValueError(
-            f"law_search: {len(sizes)} swarm sizes, {len(fitted)} with 3 densities; need 2 and 1"
-        )
+    data = data[data["N"].isin(fitted)]
+    sizes = fitted
+    if len(fitted) < 2:
+        raise ValueError(f"law_search: {len(fitted)} swarm sizes with 3 densities, need 2")
     laws = []
     for (y_name, y_of), (x_name, x_of) in itertools.product(LAW_Y.items(), LAW_X.items()):
         x = np.log(x_of(data["rho"].to_numpy(float), data["N"].to_numpy(float)))
@@ -354,7 +352,7 @@ def law_search(ridge_: pd.DataFrame) -> list[Law]:
 
 
 def free_law(ridge_: pd.DataFrame) -> tuple[float, float, float, float]:
-    """The law fitted freely: log k* = a + b log rho + c log N, on :func:`law_points`.
+    """The law fitted freely: log k* = a + b log rho + c log N, on [`law_points`][].
 
     c = 0 is the law in rho, c = 1 the law of k*/N in rho, c = b that in rho N: where the
     fitted c lies says which way of taking N out comes nearest, whatever the candidates.

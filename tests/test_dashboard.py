@@ -6,6 +6,7 @@ import gc
 import re
 import threading
 import weakref
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -35,8 +36,7 @@ from swarm_abm.dashboard.settings import (
     slider_value,
     with_preset,
 )
-from swarm_abm.paper import LOG10_WIDTHS, PAPER_WIDTHS, QUICK, thin
-from swarm_abm.runs import curve_runs, curve_widths
+from swarm_abm.paper import LOG10_WIDTHS, PAPER_WIDTHS, QUICK, curve_runs, curve_widths, thin
 
 
 def settings(**changes):
@@ -46,7 +46,7 @@ def settings(**changes):
 # -- settings -------------------------------------------------------------------------------
 
 
-def test_the_default_settings_are_the_reference_defaults():
+def test_the_default_settings_are_the_packages_defaults():
     assert params_of(DEFAULTS) == Params()
     built = build(DEFAULTS)
     assert built.error is None
@@ -268,14 +268,17 @@ def test_the_phase_diagram_marks_the_live_swarm():
 def test_history_stays_bounded_and_even_over_a_long_run():
     model = SwarmModel(N=10, L=10.0, k=3, seed=1, engine="fast")
     history = History(capacity=16)
+    xi_at = {}  # the model's own Xi after each step, to check the kept points against
     for _ in range(1000):
         model.advance(1)
         history.record(model)
+        xi_at[model.steps] = model.xi
     steps, xi = history.series("xi")
     assert 8 <= len(steps) < 16
     assert len(set(np.diff(steps))) == 1  # evenly spaced
     assert steps[-1] > 900  # ... over the whole run so far
-    assert xi[-1] == pytest.approx(history.values["xi"][-1])
+    assert xi.tolist() == [xi_at[step] for step in steps]
+    assert len(set(xi.tolist())) > 1
 
 
 def test_the_live_widget_plays_frames_without_growing_the_datacollector():
@@ -344,3 +347,37 @@ def test_under_adaptive_k_a_histogram_counts_every_trackers_k():
     assert len(heights) == 2 and max(heights) == 36.0 and min(heights) == 12.0
     assert 'class="k-histogram" data-trackers="20"' in metrics_html(model, None)
     assert "k-histogram" not in metrics_html(SwarmModel(N=20, L=10.0, k=4, seed=1), None)
+
+
+def test_the_curve_caption_names_the_memory_in_use_and_the_preset():
+    baseline = Params.preset("reference", strategy="baseline")  # memory 20, unused
+    shipped = density_curve(Params(strategy="baseline"))  # any curve: the caption is the model's
+    widget = LiveWidget(model=SwarmModel(baseline, seed=1), curve=shipped)
+    assert "baseline, no memory" in widget.caption and "preset reference" in widget.caption
+    widget.model = SwarmModel(Params(k=12, memory=3), seed=1)  # (the caption's curve kept)
+    assert "memory=3" in widget.caption and "custom settings" in widget.caption
+    widget.close()
+
+
+def test_a_plot_of_one_step_says_step():
+    assert ">1 step<" in line_plot_svg("p", "Xi", np.array([1]), np.array([0.5]), (0, 1), "red")
+    assert ">2 steps<" in line_plot_svg("p", "Xi", np.array([2]), np.array([0.5]), (0, 1), "red")
+
+
+def test_the_solaraviz_example_of_the_dashboard_page_runs_and_renders():
+    import solara
+
+    page = Path(__file__).resolve().parent.parent / "docs" / "dashboard.md"
+    (code,) = re.findall(r"```python\n(.*?)```", page.read_text(), re.DOTALL)
+    names: dict = {"__name__": "viz"}
+    exec(compile(code, "docs/dashboard.md (SolaraViz)", "exec"), names)
+    model = names["model"]
+    solara.render(names["page"], handle_error=False)  # the space and the Xi plot drawn
+    for _ in range(20):
+        model.step()
+    assert model.steps == 20 and 0 <= model.xi <= 1
+    assert len(model.datacollector.get_model_vars_dataframe()["xi"]) == 21
+    # the sliders' names are SwarmModel's own keyword arguments
+    slider = {n: v for n, v in names["model_params"].items() if isinstance(v, dict)}
+    other = SwarmModel(**{n: v["value"] for n, v in slider.items()}, L=30.0, seed=1)
+    assert (other.params.N, other.params.k) == (50, 10)

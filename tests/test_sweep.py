@@ -134,14 +134,14 @@ def test_run_chunk_gives_the_result_of_simulate_for_each_seed():
         assert row["steps"] == 500
 
 
-def test_mean_abs_difference_interpolates_the_published_curve_in_log_rho():
-    from swarm_abm.figures import mean_abs_difference
+def test_a_density_curve_is_compared_in_log_rho_inside_the_published_range():
+    from swarm_abm.published import compare_curve
 
-    published = pd.DataFrame({"rho": [0.01, 1.0], "value": [0.0, 1.0]})
+    published = pd.DataFrame({"rho": [0.01, 1.0], "xi": [0.0, 1.0]})
     ours = pd.DataFrame({"rho": [0.001, 0.01, 0.1, 1.0], "xi": [0.5, 0.1, 0.5, 0.9]})
-    mad, count = mean_abs_difference(ours, published, "xi")
-    assert count == 3  # 0.001 lies outside the published range
-    assert mad == pytest.approx((0.1 + 0.0 + 0.1) / 3)
+    out = compare_curve(ours, published, "rho", ("xi",))
+    assert out["xi_points"] == 3  # 0.001 lies outside the published range
+    assert out["xi_mad"] == pytest.approx((0.1 + 0.0 + 0.1) / 3)
 
 
 def test_store_keeps_each_run_once(tmp_path):
@@ -230,6 +230,12 @@ def test_grid_writes_one_row_per_run_and_a_rerun_runs_nothing(tmp_path):
         table.columns
     )
     assert set(table["engine"]) == {"fast"} and set(table["steps"]) == {300}
+    # in the grid's order (the parameters' order, N, L, k; then the replicate), 12 digits
+    assert list(table["N"]) == [10] * 8 + [16] * 8
+    assert list(table["L"][:8]) == [5.0] * 4 + [9.0] * 4
+    assert list(table["k"][:4]) == [3, 3, 5, 5] and list(table["replicate"][:2]) == [0, 1]
+    for value in filter(math.isfinite, table.select_dtypes("float").to_numpy().ravel()):
+        assert float(f"{value:.12g}") == value, f"{value!r} has more than 12 digits"
     again = cli("grid", *SMALL_GRID, "--out", str(tmp_path / "runs.csv"))
     assert again.returncode == 0
     assert "16 runs: 0 run now, 16 already stored" in again.stdout
@@ -289,7 +295,7 @@ def test_quick_figures_write_png_svg_csv_and_a_report(tmp_path):
     ).to_csv(reference, index=False)
     result = cli(
         "--figure", "fig9", "--quick", "--steps", "200", "--out", str(out),
-        "--reference", str(reference),
+        "--compare", str(reference),
     )  # fmt: skip
     assert result.returncode == 0, result.stderr
     for suffix in ("png", "svg", "csv"):
@@ -314,6 +320,17 @@ def stored(tmp_path_factory):
 
 
 @pytest.mark.slow
+def test_a_scheduler_that_cannot_be_reached_leaves_no_store_behind(tmp_path):
+    out = tmp_path / "new"
+    result = cli(
+        "grid", "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1",
+        "--out", str(out / "runs.csv"),
+    )  # fmt: skip
+    assert result.returncode == 2 and "cannot reach" in result.stderr
+    assert not out.exists()
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("args", "message"),
     [
@@ -325,7 +342,7 @@ def stored(tmp_path_factory):
         (["grid", "--N", "20", "--k", "30"], "k: got 30, expected an integer in 1..N-1"),
         (["grid", "--L", "0.5"], "L: got 0.5, expected a number > 2 * wall_margin"),
         (["grid", "--steps", "0"], "--steps: got '0', expected an integer >= 1"),
-        (["--reference", "/nonexistent/published.csv"], "reference: cannot read"),
+        (["--compare", "/nonexistent/published.csv"], "compare: cannot read"),
         (["grid", "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1"], "cannot reach"),
     ],
 )
@@ -359,7 +376,8 @@ def test_an_output_folder_that_cannot_be_written_is_one_line_exit_2(tmp_path):
 
 @pytest.fixture(scope="module")
 def cluster():
-    distributed = pytest.importorskip("distributed")
+    import distributed  # a declared dependency: missing, it fails, it does not skip
+
     with (
         distributed.LocalCluster(
             n_workers=2,
@@ -402,10 +420,10 @@ def test_a_worker_killed_mid_sweep_loses_no_runs(tmp_path, cluster):
 def test_the_published_curves_ship_with_the_package_and_load_by_name():
     from swarm_abm import figures
 
-    reference = figures.load_reference("published")
-    curves = reference.groupby(["N", "k", "metric"]).size()
-    assert set(reference["k"]) == {5, 10, 15, 20} and set(reference["N"]) == {50}
-    assert {"xi", "theta"} <= set(reference["metric"])
+    shipped = figures.load_compared("published")
+    curves = shipped.groupby(["N", "k", "metric"]).size()
+    assert set(shipped["k"]) == {5, 10, 15, 20} and set(shipped["N"]) == {50}
+    assert {"xi", "theta"} <= set(shipped["metric"])
     assert curves.loc[(50, 10, "xi")] == 125  # one value per width of the density sweep
 
 
@@ -421,3 +439,10 @@ def test_draw_only_runs_nothing_and_says_how_much_of_the_sweep_it_drew(tmp_path)
     assert ran.returncode == 0, ran.stderr
     assert stored_rows(out / "runs.sqlite") == 34  # 2 curves x 17 widths x 1 seed
     assert "stopped part-way" not in (out / "report.md").read_text()
+
+
+def test_a_panel_with_a_typo_is_refused_where_it_is_written():
+    with pytest.raises(ValueError, match="Panel x: got 'rh', expected one of rho, k"):
+        paper.Panel("rh", "xi", {"N": 50}, {"k": (5,)})
+    with pytest.raises(ValueError, match="Panel marks: got 'phase'"):
+        paper.Panel("rho", "xi", {"N": 50}, {"k": (5,)}, marks=("phase",))

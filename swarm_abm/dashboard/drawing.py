@@ -149,7 +149,7 @@ def line_plot_svg(
     for v in (low, (low + high) / 2, high):
         parts.append(_tick(fmt(v), x0 - 4, float(sy(v)) + 3, "end"))
     parts.append(_tick("0", x0, _H - 8, "start"))
-    parts.append(_tick(f"{s_max:,} steps", x1, _H - 8, "end"))
+    parts.append(_tick(f"{s_max:,} step{'s' if s_max != 1 else ''}", x1, _H - 8, "end"))
     if reference is not None and low <= reference <= high:
         y = float(sy(reference))
         parts.append(
@@ -187,7 +187,7 @@ def _diagram_y(xi):
 def phase_diagram_svg(curve: Curve, rho: float) -> str:
     """Xi against rho (log axis) with the phase bands and a line at this swarm's rho.
 
-    The same for every frame of a model (the live Xi is :func:`live_marker_svg`), so it is
+    The same for every frame of a model (the live Xi is [`live_marker_svg`][]), so it is
     built once and the browser is sent it once.
     """
     points = curve.points
@@ -355,7 +355,7 @@ def landscape_svg(n: int) -> str:
     Element id ``landscape``. For an N the package has no map for, a line that says so
     (in an element of the same id). Between the k of the map, a cell takes the Xi of the k
     nearest below it. The same for every frame (the live point is
-    :func:`landscape_marker_svg`).
+    [`landscape_marker_svg`][]).
     """
     points = shipped_landscape(n)
     if points is None:

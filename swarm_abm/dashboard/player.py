@@ -1,6 +1,6 @@
 """The live view of one model: its buttons, arena, plots, numbers and phase diagram.
 
-A frame is not a render of the page. :class:`LiveWidget` is one widget that holds the model,
+A frame is not a render of the page. [`LiveWidget`][] is one widget that holds the model,
 steps it and sets the few strings a frame changes (arena, plots, numbers, diagram); the
 widget library sends only those. The page's components re-render only when an input, the
 curve or its progress changes. (Re-rendering the whole live component per frame cost the
@@ -22,7 +22,8 @@ import ipyvue
 import numpy as np
 import traitlets
 
-from swarm_abm import Params, SwarmModel
+from swarm_abm import SwarmModel
+from swarm_abm.params import preset_name
 from swarm_abm.phases import phase_of_xi
 
 from .curves import curve_xi_at
@@ -143,7 +144,7 @@ def plots_html(history: History, rho: float) -> str:
 _TEMPLATE = """
 <template>
   <div class="swarm-live" style="display:flex;flex-wrap:wrap;gap:16px">
-    <div style="flex:5 1 340px;min-width:300px">
+    <div style="flex:5 1 340px;min-width:min(300px,100%)">
       <div v-if="error" class="model-error error--text" style="margin:8px 0">{{ error }}</div>
       <div v-html="arena" style="contain:content"></div>
       <div style="font-size:13px">
@@ -154,7 +155,7 @@ _TEMPLATE = """
       </div>
       <div v-html="metrics" style="contain:content"></div>
     </div>
-    <div style="flex:4 1 300px;min-width:300px">
+    <div style="flex:4 1 300px;min-width:min(300px,100%)">
       <div v-html="plots" style="contain:content"></div>
       <div v-if="!diagram" class="curve-computing" :data-done="curve_done"
         :data-total="curve_total" style="max-width:420px;margin:12px 0">
@@ -326,10 +327,12 @@ class LiveWidget(ipyvue.VueTemplate):
                 self.diagram = phase_diagram_svg(curve, rho)
                 self.marker = live_marker_svg(curve, rho, model.xi)
                 p = model.run_params  # the settings the curve is of
+                memory = f"memory={p.memory_steps}" if p.memory_steps else "no memory"
+                preset = preset_name(p, own=("N", "k", "L", "strategy"))
                 self.caption = (
-                    f"N={p.N}, k={p.k}, {p.strategy}, memory={p.memory}, "
-                    f"v_target={p.v_target:g}: {curve.source}. "
-                    "Red line: this swarm's rho; dot: its live Xi."
+                    f"N={p.N}, k={p.k}, {p.strategy}, {memory}, v_target={p.v_target:g}, "
+                    + (f"preset {preset}" if preset != "custom" else "custom settings")
+                    + f": {curve.source}. Red line: this swarm's rho; dot: its live Xi."
                 )
             self.draw_landscape(model)
             self.frame += 1
@@ -343,9 +346,8 @@ class LiveWidget(ipyvue.VueTemplate):
         if not self.landscape_marker:
             self.landscape_caption = ""
             return
-        d = Params()
-        mine = model.run_params.replace(N=d.N, k=d.k, L=d.L, strategy=d.strategy)
-        note = "" if mine == d else " These settings are not the default preset's: the map's."
+        preset = preset_name(model.run_params, own=("N", "k", "L", "strategy"))
+        note = "" if preset == "kfamily" else " These settings are not the map's preset."
         self.landscape_caption = (
             "Shipped map (kfamily preset, T = 100,000, 3 seeds; docs/landscape). White line: "
             f"the best k at each density; dot: this swarm (rho = {model.rho:.3g}, k = {k:.3g})."
