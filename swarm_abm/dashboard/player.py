@@ -349,7 +349,7 @@ class LiveWidget(ipyvue.VueTemplate):
         preset = preset_name(model.run_params, own=("N", "k", "L", "strategy"))
         note = "" if preset == "kfamily" else " These settings are not the map's preset."
         self.landscape_caption = (
-            "Shipped map (kfamily preset, T = 100,000, 3 seeds; docs/landscape). White line: "
+            "The map shipped with the package (kfamily preset; docs/landscape). White line: "
             f"the best k at each density; dot: this swarm (rho = {model.rho:.3g}, k = {k:.3g})."
             + note
         )
