@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")  # files only: never needs a display
 
@@ -671,6 +672,7 @@ def _heatmaps(points: pd.DataFrame, ridge: pd.DataFrame, sizes, title: str, stem
             label="ridge k* (95% interval)",
         )
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # a decade or so
         ax.set_xlabel(LABELS["rho"])
         ax.set_ylabel(LABELS["k"])
         ax.set_title(f"N = {n}")
