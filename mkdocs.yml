@@ -69,6 +69,8 @@ nav:
       - Teaching with the dashboard: teaching.md
   - Beyond the paper:
       - beyond.md
+      - "The k-rho landscape": landscape.md
+      - "Report: the landscape": landscape/report.md
       - "Report: adaptive_k (first version)": adaptive_k/report.md
       - "Report: failures": failure/report.md
   - Performance: performance.md

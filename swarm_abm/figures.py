@@ -847,10 +847,11 @@ def _landscape_lines(name, points, ridge, losses, laws) -> list[str]:
     found = [law for law in laws if law.collapses]
     lines += [
         "",
-        f"Verdict: {found[0].formula()} collapses the four N (RMS residual {found[0].rms:.3f} "
+        f"Verdict: {found[0].formula()} collapses the {len(found[0].offsets)} N (RMS residual "
+        f"{found[0].rms:.3f} "
         f"in log k*, a factor {math.exp(found[0].rms):.2f})."
         if found
-        else "Verdict: no candidate collapses the four N: k* depends on N in a way none of "
+        else "Verdict: no candidate collapses the N: k* depends on N in a way none of "
         f"these laws takes out (the best, {best.formula()}, leaves RMS {best.rms:.3f} against "
         f"{best.rms_per_n:.3f} for one fit per N).",
         "",

@@ -226,7 +226,7 @@ def _map(k_star, theta_star=lambda rho, n: 0.6):
 
 
 def _falling(rho, n):
-    return round(0.04 * n / rho**0.5)
+    return round(0.3 * n / (rho * n) ** 0.5)  # on the law's form: k*/N = 0.3 (rho N)^-0.5
 
 
 WORLDS_MAP = {
@@ -244,13 +244,11 @@ WORLDS_MAP = {
     },
     "k_star_law": {
         HOLDS: lambda: _map(_falling),
-        # k*/N = c_N rho^-0.5 with c_N a little out of line: the best form, not one curve.
+        # k*/N = c_N (rho N)^-0.5 with c_N a little out of line: the best form, not one curve.
         PARTLY: lambda: _map(
-            lambda rho, n: round({20: 0.05, 30: 0.04, 40: 0.05}[n] * n / rho**0.5)
+            lambda rho, n: round({20: 0.35, 30: 0.28, 40: 0.35}[n] * n / (rho * n) ** 0.5)
         ),
-        FAILS: lambda: _map(
-            lambda rho, n: max(1, round({20: 0.9, 30: 0.25, 40: 0.6}[n] * n * (rho / 0.01) ** -0.5))
-        ),
+        FAILS: lambda: _map(lambda rho, n: round(8 * (rho / 0.01) ** -0.5)),  # k* not with N
     },
 }
 """The landscape's three claims (a block of their own, swarm_abm/landscape.py's map)."""

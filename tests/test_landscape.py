@@ -223,13 +223,12 @@ def test_k_star_falls_holds_when_it_falls_and_fails_when_it_rises():
     assert _verdict(claims.k_star_falls_across_the_map, rises) == claims.FAILS
 
 
-def test_the_law_holds_when_k_star_over_n_is_one_curve_and_fails_when_n_is_off_it():
-    assert landscape.LAW == ("k*/N", "rho")  # the form these cases are built for
-    on_law = _map_runs(lambda rho, n: round(0.04 * n / rho**0.5))
+def test_the_law_holds_on_its_form_and_fails_when_k_star_does_not_scale_with_n():
+    assert landscape.LAW == ("k*/N", "rho N")  # the form these cases are built for
+    on_law = _map_runs(lambda rho, n: round(0.3 * n / (rho * n) ** 0.5))
     assert _verdict(claims.k_star_law, on_law) == claims.HOLDS
-    scale = {20: 0.9, 30: 0.25, 40: 0.6}  # k*/N out of line with N
-    off = _map_runs(lambda rho, n: max(1, round(scale[n] * n * (rho / 0.01) ** -0.5)))
-    assert _verdict(claims.k_star_law, off) == claims.FAILS
+    same_k = _map_runs(lambda rho, n: round(8 * (rho / 0.01) ** -0.5))  # k* not moving with N
+    assert _verdict(claims.k_star_law, same_k) == claims.FAILS
 
 
 def test_the_map_claims_have_no_data_without_k_sweeps():
