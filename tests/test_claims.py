@@ -209,7 +209,52 @@ def _larger_near_high(sign_of_k):
 
 HOLDS, PARTLY, FAILS = claims.HOLDS, claims.PARTLY, claims.FAILS
 
+
+def _map(k_star, theta_star=lambda rho, n: 0.6):
+    """The k-rho map's claims: k sweeps (k = 1..N-1) at 6 transition densities of N = 20..40."""
+    points, peak = [], {}
+    for n in (20, 30, 40):
+        for rho in np.geomspace(0.01, 0.06, 6):
+            for p in [Params(N=n, k=k, L=math.sqrt(n / rho)) for k in range(1, n)]:
+                points.append(p)
+                peak[p] = (k_star(rho, n), theta_star(rho, n))
+    return table(
+        points,
+        lambda p: 0.2 + 5 * p.rho - 0.002 * (p.k - peak[p][0]) ** 2,
+        lambda p: peak[p][1] + 0.01 * (peak[p][0] - p.k),
+    )
+
+
+def _falling(rho, n):
+    return round(0.3 * n / (rho * n) ** 0.5)  # on the law's form: k*/N = 0.3 (rho N)^-0.5
+
+
+WORLDS_MAP = {
+    "theta_star_constant_across_the_map": {
+        HOLDS: lambda: _map(_falling),
+        PARTLY: lambda: _map(_falling, lambda rho, n: 0.9 - 8 * rho if n == 40 else 0.6),
+        FAILS: lambda: _map(_falling, lambda rho, n: 0.9 - 8 * rho),
+    },
+    "k_star_falls_across_the_map": {
+        HOLDS: lambda: _map(_falling),
+        PARTLY: lambda: _map(
+            lambda rho, n: round(1 + 5 * rho * n) if n == 40 else _falling(rho, n)
+        ),
+        FAILS: lambda: _map(lambda rho, n: round(1 + 5 * rho * n)),
+    },
+    "k_star_law": {
+        HOLDS: lambda: _map(_falling),
+        # k*/N = c_N (rho N)^-0.5 with c_N a little out of line: the best form, not one curve.
+        PARTLY: lambda: _map(
+            lambda rho, n: round({20: 0.35, 30: 0.28, 40: 0.35}[n] * n / (rho * n) ** 0.5)
+        ),
+        FAILS: lambda: _map(lambda rho, n: round(8 * (rho / 0.01) ** -0.5)),  # k* not with N
+    },
+}
+"""The landscape's three claims (a block of their own, swarm_abm/landscape.py's map)."""
+
 WORLDS = {
+    **WORLDS_MAP,
     "three_phases": {
         HOLDS: lambda: _three_phases(lambda p: 1.0),
         PARTLY: lambda: _three_phases(lambda p: 0.9 if p.N == 50 else 1.0),

@@ -33,6 +33,8 @@ from .drawing import (
     TARGET_COLOUR,
     TRACK_COLOUR,
     arena_svg,
+    landscape_marker_svg,
+    landscape_svg,
     line_plot_svg,
     live_marker_svg,
     metrics_html,
@@ -166,6 +168,11 @@ _TEMPLATE = """
         <div v-html="marker" style="position:absolute;left:0;top:0;width:100%"></div>
       </div>
       <div v-if="diagram" style="font-size:12px;color:#555">{{ caption }}</div>
+      <div style="position:relative;max-width:420px;contain:content;margin-top:12px">
+        <div v-html="landscape"></div>
+        <div v-html="landscape_marker" style="position:absolute;left:0;top:0;width:100%"></div>
+      </div>
+      <div style="font-size:12px;color:#555">{{ landscape_caption }}</div>
     </div>
   </div>
 </template>
@@ -225,6 +232,9 @@ class LiveWidget(ipyvue.VueTemplate):
     diagram = traitlets.Unicode("").tag(sync=True)
     marker = traitlets.Unicode("").tag(sync=True)
     caption = traitlets.Unicode("").tag(sync=True)
+    landscape = traitlets.Unicode("").tag(sync=True)
+    landscape_marker = traitlets.Unicode("").tag(sync=True)
+    landscape_caption = traitlets.Unicode("").tag(sync=True)
     error = traitlets.Unicode("").tag(sync=True)
     # not synced: Python objects of the page
     model = traitlets.Any(None)
@@ -324,4 +334,22 @@ class LiveWidget(ipyvue.VueTemplate):
                     + (f"preset {preset}" if preset != "custom" else "custom settings")
                     + f": {curve.source}. Red line: this swarm's rho; dot: its live Xi."
                 )
+            self.draw_landscape(model)
             self.frame += 1
+
+    def draw_landscape(self, model: SwarmModel) -> None:
+        """The shipped k-rho map of the swarm's N now, with its (rho, k) as a live point."""
+        n = model.params.N  # fewer after a failure: that N's map, if shipped
+        k = float(model.swarm.k.mean())  # under adaptive_k, each tracker's own: their mean
+        self.landscape = landscape_svg(n)
+        self.landscape_marker = landscape_marker_svg(n, model.rho, k)
+        if not self.landscape_marker:
+            self.landscape_caption = ""
+            return
+        preset = preset_name(model.run_params, own=("N", "k", "L", "strategy"))
+        note = "" if preset == "kfamily" else " These settings are not the map's preset."
+        self.landscape_caption = (
+            "The map shipped with the package (kfamily preset; docs/landscape). White line: "
+            f"the best k at each density; dot: this swarm (rho = {model.rho:.3g}, k = {k:.3g})."
+            + note
+        )
