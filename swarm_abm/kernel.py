@@ -31,7 +31,7 @@ def run(s, target, totals, last, n_steps, p, rng, lists):
         totals: running sums of the metrics ([`swarm_abm.metrics`][] layout); totals[0] is t.
         last: the last step's covered, explore fraction and mean local density.
         n_steps: how many steps to run.
-        p: [`KernelParams`][swarm_abm.algorithms.KernelParams].
+        p: `swarm_abm.algorithms.KernelParams`.
         rng: the model's numpy Generator; it is advanced exactly as the Mesa engine would.
         lists: [`Lists`][swarm_abm.neighbours.Lists]; the neighbour lists carry over.
     """

@@ -112,7 +112,7 @@ def update(x, k, t, p, lists):
         x: positions (N, 2), as they are for the whole of step t's search.
         k: each tracker's connectivity (N,).
         t: the step.
-        p: [`KernelParams`][swarm_abm.algorithms.KernelParams] (n_local, half_width).
+        p: `swarm_abm.algorithms.KernelParams` (n_local, half_width).
         lists: [`Lists`][], updated in place.
     """
     n = x.shape[0]
