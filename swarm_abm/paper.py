@@ -239,7 +239,7 @@ def ridge_guess(n: int, rho: float) -> float:
 
 
 def landscape_densities(n: int) -> list[float]:
-    """The landscape's densities for N = n (`LANDSCAPE_INSIDE` across its transition, a few either side)."""
+    """The densities for N = n: `LANDSCAPE_INSIDE` across its transition, a few either side."""
     low, high = LANDSCAPE_TRANSITION[n]
     step = math.log(high / low) / (LANDSCAPE_INSIDE - 1)
     steps = range(-LANDSCAPE_BELOW, LANDSCAPE_INSIDE + LANDSCAPE_ABOVE)
