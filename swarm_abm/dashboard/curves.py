@@ -62,14 +62,19 @@ def curve_key(params: Params) -> Params:
     return params.replace(L=Params.L)
 
 
-@functools.cache
-def _shipped_curves() -> pd.DataFrame:
-    path = importlib.resources.files("swarm_abm") / "data" / SHIPPED_CURVE
+def _read_shipped(name: str, empty: pd.DataFrame) -> pd.DataFrame:
+    """A table shipped in ``swarm_abm/data``, or ``empty`` if the package lacks it."""
+    path = importlib.resources.files("swarm_abm") / "data" / name
     try:
         with path.open() as handle:
             return pd.read_csv(handle)
     except FileNotFoundError:
-        return pd.DataFrame()
+        return empty
+
+
+@functools.cache
+def _shipped_curves() -> pd.DataFrame:
+    return _read_shipped(SHIPPED_CURVE, pd.DataFrame())
 
 
 def shipped_curve(params: Params) -> pd.DataFrame | None:
@@ -149,12 +154,7 @@ SHIPPED_LANDSCAPE = "landscape.csv"
 
 @functools.cache
 def _shipped_landscape() -> pd.DataFrame:
-    path = importlib.resources.files("swarm_abm") / "data" / SHIPPED_LANDSCAPE
-    try:
-        with path.open() as handle:
-            return pd.read_csv(handle)
-    except FileNotFoundError:
-        return pd.DataFrame(columns=["N", "k", "rho", "xi", "theta"])
+    return _read_shipped(SHIPPED_LANDSCAPE, pd.DataFrame(columns=["N", "k", "rho", "xi", "theta"]))
 
 
 def landscape_sizes() -> list[int]:
