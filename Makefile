@@ -1,5 +1,5 @@
 # One command each: `make run` sets up and runs the main job, `make test` sets up and tests.
-.PHONY: setup run test lint sweep bench docs docs-serve mutants
+.PHONY: setup run test test-latest lock lint sweep bench docs docs-serve mutants
 
 setup:
 	bash scripts/setup.sh
@@ -12,6 +12,19 @@ test:
 	.venv/bin/ruff check .
 	.venv/bin/ruff format --check .
 	.venv/bin/python -m pytest -q
+
+# The newest versions pyproject.toml allows, in their own environment: a user who installs
+# with pip meets these, not those of scripts/constraints.txt.
+test-latest:
+	rm -rf .venv-latest
+	VENV=.venv-latest bash scripts/setup.sh --browser --latest
+	.venv-latest/bin/python -m pytest -q
+
+# Refresh scripts/constraints.txt to the newest versions, once the suite passes on them.
+lock: test-latest
+	{ sed -n '1,2p' scripts/constraints.txt; \
+	  .venv-latest/bin/pip freeze --exclude-editable | grep -v '^swarm.abm'; } > scripts/constraints.new
+	mv scripts/constraints.new scripts/constraints.txt
 
 sweep: setup
 	.venv/bin/python batch/phase_sweep.py

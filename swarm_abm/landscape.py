@@ -247,6 +247,9 @@ COLLAPSE = 1.25
 """A candidate collapses the four N if its one fit for all of them has a residual (RMS in
 log) at most this times that of one fit per N, and no N's mean residual exceeds the
 pooled RMS (no swarm size lies systematically off the common curve)."""
+EXACT = 1e-9
+"""Residuals (RMS in log) below this are rounding, not scatter: a law that fits every N to
+within it collapses them, whatever the last bits of the two fits say."""
 
 
 @dataclass(frozen=True)
@@ -273,10 +276,10 @@ class Law:
 
     @property
     def collapses(self) -> bool:
-        """Whether it meets [`COLLAPSE`][]."""
+        """Whether it meets [`COLLAPSE`][] (to within [`EXACT`][])."""
         return bool(
-            self.rms <= COLLAPSE * self.rms_per_n
-            and max(abs(v) for v in self.offsets.values()) <= self.rms
+            self.rms <= COLLAPSE * self.rms_per_n + EXACT
+            and max(abs(v) for v in self.offsets.values()) <= self.rms + EXACT
         )
 
     def predict(self, rho: float, n: int) -> float:

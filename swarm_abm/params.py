@@ -69,7 +69,8 @@ class Strategy:
         adapts_k: each tracker adapts its own k
             ([`swarm_abm.algorithms.adapt_connectivity`][]); otherwise every tracker
             keeps ``k``.
-        fields: the Params fields only this strategy reads: they name its runs only.
+        fields: the Params fields this strategy reads and some strategies do not: they name
+            the runs of every strategy that reads them, and no other's.
     """
 
     name: str
@@ -85,7 +86,7 @@ class Strategy:
 
 
 ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window", "k_adapted_for")
-"""The fields only ``adaptive_k`` uses."""
+"""The fields ``adaptive_k`` reads and the paper's strategies do not."""
 
 STRATEGY: dict[str, Strategy] = {
     s.name: s
@@ -339,16 +340,16 @@ class Params:
     def identity(self, version: int = MODEL_VERSION) -> dict[str, Any]:
         """What makes a run of these parameters the same run: the fields its key hashes.
 
-        Every field and the model's version, but for a strategy's own fields in a run of
-        another strategy (they change nothing there), a failure's fields in a run without
-        one, and a field (or version) at the value of [`LATER_FIELDS`][] (so that runs
-        stored before it existed keep their keys).
+        Every field and the model's version, but for the fields of [`Strategy.fields`][]
+        that this run's strategy does not read (they change nothing there), a failure's
+        fields in a run without one, and a field (or version) at the value of
+        [`LATER_FIELDS`][] (so that runs stored before it existed keep their keys).
         """
         fields = dataclasses.asdict(self) | {"model_version": version}
+        # A field another strategy reads too stays: it names this strategy's runs as well.
         for strategy in STRATEGY.values():
-            if strategy is not self.rules:
-                for name in strategy.fields:
-                    fields.pop(name, None)
+            for name in set(strategy.fields) - set(self.rules.fields):
+                fields.pop(name, None)
         if self.failure_step is None:
             for name in FAILURE_FIELDS:
                 del fields[name]
@@ -454,13 +455,13 @@ class Spec(NamedTuple):
 
     @property
     def strategies(self) -> tuple[str, ...]:
-        """The strategies that read this parameter."""
-        return tuple(
-            s.name
-            for s in STRATEGY.values()
-            if s.uses(self.needs)
-            and not any(self.name in o.fields for o in STRATEGY.values() if o is not s)
-        )
+        """The strategies that read this parameter.
+
+        A field in some strategies' [`Strategy.fields`][] is read by those alone; any other
+        by every strategy with the flag it ``needs``.
+        """
+        owners = tuple(s.name for s in STRATEGY.values() if self.name in s.fields)
+        return owners or tuple(s.name for s in STRATEGY.values() if s.uses(self.needs))
 
     def allowed(self, p: Params | None = None) -> str:
         """What the parameter may be, in words.

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -29,6 +30,11 @@ with served() as (url, server), chromium() as browser:
 """
 
 
+# Bounds for a loaded machine: each wait ends at its event, the bound only at a hang.
+STOPPED_WITHIN = 300  # s for the user's process to close Chromium and stop the server
+GONE_WITHIN = 60  # s for what it started to be gone after that
+
+
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "Ctrl-C"])
 def test_a_stopped_user_leaves_no_server_and_no_browser(sig):
     user = subprocess.Popen(
@@ -37,6 +43,7 @@ def test_a_stopped_user_leaves_no_server_and_no_browser(sig):
         stdout=subprocess.PIPE,
         text=True,
     )
+    started: set[int] = set()
     try:
         assert user.stdout.readline().strip() == "up"
         started = descendants(user.pid)
@@ -44,13 +51,19 @@ def test_a_stopped_user_leaves_no_server_and_no_browser(sig):
         assert any("chrom" in name for name in names), names
         assert any("solara" in name or "python" in name for name in names), names
         os.kill(user.pid, sig)
-        user.wait(timeout=60)
-        deadline = time.monotonic() + 20
+        user.wait(timeout=STOPPED_WITHIN)
+        deadline = time.monotonic() + GONE_WITHIN
         while any(alive(pid) for pid in started) and time.monotonic() < deadline:
             time.sleep(0.2)
         left = [pid for pid in started if alive(pid)]
         assert left == [], f"left running: {left}"
     finally:
+        # A failed test leaves nothing behind either: the user and all it started.
+        left = started | descendants(user.pid)
         if user.poll() is None:
             user.kill()
             user.wait()
+        for pid in left:
+            if alive(pid):
+                with contextlib.suppress(psutil.NoSuchProcess):
+                    psutil.Process(pid).kill()

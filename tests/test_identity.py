@@ -6,7 +6,15 @@ from pathlib import Path
 
 import pytest
 
-from swarm_abm.params import MODEL_VERSION, Params, stored_fields
+from swarm_abm.params import (
+    MODEL_VERSION,
+    PARAMETERS,
+    STRATEGY,
+    Params,
+    Strategy,
+    add_strategy,
+    stored_fields,
+)
 from swarm_abm.sweep import Run, run_seed
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -66,6 +74,28 @@ def test_a_strategys_own_fields_name_only_its_runs():
         Params(strategy="adaptive_k").identity()
         != Params(strategy="adaptive_k", theta_target=0.9).identity()
     )
+
+
+def test_a_strategy_sharing_a_field_leaves_adaptive_ks_keys_and_stored_runs_as_they_were():
+    before = {
+        name: (Run(p, 2, seed, 20_000, "fast").key, p.identity())
+        for name, (p, seed, _) in GOLDEN.items()
+    }
+    toy = add_strategy(Strategy("toy_sharing", "reads theta_target", fields=("theta_target",)))
+    try:
+        for name, (params, seed, key) in GOLDEN.items():
+            assert (Run(params, 2, seed, 20_000, "fast").key, params.identity()) == before[name]
+            assert Run(params, 2, seed, 20_000, "fast").key == key
+        at = {t: Params(strategy="adaptive_k", theta_target=t).identity() for t in (0.5, 0.6)}
+        assert at[0.5] != at[0.6]
+        assert {"theta_target", "k_gain"} <= set(at[0.5])
+        own = Params(strategy=toy.name, theta_target=0.5).identity()
+        assert own["theta_target"] == 0.5 and "k_gain" not in own
+        assert "theta_target" not in Params().identity()
+        assert PARAMETERS["theta_target"].strategies == ("adaptive_k", toy.name)
+        assert PARAMETERS["k_gain"].strategies == ("adaptive_k",)
+    finally:
+        del STRATEGY[toy.name]
 
 
 def test_a_row_stored_before_a_field_existed_reads_as_what_it_ran():

@@ -113,23 +113,38 @@ def test_the_best_single_fixed_k_and_what_it_loses_against_the_ridge():
     assert fixed.loss.to_dict() == pytest.approx({50 / 400: 0.0, 50 / 100: 0.1})
 
 
-def _ridge_of(law):
-    """A ridge whose k* follows ``law(rho, n)`` exactly, for N = 20 .. 50 (Xi* 0.5)."""
+def _ridge_of(law, scatter=0.0):
+    """A ridge whose k* follows ``law(rho, n)`` for N = 20 .. 50 (Xi* 0.5).
+
+    ``scatter``: each k* off the law by this factor in log, up and down in turn at each
+    N's densities (a scatter of no N's own, whose per-N fits gain nothing by it).
+    """
     rows = []
     for n in (20, 30, 40, 50):
-        for rho in np.geomspace(0.01, 0.08, 8):
-            rows.append({"N": n, "rho": rho, "k_star": law(rho, n), "xi_star": 0.5, "edge": False})
+        for i, rho in enumerate(np.geomspace(0.01, 0.08, 8)):
+            k_star = law(rho, n) * math.exp(scatter * (-1) ** (i + n // 10))
+            rows.append({"N": n, "rho": rho, "k_star": k_star, "xi_star": 0.5, "edge": False})
     return pd.DataFrame(rows)
 
 
-def test_a_law_that_holds_for_every_n_is_found_and_one_that_needs_n_is_not():
-    # k*/N = 0.02 rho^-0.5: only the candidates with k*/N collapse it.
-    laws = landscape.law_search(_ridge_of(lambda rho, n: 0.02 * n * rho**-0.5))
+@pytest.mark.parametrize("scatter", [0.0, 0.05], ids=["exact", "scattered"])
+def test_a_law_that_holds_for_every_n_is_found_and_one_that_needs_n_is_not(scatter):
+    # k*/N = 0.02 rho^-0.5: only the candidates with k*/N collapse it. Exact, both fits'
+    # residuals are rounding and must not decide; scattered, they are the scatter.
+    laws = landscape.law_search(_ridge_of(lambda rho, n: 0.02 * n * rho**-0.5, scatter))
     by_name = {(law.y, law.x): law for law in laws}
     assert by_name["k*/N", "rho"].collapses
-    assert by_name["k*/N", "rho"].b == pytest.approx(-0.5)
+    assert by_name["k*/N", "rho"].b == pytest.approx(-0.5, abs=0.05)
     assert not by_name["k*", "rho"].collapses
-    assert laws[0].predict(0.04, 30) == pytest.approx(0.02 * 30 * 0.04**-0.5)
+    assert laws[0].predict(0.04, 30) == pytest.approx(0.02 * 30 * 0.04**-0.5, rel=0.05)
+
+
+def test_a_law_collapses_a_scatter_up_to_its_bar_and_not_past_it():
+    fitted = dict(y="k*/N", x="rho", a=0.0, b=-0.5, offsets={20: 0.0, 50: 0.0}, count=8)
+    assert landscape.Law(rms=0.125, rms_per_n=0.1, **fitted).collapses
+    assert not landscape.Law(rms=0.126, rms_per_n=0.1, **fitted).collapses
+    off = fitted | {"offsets": {20: 0.13, 50: 0.0}}
+    assert not landscape.Law(rms=0.12, rms_per_n=0.1, **off).collapses
 
 
 def test_no_law_collapses_swarm_sizes_that_lie_off_each_other_in_every_form():
