@@ -42,8 +42,9 @@ class Swarm(NamedTuple):
         seen_p: position of the target at that sighting (N, 2).
         attraction: attraction point in use this step (N, 2), NaN for none.
         density: local density of this step (N,), -1 where undefined.
-        k: each tracker's connectivity (N,); all equal to Params.k but under ``adaptive_k``.
-        k_level: ``adaptive_k``'s connectivity before rounding (N,); k is its nearest integer.
+        k: each tracker's connectivity (N,); all equal to Params.k but under a strategy
+            that adapts k (``adaptive_k``, ``law_k``).
+        k_level: that strategy's connectivity before rounding (N,); k is its nearest integer.
     """
 
     x: np.ndarray
@@ -74,7 +75,8 @@ _DERIVED: dict[str, tuple[type, Callable[[Params], Any]]] = {
     "memory": (int, lambda p: p.memory_steps),
     "n_local": (int, lambda p: p.n_local_used),
     "adaptive_repulsion": (bool, lambda p: p.rules.adaptive_repulsion),
-    "adaptive_k": (bool, lambda p: p.rules.adapts_k),
+    "adaptive_k": (bool, lambda p: p.rules.adapts_k and not p.rules.k_from_density),
+    "k_from_density": (bool, lambda p: p.rules.k_from_density),
     "k_start": (int, lambda p: p.k),
     "k_explorers_only": (bool, lambda p: p.k_adapted_for == "explorers"),
 }
@@ -329,6 +331,8 @@ def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
     s.v[i, 1] = vy
     if p.adaptive_k:
         adapt_connectivity(i, neighbours, s.tracking, s.k, s.k_level, p)
+    elif p.k_from_density:
+        connectivity_from_density(i, s.density, s.k, s.k_level, p)
 
 
 @njit(cache=True, inline="always")
@@ -371,6 +375,34 @@ def adapt_connectivity(i, neighbours, tracking, k, k_level, p):
     k[i] = int(k_level[i] + 0.5)
     if p.k_explorers_only and tracking[i] and k[i] > p.k_start:
         k[i] = p.k_start
+
+
+@njit(cache=True, inline="always")
+def connectivity_from_density(i, density, k, k_level, p):
+    """The ``law_k`` rule (beyond the paper): k from the law of k* at the tracker's own rho_L.
+
+    The k-rho map (docs/landscape.md) finds the best k of a swarm of N at density rho near
+    the law k*/N = a (rho N)^b. A tracker does not know the swarm's rho, but it knows N
+    (the swarm's size: at deployment, and after a loss the size that remains) and it
+    measures its own local density rho_L (Eq. 7, this step's, from its n_local nearest).
+    So it reads the law at rho_L, and its k level relaxes towards that k over about
+    ``law_window`` steps:
+
+        k_level += (N a (rho_L N)^b - k_level) / law_window
+
+    kept within 1..N-1; k is k_level rounded. The relaxation averages rho_L over the
+    swarm's moves; an explorer's rho_L is near the swarm's density, while a tracker in the
+    cluster round the target measures the cluster and so listens to fewer. a
+    (``law_scale``) and b (``law_exponent``) need not be the map's: they are fitted for
+    rho_L, not rho (batch/fit_adaptive_k.py). A step with rho_L undefined (every one of
+    the n_local nearest on the tracker's own point) leaves the level as it is.
+    """
+    rho = density[i]
+    if rho > 0.0:
+        goal = p.N * p.law_scale * (rho * p.N) ** p.law_exponent
+        level = k_level[i] + (goal - k_level[i]) / p.law_window
+        k_level[i] = min(max(level, 1.0), p.N - 1.0)
+    k[i] = int(k_level[i] + 0.5)
 
 
 @njit(cache=True, inline="always")

@@ -260,7 +260,7 @@ def landscape_k(n: int, rho: float) -> list[int]:
     return sorted(ks)
 
 
-LANDSCAPE_ADAPTING = ("adaptive_k",)
+LANDSCAPE_ADAPTING = ("adaptive_k", "law_k")
 """The strategies that adapt k, run at every transition density of the landscape (starting
 at k = 10) and compared there with the ridge (the envelope over every k of the map)."""
 

@@ -66,9 +66,11 @@ class Strategy:
         adaptive_repulsion: the repulsion radius adapts (paper Algorithm 2, between R_min
             and R_max, starting at R_min); otherwise it stays at R_max.
         memory: a sighting stays usable for ``memory`` steps; otherwise for none.
-        adapts_k: each tracker adapts its own k
-            ([`swarm_abm.algorithms.adapt_connectivity`][]); otherwise every tracker
-            keeps ``k``.
+        adapts_k: each tracker adapts its own k, by the exploring fraction it hears
+            ([`swarm_abm.algorithms.adapt_connectivity`][]) or, with ``k_from_density``,
+            by its own local density; otherwise every tracker keeps ``k``.
+        k_from_density: under ``adapts_k``, k follows the k-rho map's law of k* at the
+            tracker's own rho_L ([`swarm_abm.algorithms.connectivity_from_density`][]).
         fields: the Params fields this strategy reads and some strategies do not: they name
             the runs of every strategy that reads them, and no other's.
     """
@@ -78,6 +80,7 @@ class Strategy:
     adaptive_repulsion: bool = True
     memory: bool = True
     adapts_k: bool = False
+    k_from_density: bool = False
     fields: tuple[str, ...] = ()
 
     def uses(self, feature: str | None) -> bool:
@@ -87,6 +90,8 @@ class Strategy:
 
 ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window", "k_adapted_for")
 """The fields ``adaptive_k`` reads and the paper's strategies do not."""
+LAW_K_FIELDS = ("law_scale", "law_exponent", "law_window")
+"""The fields ``law_k`` reads and the paper's strategies do not."""
 
 STRATEGY: dict[str, Strategy] = {
     s.name: s
@@ -103,6 +108,14 @@ STRATEGY: dict[str, Strategy] = {
             "adaptive, with each tracker choosing its own k as it goes (beyond the paper)",
             adapts_k=True,
             fields=ADAPTIVE_K_FIELDS,
+        ),
+        Strategy(
+            "law_k",
+            "adaptive, with each tracker taking its k from the law of k* at its own local "
+            "density (beyond the paper)",
+            adapts_k=True,
+            k_from_density=True,
+            fields=LAW_K_FIELDS,
         ),
     )
 }
@@ -209,7 +222,8 @@ class Params:
     adaptive repulsion between R_min and R_max (steps dR_explore, dR_track; exponent d);
     n_local neighbours for the local density; the target's waypoints (waypoint_reach,
     waypoint_timeout); the wall margin; the strategy ([`STRATEGY`][]) and
-    ``adaptive_k``'s rule (theta_target, k_gain, k_window, k_adapted_for); a failure of
+    ``adaptive_k``'s rule (theta_target, k_gain, k_window, k_adapted_for), ``law_k``'s
+    (law_scale, law_exponent, law_window); a failure of
     failure_fraction of the trackers after failure_step steps (docs/model.md, "Failures").
 
     Raises:
@@ -305,6 +319,26 @@ class Params:
         needs="adapts_k",
         kernel=False,
         before="all",
+    )
+    law_scale: float = param(
+        0.555,
+        "the law's scale a: each tracker listens to N a (rho_L N)^b, rho_L its local density",
+        low=0,
+        above=True,
+        needs="adapts_k",
+    )
+    law_exponent: float = param(
+        -0.527,
+        "the law's exponent b: each tracker listens to N a (rho_L N)^b",
+        low=-3,
+        high=3,
+        needs="adapts_k",
+    )
+    law_window: int = param(
+        3_000,
+        "steps over which k relaxes to the law's k at the tracker's rho_L",
+        low=1,
+        needs="adapts_k",
     )
     failure_step: int | None = param(
         None,

@@ -27,6 +27,7 @@ CASES = {
     "adaptive_k-all-N30": Params(
         N=30, L=20.0, k=5, strategy="adaptive_k", k_gain=40.0, k_window=50, k_adapted_for="all"
     ),
+    "law_k-N30": Params(N=30, L=20.0, k=5, strategy="law_k", law_window=50),
 }
 
 

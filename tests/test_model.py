@@ -360,3 +360,52 @@ def test_adaptive_k_rule_names_only_its_new_runs():
     assert "k_adapted_for" not in Params().identity()
     with pytest.raises(ValueError, match="k_adapted_for: got 'some'"):
         Params(k_adapted_for="some")
+
+
+def _law_connectivity_after(density, steps, N=50, k=10, **changes):
+    params = Params(N=N, k=k, L=30.0, strategy="law_k").replace(**changes)
+    p = alg.KernelParams.of(params)
+    k_of = np.full(N, k, dtype=np.int64)
+    level = np.full(N, float(k))
+    rho_local = np.full(N, density)
+    history = []
+    for _ in range(steps):
+        alg.connectivity_from_density(0, rho_local, k_of, level, p)
+        history.append(int(k_of[0]))
+    return history, level[0]
+
+
+def test_law_k_relaxes_towards_the_law_at_its_own_local_density():
+    # rho_L = 0.04, N = 50: goal = 50 * 0.5 * (0.04 * 50)^-0.5 = 17.68; window 10:
+    # after 10 steps 17.68 - 7.68 * 0.9^10 = 15.00, so k = 15; then it settles on 18.
+    rule = {"law_scale": 0.5, "law_exponent": -0.5, "law_window": 10}
+    goal = 50 * 0.5 * (0.04 * 50) ** -0.5
+    history, _ = _law_connectivity_after(0.04, 10, **rule)
+    assert history[0] == 11 and history[-1] == round(goal - (goal - 10) * 0.9**10)
+    history, level = _law_connectivity_after(0.04, 400, **rule)
+    assert history[-1] == 18 and level == pytest.approx(goal, abs=1e-9)
+
+
+def test_law_k_listens_to_fewer_where_it_is_denser_within_1_and_n_minus_1():
+    rule = {"law_scale": 0.5, "law_exponent": -0.5, "law_window": 5}
+    ks = [_law_connectivity_after(rho, 300, **rule)[0][-1] for rho in (0.001, 0.01, 0.1, 100.0)]
+    assert ks == [49, round(50 * 0.5 * 0.5**-0.5), round(50 * 0.5 * 5**-0.5), 1]
+
+
+def test_law_k_holds_its_level_where_the_local_density_is_undefined():
+    history, level = _law_connectivity_after(-1.0, 50, k=7, law_window=5)
+    assert set(history) == {7} and level == 7.0
+
+
+def test_law_k_runs_the_same_on_both_engines_and_moves_k(engine):
+    params = Params(N=30, L=20.0, k=10, strategy="law_k", law_window=50)
+    model = SwarmModel.from_params(params, seed=5, engine=engine)
+    model.advance(600)
+    assert (model.swarm.k != 10).any()
+    other = SwarmModel.from_params(params, seed=5, engine="mesa" if engine == "fast" else "fast")
+    other.advance(600)
+    assert np.array_equal(model.swarm.k, other.swarm.k)
+    assert model.running_metrics() == other.running_metrics()
+    # the law's constants, not the exploring fraction's, decide it
+    assert simulate(params, 600, seed=5) != simulate(params.replace(law_scale=2.0), 600, seed=5)
+    assert simulate(params, 600, seed=5) == simulate(params.replace(k_gain=1.0), 600, seed=5)
