@@ -265,6 +265,37 @@ LANDSCAPE_ADAPTING = ("adaptive_k", "law_k")
 at k = 10) and compared there with the ridge (the envelope over every k of the map)."""
 
 
+UNFITTED_SIZES = (100,)
+"""Swarm sizes that nothing was fitted on, larger than the map's: the strategies that adapt
+k are judged there against a ridge of their own (the ``landscape_unfitted`` figure)."""
+UNFITTED_TRANSITION = {100: (0.005, 0.065)}
+"""Their transitions, extrapolated (not a pilot): the ends of N = 20..50's transitions
+([`LANDSCAPE_TRANSITION`][]) move as N^-0.49 (low) and N^-0.26 (high)."""
+UNFITTED_DENSITIES = 8
+"""Densities per unfitted size, log-spaced across its transition, ends included."""
+UNFITTED_BASE_K = {100: (1, 5, 10, 20, 35, 50, 70, 99)}
+"""The coarse k run at every density of an unfitted size."""
+UNFITTED_GUESS = (0.555, -0.527)
+"""Where its k are placed: k*/N = a (rho N)^b with the map's law of 2026-12-17
+(docs/landscape.md); k is run at 0.7 .. 1.4 times that. It places the runs only: the ridge
+is read off them."""
+
+
+def unfitted_densities(n: int) -> list[float]:
+    """The densities of the unfitted size N = n ([`UNFITTED_TRANSITION`][])."""
+    low, high = UNFITTED_TRANSITION[n]
+    step = math.log(high / low) / (UNFITTED_DENSITIES - 1)
+    return [float(f"{low * math.exp(step * i):.12g}") for i in range(UNFITTED_DENSITIES)]
+
+
+def unfitted_k(n: int, rho: float) -> list[int]:
+    """The k run at density rho for the unfitted size N = n: coarse, and round the guess."""
+    a, b = UNFITTED_GUESS
+    guess = n * a * (rho * n) ** b
+    near = {round(guess * f) for f in (0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.4)}
+    return sorted({k for k in (*UNFITTED_BASE_K[n], *near) if 1 <= k <= n - 1})
+
+
 def landscape_transition(n: int) -> list[float]:
     """The landscape's densities inside N = n's transition (as the pilot placed it)."""
     low, high = LANDSCAPE_TRANSITION[n]
@@ -437,6 +468,36 @@ FIGURES: dict[str, Figure] = {
         ),
         KFAMILY_PRESET,
     ),
+    "landscape_unfitted": Figure(
+        "Strategies that adapt k against the ridge of a swarm size nothing was fitted on",
+        (
+            *(
+                Panel(
+                    "k",
+                    "xi",
+                    {"N": n},
+                    tuple(
+                        {"rho": (rho,), "k": unfitted_k(n, rho)} for rho in unfitted_densities(n)
+                    ),
+                    {},
+                    ("landscape",),
+                )
+                for n in UNFITTED_SIZES
+            ),
+            *(
+                Panel(
+                    "rho",
+                    "xi",
+                    {"N": n, "k": 10},
+                    {"strategy": LANDSCAPE_ADAPTING},
+                    {"rho": unfitted_densities(n)},
+                    ("landscape",),
+                )
+                for n in UNFITTED_SIZES
+            ),
+        ),
+        KFAMILY_PRESET,
+    ),
     "published": Figure(
         "The curves the authors published (N = 50, k = 5, 10, 15, 20), reproduced",
         tuple(_density(y, {"N": 50}, {"k": (5, 10, 15, 20)}, ("phases",)) for y in ("xi", "theta")),
@@ -450,7 +511,7 @@ paper); and ``published``: the four N = 50 curves first compared with
 (swarm_abm/data/published.csv), whose runs the paper's figures share.
 ``python batch/phase_sweep.py`` draws all of them but the landscape ([`DEFAULT_FIGURES`][])."""
 
-DEFAULT_FIGURES = tuple(name for name in FIGURES if name != "landscape")
+DEFAULT_FIGURES = tuple(name for name in FIGURES if not name.startswith("landscape"))
 """The figures drawn when none is named. The landscape (4,110 runs at full scale, most of an
 hour on 2 cores) is run by name: ``phase_sweep.py --figure landscape``."""
 

@@ -51,11 +51,27 @@ def test_the_landscape_is_a_catalogue_figure_of_the_grid_and_not_run_by_default(
         for rho in paper.landscape_densities(n)
     )
     adapting = sum(len(paper.landscape_transition(n)) for n in paper.LANDSCAPE_SIZES)
-    assert len(runs) == 3 * (expected + adapting)
+    assert len(runs) == 3 * (expected + adapting * len(paper.LANDSCAPE_ADAPTING))
     assert {r.steps for r in runs} == {paper.PAPER_STEPS}
-    assert sum(r.params.strategy == "adaptive_k" for r in runs) == 3 * adapting == 300
+    for strategy in ("adaptive_k", "law_k"):
+        assert sum(r.params.strategy == strategy for r in runs) == 3 * adapting == 300
     assert {r.params.N for r in runs} == set(paper.LANDSCAPE_SIZES)
     assert "landscape" in paper.FIGURES and "landscape" not in paper.DEFAULT_FIGURES
+
+
+def test_the_unfitted_size_is_mapped_round_the_laws_k_and_not_run_by_default():
+    runs = paper.figure_runs(["landscape_unfitted"])
+    assert {r.params.N for r in runs} == set(paper.UNFITTED_SIZES) == {100}
+    densities = paper.unfitted_densities(100)
+    assert len(densities) == 8 and densities[0] == 0.005 and densities[-1] == 0.065
+    ks = paper.unfitted_k(100, 0.02)
+    guess = 100 * 0.555 * (0.02 * 100) ** -0.527
+    assert {1, 99} <= set(ks) and any(abs(k - guess) < 1 for k in ks)
+    assert max(ks) <= 99 and len(ks) == len(set(ks))
+    adapting = [r for r in runs if r.params.strategy != "adaptive"]
+    assert {r.params.strategy for r in adapting} == set(paper.LANDSCAPE_ADAPTING)
+    assert len(adapting) == 3 * 8 * len(paper.LANDSCAPE_ADAPTING)
+    assert "landscape_unfitted" not in paper.DEFAULT_FIGURES
 
 
 # -- the analysis ------------------------------------------------------------------------------

@@ -177,7 +177,13 @@ def test_a_row_stored_under_other_adaptive_k_defaults_still_matches_its_point(tm
 
 def test_every_figure_of_the_paper_is_defined():
     papers = {f"fig{i}" for i in range(1, 10)} | {"figA1"}
-    assert set(paper.FIGURES) == papers | {"published", "adaptive_k", "failure", "landscape"}
+    assert set(paper.FIGURES) == papers | {
+        "published",
+        "adaptive_k",
+        "failure",
+        "landscape",
+        "landscape_unfitted",
+    }
 
 
 def test_the_first_published_curves_share_fig1s_runs_where_they_share_its_curves():
