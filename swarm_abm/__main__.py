@@ -46,6 +46,7 @@ def main(argv: list[str] | None = None) -> int:
         params = Params.preset(preset).replace(**args)
         if steps < 1:
             raise ValueError(f"steps: got {steps}, expected an integer >= 1")
+        params.check_steps(steps)
     except ValueError as error:
         fail(PROG, str(error))
     result = simulate(params, steps, seed, engine)

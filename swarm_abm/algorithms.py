@@ -13,7 +13,11 @@ Order of the random draws (all from the model's one ``numpy.random.Generator``):
 1. at set-up ([`swarm_abm.model.initial_state`][]): tracker positions (N x 2, row by row),
    target position (2), target heading (1), first waypoint (2);
 2. in each step: the target's new waypoint (x then y) when it renews it (step 1), then
-   one r ~ U(0, 1) for each tracker that has an attraction point, in index order (step 5).
+   one r ~ U(0, 1) for each tracker that has an attraction point, in index order (step 5);
+3. at a failure, between two steps ([`swarm_abm.model.SwarmModel.remove_trackers`][]):
+   the trackers that fail, ``rng.choice(n, n_failed, replace=False)``. A widening of the
+   arena ([`swarm_abm.model.SwarmModel.widen`][]) draws nothing: a waypoint drawn after it
+   is drawn over the new arena (``half_width``), the one being headed for is kept.
 """
 
 from __future__ import annotations

@@ -100,11 +100,13 @@ class SwarmModel(mesa.Model):
             page pass. The signature lists them all, with their defaults.
 
     Attributes:
-        params: the swarm as it is now (after [`remove_trackers`][], its N and k).
+        params: the swarm as it is now (after [`remove_trackers`][], its N and k; after
+            [`widen`][], its L).
         run_params: the parameters the run was started with (its row and its key).
 
     Raises:
-        ValueError: for any invalid parameter (see [`Params`][swarm_abm.params.Params]).
+        ValueError: for any invalid parameter (see [`Params`][swarm_abm.params.Params]),
+            or a density drop past ``steps``.
     """
 
     reporters: tuple[str, ...] = REPORTERS
@@ -127,6 +129,8 @@ class SwarmModel(mesa.Model):
         params = (params or Params()).replace(**fields)
         self.engine = check_engine(engine)
         check_count("steps", steps, allow_none=True, minimum=0)
+        if steps is not None:
+            params.check_steps(steps)
         check_count("collect_every", collect_every, minimum=1)
         super().__init__(rng=seed)
         self.run_params = params
@@ -139,8 +143,9 @@ class SwarmModel(mesa.Model):
         self.original_index = np.arange(params.N)
         """Each row's tracker as numbered at the start (rows close up when trackers leave)."""
         self.at_failure: np.ndarray | None = None
-        """The running sums when the trackers failed (None before ``failure_step``)."""
-        failure = FAILURE_METRICS if params.failure_step is not None else ()
+        """The running sums at the density drop, a failure or a widening (None before
+        ``drop_step``)."""
+        failure = FAILURE_METRICS if params.drop_step is not None else ()
         columns = (*self.reporters, *failure)
         self.datacollector = mesa.DataCollector(model_reporters={r: r for r in columns})
         self.running = steps is None or steps > 0
@@ -192,13 +197,21 @@ class SwarmModel(mesa.Model):
             self.running = False
 
     def advance(self, n: int = 1) -> None:
-        """Advance n model steps without collecting data (the failure, if due, on the way)."""
+        """Advance n model steps without collecting data (the density drop, if due, on the way).
+
+        The drop (a failure or a widening of the arena) comes once ``drop_step`` steps
+        have run, before the next step.
+        """
         end = self.t + n
-        due = self.run_params.failure_step
+        p = self.run_params
+        due = p.drop_step
         if due is not None and self.at_failure is None and self.t <= due <= end:
             self._run(due - self.t)
             self.at_failure = self.totals.copy()
-            self.remove_trackers(self.run_params.n_failed)
+            if p.expand_step is not None:
+                self.widen(p.expand_factor)
+            else:
+                self.remove_trackers(p.n_failed)
         self._run(end - self.t)
         self.steps = self.t
 
@@ -255,6 +268,31 @@ class SwarmModel(mesa.Model):
         self._describe(now)
         self.original_index = self.original_index[keep]
 
+    def widen(self, factor: float) -> None:
+        """The arena widens ``factor`` times, about its centre, between two steps.
+
+        The trackers and the target stay where they are (inside the old walls, so inside
+        the new ones); the Mesa space is resized to the new width and the walls move with
+        it (the half width and the wall margin's bound of the compiled code's
+        ``KernelParams``). The target keeps heading for its current waypoint; the next
+        waypoint it draws lies anywhere in the new arena. Nothing is drawn from the RNG.
+        Afterwards [`params`][] describes the arena as it is now
+        ([`Params.widening`][]: its L), and so do [`rho`][] and the running metrics.
+        ``expand_step`` calls this; the dashboard's "Widen the arena" button does too.
+
+        Raises:
+            ValueError: unless ``factor`` > 1 and the new width is finite.
+        """
+        now = self.params.widening(factor)
+        half = now.L / 2
+        space = self.space
+        # Mesa's ContinuousSpace has no resize: its bounds are these three arrays, and the
+        # agents' positions (the engines' state) stay in its array, untouched.
+        space.dimensions = np.array([[-half, half], [-half, half]])
+        space.size = space.dimensions[:, 1] - space.dimensions[:, 0]
+        space.center = np.sum(space.dimensions, axis=1) / 2
+        self._describe(now)
+
     def _mesa_step(self) -> None:
         """One step (the paper's Algorithm 3), agent by agent."""
         t = self.t
@@ -278,7 +316,7 @@ class SwarmModel(mesa.Model):
 
     @property
     def rho(self) -> float:
-        """Swarm density N / L^2 of the swarm as it is now (lower after a loss)."""
+        """Swarm density N / L^2 of the swarm as it is now (lower after a loss or a widening)."""
         return self.params.rho
 
     def last_step(self) -> dict[str, float]:
@@ -293,7 +331,10 @@ class SwarmModel(mesa.Model):
         return running(self.totals, self.rho)
 
     def around_failure(self) -> dict[str, float]:
-        """The metrics of [`FAILURE_METRICS`][swarm_abm.metrics.FAILURE_METRICS] so far."""
+        """The metrics of [`FAILURE_METRICS`][swarm_abm.metrics.FAILURE_METRICS] so far.
+
+        Around the run's density drop: a failure or a widening of the arena.
+        """
         at_failure = self.totals if self.at_failure is None else self.at_failure
         p = self.run_params
         return around_failure(self.totals, at_failure, p.rho, p.rho_after)
@@ -313,26 +354,26 @@ class SwarmModel(mesa.Model):
     delta_rho = _reported("running_metrics", "delta_rho")
     """Running density difference rho_L - rho."""
     xi_before = _reported("around_failure", "xi_before")
-    """Xi before the failure (so far, while it is to come)."""
+    """Xi before the density drop (so far, while it is to come)."""
     theta_before = _reported("around_failure", "theta_before")
-    """Theta before the failure (so far, while it is to come)."""
+    """Theta before the density drop (so far, while it is to come)."""
     xi_after = _reported("around_failure", "xi_after")
-    """Xi since the failure (NaN before it)."""
+    """Xi since the density drop (NaN before it)."""
     theta_after = _reported("around_failure", "theta_after")
-    """Theta since the failure (NaN before it)."""
+    """Theta since the density drop (NaN before it)."""
     rho_after = _reported("around_failure", "rho_after")
-    """The density of the trackers that remain after the failure."""
+    """The density after the drop: of the trackers that remain, or in the widened arena."""
 
     def summary(self) -> dict[str, float]:
         """xi, theta, rho, rho_local, delta_rho and steps of the run so far: its row's metrics.
 
         rho (and so delta_rho) is the density the run started with, N / L^2 of
-        [`run_params`][] (the row's N and L). With a failure (``failure_step``), also
-        xi_before, theta_before, xi_after, theta_after and rho_after, the density after it
-        ([`swarm_abm.metrics.FAILURE_METRICS`][]).
+        [`run_params`][] (the row's N and L). With a density drop (``failure_step`` or
+        ``expand_step``), also xi_before, theta_before, xi_after, theta_after and
+        rho_after, the density after it ([`swarm_abm.metrics.FAILURE_METRICS`][]).
         """
         result = summary(self.totals, self.run_params.rho)
-        if self.run_params.failure_step is not None:
+        if self.run_params.drop_step is not None:
             result |= self.around_failure()
         return result
 

@@ -197,6 +197,9 @@ K_ADAPTED_FOR = ("explorers", "all")
 FAILURE_FIELDS = ("failure_step", "failure_fraction")
 """The fields of a failure: they name a run only when it has one."""
 
+EXPANSION_FIELDS = ("expand_step", "expand_factor")
+"""The fields of a widening of the arena: they name a run only when it has one."""
+
 
 @dataclass(frozen=True)
 class Params:
@@ -210,7 +213,9 @@ class Params:
     n_local neighbours for the local density; the target's waypoints (waypoint_reach,
     waypoint_timeout); the wall margin; the strategy ([`STRATEGY`][]) and
     ``adaptive_k``'s rule (theta_target, k_gain, k_window, k_adapted_for); a failure of
-    failure_fraction of the trackers after failure_step steps (docs/model.md, "Failures").
+    failure_fraction of the trackers after failure_step steps, or a widening of the arena
+    by expand_factor after expand_step steps (docs/model.md, "Density drops"; a run has at
+    most one of the two).
 
     Raises:
         ValueError: naming the parameter, the value given and what is allowed.
@@ -320,6 +325,20 @@ class Params:
         high=1,
         kernel=False,
     )
+    expand_step: int | None = param(
+        None,
+        "the step after which the arena widens by expand_factor (none: it never widens)",
+        low=0,
+        kernel=False,
+        before=None,
+    )
+    expand_factor: float = param(
+        math.sqrt(2),
+        "the arena's new width over its old when it widens (sqrt 2 halves the density)",
+        low=1,
+        above=True,
+        kernel=False,
+    )
 
     @classmethod
     def paper(cls, **changes: Any) -> Params:
@@ -342,17 +361,22 @@ class Params:
 
         Every field and the model's version, but for the fields of [`Strategy.fields`][]
         that this run's strategy does not read (they change nothing there), a failure's
-        fields in a run without one, and a field (or version) at the value of
-        [`LATER_FIELDS`][] (so that runs stored before it existed keep their keys).
+        fields in a run without one, a widening's in a run without one, and a field (or
+        version) at the value of [`LATER_FIELDS`][] (so that runs stored before it existed
+        keep their keys).
         """
         fields = dataclasses.asdict(self) | {"model_version": version}
         # A field another strategy reads too stays: it names this strategy's runs as well.
         for strategy in STRATEGY.values():
             for name in set(strategy.fields) - set(self.rules.fields):
                 fields.pop(name, None)
-        if self.failure_step is None:
-            for name in FAILURE_FIELDS:
-                del fields[name]
+        for step, names in (
+            (self.failure_step, FAILURE_FIELDS),
+            (self.expand_step, EXPANSION_FIELDS),
+        ):
+            if step is None:
+                for name in names:
+                    del fields[name]
         for name, before in LATER_FIELDS.items():
             if name in fields and fields[name] == before:
                 del fields[name]
@@ -410,15 +434,65 @@ class Params:
             raise ValueError(f"count: got {count}, which leaves {n}; 2 must remain")
         return self.replace(N=n, k=min(self.k, n - 1), failure_step=None)
 
+    def widening(self, factor: float) -> Params:
+        """The parameters of the swarm once its arena has widened ``factor`` times.
+
+        The arena L x factor wide, no widening to come: the one place that says what a
+        swarm is after a widening, as [`losing`][] after a loss (the walls move with L:
+        half_width and wall of ``swarm_abm.algorithms.KernelParams``).
+
+        Raises:
+            ValueError: unless factor > 1 and the walls can hold the new width (finite).
+        """
+        if isinstance(factor, bool) or not isinstance(factor, numbers.Real) or not factor > 1:
+            raise ValueError(f"expand_factor: got {factor!r}, expected a number > 1")
+        width = self.L * factor
+        if not math.isfinite(width):
+            raise ValueError(
+                f"expand_factor: got {factor!r}, which makes the arena L = {self.L:g} x "
+                f"{factor:g} = {width} wide; the walls need a finite width"
+            )
+        return self.replace(L=width, expand_step=None)
+
     @property
     def after_failure(self) -> Params:
         """The swarm after its failure (itself if it has none)."""
         return self.losing(self.n_failed)
 
     @property
+    def drop_step(self) -> int | None:
+        """The step after which the density drops: ``failure_step`` or ``expand_step``."""
+        return self.failure_step if self.failure_step is not None else self.expand_step
+
+    @property
+    def after_drop(self) -> Params:
+        """The swarm after its density drop: a failure's or a widening's (itself if none)."""
+        if self.expand_step is not None:
+            return self.widening(self.expand_factor)
+        return self.after_failure
+
+    @property
     def rho_after(self) -> float:
-        """The density of the trackers that remain after the failure (rho if none)."""
-        return self.after_failure.rho
+        """The density after the drop (rho if there is none).
+
+        N' / L^2 of the trackers that remain after a failure, N / (factor L)^2 after a
+        widening.
+        """
+        return self.after_drop.rho
+
+    def check_steps(self, steps: int) -> None:
+        """Raise a ValueError unless the density drop, if any, comes within a run of T steps.
+
+        The drop comes after ``drop_step`` steps, before the next one: at step T - 1 at the
+        latest, so that at least one step runs after it (its ``_after`` metrics).
+        """
+        for name in ("failure_step", "expand_step"):
+            step = getattr(self, name)
+            if step is not None and step >= steps:
+                raise ValueError(
+                    f"{name}: got {step}, past the run's T = {steps} steps; expected an "
+                    f"integer in 0..T-1 = 0..{steps - 1}"
+                )
 
     def __post_init__(self) -> None:
         for spec in describe():
@@ -430,6 +504,14 @@ class Params:
                 f"failure_fraction: got {self.failure_fraction!r}, which leaves "
                 f"{self.N - self.n_failed} of N = {self.N} trackers; at least 2 must remain"
             )
+        if self.expand_step is not None:
+            if self.failure_step is not None:
+                raise ValueError(
+                    f"expand_step: got {self.expand_step} with failure_step = "
+                    f"{self.failure_step}; a run has one density drop at most (a failure or "
+                    "a widening), expected none with a failure"
+                )
+            self.widening(self.expand_factor)  # the walls can hold the new width
 
 
 class Spec(NamedTuple):

@@ -151,12 +151,18 @@ def _is_number(value: Any) -> bool:
 def make_runs(
     points: Iterable[Params], seeds: int, steps: int, engine: str = "fast", base_seed: int = 0
 ) -> list[Run]:
-    """``seeds`` replicates of every point (duplicates dropped), T = ``steps``."""
+    """``seeds`` replicates of every point (duplicates dropped), T = ``steps``.
+
+    Raises:
+        ValueError: for fewer than one seed or step, or a point whose density drop comes
+            past T ([`Params.check_steps`][swarm_abm.params.Params.check_steps]).
+    """
     check_engine(engine)
     if seeds < 1 or steps < 1:
         raise ValueError(f"seeds and steps: got {seeds} and {steps}, expected integers >= 1")
     runs = {}
     for params in points:
+        params.check_steps(steps)
         for r in range(seeds):
             run = Run(params, r, run_seed(params, r, base_seed), steps, engine)
             runs.setdefault(run.key, run)
