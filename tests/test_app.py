@@ -291,6 +291,21 @@ def test_losing_half_the_swarm_halves_the_trackers_and_the_density(page):
     assert tracker_count(page) == 25 and page.page_errors == []
 
 
+def test_widening_the_arena_halves_the_density_and_the_arena_follows(page):
+    rho = float(page.inner_text("#rho-now"))
+    width = float(page.locator("svg#arena").get_attribute("data-l"))
+    page.get_by_role("button", name="Widen the arena").click()
+    page.wait_for_function(f"Number(document.querySelector('svg#arena').dataset.l) > {width}")
+    wall = page.locator("svg#arena rect.wall")
+    assert float(wall.get_attribute("width")) == pytest.approx(width * 2**0.5, rel=1e-3)
+    assert float(page.inner_text("#rho-now")) == pytest.approx(rho / 2, rel=1e-3)
+    assert float(page.inner_text("#width-now")) == pytest.approx(width * 2**0.5, rel=1e-3)
+    assert tracker_count(page) == 50
+    page.get_by_role("button", name="Step", exact=True).click()  # and the swarm runs on
+    page.wait_for_function("document.querySelector('#step-count').innerText !== '0'")
+    assert tracker_count(page) == 50 and page.page_errors == []
+
+
 def test_the_installed_command_serves_the_page_without_app_py(browser, tmp_path):
     command = [str(Path(sys.executable).with_name("swarm-dashboard"))]
     with served(command=command, cwd=tmp_path, log=tmp_path / "solara.log") as (url, _):

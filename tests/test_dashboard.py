@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import gc
+import math
 import re
 import threading
 import weakref
@@ -337,6 +338,23 @@ def test_the_arena_and_numbers_follow_a_swarm_that_lost_trackers():
     assert count(svg, "selected") == 0
     html = metrics_html(model, None)
     assert f'<span id="rho-now">{15 / 15.0**2:.4g}</span> (N = 15 left)' in html
+
+
+def test_the_arena_and_numbers_follow_an_arena_that_widened():
+    model = SwarmModel(N=30, L=15.0, k=5, seed=2, engine="fast")
+    widget = LiveWidget(model=model)
+    widget.widen_arena()
+    width = 15.0 * math.sqrt(2)
+    assert model.params.L == width and model.rho == pytest.approx(30 / 15.0**2 / 2)
+    svg = widget.arena
+    assert f'data-l="{width:g}"' in svg and count(svg, "tracker") == 30
+    assert (
+        f'<rect class="wall" x="{-width / 2:.4g}" y="{-width / 2:.4g}" width="{width:.4g}"' in svg
+    )
+    assert f'<span id="rho-now">{model.rho:.4g}</span> (L = <span id="width-now">{width:.4g}' in (
+        widget.metrics
+    )
+    widget.close()
 
 
 def test_under_adaptive_k_a_histogram_counts_every_trackers_k():

@@ -272,6 +272,8 @@ def metrics_html(model: SwarmModel, curve_phase: str | None) -> str:
     xi = model.xi
     n = model.params.N  # the swarm as it is now
     left = f" (N = {n} left)" if n < model.run_params.N else ""  # after a failure
+    if model.params.L > model.run_params.L:  # after a widening
+        left += f' (L = <span id="width-now">{model.params.L:.4g}</span> now)'
     rows = [
         ("step", f'<span id="step-count">{model.steps}</span>'),
         ("rho = N / L^2", f'<span id="rho-now">{model.rho:.4g}</span>{left}'),

@@ -213,7 +213,8 @@ def _read_by(name: str, strategy: str) -> bool:
 def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None], ready: bool = True):
     """The running model: its buttons, the live view and the curve of its settings.
 
-    Until ``ready`` (the compiled code warmed), Play, Step and "Lose half" are disabled.
+    Until ``ready`` (the compiled code warmed), Play, Step, "Lose half" and "Widen" are
+    disabled.
     """
     playing, set_playing = solara.use_state(False)
     widget = solara.use_ref(None)  # the LiveWidget: Step runs a frame in it, not a render
@@ -249,6 +250,13 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None], r
             icon_name="mdi-account-multiple-minus",
             on_click=lambda: widget.current.lose_half(),
             classes=["lose-half"],
+            disabled=not ready,
+        )
+        solara.Button(
+            "Widen the arena",
+            icon_name="mdi-arrow-expand-all",
+            on_click=lambda: widget.current.widen_arena(),
+            classes=["widen-arena"],
             disabled=not ready,
         )
         solara.Select(

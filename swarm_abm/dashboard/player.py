@@ -15,6 +15,7 @@ never stepped by two threads at once.
 from __future__ import annotations
 
 import gc
+import math
 import threading
 import time
 
@@ -52,6 +53,10 @@ cost the browser about as much as the arena."""
 
 HISTORY_POINTS = 400
 """Most points a live plot keeps (and draws)."""
+
+WIDEN_FACTOR = math.sqrt(2)
+"""How many times wider the arena is after "Widen the arena": the density halves, as "Lose
+half the swarm" halves it by the other drop."""
 
 SERIES = ("xi", "theta", "rho_local")
 """The model's running metrics the live plots show."""
@@ -288,6 +293,18 @@ class LiveWidget(ipyvue.VueTemplate):
             self.error = f"Only {n} trackers are left: at least 2 must remain after losing half."
             return
         model.remove_trackers(n // 2)
+        self.draw()
+
+    def widen_arena(self) -> None:
+        """The arena widens sqrt 2 times now: the other demo of a density that halves.
+
+        The trackers and the target stay where they are and the walls move out
+        (``SwarmModel.widen``); the swarm plays on at half the density, in an arena drawn to
+        its new width.
+        """
+        if self.model is None:
+            return
+        self.model.widen(WIDEN_FACTOR)
         self.draw()
 
     def advance(self) -> None:
