@@ -171,7 +171,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
             choices=list(paper.FIGURES),
             metavar="NAME",
             help=f"The figures to draw: {', '.join(paper.FIGURES)}. Default: all of them but "
-            "landscape (run it by name).",
+            "landscape and drops (run them by name).",
         )
         parser.add_argument(
             "--quick",

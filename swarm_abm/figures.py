@@ -26,10 +26,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from . import claims, landscape, phases, published
+from . import claims, drops, landscape, phases, published
 from .claims import NO_DATA
 from .metrics import FAILURE_METRICS, RUN_METRICS
-from .paper import FIGURES, LEGACY_PUBLISHED, QUICK, Panel
+from .paper import DROPS_START_K, FIGURES, LANDSCAPE_ADAPTING, LEGACY_PUBLISHED, QUICK, Panel
 from .params import Params, preset_name
 from .sweep import FIELDS
 
@@ -181,6 +181,8 @@ def draw(
     base = base or Params.preset(figure.preset)
     if any("landscape" in panel.marks for panel in figure.panels):
         return draw_landscape(name, table, out, quick, base, steps)
+    if any("drops" in panel.marks for panel in figure.panels):
+        return draw_drops(name, table, out, quick, base, steps)
     theirs = claims.published_runs([name])
     if figure.published and compared is not None and compared.attrs.get("shipped"):
         compared = None  # the figure's own files are drawn instead
@@ -902,5 +904,201 @@ def _adapting_lines(name: str, compared) -> list[str]:
             f"{(c.xi + c.shortfall).mean():.3f} | {c.shortfall.mean():+.3f} | "
             f"{c.shortfall.max():+.3f} ({c.shortfall.idxmax():.4g}) | "
             f"{'yes' if c.within_bar else 'no'} | {fixed} |"
+        )
+    return [*lines, ""]
+
+
+# -- the density drops ---------------------------------------------------------------------
+
+_DROP_TITLES = {
+    "loss": "(a) N = 40 loses half its trackers",
+    "widening": "(b) the arena of N = 50 widens by sqrt 2",
+}
+
+
+def draw_drops(
+    name: str,
+    table: pd.DataFrame,
+    out: str | Path,
+    quick: bool = False,
+    base: Params | None = None,
+    steps: int | None = None,
+    processes: int | None = None,
+) -> dict[str, Any]:
+    """Draw the density-drops study; write its table, figures and recovery into ``out``.
+
+    Writes ``NAME.csv`` ([`swarm_abm.drops.against_ridge`][]), as PNG and SVG ``NAME``
+    (Xi after the drop against the density after it, per drop, with the ridge's Xi*) and
+    ``NAME_recovery`` (the running Xi of the runs of a few densities, run again in
+    windows: [`swarm_abm.drops.recovery`][]). Every number comes from
+    [`swarm_abm.drops`][].
+
+    Returns:
+        As [`draw`][]: ``points`` (the table), ``analysis`` and ``comparisons`` (empty).
+    """
+    base = base or Params.preset(FIGURES[name].preset)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs = drops.study_runs(table, name, quick, base, steps)
+    if runs.empty:
+        empty = {"points": pd.DataFrame(), "comparisons": pd.DataFrame()}
+        return empty | {"analysis": ["No runs of the drops study are stored.", ""]}
+    compared = drops.against_ridge(runs)
+    compared.to_csv(out / f"{name}.csv", index=False)
+    strategies = [*drops.FIXED, *LANDSCAPE_ADAPTING]
+    strategies += sorted(set(compared["compared"]) - set(strategies))
+    title = f"{FIGURES[name].title} (preset {preset_name(base)})"
+    if quick:
+        title += f"; REDUCED SWEEP (--quick): T = {steps or QUICK['steps']:,}, 1 seed"
+    styles = {"k* before": ("k", "--"), "k* after": ("k", ":")}
+    colours = plt.cm.tab10(np.arange(10))
+    for i, strategy in enumerate(LANDSCAPE_ADAPTING):
+        styles[strategy] = (colours[(3 + i) % 10], "-")
+    drops_run = list(dict.fromkeys(compared["drop"]))
+    fig, axes = plt.subplots(1, len(drops_run), figsize=(5.2 * len(drops_run), 3.9), squeeze=False)
+    for ax, drop in zip(axes[0], drops_run, strict=True):
+        part = compared[compared["drop"] == drop]
+        star = part.drop_duplicates("rho_after").sort_values("rho_after")
+        ax.plot(star["rho_after"], star["xi_star"], "-", color="0.6", lw=3, label="ridge Xi*")
+        for strategy in strategies:
+            curve = part[part["compared"] == strategy].sort_values("rho_after")
+            if curve.empty:
+                continue
+            colour, line = styles.get(strategy, ("tab:blue", "-"))
+            label = f"fixed k = {strategy}" if strategy in drops.FIXED else strategy
+            ax.plot(curve["rho_after"], curve["xi_after"], line, marker="o", ms=2.5, lw=1.2,
+                    color=colour, label=label)  # fmt: skip
+        ax.set_xscale("log")
+        ax.set_xlabel(r"density after the drop $\rho'$")
+        ax.set_ylabel(r"$\Xi$ after the drop")
+        ax.set_title(_DROP_TITLES.get(drop, drop), fontsize=9)
+        ax.legend(fontsize=7)
+    fig.suptitle(textwrap.fill(title, 62 * len(drops_run)), fontsize=9)
+    _save(fig, out / name)
+    recoveries = drops.recovery(runs, processes=processes)
+    if recoveries:
+        _recovery_panels(recoveries, styles, title, out / f"{name}_recovery")
+    lines = _drops_lines(name, runs, compared, strategies, recoveries)
+    return {"points": compared, "analysis": lines, "comparisons": pd.DataFrame()}
+
+
+def _recovery_panels(recoveries, styles, title: str, stem: Path) -> None:
+    """The running Xi around the drop, per drop (rows) and density (columns)."""
+    keys = list(dict.fromkeys((r.drop, r.rho_after) for r in recoveries))
+    rows = list(dict.fromkeys(d for d, _ in keys))
+    columns = max(sum(1 for d, _ in keys if d == row) for row in rows)
+    fig, axes = plt.subplots(
+        len(rows), columns, figsize=(4.2 * columns, 3.0 * len(rows)), squeeze=False
+    )
+    for r, drop in enumerate(rows):
+        for c, rho in enumerate(rho for d, rho in keys if d == drop):
+            ax = axes[r, c]
+            for rec in (x for x in recoveries if (x.drop, x.rho_after) == (drop, rho)):
+                smooth = np.convolve(rec.xi, np.ones(drops.SMOOTH) / drops.SMOOTH, "valid")
+                colour, line = styles.get(rec.compared, ("tab:blue", "-"))
+                ax.plot(rec.ends[drops.SMOOTH - 1 :], smooth, line, color=colour, lw=1.0,
+                        label=rec.compared)  # fmt: skip
+                if rec.steps is not None:
+                    ax.plot(rec.drop_step + rec.steps, rec.level, "|", ms=12, color=colour)
+            ax.axvline(recoveries[0].drop_step, color="k", lw=0.6)
+            ax.set_title(f"{_DROP_TITLES.get(drop, drop)}, rho' = {rho:.3g}", fontsize=8)
+            ax.set_xlabel("step")
+            ax.set_ylabel(f"Xi, running over {drops.SMOOTH} windows")
+            ax.legend(fontsize=6)
+        for c in range(sum(1 for d, _ in keys if d == drop), columns):
+            axes[r, c].set_visible(False)
+    fig.suptitle(textwrap.fill(title, 60 * columns), fontsize=8)
+    _save(fig, stem)
+
+
+def _drops_lines(name, runs, compared, strategies, recoveries) -> list[str]:
+    """The report's text on the drops: per density and strategy, then the summary, recovery."""
+    steps = int(runs["steps"].iloc[0])
+    drop_step = int(runs["drop_step"].iloc[0])
+    present = [s for s in strategies if s in set(compared["compared"])]
+    lines = [
+        f"Figures: [{name}.png]({name}.png), [{name}_recovery.png]({name}_recovery.png); "
+        f"the table: [{name}.csv]({name}.csv).",
+        "",
+        f"The density halves after step {drop_step:,} of T = {steps:,}: (a) N = 40 loses 20 "
+        "trackers in the arena of a point of N = 20's map, so the 20 that remain are at that "
+        "point; (b) N = 50 widens its arena by sqrt 2 onto a width of N = 50's map (to 12 "
+        "digits). Xi' is Xi over the steps after the drop (recovery included); the ridge's "
+        "Xi* and the fixed k are those of the k-rho map shipped with the package "
+        "(docs/landscape): k* after the drop at its map point, k* before it read off the "
+        "ridge of the N before at rho = N / L^2 (`map`: a point of it; `interpolated`: "
+        "linearly in log rho between two; `nearest end`: beyond the map's densities, its "
+        "nearest end's). A fixed k above the N' - 1 that remain runs as N' - 1. The "
+        f"adapting strategies start at k = {DROPS_START_K}. Shortfall = Xi* - Xi' "
+        f"(> 0: below the ridge); the bar: within {drops.TOLERANCE}.",
+        "",
+    ]
+    for drop, part in compared.groupby("drop", sort=False):
+        lines += [
+            f"### {_DROP_TITLES.get(drop, drop)}",
+            "",
+            "| rho before | rho' after | k* before (read) | k* after | Xi* | "
+            + " | ".join(f"{s}: Xi' (shortfall)" for s in present)
+            + " |",
+            "|---|---|---|---|---|" + "---|" * len(present),
+        ]
+        for rho, at in part.groupby("rho_after", sort=True):
+            first = at.iloc[0]
+            by = at.set_index("compared")
+            cells = [
+                f"{by.loc[s, 'xi_after']:.3f} ({by.loc[s, 'shortfall']:+.3f})" if s in by.index
+                else "-"
+                for s in present
+            ]  # fmt: skip
+            lines.append(
+                f"| {first['rho_before']:.4g} | {rho:.4g} | {first['k_before']} "
+                f"({first['k_before_read']}) | {first['k_after']} | {first['xi_star']:.3f} | "
+                + " | ".join(cells)
+                + " |"
+            )
+        lines.append("")
+    table = drops.summary(compared, present)
+    lines += [
+        "Summary, per drop and strategy, over the densities above:",
+        "",
+        "| drop | strategy | densities | mean Xi' | mean Xi* | shortfall: mean | worst (at rho') "
+        f"| within {drops.TOLERANCE} |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in table.itertuples():
+        lines.append(
+            f"| {row.drop} | {row.compared} | {row.densities} | {row.xi_after:.3f} | "
+            f"{row.xi_star:.3f} | {row.shortfall:+.3f} | {row.worst:+.3f} ({row.worst_at:.4g}) "
+            f"| {row.within} of {row.densities} |"
+        )
+    lines.append("")
+    if not recoveries:
+        return lines
+    window = int(recoveries[0].ends[0])
+    lines += [
+        f"![recovery]({name}_recovery.png)",
+        "",
+        f"Recovery: at {drops.RECOVERY_DENSITIES} densities per drop, every compared "
+        f"strategy's replicates run again on the fast engine in {drops.WINDOWS} windows of "
+        f"{window:,} steps (the same runs: `same` says whether each re-run's Xi' equals its "
+        "stored row's), their windows averaged. The level is the mean Xi over the last half "
+        "of the steps after the drop; the running Xi at a step is the mean over the "
+        f"{drops.SMOOTH} windows ({drops.SMOOTH * window:,} steps) from there; recovery takes "
+        f"the steps from the drop to the first window from which the running Xi stays within "
+        f"{drops.TOLERANCE} of the level up to T ('-': it never does). The noise is the "
+        "running Xi's standard deviation over the last half: a recovery time means "
+        f"something only where it is well below {drops.TOLERANCE}.",
+        "",
+        "| drop | rho' | strategy | Xi before | level after | recovery (steps) | noise | "
+        "replicates | same |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    before = compared.set_index(["drop", "rho_after", "compared"])["xi_before"]
+    for r in recoveries:
+        steps_text = "-" if r.steps is None else f"{r.steps:,}"
+        lines.append(
+            f"| {r.drop} | {r.rho_after:.4g} | {r.compared} | "
+            f"{before[(r.drop, r.rho_after, r.compared)]:.3f} | {r.level:.3f} | {steps_text} | "
+            f"{r.noise:.3f} | {r.seeds} | {'yes' if r.same_as_stored else 'no'} |"
         )
     return [*lines, ""]

@@ -17,6 +17,8 @@ report, the claims and the dashboard give about it):
 
 from __future__ import annotations
 
+import functools
+import importlib.resources
 import itertools
 import math
 from dataclasses import dataclass
@@ -231,6 +233,56 @@ def against_ridge(
             )
         )
     return out
+
+
+SHIPPED_MAP = "landscape.csv"
+"""The map shipped in ``swarm_abm/data``: docs/landscape's (``kfamily``, N = 20..50), one row
+per N, k and width with the replicates' mean Xi and Theta."""
+RIDGE_COLUMNS = ("N", "L", "rho", "k_star", "xi_star", "theta_star")
+"""The columns of [`shipped_ridge`][]."""
+
+
+@functools.cache
+def shipped_ridge() -> pd.DataFrame:
+    """The ridge of the map shipped with the package: k*, Xi* and Theta* per N and density.
+
+    [`ridge`][] of the shipped map's points. They are the replicate means of
+    docs/landscape's runs, so k*, Xi* and Theta* are those of
+    ``docs/landscape/landscape_ridge.csv``; the intervals are not shipped (a point's
+    replicates are not). Empty (with [`RIDGE_COLUMNS`][]) if the package lacks the map.
+    """
+    path = importlib.resources.files("swarm_abm") / "data" / SHIPPED_MAP
+    try:
+        with path.open() as handle:
+            shipped = pd.read_csv(handle)
+    except FileNotFoundError:
+        return pd.DataFrame(columns=list(RIDGE_COLUMNS))
+    return ridge(shipped, resamples=1)[list(RIDGE_COLUMNS)]
+
+
+def k_star_at(ridge_: pd.DataFrame, n: int, rho: float) -> tuple[int, str]:
+    """k* of N = n at density rho, read off the ridge, and how it was read.
+
+    The ridge's own k* where it has the density (to 1e-9); between two of its densities,
+    k* interpolated linearly in log rho and rounded half up; beyond its densities, the k*
+    of the nearest end (k* changes slowly there: the map's ends are outside the transition).
+
+    Returns:
+        k* and ``"map"``, ``"interpolated"`` or ``"nearest end"``.
+
+    Raises:
+        ValueError: if the ridge has no density of N = n.
+    """
+    part = ridge_[ridge_["N"] == n].sort_values("rho")
+    if part.empty:
+        raise ValueError(f"N: got {n}, which the map has no ridge of")
+    rhos, ks = part["rho"].to_numpy(float), part["k_star"].to_numpy(float)
+    same = np.isclose(rhos, rho, rtol=1e-9, atol=0)
+    if same.any():
+        return int(ks[same][0]), "map"
+    if not rhos[0] < rho < rhos[-1]:
+        return int(ks[0] if rho < rhos[0] else ks[-1]), "nearest end"
+    return math.floor(np.interp(math.log(rho), np.log(rhos), ks) + 0.5), "interpolated"
 
 
 # -- the law ---------------------------------------------------------------------------------

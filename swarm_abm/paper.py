@@ -18,9 +18,10 @@ from typing import Any
 
 import numpy as np
 
+from . import landscape
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .params import Params
-from .sweep import Run, expand, make_runs
+from .sweep import Run, canonical, expand, make_runs
 
 PAPER_STEPS = 100_000
 """T of the paper's runs."""
@@ -40,7 +41,16 @@ PANEL_X = ("rho", "k", "k_over_N", "theta", "rho_after")
 """What a panel's curves run along ([`Panel`][])."""
 PANEL_Y = (*RUN_METRICS, *FAILURE_METRICS)
 """What a panel plots: a run's metric."""
-PANEL_MARKS = ("phases", "crossover", "optimum", "diagonal", "envelope", "failure", "landscape")
+PANEL_MARKS = (
+    "phases",
+    "crossover",
+    "optimum",
+    "diagonal",
+    "envelope",
+    "failure",
+    "landscape",
+    "drops",
+)
 """What a panel may mark ([`Panel`][])."""
 
 
@@ -54,7 +64,9 @@ class Panel:
         y: a metric: ``xi``, ``theta``, ``delta_rho``, ``rho_local`` or one of a failure's.
         fixed: parameters fixed in the panel (``rho`` fixes L = sqrt(N / rho)).
         curves: parameter -> values; each combination is one curve. A tuple of such
-            mappings gives the union of their curves.
+            mappings gives the union of their curves; an element of the tuple may itself
+            be a tuple of mappings, which a quick sweep keeps or leaves out together (the
+            curves of one density).
         along: parameter -> values along each curve.
         marks: any of ``phases`` (the three density phases shaded), ``crossover`` (the
             densities where the best k changes, shaded), ``optimum`` (k* or Theta* marked),
@@ -62,9 +74,13 @@ class Panel:
             density, and how the ``adaptive_k`` curve compares with it), ``failure``
             (the fixed k best before a failure and the one best after it, against
             ``adaptive_k``), ``landscape`` (the panel is part of the k-rho map: the figure
-            is drawn as one, [`draw_landscape`][swarm_abm.figures.draw_landscape]).
+            is drawn as one, [`draw_landscape`][swarm_abm.figures.draw_landscape]),
+            ``drops`` (the panel is one density drop of the ``drops`` study, drawn by
+            [`draw_drops`][swarm_abm.figures.draw_drops]).
         fail_at: if set, ``failure_fraction`` of the trackers fail after this fraction of
             T (``failure_step = fail_at * T``, rounded down).
+        expand_at: if set, the arena widens by ``expand_factor`` after this fraction of T
+            (``expand_step = expand_at * T``, rounded down).
     """
 
     x: str
@@ -74,6 +90,7 @@ class Panel:
     along: Mapping[str, Sequence[Any]] = dataclasses.field(default_factory=lambda: DENSITY_SWEEP)
     marks: tuple[str, ...] = ()
     fail_at: float | None = None
+    expand_at: float | None = None
 
     def __post_init__(self) -> None:
         for name, value, allowed in (
@@ -91,21 +108,24 @@ class Panel:
     ) -> list[tuple[dict[str, Any], list[Params]]]:
         """Each curve's parameters (its label) and the points along it (see [`expand`][]).
 
-        ``steps`` is T (default: the scale's), which places a failure (``fail_at``).
+        ``steps`` is T (default: the scale's), which places a failure (``fail_at``) or a
+        widening (``expand_at``).
         """
         along = {name: thin(values, quick) for name, values in self.along.items()}
         fixed = dict(self.fixed)
-        if self.fail_at is not None:
-            steps = steps or (QUICK if quick else FULL)["steps"]
-            fixed["failure_step"] = int(self.fail_at * steps)
+        steps = steps or (QUICK if quick else FULL)["steps"]
+        for at, field in ((self.fail_at, "failure_step"), (self.expand_at, "expand_step")):
+            if at is not None:
+                fixed[field] = int(at * steps)
         out = []
         sets = self.curves if isinstance(self.curves, tuple) else (self.curves,)
-        for curves in thin(sets, quick):  # the landscape has one curve set per density
-            for combo in itertools.product(*curves.values()):
-                label = dict(zip(curves, combo, strict=True))
-                points = expand({**fixed, **label, **along}, base)
-                if points:
-                    out.append((label, points))
+        for group in thin(sets, quick):  # the landscape has one curve set per density
+            for curves in group if isinstance(group, tuple) else (group,):
+                for combo in itertools.product(*curves.values()):
+                    label = dict(zip(curves, combo, strict=True))
+                    points = expand({**fixed, **label, **along}, base)
+                    if points:
+                        out.append((label, points))
         return out
 
 
@@ -269,6 +289,111 @@ def landscape_transition(n: int) -> list[float]:
     """The landscape's densities inside N = n's transition (as the pilot placed it)."""
     low, high = LANDSCAPE_TRANSITION[n]
     return [r for r in landscape_densities(n) if low * (1 - 1e-9) <= r <= high * (1 + 1e-9)]
+
+
+def landscape_width(n: int, rho: float) -> float:
+    """The width of the landscape's point of N = n at density rho, as its sweep ran it."""
+    return canonical(math.sqrt(n / rho))
+
+
+# -- the density drops --------------------------------------------------------------------
+
+DROP_AT = 0.5
+"""The ``drops`` study's drop comes after this fraction of T (mid-run: T = 100,000 steps,
+the drop after 50,000, recovery judged over the 50,000 after it)."""
+DROPS = {"loss": (40, 20), "widening": (50, 50)}
+"""The two drops the paper names, each halving rho, as (N before, N after): half of N = 40
+lost (20 remain), or the arena of N = 50 widened by sqrt 2 (the ``expand_factor`` default)."""
+DROPS_START_K = 10
+"""The k the adapting strategies of the ``drops`` study start from (as in the landscape)."""
+
+
+@dataclass(frozen=True)
+class DropPoint:
+    """One density of the ``drops`` study: a swarm before its drop and the map point after it.
+
+    Attributes:
+        drop: ``"loss"`` or ``"widening"`` ([`DROPS`][]).
+        N: trackers before the drop.
+        L: the arena's width before the drop.
+        N_after: trackers after it.
+        L_after: the width after it: a width of the map of N_after (after a widening, to
+            the rounding of L x sqrt 2: 1e-11 relative).
+        rho_after: the density after the drop, a density of the map of N_after.
+        k_before: the ridge's k* of N at the density before the drop, N / L^2.
+        k_before_read: how k_before was read off N's ridge
+            ([`landscape.k_star_at`][swarm_abm.landscape.k_star_at]).
+        k_after: the ridge's k* of N_after at rho_after (a point of the map).
+    """
+
+    drop: str
+    N: int
+    L: float
+    N_after: int
+    L_after: float
+    rho_after: float
+    k_before: int
+    k_before_read: str
+    k_after: int
+
+    @property
+    def rho(self) -> float:
+        """The density before the drop, N / L^2."""
+        return self.N / self.L**2
+
+
+def drop_points(drop: str, ridge: Any = None) -> list[DropPoint]:
+    """The densities of one drop of the ``drops`` study: where the map has the density after.
+
+    At every transition density of the map of N_after ([`landscape_transition`][]): after a
+    loss, N = 40 in the arena of the map's point of N = 20 (the same L: the 20 that remain
+    are exactly at that point); after a widening, N = 50 in an arena sqrt 2 narrower than
+    the map's point of N = 50 (to 12 digits, as every width of a sweep). The fixed k are
+    the ridge's: k* before at N / L^2 from N's ridge, k* after at the map point.
+
+    Args:
+        drop: a key of [`DROPS`][].
+        ridge: the ridge to read k* from (default: the shipped map's,
+            [`landscape.shipped_ridge`][swarm_abm.landscape.shipped_ridge]).
+
+    Returns:
+        One [`DropPoint`][] per density, in rising density; none if the ridge lacks N.
+    """
+    ridge = landscape.shipped_ridge() if ridge is None else ridge
+    n, n_after = DROPS[drop]
+    if not {n, n_after} <= set(ridge["N"]):
+        return []
+    out = []
+    for rho_after in landscape_transition(n_after):
+        width = landscape_width(n_after, rho_after)
+        before = width if drop == "loss" else canonical(width / Params.expand_factor)
+        k_before, read = landscape.k_star_at(ridge, n, n / before**2)
+        k_after, _ = landscape.k_star_at(ridge, n_after, n_after / width**2)
+        out.append(DropPoint(drop, n, before, n_after, width, rho_after, k_before, read, k_after))
+    return out
+
+
+def _drop_panel(drop: str) -> Panel:
+    """One drop of the ``drops`` figure: per density, the two fixed k and the adapting."""
+    n, n_after = DROPS[drop]
+    groups = tuple(
+        (
+            {"L": (p.L,), "k": tuple(sorted({p.k_before, p.k_after}))},
+            {"L": (p.L,), "k": (DROPS_START_K,), "strategy": LANDSCAPE_ADAPTING},
+        )
+        for p in drop_points(drop)
+    )
+    loss = drop == "loss"
+    return Panel(
+        "rho_after",
+        "xi_after",
+        {"N": n, **({"failure_fraction": (n - n_after) / n} if loss else {})},
+        groups,
+        {},
+        ("drops",),
+        fail_at=DROP_AT if loss else None,
+        expand_at=None if loss else DROP_AT,
+    )
 
 
 def _landscape(n: int) -> Panel:
@@ -437,6 +562,12 @@ FIGURES: dict[str, Figure] = {
         ),
         KFAMILY_PRESET,
     ),
+    "drops": Figure(
+        "Both drops the paper names, at T / 2: half of N = 40 lost, or the arena of N = 50 "
+        "widened by sqrt 2; Xi after the drop against the map's ridge",
+        tuple(_drop_panel(drop) for drop in DROPS),
+        KFAMILY_PRESET,
+    ),
     "published": Figure(
         "The curves the authors published (N = 50, k = 5, 10, 15, 20), reproduced",
         tuple(_density(y, {"N": 50}, {"k": (5, 10, 15, 20)}, ("phases",)) for y in ("xi", "theta")),
@@ -445,14 +576,15 @@ FIGURES: dict[str, Figure] = {
         "the four curves first compared with (one file each, two families)",
     ),
 }
-"""Every figure of the paper; ``adaptive_k``, ``failure`` and ``landscape`` (beyond the
-paper); and ``published``: the four N = 50 curves first compared with
+"""Every figure of the paper; ``adaptive_k``, ``failure``, ``landscape`` and ``drops``
+(beyond the paper); and ``published``: the four N = 50 curves first compared with
 (swarm_abm/data/published.csv), whose runs the paper's figures share.
 ``python batch/phase_sweep.py`` draws all of them but the landscape ([`DEFAULT_FIGURES`][])."""
 
-DEFAULT_FIGURES = tuple(name for name in FIGURES if name != "landscape")
+DEFAULT_FIGURES = tuple(name for name in FIGURES if name not in ("landscape", "drops"))
 """The figures drawn when none is named. The landscape (4,110 runs at full scale, most of an
-hour on 2 cores) is run by name: ``phase_sweep.py --figure landscape``."""
+hour on 2 cores) is run by name: ``phase_sweep.py --figure landscape``; so is the ``drops``
+study, which reads its fixed k off the landscape's map."""
 
 
 def figure_runs(

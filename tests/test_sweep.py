@@ -177,7 +177,8 @@ def test_a_row_stored_under_other_adaptive_k_defaults_still_matches_its_point(tm
 
 def test_every_figure_of_the_paper_is_defined():
     papers = {f"fig{i}" for i in range(1, 10)} | {"figA1"}
-    assert set(paper.FIGURES) == papers | {"published", "adaptive_k", "failure", "landscape"}
+    beyond = {"published", "adaptive_k", "failure", "landscape", "drops"}
+    assert set(paper.FIGURES) == papers | beyond
 
 
 def test_the_first_published_curves_share_fig1s_runs_where_they_share_its_curves():

@@ -1,0 +1,130 @@
+"""The density-drops study: its points on the map, its numbers, its figure and report."""
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from swarm_abm import Params, drops, figures, landscape, paper, sweep
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS_RIDGE = ROOT / "docs" / "landscape" / "landscape_ridge.csv"
+
+
+def test_the_shipped_maps_ridge_is_the_ridge_of_the_landscapes_report():
+    shipped = landscape.shipped_ridge()
+    docs = pd.read_csv(DOCS_RIDGE)
+    both = shipped.merge(docs, on=["N", "L"], suffixes=("", "_docs"))
+    assert len(both) == len(docs) == len(shipped)
+    assert (both["k_star"] == both["k_star_docs"]).all()
+    assert np.allclose(both["xi_star"], both["xi_star_docs"], rtol=0, atol=1e-9)
+
+
+def test_k_star_is_read_off_the_ridge_at_a_point_between_two_and_beyond_the_ends():
+    ridge = pd.DataFrame({"N": [30] * 3, "rho": [0.01, 0.02, 0.04], "k_star": [20, 10, 4]})
+    assert landscape.k_star_at(ridge, 30, 0.02) == (10, "map")
+    # halfway in log rho between 0.01 and 0.02: (20 + 10) / 2
+    assert landscape.k_star_at(ridge, 30, math.sqrt(0.01 * 0.02)) == (15, "interpolated")
+    assert landscape.k_star_at(ridge, 30, 0.03)[1] == "interpolated"
+    assert landscape.k_star_at(ridge, 30, 0.001) == (20, "nearest end")
+    assert landscape.k_star_at(ridge, 30, 0.5) == (4, "nearest end")
+    with pytest.raises(ValueError, match="N: got 40"):
+        landscape.k_star_at(ridge, 40, 0.02)
+
+
+@pytest.mark.parametrize("drop", paper.DROPS)
+def test_after_each_drop_the_swarm_is_at_a_point_of_the_map(drop):
+    docs = pd.read_csv(DOCS_RIDGE)
+    points = paper.drop_points(drop)
+    assert [p.rho_after for p in points] == paper.landscape_transition(points[0].N_after)
+    for p in points:
+        changes = {"failure_step": 10} if drop == "loss" else {"expand_step": 10}
+        after = Params(N=p.N, L=p.L, **changes).after_drop
+        assert after.N == p.N_after == paper.DROPS[drop][1]
+        assert p.L_after == paper.landscape_width(p.N_after, p.rho_after)
+        if drop == "loss":
+            assert after.L == p.L_after  # the same arena: exactly the map's point
+        else:
+            assert after.L == pytest.approx(p.L_after, rel=1e-11)
+        assert after.rho == pytest.approx(p.rho / 2, rel=1e-11)  # the density halves
+        star = docs[(docs["N"] == p.N_after) & np.isclose(docs["L"], p.L_after, rtol=1e-9)]
+        assert len(star) == 1 and p.k_after == star["k_star"].iloc[0]
+        assert p.k_before_read in ("map", "interpolated", "nearest end")
+        assert 1 <= p.k_before <= p.N - 1
+
+
+def test_the_drops_figure_compares_both_fixed_k_and_every_adapting_strategy():
+    runs = paper.figure_runs(["drops"], quick=True, steps=1000)
+    kinds = {(r.params.N, r.params.failure_step, r.params.expand_step) for r in runs}
+    assert kinds == {(40, 500, None), (50, None, 500)}
+    assert {r.params.strategy for r in runs} == {"adaptive", *paper.LANDSCAPE_ADAPTING}
+    assert {r.params.k for r in runs if r.params.strategy != "adaptive"} == {10}
+    assert {r.params.expand_factor for r in runs if r.params.expand_step} == {math.sqrt(2)}
+    for drop in paper.DROPS:
+        for p in paper.drop_points(drop):
+            fixed = {
+                r.params.k for r in runs if r.params.L == p.L and r.params.strategy == "adaptive"
+            }
+            assert fixed in (set(), {p.k_before, p.k_after})  # quick: some densities left out
+    assert len({r.params.L for r in runs}) == 2 * 13
+    assert "drops" not in paper.DEFAULT_FIGURES
+
+
+def test_recovery_is_the_first_window_from_which_the_running_xi_stays_near_its_level():
+    ends = np.arange(1, 41) * 100  # 40 windows of 100 steps, the drop after step 1000
+    xi = np.r_[np.full(10, 0.2), np.full(8, 0.3), np.full(22, 0.6)]
+    level, steps, noise = drops.recovery_of(ends, xi, 1000)
+    assert level == pytest.approx(0.6)
+    assert steps == 800  # the first window of 0.6 starts 800 steps after the drop
+    assert noise == pytest.approx(0.0, abs=1e-12)
+    # A series that swings by more than the tolerance to the end never settles.
+    swinging = np.r_[np.full(10, 0.2), np.tile([0.0, 1.0], 15)]
+    assert drops.recovery_of(ends, swinging, 1000)[1] is None
+
+
+def test_the_drops_study_runs_at_small_scale_and_writes_its_figures_and_report(tmp_path):
+    # The figure's panels at three of their densities each (the first, middle and last).
+    name, steps = "drops_test", 300
+    panels = tuple(
+        dataclasses.replace(panel, curves=panel.curves[::12])
+        for panel in paper.FIGURES["drops"].panels
+    )
+    paper.FIGURES[name] = paper.Figure("Both drops, a test", panels, paper.KFAMILY_PRESET)
+    try:
+        runs = paper.figure_runs([name], steps=steps, seeds=2)
+        store = sweep.Store(tmp_path / "runs.sqlite")
+        table = sweep.sweep(runs, store, processes=1, progress=False, say=None)
+        store.close()
+        result = figures.draw_drops(name, table, tmp_path, steps=steps, processes=1)
+        report = figures.write_report(tmp_path, {name: result}, {"T (steps)": steps})
+    finally:
+        del paper.FIGURES[name]
+    for stem in (name, f"{name}_recovery"):
+        assert (tmp_path / f"{stem}.png").exists() and (tmp_path / f"{stem}.svg").exists()
+    written = pd.read_csv(tmp_path / f"{name}.csv")
+    assert set(written["drop"]) == set(paper.DROPS) and len(set(written["rho_after"])) == 6
+    assert set(written["compared"]) == {*drops.FIXED, *paper.LANDSCAPE_ADAPTING}
+    assert (written["n"] == 2).all()
+    assert written["xi_after"].between(0, 1).all() and written["xi_star"].between(0, 1).all()
+    assert np.allclose(written["shortfall"], written["xi_star"] - written["xi_after"])
+    lines = result["analysis"]
+    assert any(line.startswith("| rho before | rho' after | k* before (read)") for line in lines)
+    rows = [line for line in lines if line.startswith(("| loss |", "| widening |"))]
+    per_drop = len(drops.FIXED) + len(paper.LANDSCAPE_ADAPTING)
+    summary_rows = 2 * per_drop
+    # recovery at the densities whose ridge is in the transition (at most 3 a drop)
+    inside = written[written["xi_star"].between(0.1, 0.95, inclusive="left")]
+    densities = [
+        min(drops.RECOVERY_DENSITIES, inside_n or all_n)
+        for inside_n, all_n in (
+            (inside[inside["drop"] == d]["rho_after"].nunique(),
+             written[written["drop"] == d]["rho_after"].nunique())
+            for d in paper.DROPS
+        )
+    ]  # fmt: skip
+    assert len(rows) == summary_rows + sum(densities) * per_drop
+    assert all(line.endswith("| 2 | yes |") for line in rows[summary_rows:])  # the same runs
+    assert "## drops_test: Both drops, a test" in report.read_text()
