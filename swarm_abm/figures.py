@@ -969,6 +969,7 @@ def draw_drops(
             ax.plot(curve["rho_after"], curve["xi_after"], line, marker="o", ms=2.5, lw=1.2,
                     color=colour, label=label)  # fmt: skip
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # about a decade
         ax.set_xlabel(r"density after the drop $\rho'$")
         ax.set_ylabel(r"$\Xi$ after the drop")
         ax.set_title(_DROP_TITLES.get(drop, drop), fontsize=9)
