@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import datetime
 import math
+import shutil
 import sys
 from pathlib import Path
 from typing import NoReturn
@@ -198,6 +199,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
             help="Run nothing: draw the figures and the report from the runs already stored "
             "(of a sweep stopped part-way; started again without this, it resumes).",
         )
+        parser.add_argument(
+            "--ship-law",
+            action="store_true",
+            help="With --figure landscape: also copy the adopted law (OUT/landscape_law.json) "
+            "into the package (swarm_abm/data), where best_k and the dashboard read it.",
+        )
         args = parser.parse_args(argv)
         args.command = "figures"
     return args
@@ -235,14 +242,36 @@ def base_of(args: argparse.Namespace) -> Params | None:
 
 
 def densities_per_curve(names: list[str], args: argparse.Namespace) -> str:
-    """The densities along the density curves of these figures (as planned), e.g. "125 or 16"."""
-    counts = {
-        max(len(points) for _, points in curves)
+    """The densities along the density curves of these figures (as planned), e.g. "125 or 16".
+
+    A map of the k-rho landscape counts its densities per N (its panels along k have one
+    set of curves per density), not those of the adapting strategies run on part of them.
+    """
+    maps = [
+        panel
         for name in names
         for panel in paper.FIGURES[name].panels
-        if panel.x in ("rho", "rho_after")
-        and (curves := panel.curve_points(args.quick, base_of(args), args.steps))
-    }
+        if "landscape" in panel.marks and panel.x == "k"
+    ]
+    if maps:
+        counts = {
+            len(
+                {
+                    p.L
+                    for _, points in panel.curve_points(args.quick, base_of(args), args.steps)
+                    for p in points
+                }
+            )
+            for panel in maps
+        }
+    else:
+        counts = {
+            max(len(points) for _, points in curves)
+            for name in names
+            for panel in paper.FIGURES[name].panels
+            if panel.x in ("rho", "rho_after")
+            and (curves := panel.curve_points(args.quick, base_of(args), args.steps))
+        }
     return " or ".join(str(n) for n in sorted(counts, reverse=True)) or "-"
 
 
@@ -309,7 +338,11 @@ def main(argv: list[str]) -> int:
         "model version": MODEL_VERSION,
         "T (steps)": args.steps or scale["steps"],
         "replicates per point": args.seeds or scale["seeds"],
-        "densities per curve": densities_per_curve(names, args),
+        (
+            "densities per N"
+            if all(paper.FIGURES[n].panels[0].marks == ("landscape",) for n in names)
+            else "densities per curve"
+        ): densities_per_curve(names, args),
         "engine": args.engine,
         "preset": args.preset or "each figure's own (named in its section)",
         "base seed": args.base_seed,
@@ -328,6 +361,15 @@ def main(argv: list[str]) -> int:
     checked = claims.check_all(table, base_of(args))
     comparisons = claims.curve_comparisons(table)
     report = figures.write_report(args.out, results, settings, args.compare, checked, comparisons)
+    if args.ship_law:
+        law = args.out / "landscape_law.json"
+        if "landscape" not in results or not law.exists():
+            fail("--ship-law: no law was drawn (it needs --figure landscape with its runs)")
+        from swarm_abm import landscape
+
+        shipped = Path(landscape.__file__).parent / "data" / landscape.SHIPPED_LAW
+        shutil.copyfile(law, shipped)
+        print(f"wrote {shipped}")
     figures_written = f"{len(results)} figure{'s' if len(results) != 1 else ''}"
     print(f"wrote {figures_written} (PNG, SVG, CSV) and {report}")
     return 0

@@ -1,7 +1,9 @@
-"""``python -m swarm_abm``: one run of the model, its metrics printed.
+"""``python -m swarm_abm``: one run of the model, its metrics printed; or the best k.
 
 One option per parameter (``--N 40 --L 20 --strategy baseline``; ``--help`` lists them,
-with their bounds and defaults). Bad input: one line on stderr, exit status 2.
+with their bounds and defaults). ``python -m swarm_abm best-k --N 37 --L 40`` (or ``--rho``
+instead of ``--L``) prints the best k the landscape's law predicts for that swarm, in one
+line ([`swarm_abm.landscape.best_k`][]). Bad input: one line on stderr, exit status 2.
 """
 
 from __future__ import annotations
@@ -9,15 +11,48 @@ from __future__ import annotations
 import sys
 
 from .cli import Parser, add_parameters, fail, preset_of
+from .landscape import best_k, shipped_law
 from .params import ENGINES, PRESETS, Params
 from .runs import simulate
 
 PROG = "python -m swarm_abm"
+BEST_K = "best-k"
+"""The subcommand that prints the best k for a swarm (the first word of the line)."""
+
+
+def best_k_main(argv: list[str]) -> int:
+    """``python -m swarm_abm best-k --N N (--L L | --rho RHO)``: the best k, in one line."""
+    prog = f"{PROG} {BEST_K}"
+    parser = Parser(
+        prog=prog,
+        description="The best connectivity k* the k-rho landscape's law predicts for N "
+        "trackers in an L x L arena (or at density rho), with its 95% prediction interval.",
+    )
+    parser.add_argument("--N", type=int, required=True, help="The swarm size (>= 2).")
+    where = parser.add_mutually_exclusive_group(required=True)
+    where.add_argument("--L", type=float, help="The arena's width (> 0).")
+    where.add_argument("--rho", type=float, help="The density N / L^2 (> 0), instead of L.")
+    args = parser.parse_args(argv)
+    try:
+        best = best_k(args.N, args.L, rho=args.rho)
+    except ValueError as error:
+        fail(prog, str(error))
+    fit, provenance = shipped_law()
+    where_ = "inside" if best.inside else "outside (extrapolated)"
+    print(
+        f"N={best.N} rho={best.rho:.4g}: best k = {best.k} (95% interval {best.low}..{best.high})"
+        f"; {where_} the range the law was fitted on (N {fit.sizes[0]}..{fit.sizes[-1]}, rho N "
+        f"{fit.rho_n[0]:.3g}..{fit.rho_n[1]:.3g}); law {fit.formula()}, model version "
+        f"{provenance['model version']}"
+    )
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Parse the command line, run the model once, print the summary."""
+    """Parse the command line, run the model once, print the summary (or ``best-k``)."""
     argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == [BEST_K]:
+        return best_k_main(argv[1:])
     preset = preset_of(argv)
     parser = Parser(prog=PROG, description="One run of the model, its metrics printed.")
     parser.add_argument(

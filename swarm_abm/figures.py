@@ -11,6 +11,8 @@ draws and writes. Another tidy CSV of curves (``--compare FILE``) can be compare
 from __future__ import annotations
 
 import dataclasses
+import datetime
+import json
 import math
 import textwrap
 from collections.abc import Iterable, Mapping, Sequence
@@ -30,7 +32,7 @@ from . import claims, landscape, phases, published
 from .claims import NO_DATA
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .paper import FIGURES, LEGACY_PUBLISHED, QUICK, Panel
-from .params import Params, preset_name
+from .params import MODEL_VERSION, Params, preset_name
 from .sweep import FIELDS
 
 TOLERANCE = {"xi": 0.03, "theta": 0.04}
@@ -47,8 +49,45 @@ LABELS = {
     "rho_after": r"density after the failure $\rho'$",
     "xi_after": r"tracking performance after the failure $\Xi'$",
 }
+
+
+def _tick_label(value: float, _position=None) -> str:
+    """A log axis's tick as plain text: 0.02, 5, 300; 1e-04 below a thousandth."""
+    if value <= 0:
+        return ""
+    return f"{value:g}" if 1e-3 <= value < 1e5 else f"{value:.0e}"
+
+
+def readable_log_axes(fig) -> None:
+    """Give every log axis of ``fig`` tick labels that do not overlap.
+
+    Labelled ticks at 1, 2 and 5 times a power of ten over at most a decade and a half, 1
+    and 3 over up to three decades, powers of ten beyond; plain numbers (0.02, not
+    2x10^-2); minor ticks unlabelled. Called on the figure once its data are drawn (the
+    limits decide the ticks).
+    """
+    for ax in fig.axes:
+        for axis, scale, limits in (
+            (ax.xaxis, ax.get_xscale(), ax.get_xlim()),
+            (ax.yaxis, ax.get_yscale(), ax.get_ylim()),
+        ):
+            if scale != "log" or not all(v > 0 for v in limits):
+                continue
+            decades = abs(math.log10(limits[1] / limits[0]))
+            subs = (1.0, 2.0, 5.0) if decades <= 1.5 else (1.0, 3.0) if decades <= 3 else (1.0,)
+            axis.set_major_locator(matplotlib.ticker.LogLocator(10, subs=subs, numticks=15))
+            axis.set_major_formatter(matplotlib.ticker.FuncFormatter(_tick_label))
+            axis.set_minor_locator(matplotlib.ticker.LogLocator(10, subs="auto", numticks=15))
+            axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
 COMPARED_COLUMNS = ("N", "k", "strategy", "rho", "metric", "value")
 """The columns of a file of curves to compare ours with (``--compare FILE``)."""
+
+LAW_COMMAND = (
+    "python batch/phase_sweep.py --figure landscape --out docs/landscape --draw-only --ship-law"
+)
+"""The command that writes the law shipped in ``swarm_abm/data`` (its provenance)."""
 
 SHIPPED_CURVES = "published"
 """``--compare published``: the four N = 50 curves first compared with
@@ -260,6 +299,7 @@ def draw(
         )
     width = 62 * n  # characters that fit over n panels at this size
     fig.suptitle("\n".join(textwrap.fill(line, width) for line in lines), fontsize=9)
+    readable_log_axes(fig)
     fig.tight_layout()
     out.mkdir(parents=True, exist_ok=True)
     for suffix in ("png", "svg"):
@@ -474,7 +514,12 @@ def write_report(
     Returns:
         The report's path.
     """
-    lines = ["# Phase diagrams: reproduction report", ""]
+    if set(results) and all(
+        any("landscape" in p.marks for p in FIGURES[name].panels) for name in results
+    ):
+        lines = ["# The k-rho landscape: report", ""]
+    else:
+        lines = ["# Phase diagrams: reproduction report", ""]
     lines += [f"- {key}: {value}" for key, value in settings.items()]
     lines.append("")
     comparisons = [r["comparisons"] for r in results.values() if not r["comparisons"].empty]
@@ -589,8 +634,11 @@ def draw_landscape(
     [`swarm_abm.landscape.COLUMNS`][]), ``NAME_ridge.csv`` ([`ridge`][swarm_abm.landscape.ridge]),
     and as PNG and SVG: ``NAME`` (heatmaps of Xi over log rho and k per N with the ridge),
     ``NAME_ridge`` (k*, Xi*, Theta* against rho with their intervals), ``NAME_loss`` (the
-    best single fixed k against the ridge) and ``NAME_law`` (k* against the best candidate
-    law). Every number comes from [`swarm_abm.landscape`][].
+    best single fixed k against the ridge) and ``NAME_law`` (k*/N against rho N with the
+    adopted law, its 95 % prediction band and the power law; each form's held-out errors);
+    and ``NAME_law.json``, the adopted law's constants with their provenance
+    ([`swarm_abm.landscape.law_record`][]: what ``--ship-law`` copies into the package).
+    Every number comes from one [`swarm_abm.landscape.analyse`][].
 
     Returns:
         As [`draw`][]: ``points`` (the map), ``analysis`` and ``comparisons`` (empty).
@@ -604,15 +652,24 @@ def draw_landscape(
     empty = {"points": pd.DataFrame(columns=landscape.COLUMNS), "comparisons": pd.DataFrame()}
     if runs.empty:
         return empty | {"analysis": ["No runs of the landscape are stored.", ""]}
-    points = landscape.points(runs)
+    found = landscape.analyse(runs)  # every number below comes from here
+    points, ridge = found.points, found.ridge
     points.to_csv(out / f"{name}.csv", index=False)
-    ridge = landscape.ridge(runs)
     ridge.to_csv(out / f"{name}_ridge.csv", index=False)
-    losses = landscape.fixed_k_loss(points, ridge)
-    try:
-        laws = landscape.law_search(ridge)
-    except ValueError:
-        laws = []
+    if found.law is not None:
+        provenance = {
+            "made by": LAW_COMMAND,
+            "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d"),
+            "model version": MODEL_VERSION,
+            "preset": preset_name(base),
+            "runs": f"{len(runs)} map runs of {out / 'runs.sqlite'}",
+            "fitted on": f"{len(found.law.fit.residuals)} transition densities of "
+            f"{out / f'{name}_ridge.csv'} where k* is placed (swarm_abm.landscape.law_points)",
+            "adopted": f"{found.law.form.name}: the simplest form that predicts a held-out N "
+            "best (swarm_abm.landscape.adopt)",
+        }
+        record = landscape.law_record(found.law.fit, provenance)
+        (out / f"{name}_law.json").write_text(json.dumps(record, indent=1) + "\n")
     title = f"{FIGURES[name].title} (preset {preset_name(base)})"
     if quick:
         title += f"; REDUCED SWEEP (--quick): T = {steps or QUICK['steps']:,}, 1 seed"
@@ -620,18 +677,19 @@ def draw_landscape(
     colours = dict(zip(sizes, plt.cm.viridis(np.linspace(0.0, 0.85, len(sizes))), strict=True))
     _heatmaps(points, ridge, sizes, title, out / name)
     _ridge_panels(ridge, sizes, colours, title, out / f"{name}_ridge")
-    _loss_panel(losses, colours, title, out / f"{name}_loss")
-    if laws:
-        _law_panel(ridge, laws[0], colours, title, out / f"{name}_law")
+    _loss_panel(found.losses, colours, title, out / f"{name}_loss")
+    if found.judged:
+        _law_panel(found, colours, title, out / f"{name}_law")
     compared = landscape.against_ridge(adapting, points, ridge)
     if compared:
         _adapting_panels(ridge, compared, title, out / f"{name}_adaptive")
-    lines = _landscape_lines(name, points, ridge, losses, laws)
+    lines = _landscape_lines(name, found)
     lines += _adapting_lines(name, compared)
     return {"points": points, "analysis": lines, "comparisons": pd.DataFrame()}
 
 
 def _save(fig, stem: Path) -> None:
+    readable_log_axes(fig)
     fig.tight_layout()
     for suffix in ("png", "svg"):
         fig.savefig(stem.with_suffix(f".{suffix}"), dpi=130)
@@ -672,13 +730,13 @@ def _heatmaps(points: pd.DataFrame, ridge: pd.DataFrame, sizes, title: str, stem
             label="ridge k* (95% interval)",
         )
         ax.set_xscale("log")
-        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # a decade or so
         ax.set_xlabel(LABELS["rho"])
         ax.set_ylabel(LABELS["k"])
         ax.set_title(f"N = {n}")
         ax.legend(fontsize=7, loc="lower left")
     fig.colorbar(mesh, ax=axes[0, -1], label=LABELS["xi"])
     fig.suptitle(textwrap.fill(title, 62 * len(sizes)), fontsize=9)
+    readable_log_axes(fig)
     for suffix in ("png", "svg"):
         fig.savefig(stem.with_suffix(f".{suffix}"), dpi=130)
     plt.close(fig)
@@ -702,11 +760,22 @@ def _ridge_panels(ridge: pd.DataFrame, sizes, colours, title: str, stem: Path) -
                 color=colours[n],
                 label=f"N = {n}",
             )
+            if column == "k_star":  # the band of near-optimal k (within a standard error)
+                ax.fill_between(
+                    part["rho"],
+                    part["k_band_low"],
+                    part["k_band_high"],
+                    color=colours[n],
+                    alpha=0.12,
+                    lw=0,
+                )
         ax.set_xscale("log")
         ax.set_xlabel(LABELS["rho"])
         ax.set_ylabel(label)
         ax.legend(fontsize=7)
-    axes[0].set_title("best k per density (95% seed-bootstrap interval)", fontsize=9)
+    axes[0].set_title(
+        "best k per density (95% seed-bootstrap interval; shaded: k within a s.e.)", fontsize=9
+    )
     fig.suptitle(textwrap.fill(title, 186), fontsize=9)
     _save(fig, stem)
 
@@ -733,27 +802,50 @@ def _loss_panel(losses: dict, colours, title: str, stem: Path) -> None:
     _save(fig, stem)
 
 
-def _law_panel(ridge: pd.DataFrame, law: landscape.Law, colours, title: str, stem: Path) -> None:
-    """k* (as the law's y) against the law's x for each N, with the one fit for all N."""
-    data = landscape.law_points(ridge)
-    fig, ax = plt.subplots(figsize=(5.6, 3.8))
+def _law_panel(found: landscape.Analysis, colours, title: str, stem: Path) -> None:
+    """k*/N against rho N for each N with the adopted law and its band; held-out errors."""
+    data = landscape.law_points(found.ridge)
+    fit = found.law.fit
+    power = next(j for j in found.judged if j.form.name == "power").fit
+    fig, (ax, held) = plt.subplots(1, 2, figsize=(11.2, 3.9))
     for n, part in data.groupby("N"):
-        x = landscape.LAW_X[law.x](part["rho"].to_numpy(float), n)
-        y = landscape.LAW_Y[law.y](part["k_star"].to_numpy(float), n)
-        ax.plot(x, y, "o", ms=3, color=colours[n], label=f"N = {n}")
-    x_all = np.array(
-        [landscape.LAW_X[law.x](r, n) for r, n in zip(data["rho"], data["N"], strict=True)]
-    )
-    x_line = np.geomspace(x_all.min(), x_all.max(), 50)
-    ax.plot(x_line, np.exp(law.a) * x_line**law.b, "k-", lw=1.2, label=law.formula())
+        x = (part["rho"] * n).to_numpy(float)
+        ax.plot(x, part["k_star"] / n, "o", ms=3, color=colours[n], label=f"N = {n}")
+    x = np.geomspace(*fit.rho_n, 80)
+    # A law of k*/N in rho N is one curve for every N; one with its own power of N, one each.
+    for n in fit.sizes[-1:] if fit.form.per_n else fit.sizes:
+        k, low, high = fit.interval(x / n, np.full_like(x, n))
+        colour = "k" if fit.form.per_n else colours[n]
+        first = n == (fit.sizes[-1] if fit.form.per_n else fit.sizes[0])
+        label = f"adopted: {fit.formula()}" if first else None
+        ax.plot(x, k / n, "-", color=colour, lw=1.3, label=label)
+        ax.fill_between(x, low / n, high / n, color=colour, alpha=0.08, lw=0)
+    k, _, _ = power.interval(x / fit.sizes[-1], np.full_like(x, fit.sizes[-1]))
+    ax.plot(x, k / fit.sizes[-1], "k--", lw=0.9, label=f"power law: {power.formula()}")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel(law.x)
-    ax.set_ylabel(law.y)
-    verdict = "collapses the N" if law.collapses else "does not collapse the N"
-    ax.set_title(f"Best candidate law ({verdict})", fontsize=9)
-    ax.legend(fontsize=7)
-    fig.suptitle(textwrap.fill(title, 80), fontsize=8)
+    ax.set_xlabel(r"$\rho N$")
+    ax.set_ylabel("$k^*/N$")
+    ax.set_title(f"The law adopted, with its {landscape.LEVEL:.0%} prediction band", fontsize=9)
+    ax.legend(fontsize=6.5)
+    names = [j.form.name for j in found.judged]
+    sizes = sorted(data["N"].unique())
+    width = 0.8 / len(sizes)
+    for i, n in enumerate(sizes):
+        held.bar(
+            np.arange(len(names)) + (i - (len(sizes) - 1) / 2) * width,
+            [j.rms(n) for j in found.judged],
+            width,
+            color=colours[n],
+            label=f"N = {n} held out",
+        )
+    held.plot(np.arange(len(names)), [j.rms() for j in found.judged], "kD", ms=4, label="all")
+    held.set_xticks(np.arange(len(names)), [textwrap.fill(n, 12) for n in names], fontsize=7)
+    held.set_ylabel("held-out RMS error in log $k^*$")
+    held.set_title("Leave one N out: fitted on the other N, asked for this one", fontsize=9)
+    held.set_ylim(0, 1.4 * max(j.rms(n) for j in found.judged for n in sizes))
+    held.legend(fontsize=6.5, ncol=3, loc="upper center")
+    fig.suptitle(textwrap.fill(title, 160), fontsize=8)
     _save(fig, stem)
 
 
@@ -762,8 +854,9 @@ def _interval(row, column: str, digits: int) -> str:
     return f"{value:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
-def _landscape_lines(name, points, ridge, losses, laws) -> list[str]:
+def _landscape_lines(name: str, found: landscape.Analysis) -> list[str]:
     """The report's text on the landscape: counts, the ridge, the loss, the law search."""
+    points, ridge, losses, laws = found.points, found.ridge, found.losses, found.laws
     inside = landscape.in_transition(ridge)
     lines = [
         f"Figures: [{name}_ridge.png]({name}_ridge.png), [{name}_loss.png]({name}_loss.png)"
@@ -790,15 +883,21 @@ def _landscape_lines(name, points, ridge, losses, laws) -> list[str]:
         "Xi* is the highest of several noisy means, so it is biased upwards by up to about a "
         f"point's standard error (median over the map: {points['xi_sem'].median():.3f}).",
         "",
-        "| N | rho | k* | Xi* | Theta* |",
-        "|---|---|---|---|---|",
+        "The band of near-optimal k: every k run whose mean Xi is within one standard error "
+        "(of the replicates at k*) of Xi*; where it holds more than one k, k* is a band rather "
+        "than a point.",
+        "",
+        "| N | rho | k* | near-optimal band (k run in it) | Xi* | Theta* |",
+        "|---|---|---|---|---|---|",
     ]
     for _, row in ridge[inside].iterrows():
         k = f"{row['k_star']} [{row['k_star_low']:.0f}, {row['k_star_high']:.0f}]"
+        band = f"{row['k_band_low']}..{row['k_band_high']} ({row['k_band_count']})"
         lines.append(
-            f"| {row['N']} | {row['rho']:.4g} | {k}{' (edge)' if row['edge'] else ''} | "
+            f"| {row['N']} | {row['rho']:.4g} | {k}{' (edge)' if row['edge'] else ''} | {band} | "
             f"{_interval(row, 'xi_star', 3)} | {_interval(row, 'theta_star', 3)} |"
         )
+    lines += ["", *_band_lines(ridge[inside], found.gaps)]
     lines += ["", f"![loss]({name}_loss.png)", ""]
     if losses:
         lines += [
@@ -837,26 +936,141 @@ def _landscape_lines(name, points, ridge, losses, laws) -> list[str]:
             f"| {law.formula()} | {law.rms:.3f} | {law.rms_per_n:.3f} | {offsets} | "
             f"{law.count} | {'yes' if law.collapses else 'no'} |"
         )
-    a, b, c, rms = landscape.free_law(ridge)
+    a, b, c, rms = found.free
     lines += [
         "",
         f"Fitted freely, log k* = a + b log rho + c log N: k* = {math.exp(a):.3g} rho^{b:+.3f} "
         f"N^{c:+.3f} (RMS {rms:.3f}); c = 0 is the law in rho, c = 1 that of k*/N, c = b that "
         "in rho N.",
     ]
-    found = [law for law in laws if law.collapses]
+    collapsing = [law for law in laws if law.collapses]
     lines += [
         "",
-        f"Verdict: {found[0].formula()} collapses the {len(found[0].offsets)} N (RMS residual "
-        f"{found[0].rms:.3f} "
-        f"in log k*, a factor {math.exp(found[0].rms):.2f})."
-        if found
-        else "Verdict: no candidate collapses the N: k* depends on N in a way none of "
+        f"Of these, {collapsing[0].formula()} collapses the {len(collapsing[0].offsets)} N (RMS "
+        f"residual {collapsing[0].rms:.3f} in log k*, a factor {math.exp(collapsing[0].rms):.2f})."
+        if collapsing
+        else "None of these collapses the N: k* depends on N in a way none of "
         f"these laws takes out (the best, {best.formula()}, leaves RMS {best.rms:.3f} against "
         f"{best.rms_per_n:.3f} for one fit per N).",
         "",
     ]
+    return [*lines, *_judged_lines(found)]
+
+
+def _judged_lines(found: landscape.Analysis) -> list[str]:
+    """The report's table of the law's forms, each judged on the N it was not fitted on."""
+    if not found.judged:
+        return ["The law's forms: fewer than three N, none can be judged on a held-out N.", ""]
+    sizes = sorted(found.judged[0].held_out.index.get_level_values("N").unique())
+    ranges = list(found.judged[0].by_range())
+    adopted = found.law
+    mse, se = min((j.mse for j in found.judged), key=lambda m: m[0])
+    lines = [
+        "### The law that predicts: each form fitted on three N, asked for the fourth",
+        "",
+        "Each form of `swarm_abm.landscape.FORMS` is fitted (least squares in log k*) on the "
+        "densities of three N and predicts those of the fourth (leave one N out); the error "
+        "is log k* minus the prediction. The interval of a prediction is its "
+        f"{landscape.LEVEL:.0%} prediction interval (t times the square root of the ridge's "
+        "residual variance plus the fit's variance at that point); its coverage is the share of "
+        "held-out k* inside the interval of the fit that did not see them. Adopted: the "
+        "simplest form (fewest constants) whose held-out mean squared error is within one "
+        f"standard error of the lowest (here {mse:.4f} + {se:.4f}).",
+        "",
+        "| form | constants | fitted on every N | RMS (fitted) | held-out RMS: "
+        + ", ".join(f"N = {n}" for n in sizes)
+        + " | held-out RMS, all | median abs. error (all) | held-out MSE | 95% interval "
+        "coverage | adopted |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for j in found.judged:
+        per_n = " / ".join(f"{j.rms(n):.3f}" for n in sizes)
+        lines.append(
+            f"| {j.form.name} | {j.form.parameters} | {j.fit.formula()} | {j.fit.rms:.3f} | "
+            f"{per_n} | {j.rms():.3f} | {j.median():.3f} ({math.expm1(j.median()):.0%}) | "
+            f"{j.mse[0]:.4f} +- {j.mse[1]:.4f} | {j.coverage():.0%} | "
+            f"{'**yes**' if j is adopted else 'no'} |"
+        )
+    lines += [
+        "",
+        "Residuals of each form fitted on every N, by N and by range of rho N (mean, log k*):",
+        "",
+        "| form | "
+        + " | ".join(f"N = {n}" for n in sizes)
+        + " | "
+        + " | ".join(f"rho N {r}" for r in ranges)
+        + " |",
+        "|---|" + "---|" * (len(sizes) + len(ranges)),
+    ]
+    for j in found.judged:
+        offsets, by_range = j.offsets(), j.by_range()
+        lines.append(
+            f"| {j.form.name} | "
+            + " | ".join(f"{offsets[n]:+.3f}" for n in sizes)
+            + " | "
+            + " | ".join(f"{by_range[r]:+.3f}" for r in ranges)
+            + " |"
+        )
+    fit = adopted.fit
+    lines += [
+        "",
+        f"The law adopted: **{fit.formula()}** ({adopted.form.name}; fitted on "
+        f"{len(fit.residuals)} densities of N = {', '.join(map(str, fit.sizes))}, rho N "
+        f"{fit.rho_n[0]:.3g}..{fit.rho_n[1]:.3g}; residual s = {fit.s:.3f} in log k* on "
+        f"{fit.dof} degrees of freedom). Held out, it predicts N = "
+        + ", ".join(f"{n} with RMS {adopted.rms(n):.3f}" for n in sizes)
+        + f" (all: {adopted.rms():.3f}, median error {math.expm1(adopted.median()):.0%}); "
+        f"{adopted.coverage():.0%} of the held-out k* lie in their {landscape.LEVEL:.0%} "
+        "interval. Its constants are shipped in swarm_abm/data/landscape_law.json "
+        "(`swarm_abm.landscape.best_k`). What leave one N out does not show: N beyond 20..50 "
+        "(N = 20 and 50 held out are the only extrapolations it tests, by a factor 1.5 and "
+        "1.25 in N), other presets, and the high and low phases, where k* is not defined.",
+        "",
+    ]
     return lines
+
+
+def _band_lines(ridge: pd.DataFrame, gaps: pd.DataFrame) -> list[str]:
+    """The report's lines on where k* is a band, and the runs that would place the ridge."""
+    lines = [
+        "Where k* is a band rather than a point (transition densities whose band of "
+        "near-optimal k holds more than one k run):",
+        "",
+        "| N | densities | k* a band | widest band (k) | bootstrap interval of k* wider than a "
+        "third of N |",
+        "|---|---|---|---|---|",
+    ]
+    for n, part in ridge.groupby("N"):
+        width = part["k_band_high"] - part["k_band_low"]
+        wide = part["k_star_high"] - part["k_star_low"] > landscape.WIDE * n
+        lines.append(
+            f"| {n} | {len(part)} | {int((part['k_band_count'] > 1).sum())} | "
+            f"{int(width.max())} | {int(wide.sum())} |"
+        )
+    near, seeds = gaps[gaps["why"] == "near"], gaps[gaps["why"] == "seeds"]
+    total = int(gaps["runs"].sum())
+    lines += [
+        "",
+        f"Runs that would place the ridge (not run yet): every k within {landscape.NEAR} of "
+        f"k* at every transition density with {landscape.SEEDS} seeds ({len(near)} points, "
+        f"{int(near['runs'].sum())} runs), and {landscape.SEEDS} more seeds of each k of the "
+        f"band where the bootstrap interval of k* is wider than a third of N "
+        f"({len(seeds)} points, {int(seeds['runs'].sum())} runs): {total} runs, about "
+        f"{total * landscape.RUN_SECONDS / 3600:.1f} h of CPU ({landscape.RUN_SECONDS:.2f} s a "
+        "run at T = 100,000, measured on the map's last resume) or "
+        f"{total * landscape.RUN_SECONDS / 3600 / 2:.1f} h on 2 cores. Per N and density:",
+        "",
+        "| N | rho | k within 2 of k* not run | k given more seeds |",
+        "|---|---|---|---|",
+    ]
+    for (n, rho), part in gaps.groupby(["N", "rho"]):
+        missing = part.loc[part["why"] == "near", "k"].astype(int).tolist()
+        more = part.loc[part["why"] == "seeds", "k"].astype(int).tolist()
+        lines.append(
+            f"| {n} | {rho:.4g} | {', '.join(map(str, missing)) or '-'} | "
+            f"{', '.join(map(str, more)) or '-'} |"
+        )
+    return [*lines, ""]
 
 
 def _adapting_panels(ridge: pd.DataFrame, compared, title: str, stem: Path) -> None:

@@ -12,17 +12,30 @@ report, the claims and the dashboard give about it):
 - [`fixed_k_loss`][]: what a swarm loses at each density by keeping the one k that is
   best on average over its transition, instead of following the ridge;
 - [`law_search`][]: does k* collapse for every N onto one power law of rho, rho N, or
-  does k*/N? Each candidate is fitted on every N at once and against one fit per N.
+  does k*/N? Each candidate is fitted on every N at once and against one fit per N;
+- [`judge_forms`][] and [`adopt`][]: the forms of [`FORMS`][] (the power law, and the
+  ridge's own shape: a plateau, then a fall past some rho N) fitted on three N and asked for
+  the fourth; the simplest that predicts the held-out N best is the law, with a 95 %
+  prediction interval ([`LawFit.interval`][]);
+- [`ridge_gaps`][]: the runs that would place the ridge where it is poorly placed;
+- [`analyse`][]: all of it once, into one [`Analysis`][] the figures and the report read;
+- [`best_k`][]: the best k for any swarm, from the law shipped in ``swarm_abm/data``.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+import importlib.resources
 import itertools
+import json
 import math
 from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
+from scipy import stats
 
 from .params import STRATEGY
 from .phases import XI_HIGH, XI_LOW
@@ -77,7 +90,10 @@ def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.D
 
     Returns:
         One row per N and density, sorted: ``N``, ``L``, ``rho``, ``k_star``, ``xi_star``,
-        ``theta_star``, each with ``_low`` and ``_high``; ``n_k`` (the k compared),
+        ``theta_star``, each with ``_low`` and ``_high``; ``k_band_low``, ``k_band_high``
+        and ``k_band_count``: the band of near-optimal k (the lowest, highest and number of
+        the k run whose mean Xi is within one standard error of Xi*, the standard error of
+        the replicates at k*); ``n_k`` (the k compared),
         ``k_min``, ``k_max`` (the lowest and highest k run there) and ``edge``: k* is the
         lowest or highest k run there but not 1 or N - 1, so the true optimum may lie
         beyond the k that were run.
@@ -107,6 +123,13 @@ def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.D
             low, high = np.percentile(sample, INTERVAL)
             row |= {f"{name}_low": float(low), f"{name}_high": float(high)}
         k_star = int(ks[best])
+        # The band of near-optimal k: every k whose mean Xi is within one standard error
+        # (of the replicates at k*) of Xi*.
+        best_xi = by_k[best][1][:, 0]
+        sem = best_xi.std(ddof=1) / math.sqrt(len(best_xi)) if len(best_xi) > 1 else 0.0
+        band = ks[means[:, 0] >= means[best, 0] - sem]
+        row |= {"k_band_low": int(band.min()), "k_band_high": int(band.max())}
+        row |= {"k_band_count": len(band)}
         row |= {"n_k": len(ks), "k_min": int(ks.min()), "k_max": int(ks.max())}
         row["edge"] = bool(k_star in (ks.min(), ks.max()) and k_star not in (1, n - 1))
         rows.append(row)
@@ -378,3 +401,518 @@ def free_law(ridge_: pd.DataFrame) -> tuple[float, float, float, float]:
     residual = y - design @ coefficients
     a, b, c = (float(v) for v in coefficients)
     return a, b, c, float(np.sqrt(np.mean(residual**2)))
+
+
+# -- the law's form, judged by what it predicts ------------------------------------------------
+# A law fitted on every N describes them; whether it predicts a swarm it was not fitted on is
+# what a user needs. Each form below is fitted on three N and asked for the fourth (leave one N
+# out); the simplest form within one standard error of the best held-out error is adopted.
+
+FALL_GRID = 141
+"""Breaks tried for a form with a plateau and a fall (log-spaced between the 5th and 95th
+percentile of the fitted rho N); the fit keeps the one of least squares."""
+LEVEL = 0.95
+"""The probability of a prediction interval."""
+RHO_N_RANGES = (0.8, 1.5, 2.5)
+"""The edges of the ranges of rho N the residuals are reported over."""
+
+
+@dataclass(frozen=True)
+class Form:
+    """A candidate form of the law: log k* linear in its terms (given a break rho N = x0).
+
+    Attributes:
+        name: its short name.
+        text: the form as a formula.
+        terms: the columns of its design: ``1``, ``log rho N``, ``log rho``, ``log N`` and
+            ``fall`` (max(0, log(rho N / x0)): nothing below the break, a power above it).
+        per_n: fitted as k*/N (log N is moved to the left side), else as k* itself.
+    """
+
+    name: str
+    text: str
+    terms: tuple[str, ...]
+    per_n: bool
+
+    @property
+    def falls(self) -> bool:
+        """Whether it has a break x0 (fitted too)."""
+        return "fall" in self.terms
+
+    @property
+    def parameters(self) -> int:
+        """Its number of fitted constants (the break counts as one)."""
+        return len(self.terms) + int(self.falls)
+
+    def design(self, rho: np.ndarray, n: np.ndarray, log_x0: float = math.nan) -> np.ndarray:
+        """Its design matrix at densities rho of swarm sizes n (one row each)."""
+        log_x = np.log(rho * n)
+        columns = {
+            "1": np.ones_like(log_x),
+            "log rho N": log_x,
+            "log rho": np.log(rho),
+            "log N": np.log(n),
+            "fall": np.maximum(log_x - log_x0, 0.0),
+        }
+        return np.column_stack([columns[term] for term in self.terms])
+
+    def offset(self, n: np.ndarray) -> np.ndarray:
+        """What is added to the design's prediction to give log k* (log N for k*/N)."""
+        return np.log(n) if self.per_n else np.zeros_like(np.asarray(n, float))
+
+
+FORMS = (
+    Form("power", "k*/N = A (rho N)^b", ("1", "log rho N"), True),
+    Form("free power", "k* = A rho^b N^c", ("1", "log rho", "log N"), False),
+    Form("plateau and fall", "k*/N = A max(1, rho N / x0)^b", ("1", "fall"), True),
+    Form(
+        "two slopes", "k*/N = A (rho N)^b1 max(1, rho N / x0)^b2", ("1", "log rho N", "fall"), True
+    ),
+    Form(
+        "plateau and fall, N free",
+        "k* = A N^c max(1, rho N / x0)^b",
+        ("1", "log N", "fall"),
+        False,
+    ),
+)
+"""The forms compared, simplest first: today's power law of k*/N in rho N (the map's first
+finding), the free power of rho and N, and the ridge's shape (k*/N flat, then falling past a
+rho N) with one or two slopes or its own power of N."""
+
+
+@dataclass(frozen=True)
+class LawFit:
+    """One form fitted on some N: its constants and what a prediction interval needs.
+
+    Attributes:
+        form: the [`Form`][].
+        coefficients: one per term of the form (natural logs).
+        log_x0: the break's log rho N (NaN for a form without one).
+        covariance: of (coefficients, log_x0): s^2 (J^T J)^-1, J the fit's Jacobian.
+        s: the residual standard deviation (in log k*, on dof degrees of freedom).
+        dof: the densities fitted minus the constants.
+        sizes: the N it was fitted on.
+        rho_n: the lowest and highest rho N fitted.
+        residuals: log k* - the fit at each density fitted (index: N and rho).
+    """
+
+    form: Form
+    coefficients: tuple[float, ...]
+    log_x0: float
+    covariance: np.ndarray
+    s: float
+    dof: int
+    sizes: tuple[int, ...]
+    rho_n: tuple[float, float]
+    residuals: pd.Series
+
+    @property
+    def rms(self) -> float:
+        """The RMS residual (in log k*) on the densities fitted."""
+        return float(np.sqrt(np.mean(self.residuals.to_numpy() ** 2)))
+
+    def log_k(self, rho, n) -> tuple[np.ndarray, np.ndarray]:
+        """The predicted log k* at (rho, n) and its prediction standard deviation.
+
+        The standard deviation is sqrt(s^2 + g^T C g): the ridge's scatter about the law and
+        the fit's uncertainty (g the gradient of the prediction in the constants, C their
+        covariance).
+        """
+        rho, n = np.atleast_1d(np.asarray(rho, float)), np.atleast_1d(np.asarray(n, float))
+        rho, n = np.broadcast_arrays(rho, n)
+        gradient = self._jacobian(rho, n)
+        mean = self.form.design(rho, n, self.log_x0) @ np.array(self.coefficients)
+        spread = np.einsum("ij,jk,ik->i", gradient, self.covariance, gradient)
+        return mean + self.form.offset(n), np.sqrt(self.s**2 + spread)
+
+    def interval(self, rho, n, level: float = LEVEL) -> tuple[np.ndarray, ...]:
+        """k* predicted at (rho, n) with its ``level`` prediction interval: (k, low, high)."""
+        mean, sd = self.log_k(rho, n)
+        t = stats.t.ppf(0.5 + level / 2, self.dof)
+        return np.exp(mean), np.exp(mean - t * sd), np.exp(mean + t * sd)
+
+    def _jacobian(self, rho: np.ndarray, n: np.ndarray) -> np.ndarray:
+        design = self.form.design(rho, n, self.log_x0)
+        if not self.form.falls:
+            return design
+        slope = self.coefficients[self.form.terms.index("fall")]
+        past = (np.log(rho * n) > self.log_x0).astype(float)
+        return np.column_stack([design, -slope * past])
+
+    def formula(self) -> str:
+        """The fitted law as text, e.g. ``k*/N = 0.759 max(1, rho N / 0.733)^-0.733``."""
+        c = dict(zip(self.form.terms, self.coefficients, strict=True))
+        left = "k*/N" if self.form.per_n else "k*"
+        parts = [f"{math.exp(c['1']):.3g}"]
+        if "log rho" in c:
+            parts.append(f"rho^{c['log rho']:+.3f}")
+        if "log N" in c:
+            parts.append(f"N^{c['log N']:+.3f}")
+        if "log rho N" in c:
+            parts.append(f"(rho N)^{c['log rho N']:+.3f}")
+        if self.form.falls:
+            parts.append(f"max(1, rho N / {math.exp(self.log_x0):.3g})^{c['fall']:+.3f}")
+        return f"{left} = " + " ".join(parts)
+
+
+def _least_squares(form: Form, data: pd.DataFrame, log_x0: float) -> tuple[np.ndarray, float]:
+    rho, n = data["rho"].to_numpy(float), data["N"].to_numpy(float)
+    design = form.design(rho, n, log_x0)
+    y = np.log(data["k_star"].to_numpy(float)) - form.offset(n)
+    coefficients, *_ = np.linalg.lstsq(design, y, rcond=None)
+    return coefficients, float(np.sum((y - design @ coefficients) ** 2))
+
+
+def fit_form(form: Form, data: pd.DataFrame) -> LawFit:
+    """Fit ``form`` on densities of the ridge (columns N, rho, k_star) by least squares in log.
+
+    A form with a break tries [`FALL_GRID`][] breaks and keeps the best; the covariance of
+    its constants is that of the linearised fit, the break included.
+
+    Raises:
+        ValueError: with no more densities than constants.
+    """
+    if len(data) <= form.parameters:
+        raise ValueError(f"fit_form: {len(data)} densities for {form.parameters} constants")
+    log_x = np.log(data["rho"].to_numpy(float) * data["N"].to_numpy(float))
+    log_x0 = math.nan
+    if form.falls:
+        grid = np.linspace(*np.percentile(log_x, (5, 95)), FALL_GRID)
+        log_x0 = float(min(grid, key=lambda x0: _least_squares(form, data, x0)[1]))
+    coefficients, sse = _least_squares(form, data, log_x0)
+    dof = len(data) - form.parameters
+    s = math.sqrt(sse / dof)
+    draft = LawFit(
+        form,
+        tuple(map(float, coefficients)),
+        log_x0,
+        np.zeros((1, 1)),
+        s,
+        dof,
+        (),
+        (0, 0),
+        pd.Series(dtype=float),
+    )
+    rho, n = data["rho"].to_numpy(float), data["N"].to_numpy(float)
+    jacobian = draft._jacobian(rho, n)
+    covariance = s**2 * np.linalg.pinv(jacobian.T @ jacobian)
+    fitted = form.design(rho, n, log_x0) @ coefficients + form.offset(n)
+    residuals = pd.Series(
+        np.log(data["k_star"].to_numpy(float)) - fitted,
+        index=pd.MultiIndex.from_arrays([data["N"].to_numpy(int), rho], names=["N", "rho"]),
+    )
+    return dataclasses.replace(
+        draft,
+        covariance=covariance,
+        sizes=tuple(sorted(int(v) for v in data["N"].unique())),
+        rho_n=(float(np.exp(log_x.min())), float(np.exp(log_x.max()))),
+        residuals=residuals,
+    )
+
+
+@dataclass(frozen=True)
+class Judged:
+    """A form fitted on every N, and judged on each N by the fit on the others.
+
+    Attributes:
+        fit: the form fitted on every N ([`LawFit`][]).
+        held_out: per density, log k* minus the prediction of the fit on the other N
+            (index: N and rho).
+        covered: per density, whether k* lies in that fit's [`LEVEL`][] prediction interval.
+    """
+
+    fit: LawFit
+    held_out: pd.Series
+    covered: pd.Series
+
+    @property
+    def form(self) -> Form:
+        """The form judged."""
+        return self.fit.form
+
+    def rms(self, n: int | None = None) -> float:
+        """The held-out RMS error in log k* (of N = n, or of every N)."""
+        e = self._of(self.held_out, n)
+        return float(np.sqrt(np.mean(e**2)))
+
+    def median(self, n: int | None = None) -> float:
+        """The held-out median absolute error in log k* (of N = n, or of every N)."""
+        return float(np.median(np.abs(self._of(self.held_out, n))))
+
+    def coverage(self, n: int | None = None) -> float:
+        """The share of held-out k* inside their prediction interval."""
+        return float(np.mean(self._of(self.covered, n)))
+
+    @property
+    def mse(self) -> tuple[float, float]:
+        """The held-out mean squared error and its standard error (over the densities)."""
+        squares = self.held_out.to_numpy() ** 2
+        return float(squares.mean()), float(squares.std(ddof=1) / math.sqrt(len(squares)))
+
+    def offsets(self) -> dict[int, float]:
+        """Per N, the mean residual of the fit on every N."""
+        residuals = self.fit.residuals
+        return {int(n): float(v) for n, v in residuals.groupby(level="N").mean().items()}
+
+    def by_range(self) -> dict[str, float]:
+        """Per range of rho N ([`RHO_N_RANGES`][]), the mean residual of the fit on every N."""
+        residuals = self.fit.residuals
+        x = residuals.index.get_level_values("N") * residuals.index.get_level_values("rho")
+        edges = (0.0, *RHO_N_RANGES, math.inf)
+        out = {}
+        for low, high in itertools.pairwise(edges):
+            inside = (x >= low) & (x < high)
+            name = f"{low:g}..{high:g}" if math.isfinite(high) else f">= {low:g}"
+            out[name] = float(residuals[inside].mean()) if inside.any() else math.nan
+        return out
+
+    @staticmethod
+    def _of(series: pd.Series, n: int | None) -> np.ndarray:
+        values = series if n is None else series[series.index.get_level_values("N") == n]
+        return values.to_numpy(dtype=float)
+
+
+def judge(form: Form, data: pd.DataFrame) -> Judged:
+    """``form`` fitted on every N of ``data`` and on every three of them to predict the fourth.
+
+    Args:
+        form: a [`Form`][].
+        data: the ridge's densities where k* is placed ([`law_points`][]).
+
+    Raises:
+        ValueError: with fewer than three N (a held-out N needs two to fit on).
+    """
+    sizes = sorted(data["N"].unique())
+    if len(sizes) < 3:
+        raise ValueError(f"judge: {len(sizes)} swarm sizes, need 3 to leave one out")
+    errors, covered = [], []
+    for n in sizes:
+        fit = fit_form(form, data[data["N"] != n])
+        test = data[data["N"] == n]
+        rho, size = test["rho"].to_numpy(float), test["N"].to_numpy(float)
+        mean, _ = fit.log_k(rho, size)
+        _, low, high = fit.interval(rho, size)
+        k = test["k_star"].to_numpy(float)
+        index = pd.MultiIndex.from_arrays([size.astype(int), rho], names=["N", "rho"])
+        errors.append(pd.Series(np.log(k) - mean, index=index))
+        covered.append(pd.Series((k >= low) & (k <= high), index=index))
+    return Judged(fit_form(form, data), pd.concat(errors), pd.concat(covered))
+
+
+def judge_forms(ridge_: pd.DataFrame, forms: tuple[Form, ...] = FORMS) -> list[Judged]:
+    """Every form of ``forms`` judged on the ridge's [`law_points`][], in their order."""
+    data = law_points(ridge_)
+    return [judge(form, data) for form in forms]
+
+
+def adopt(judged: list[Judged]) -> Judged:
+    """The law adopted: the simplest form that predicts the held-out N about as well as the best.
+
+    The one-standard-error rule: of the forms whose held-out mean squared error is within one
+    standard error of the lowest, the one with the fewest constants (then the lower error).
+    """
+    best = min(judged, key=lambda j: j.mse[0])
+    bar = best.mse[0] + best.mse[1]
+    near = [j for j in judged if j.mse[0] <= bar]
+    return min(near, key=lambda j: (j.form.parameters, j.mse[0]))
+
+
+# -- where the ridge is poorly placed (issue: more runs) ---------------------------------------
+
+NEAR = 2
+"""The k within this of k* that a placed ridge has run at every transition density."""
+SEEDS = 3
+"""Replicates a point of the map has (and a point added to it needs)."""
+WIDE = 1 / 3
+"""A bootstrap interval of k* wider than this times N needs more seeds."""
+RUN_SECONDS = 613 * 2 / 717
+"""CPU seconds of one map run at T = 100,000, as measured: the map's last resume ran 717
+runs in 613 s of wall time on 2 cores (docs/landscape.md, 2026-12-17)."""
+
+
+def ridge_gaps(points_: pd.DataFrame, ridge_: pd.DataFrame) -> pd.DataFrame:
+    """The runs that would place the ridge at every transition density.
+
+    Two kinds: ``near`` (a k within [`NEAR`][] of k*, in 1..N-1, with fewer than [`SEEDS`][]
+    replicates) and ``seeds`` (where the bootstrap interval of k* is wider than [`WIDE`][]
+    times N: [`SEEDS`][] more replicates of every k of the band of near-optimal k).
+
+    Returns:
+        One row per point: ``N``, ``L``, ``rho``, ``k``, ``why`` and ``runs`` (replicates
+        to add).
+    """
+    rows = []
+    for _, r in ridge_[in_transition(ridge_)].iterrows():
+        n, width = int(r["N"]), r["L"]
+        on = points_[(points_["N"] == n) & np.isclose(points_["L"], width, rtol=1e-12)]
+        have = dict(zip(on["k"].astype(int), on["n"].astype(int), strict=True))
+        near = range(max(1, int(r["k_star"]) - NEAR), min(n - 1, int(r["k_star"]) + NEAR) + 1)
+        for k in near:
+            if have.get(k, 0) < SEEDS:
+                rows.append((n, width, r["rho"], k, "near", SEEDS - have.get(k, 0)))
+        if r["k_star_high"] - r["k_star_low"] > WIDE * n:
+            for k in sorted(have):
+                if r["k_band_low"] <= k <= r["k_band_high"]:
+                    rows.append((n, width, r["rho"], k, "seeds", SEEDS))
+    return pd.DataFrame(rows, columns=["N", "L", "rho", "k", "why", "runs"])
+
+
+# -- the analysis, once ------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """Every number of the landscape, computed once: what the figures and the report read.
+
+    Attributes:
+        points: the map ([`points`][]).
+        ridge: its ridge ([`ridge`][]).
+        losses: the best single fixed k per N ([`fixed_k_loss`][]).
+        laws: the power-law candidates ([`law_search`][]; empty with too few N).
+        free: the free law ([`free_law`][]), or None.
+        judged: every form of [`FORMS`][] judged by leave one N out (empty with < 3 N).
+        law: the form adopted ([`adopt`][]), or None.
+        gaps: the runs that would place the ridge ([`ridge_gaps`][]).
+    """
+
+    points: pd.DataFrame
+    ridge: pd.DataFrame
+    losses: dict[int, FixedK]
+    laws: list[Law]
+    free: tuple[float, float, float, float] | None
+    judged: list[Judged]
+    law: Judged | None
+    gaps: pd.DataFrame
+
+
+def analyse(runs: pd.DataFrame, resamples: int = BOOTSTRAP) -> Analysis:
+    """The whole analysis of the map's runs (one strategy and preset), once."""
+    table = points(runs)
+    ridge_ = ridge(runs, resamples)
+    try:
+        laws = law_search(ridge_)
+        free = free_law(ridge_)
+    except ValueError:
+        laws, free = [], None
+    try:
+        judged = judge_forms(ridge_)
+    except ValueError:
+        judged = []
+    return Analysis(
+        table,
+        ridge_,
+        fixed_k_loss(table, ridge_),
+        laws,
+        free,
+        judged,
+        adopt(judged) if judged else None,
+        ridge_gaps(table, ridge_),
+    )
+
+
+# -- the law shipped: the best k for any swarm -------------------------------------------------
+
+SHIPPED_LAW = "landscape_law.json"
+"""The adopted law's constants in ``swarm_abm/data``, with their provenance (written by
+``batch/phase_sweep.py --figure landscape --ship-law``)."""
+
+
+def law_record(fit: LawFit, provenance: dict[str, Any]) -> dict[str, Any]:
+    """A fitted law as plain data (JSON): its form, constants and what an interval needs."""
+    return {
+        "provenance": provenance,
+        "form": fit.form.name,
+        "formula": fit.formula(),
+        "terms": list(fit.form.terms),
+        "coefficients": list(fit.coefficients),
+        "log_x0": None if math.isnan(fit.log_x0) else fit.log_x0,
+        "covariance": fit.covariance.tolist(),
+        "s": fit.s,
+        "dof": fit.dof,
+        "level": LEVEL,
+        "sizes": list(fit.sizes),
+        "rho_n": list(fit.rho_n),
+    }
+
+
+def law_of_record(record: dict[str, Any]) -> LawFit:
+    """The [`LawFit`][] of a [`law_record`][] (its residuals are not kept)."""
+    form = next(f for f in FORMS if f.name == record["form"])
+    if list(form.terms) != record["terms"]:
+        raise ValueError(f"{SHIPPED_LAW}: the terms of {form.name} have changed")
+    return LawFit(
+        form,
+        tuple(float(c) for c in record["coefficients"]),
+        math.nan if record["log_x0"] is None else float(record["log_x0"]),
+        np.array(record["covariance"], dtype=float),
+        float(record["s"]),
+        int(record["dof"]),
+        tuple(int(n) for n in record["sizes"]),
+        (float(record["rho_n"][0]), float(record["rho_n"][1])),
+        pd.Series(dtype=float),
+    )
+
+
+@functools.cache
+def shipped_law() -> tuple[LawFit, dict[str, Any]]:
+    """The law shipped with the package and its provenance (``swarm_abm/data``)."""
+    path = importlib.resources.files("swarm_abm") / "data" / SHIPPED_LAW
+    record = json.loads(path.read_text())
+    return law_of_record(record), record["provenance"]
+
+
+class BestK(NamedTuple):
+    """The best k the law predicts for a swarm.
+
+    Attributes:
+        k: the predicted k*, an integer in 1..N-1.
+        low, high: its 95 % prediction interval (the ridge's scatter about the law and the
+            fit's uncertainty), rounded outwards and clipped to 1..N-1.
+        inside: whether (N, rho) lies in the range the law was fitted on (N and rho N
+            between the lowest and highest fitted); outside, the law is extrapolated.
+        N: the swarm size asked for.
+        rho: its density N / L^2.
+    """
+
+    k: int
+    low: int
+    high: int
+    inside: bool
+    N: int
+    rho: float
+
+
+def best_k(N: int, L: float | None = None, *, rho: float | None = None) -> BestK:
+    """The best connectivity k* for N trackers in an L x L arena (or at density rho).
+
+    From the law shipped in ``swarm_abm/data`` ([`SHIPPED_LAW`][]: fitted on the k-rho map
+    of docs/landscape, the ``kfamily`` preset, T = 100,000); it needs no runs.
+
+    Args:
+        N: the swarm size (at least 2).
+        L: the arena's width (> 0); or give ``rho``.
+        rho: the density N / L^2 (> 0), instead of L.
+
+    Raises:
+        ValueError: for N < 2, a width or density that is not positive, or both or neither
+            of L and rho.
+    """
+    if isinstance(N, bool) or int(N) != N or N < 2:
+        raise ValueError(f"N: got {N}, expected an integer >= 2")
+    N = int(N)
+    if (L is None) == (rho is None):
+        raise ValueError("give one of L and rho")
+    if L is not None:
+        if not (math.isfinite(L) and L > 0):
+            raise ValueError(f"L: got {L}, expected a width > 0")
+        rho = N / L**2
+    if not (math.isfinite(rho) and rho > 0):
+        raise ValueError(f"rho: got {rho}, expected a density > 0")
+    fit, _ = shipped_law()
+    k, low, high = (float(v[0]) for v in fit.interval(rho, N))
+    inside = fit.sizes[0] <= N <= fit.sizes[-1] and fit.rho_n[0] <= rho * N <= fit.rho_n[1]
+
+    def clip(value: float) -> int:
+        return int(min(max(value, 1), N - 1))
+
+    return BestK(clip(round(k)), clip(math.floor(low)), clip(math.ceil(high)), inside, N, rho)

@@ -195,7 +195,7 @@ def test_draw_writes_the_map_with_its_columns_and_the_report_lines(tmp_path):
     assert (written["n"] == 2).all()
     for stem in (name, f"{name}_ridge", f"{name}_loss"):
         assert (tmp_path / f"{stem}.png").exists()
-    assert any("| N | rho | k* | Xi* | Theta* |" in line for line in result["analysis"])
+    assert any(line.startswith("| N | rho | k* | near-optimal band") for line in result["analysis"])
 
 
 # -- the claims on the map (both ways) ---------------------------------------------------------
@@ -308,3 +308,223 @@ def test_the_free_law_finds_the_power_of_n():
     a, b, c, rms = landscape.free_law(_ridge_of(lambda rho, n: 0.02 * n**0.7 * rho**-0.4))
     assert (b, c, rms) == pytest.approx((-0.4, 0.7, 0.0), abs=1e-9)
     assert math.exp(a) == pytest.approx(0.02)
+
+
+# -- the law that predicts a held-out N (issue 28) -----------------------------------------------
+
+
+def _bent_ridge(scatter=0.0, slope=-0.8, x0=1.0, level=0.7):
+    """k*/N = level max(1, rho N / x0)^slope at 10 densities of each N, scattered alternately."""
+    rows = []
+    for n in (20, 30, 40, 50):
+        for i, x in enumerate(np.geomspace(0.3, 3.5, 10)):
+            k_star = (
+                n * level * max(1.0, x / x0) ** slope * math.exp(scatter * (-1) ** (i + n // 10))
+            )
+            rows.append({"N": n, "rho": x / n, "k_star": k_star, "xi_star": 0.5, "edge": False})
+    return pd.DataFrame(rows)
+
+
+def _form(name):
+    return next(form for form in landscape.FORMS if form.name == name)
+
+
+def test_a_plateau_and_fall_is_fitted_with_its_break_its_level_and_its_slope():
+    fit = landscape.fit_form(_form("plateau and fall"), _bent_ridge())
+    level, slope = fit.coefficients
+    assert math.exp(level) == pytest.approx(0.7, rel=0.02)
+    assert slope == pytest.approx(-0.8, abs=0.03)
+    assert math.exp(fit.log_x0) == pytest.approx(1.0, rel=0.05)  # the grid's resolution
+    assert fit.rms < 0.01 and fit.dof == 40 - 3
+
+
+def test_held_out_errors_are_those_of_the_fit_on_the_other_sizes():
+    data = _bent_ridge(scatter=0.1)
+    judged = landscape.judge(_form("power"), data)
+    others = landscape.fit_form(_form("power"), data[data["N"] != 30])
+    mine = data[data["N"] == 30]
+    predicted, _ = others.log_k(mine["rho"], mine["N"])
+    expected = np.log(mine["k_star"].to_numpy()) - predicted
+    assert judged.held_out[judged.held_out.index.get_level_values("N") == 30].to_numpy() == (
+        pytest.approx(expected)
+    )
+    assert judged.rms(30) == pytest.approx(np.sqrt(np.mean(expected**2)))
+
+
+def test_the_ridge_that_bends_adopts_the_plateau_and_one_that_does_not_the_power_law():
+    bent = landscape.judge_forms(_bent_ridge(scatter=0.05))
+    assert landscape.adopt(bent).form.name == "plateau and fall"
+    power = next(j for j in bent if j.form.name == "power")
+    assert power.rms() > 2 * landscape.adopt(bent).rms()  # the power law misses the bend
+    straight = landscape.judge_forms(_bent_ridge(scatter=0.05, x0=0.01))  # no plateau in range
+    assert landscape.adopt(straight).form.name == "power"  # the simplest predicts as well
+
+
+def test_the_prediction_interval_holds_the_scatter_and_the_fit_s_uncertainty():
+    fit = landscape.fit_form(_form("plateau and fall"), _bent_ridge(scatter=0.1))
+    assert fit.s == pytest.approx(0.1, rel=0.15)
+    k, low, high = fit.interval([0.03], [40])
+    t = stats_t(0.975, fit.dof)
+    half = math.log(high[0] / k[0])
+    assert half > t * fit.s  # the scatter, and more: the fit's own uncertainty
+    assert half == pytest.approx(math.log(k[0] / low[0]))
+    far_k, _, far_high = fit.interval([0.2], [100])  # rho N = 20: far past the data
+    assert math.log(far_high[0] / far_k[0]) > half
+
+
+def stats_t(q, dof):
+    from scipy import stats
+
+    return float(stats.t.ppf(q, dof))
+
+
+def test_an_interval_from_three_sizes_covers_the_fourth_on_a_law_with_scatter():
+    judged = landscape.judge(_form("plateau and fall"), _bent_ridge(scatter=0.1))
+    assert judged.coverage() >= 0.9
+
+
+def test_the_band_of_near_optimal_k_holds_every_k_within_a_standard_error_of_xi_star():
+    # k = 5: 0.60 +- 0.01 (s.e.), k = 7: 0.595 (within), k = 3: 0.5 (not).
+    rows = [(50, 10.0, 5, xi, 0.5) for xi in (0.59, 0.60, 0.61 + 0.0)]
+    rows += [(50, 10.0, 7, 0.595, 0.5)] * 3 + [(50, 10.0, 3, 0.5, 0.5)] * 3
+    row = landscape.ridge(runs_table(rows), resamples=50).iloc[0]
+    assert (row["k_band_low"], row["k_band_high"], row["k_band_count"]) == (5, 7, 2)
+
+
+def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is_unplaced():
+    ridge = pd.DataFrame(
+        [
+            {
+                "N": 20,
+                "L": 20.0,
+                "rho": 0.05,
+                "k_star": 10,
+                "xi_star": 0.5,
+                "k_star_low": 9,
+                "k_star_high": 11,
+                "k_band_low": 10,
+                "k_band_high": 10,
+            },
+            {
+                "N": 30,
+                "L": 25.0,
+                "rho": 0.048,
+                "k_star": 28,
+                "xi_star": 0.4,
+                "k_star_low": 12,
+                "k_star_high": 29,
+                "k_band_low": 20,
+                "k_band_high": 29,
+            },
+            {
+                "N": 30,
+                "L": 99.0,
+                "rho": 0.003,
+                "k_star": 28,
+                "xi_star": 0.05,
+                "k_star_low": 1,
+                "k_star_high": 29,
+                "k_band_low": 1,
+                "k_band_high": 29,
+            },  # low phase: not asked
+        ]
+    )
+    table = pd.DataFrame(
+        [(20, 20.0, k, 3) for k in (8, 9, 10, 12)]
+        + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)],
+        columns=["N", "L", "k", "n"],
+    )
+    gaps = landscape.ridge_gaps(table, ridge)
+    near = gaps[gaps["why"] == "near"]
+    assert near[near["N"] == 20]["k"].tolist() == [11]
+    assert near[near["N"] == 30]["k"].tolist() == [27]  # 26..29 run but 27 (30 is N)
+    seeds = gaps[gaps["why"] == "seeds"]
+    assert seeds["k"].tolist() == [20, 26, 28, 29] and (seeds["runs"] == landscape.SEEDS).all()
+
+
+# -- the best k for any swarm ------------------------------------------------------------------
+
+
+def test_best_k_is_the_shipped_law_s_prediction_rounded_and_its_interval_rounded_outwards():
+    fit, _ = landscape.shipped_law()
+    k, low, high = (float(v[0]) for v in fit.interval(37 / 40**2, 37))
+    best = landscape.best_k(37, 40)
+    assert (best.k, best.low, best.high) == (round(k), math.floor(low), math.ceil(high))
+    assert best.low <= best.k <= best.high and best.inside
+    assert landscape.best_k(37, rho=37 / 40**2) == best
+
+
+def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n_minus_1():
+    far = landscape.best_k(100, rho=0.045)
+    assert not far.inside and 1 <= far.low <= far.k <= far.high <= 99
+    tiny = landscape.best_k(2, 1.0)  # k*/N about 0.76: k* must still be 1
+    assert (tiny.k, tiny.low, tiny.high) == (1, 1, 1) and not tiny.inside
+    assert not landscape.best_k(30, rho=1.0).inside  # rho N = 30: the high phase
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: landscape.best_k(1, 10.0),
+        lambda: landscape.best_k(30, 0.0),
+        lambda: landscape.best_k(30, -3.0),
+        lambda: landscape.best_k(30, 10.0, rho=0.3),
+        lambda: landscape.best_k(30),
+        lambda: landscape.best_k(30, rho=float("nan")),
+    ],
+    ids=["N<2", "L=0", "L<0", "both", "neither", "rho nan"],
+)
+def test_best_k_refuses_a_bad_swarm(call):
+    with pytest.raises(ValueError):
+        call()
+
+
+def test_the_shipped_law_is_what_the_analysis_computes_from_the_shipped_ridge():
+    from pathlib import Path
+
+    from swarm_abm.params import MODEL_VERSION
+
+    ridge = pd.read_csv(Path(__file__).parent.parent / "docs/landscape/landscape_ridge.csv")
+    computed = landscape.adopt(landscape.judge_forms(ridge)).fit
+    shipped, provenance = landscape.shipped_law()
+    assert shipped.form == computed.form
+    assert shipped.coefficients == pytest.approx(computed.coefficients, rel=1e-6)
+    assert shipped.log_x0 == pytest.approx(computed.log_x0, rel=1e-6)
+    assert shipped.covariance == pytest.approx(computed.covariance, rel=1e-6, abs=1e-12)
+    assert (shipped.s, shipped.dof) == (pytest.approx(computed.s, rel=1e-6), computed.dof)
+    assert shipped.sizes == computed.sizes
+    assert shipped.rho_n == pytest.approx(computed.rho_n, rel=1e-6)
+    assert provenance["model version"] == MODEL_VERSION
+    assert {"made by", "date", "runs", "fitted on"} <= set(provenance)
+
+
+def test_the_best_k_command_prints_one_line(capsys):
+    from swarm_abm.__main__ import main
+
+    assert main(["best-k", "--N", "37", "--L", "40"]) == 0
+    out = capsys.readouterr().out
+    best = landscape.best_k(37, 40)
+    assert out.count("\n") == 1
+    assert f"best k = {best.k} (95% interval {best.low}..{best.high})" in out and "inside" in out
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--N", "1", "--L", "4"],
+        ["--N", "30", "--L", "0"],
+        ["--N", "30", "--L", "3", "--rho", "0.1"],
+        ["--N", "30"],
+        ["--L", "30"],
+        ["--N", "thirty", "--L", "3"],
+    ],
+    ids=["N<2", "L=0", "both", "neither", "no N", "N not a number"],
+)
+def test_the_best_k_command_refuses_bad_input_in_one_line_with_status_2(argv, capsys):
+    from swarm_abm.__main__ import main
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["best-k", *argv])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2
+    assert err.count("\n") == 1 and err.startswith("python -m swarm_abm best-k: error: ")
