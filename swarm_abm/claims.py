@@ -177,15 +177,17 @@ def _transition(points: pd.DataFrame) -> pd.DataFrame:
 
 
 def _verdict(fraction: float) -> str:
-    """All of the cases hold: holds; some: partly; none: does not hold."""
+    """All of the cases hold: holds; some: partly; none: does not hold; no cases (NaN): no data."""
+    if math.isnan(fraction):
+        return NO_DATA
     if fraction >= 1.0:
         return HOLDS
     return PARTLY if fraction > 0.0 else FAILS
 
 
 def _all(ok: Sequence[bool]) -> str:
-    """Every case of ``ok`` holds: holds; some: partly; none: does not hold."""
-    return _verdict(float(np.mean(ok)))
+    """Every case of ``ok`` holds: holds; some: partly; none: does not hold; no case: no data."""
+    return _verdict(float(np.mean(ok)) if len(ok) else math.nan)
 
 
 def _both(first: bool, second: bool) -> str:
@@ -349,9 +351,16 @@ def clustering_onset(runs: pd.DataFrame) -> Claim:
     for key, c in found.items():
         start = phases.crossing(*_rho_xi(c), phases.XI_LOW)
         # Delta rho grows with rho even without clustering (rho_L ~ rho); its rise above that
-        # is rho_L / rho leaving its low-density level (the mean of the 5 lowest densities).
+        # is rho_L / rho leaving its low-density level (the mean of the 5 lowest densities,
+        # which must lie below the transition: a curve that starts later cannot be judged).
+        if not (c["rho"].iloc[:LOW_LEVEL] < start).all() or len(c) <= LOW_LEVEL:
+            parts.append(
+                f"k={key[1]}: not judged (fewer than {LOW_LEVEL} densities below its "
+                f"transition at {_g(start)})"
+            )
+            continue
         ratio = (c["rho_local"] / c["rho"]).to_numpy()
-        rise = phases.crossing(c["rho"].to_numpy(), ratio / ratio[:5].mean(), 1.5)
+        rise = phases.crossing(c["rho"].to_numpy(), ratio / ratio[:LOW_LEVEL].mean(), 1.5)
         ok.append(math.isfinite(rise) and 0.5 <= rise / start <= 2.0)
         parts.append(f"k={key[1]}: transition {_g(start)}, clustering {_g(rise)}")
     return Finding(
@@ -365,6 +374,9 @@ def clustering_onset(runs: pd.DataFrame) -> Claim:
 
 THETA_DROP = 0.1
 """Claim 4: how far Theta must fall across the transition."""
+LOW_LEVEL = 5
+"""Claim 3: the lowest densities of a curve its low-density level of rho_L / rho is read from
+(all below the curve's transition, or the curve is not judged)."""
 
 
 @check(
@@ -485,7 +497,9 @@ def low_k_explores_more(runs: pd.DataFrame) -> Claim:
     xi = pd.DataFrame({key[1]: c.set_index("rho")["xi"] for key, c in found.items()})
     rows = theta[(xi.max(axis=1) >= phases.XI_LOW)].dropna()
     r = np.array([_spearman(ks, row) for row in rows.to_numpy()])
-    share = float(np.mean(r < -0.8)) if r.size else math.nan
+    if not r.size:
+        raise MissingRuns(f"no density where every k of {ks} was run and some k tracks")
+    share = float(np.mean(r < -0.8))
     return Finding(
         "Lower k explores more at every density where the swarm tracks at all (max over k of "
         "Xi >= 0.1): the rank correlation of Theta with k is below -0.8 at 90% of those "
@@ -515,6 +529,8 @@ def crossover_in_transition(runs: pd.DataFrame) -> Claim:
     labels = grid("fig4")
     found = present(runs, labels, at_least=2)
     xi = pd.DataFrame({key[1]: c.set_index("rho")["xi"] for key, c in found.items()}).dropna()
+    if len(xi) < 3:
+        raise MissingRuns(f"{len(xi)} densities where every k of {sorted(xi)} was run (need 3)")
     parts, ok = [], []
     for low, high in itertools.combinations(sorted(xi), 2):
         lead = xi[high] - xi[low]
@@ -917,6 +933,42 @@ THETA_STAR_SPREAD = (0.15, 0.25)
 (partly: at most 0.25). The range of Fig. 4c's claim, made robust to single densities."""
 
 
+LAW_FLOOR = 0.05
+"""Claim of the law: a held-out error in log k* this small is a prediction whatever the fit's
+own residual (the rounding of a k* of 10 to an integer)."""
+LAW_COVERAGE = 0.9
+"""Claim of the law: the share of a held-out N's k* its 95 % intervals must hold."""
+THETA_STAR_WITHIN, THETA_STAR_FROM = 0.1, 0.5
+"""Where Theta* is constant: within 0.1 (max - min) over the transition's upper part, Xi*
+from 0.5 to 0.95."""
+
+
+def theta_star_plateau(ridge: pd.DataFrame) -> tuple[float, float, float]:
+    """Where one N's Theta* stays within [`THETA_STAR_WITHIN`][], along its transition.
+
+    Args:
+        ridge: one N's ridge at its transition densities (``xi_star``, ``theta_star``).
+
+    Returns:
+        The lowest Xi* from which on Theta* stays within the bar (over at least 3 densities;
+        NaN if nowhere), and the range (max - min) of Theta* at Xi* >= [`THETA_STAR_FROM`][]
+        and below it (NaN with fewer than 2 densities there).
+    """
+    by_xi = ridge.sort_values("xi_star")
+    xi, theta = by_xi["xi_star"].to_numpy(float), by_xi["theta_star"].to_numpy(float)
+    start = math.nan
+    for i in range(len(xi) - 2):
+        if np.ptp(theta[i:]) <= THETA_STAR_WITHIN:
+            start = float(xi[i])
+            break
+    upper, lower = theta[xi >= THETA_STAR_FROM], theta[xi < THETA_STAR_FROM]
+    return (
+        start,
+        float(np.ptp(upper)) if len(upper) > 1 else math.nan,
+        float(np.ptp(lower)) if len(lower) > 1 else math.nan,
+    )
+
+
 def _map_ridge(runs: pd.DataFrame, at_least: int = 3) -> dict[int, pd.DataFrame]:
     """Per N, the ridge at the transition densities with a k sweep (N with >= at_least)."""
     sweeps = landscape.k_sweeps(runs[runs["strategy"] == "adaptive"])
@@ -963,6 +1015,37 @@ def theta_star_constant_across_the_map(runs: pd.DataFrame) -> Finding:
     "landscape",
     "fig4",
     "fig7",
+    quote="while determining the exact position of $\\Theta^*$ requires further study, it "
+    "appears to remain constant even as $\\rho$ changes",
+)
+def theta_star_constant_where_it_can_hold(runs: pd.DataFrame) -> Finding:
+    """Theta* is constant over the transition's upper part (Xi* >= 0.5), for each N."""
+    ridges = _map_ridge(runs)
+    parts, ok = [], []
+    for n, part in ridges.items():
+        start, upper, lower = theta_star_plateau(part)
+        if math.isnan(upper):
+            parts.append(f"N={n}: fewer than 2 densities with Xi* >= {THETA_STAR_FROM}")
+            continue
+        ok.append(upper <= THETA_STAR_WITHIN)
+        where = f"from Xi* = {start:.2f} on" if math.isfinite(start) else "nowhere (3 densities)"
+        parts.append(
+            f"N={n}: range {upper:.3f} at Xi* >= {THETA_STAR_FROM}, {_g(lower)} below; within "
+            f"{THETA_STAR_WITHIN} {where}"
+        )
+    return Finding(
+        f"Theta* stays constant where the conjecture can hold: within {THETA_STAR_WITHIN} (max "
+        f"- min) over the upper transition, Xi* {THETA_STAR_FROM}..{phases.XI_HIGH}, for each N "
+        "(partly: for some N); the numbers say from which Xi* on it does, and its range below.",
+        "; ".join(parts) + ".",
+        _all(ok),
+    )
+
+
+@check(
+    "landscape",
+    "fig4",
+    "fig7",
     quote="[Theta*] appears to remain constant even as $\\rho$ changes, which is connected to "
     "the changes in $k^*$ from one swarm density to the next.",
 )
@@ -992,23 +1075,40 @@ def k_star_falls_across_the_map(runs: pd.DataFrame) -> Finding:
     quote="This value of $k^*$ changes depending on the conditions the MRS is operating in.",
 )
 def k_star_law(runs: pd.DataFrame) -> Finding:
-    """k* of every N lies on one law of the map's form (swarm_abm.landscape.LAW)."""
+    """k* of every N follows one law that predicts a swarm size it was not fitted on.
+
+    The law is the form [`swarm_abm.landscape.adopt`][] takes (leave one N out: the simplest
+    form within a standard error of the best held-out error), refitted on these data.
+    """
     ridges = _map_ridge(runs, at_least=1)
+    data = landscape.law_points(pd.concat(ridges.values()))
+    data = data[data.groupby("N")["N"].transform("size") >= 3]
     try:
-        laws = landscape.law_search(pd.concat(ridges.values()))
+        judged = landscape.judge_forms(data)
     except ValueError as error:
         raise MissingRuns(str(error)) from None
-    law = next(law for law in laws if (law.y, law.x) == landscape.LAW)
-    offsets = ", ".join(f"{n}: {v:+.3f}" for n, v in law.offsets.items())
-    best = laws[0]
+    law = landscape.adopt(judged)
+    bar = max(landscape.COLLAPSE * law.rms_own, LAW_FLOOR)
+    sizes = sorted(int(n) for n in data["N"].unique())
+    ok = [law.rms(n) <= bar and law.coverage(n) >= LAW_COVERAGE for n in sizes]
+    near = [law.rms(n) <= 2 * bar for n in sizes]
+    power = next(j for j in judged if j.form.name == "power")
+    per_n = "; ".join(
+        f"N={n}: RMS {law.rms(n):.3f}, {law.coverage(n):.0%} in the interval" for n in sizes
+    )
     return Finding(
-        f"k* of every N lies on one law {landscape.LAW[0]} = a ({landscape.LAW[1]})^b (the "
-        "form the map found, refitted on these data): the one fit's RMS residual in log "
-        f"within {landscape.COLLAPSE} times that of one fit per N and no N off it by more "
-        "than that RMS (partly: the form is the best of the candidates but does not collapse).",
-        f"{law.formula()}: RMS {law.rms:.3f} against {law.rms_per_n:.3f} per N; mean "
-        f"residual by N {offsets}; {law.count} densities; best candidate {best.formula()}.",
-        HOLDS if law.collapses else PARTLY if law is best else FAILS,
+        "k* of every N follows one law that predicts a swarm size it was not fitted on: the "
+        "form adopted by leave one N out (swarm_abm.landscape.adopt), fitted on the other N, "
+        f"predicts each N with an RMS error in log k* at most {landscape.COLLAPSE} times the "
+        f"scatter of the form fitted on each N alone (or {LAW_FLOOR}, a k* of 10 rounded) and "
+        "at least "
+        f"{LAW_COVERAGE:.0%} of that N's k* inside their {landscape.LEVEL:.0%} prediction "
+        "intervals, for every N (partly: every N within twice that error).",
+        f"adopted {law.fit.formula()} ({law.form.name}; RMS {law.fit.rms:.3f} fitted on every "
+        f"N, {law.rms_own:.3f} on each N alone: bar {bar:.3f}); held out: {per_n}; the power "
+        f"law k*/N = a (rho N)^b held out: RMS {power.rms():.3f} against {law.rms():.3f}; "
+        f"{len(data)} densities.",
+        _graded(all(ok), all(near)),
     )
 
 

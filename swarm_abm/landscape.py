@@ -619,11 +619,14 @@ class Judged:
         held_out: per density, log k* minus the prediction of the fit on the other N
             (index: N and rho).
         covered: per density, whether k* lies in that fit's [`LEVEL`][] prediction interval.
+        own: per density, the residual of the form fitted on that N alone (NaN for an N with
+            no more densities than constants): the scatter no law in this form can take out.
     """
 
     fit: LawFit
     held_out: pd.Series
     covered: pd.Series
+    own: pd.Series
 
     @property
     def form(self) -> Form:
@@ -642,6 +645,11 @@ class Judged:
     def coverage(self, n: int | None = None) -> float:
         """The share of held-out k* inside their prediction interval."""
         return float(np.mean(self._of(self.covered, n)))
+
+    @property
+    def rms_own(self) -> float:
+        """The RMS residual of the form fitted on each N alone (over the N it can be fitted on)."""
+        return float(np.sqrt(np.nanmean(self.own.to_numpy(dtype=float) ** 2)))
 
     @property
     def mse(self) -> tuple[float, float]:
@@ -685,8 +693,11 @@ def judge(form: Form, data: pd.DataFrame) -> Judged:
     sizes = sorted(data["N"].unique())
     if len(sizes) < 3:
         raise ValueError(f"judge: {len(sizes)} swarm sizes, need 3 to leave one out")
-    errors, covered = [], []
+    errors, covered, own = [], [], []
     for n in sizes:
+        mine = data[data["N"] == n]
+        if len(mine) > form.parameters:
+            own.append(fit_form(form, mine).residuals)
         fit = fit_form(form, data[data["N"] != n])
         test = data[data["N"] == n]
         rho, size = test["rho"].to_numpy(float), test["N"].to_numpy(float)
@@ -696,7 +707,8 @@ def judge(form: Form, data: pd.DataFrame) -> Judged:
         index = pd.MultiIndex.from_arrays([size.astype(int), rho], names=["N", "rho"])
         errors.append(pd.Series(np.log(k) - mean, index=index))
         covered.append(pd.Series((k >= low) & (k <= high), index=index))
-    return Judged(fit_form(form, data), pd.concat(errors), pd.concat(covered))
+    own_ = pd.concat(own) if own else pd.Series(math.nan, index=errors[0].index[:1])
+    return Judged(fit_form(form, data), pd.concat(errors), pd.concat(covered), own_)
 
 
 def judge_forms(ridge_: pd.DataFrame, forms: tuple[Form, ...] = FORMS) -> list[Judged]:

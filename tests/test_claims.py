@@ -210,8 +210,11 @@ def _larger_near_high(sign_of_k):
 HOLDS, PARTLY, FAILS = claims.HOLDS, claims.PARTLY, claims.FAILS
 
 
-def _map(k_star, theta_star=lambda rho, n: 0.6):
-    """The k-rho map's claims: k sweeps (k = 1..N-1) at 6 transition densities of N = 20..40."""
+def _map(k_star, theta_star=lambda rho, n: 0.6, xi_star=lambda rho: 0.2 + 5 * rho):
+    """The k-rho map's claims: k sweeps (k = 1..N-1) at 6 transition densities of N = 20..40.
+
+    Xi* is ``xi_star`` (0.25 .. 0.5 by default) and Theta* ``theta_star`` at k*.
+    """
     points, peak = [], {}
     for n in (20, 30, 40):
         for rho in np.geomspace(0.01, 0.06, 6):
@@ -220,13 +223,44 @@ def _map(k_star, theta_star=lambda rho, n: 0.6):
                 peak[p] = (k_star(rho, n), theta_star(rho, n))
     return table(
         points,
-        lambda p: 0.2 + 5 * p.rho - 0.002 * (p.k - peak[p][0]) ** 2,
+        lambda p: xi_star(p.rho) - 0.002 * (p.k - peak[p][0]) ** 2,
         lambda p: peak[p][1] + 0.01 * (peak[p][0] - p.k),
     )
 
 
+def _xi_wide(rho):
+    return 0.1 + 14 * rho  # Xi* 0.24 .. 0.94: the whole transition
+
+
+def _theta_flat_above(rho, n):
+    """Theta* falling over the lower transition (by 0.26) and flat at Xi* >= 0.5."""
+    return 0.6 + max(0.0, 0.5 - _xi_wide(rho))
+
+
+def _theta_falling(rho, n):
+    return 0.9 - 0.5 * _xi_wide(rho)  # 0.78 .. 0.43: falls everywhere
+
+
 def _falling(rho, n):
     return round(0.3 * n / (rho * n) ** 0.5)  # on the law's form: k*/N = 0.3 (rho N)^-0.5
+
+
+def _scatter(rho):
+    """A factor exp(+-0.1), alternating along the map's 6 densities (a ridge's own noise)."""
+    i = round(math.log(rho / 0.01) / math.log(6) * 5)
+    return math.exp(0.1 * (-1) ** i)
+
+
+def LAW_HOLDS(rho, n):
+    return round(_scatter(rho) * 0.3 * n / (rho * n) ** 0.5)
+
+
+def LAW_PARTLY(rho, n):
+    return round(_scatter(rho) * {20: 0.3, 30: 0.3, 40: 0.36}[n] * n / (rho * n) ** 0.5)
+
+
+def LAW_FAILS(rho, n):
+    return round(_scatter(rho) * {20: 0.15, 30: 0.45, 40: 0.15}[n] * n / (rho * n) ** 0.5)
 
 
 WORLDS_MAP = {
@@ -242,16 +276,25 @@ WORLDS_MAP = {
         ),
         FAILS: lambda: _map(lambda rho, n: round(1 + 5 * rho * n)),
     },
-    "k_star_law": {
-        HOLDS: lambda: _map(_falling),
-        # k*/N = c_N (rho N)^-0.5 with c_N a little out of line: the best form, not one curve.
+    "theta_star_constant_where_it_can_hold": {
+        HOLDS: lambda: _map(_falling, _theta_flat_above, _xi_wide),
         PARTLY: lambda: _map(
-            lambda rho, n: round({20: 0.35, 30: 0.28, 40: 0.35}[n] * n / (rho * n) ** 0.5)
+            _falling,
+            lambda rho, n: _theta_falling(rho, n) if n == 40 else _theta_flat_above(rho, n),
+            _xi_wide,
         ),
-        FAILS: lambda: _map(lambda rho, n: round(8 * (rho / 0.01) ** -0.5)),  # k* not with N
+        FAILS: lambda: _map(_falling, _theta_falling, _xi_wide),
+    },
+    "k_star_law": {
+        HOLDS: lambda: _map(LAW_HOLDS),
+        # k*/N = c_N (rho N)^-0.5 (times the scatter): c_N = 0.3, 0.3, 0.36 puts N = 40 a
+        # little off (each N predicted within twice the bar, not all within it); with 0.15,
+        # 0.45, 0.15 no N is predicted by the fit on the other two.
+        PARTLY: lambda: _map(LAW_PARTLY),
+        FAILS: lambda: _map(LAW_FAILS),
     },
 }
-"""The landscape's three claims (a block of their own, swarm_abm/landscape.py's map)."""
+"""The landscape's four claims (a block of their own, swarm_abm/landscape.py's map)."""
 
 WORLDS = {
     **WORLDS_MAP,
@@ -781,3 +824,53 @@ def test_the_baselines_fifth_lowest_density_counts_too():
     world.loc[(world["rho"] == fifth) & (world["strategy"] == "baseline"), "xi"] = 0.6
     claim = claims.baseline_vs_adaptive(world)
     assert claim.verdict == FAILS and "baseline 0.120" in claim.ours, claim.ours
+
+
+# -- nothing to judge reads "no data" (issue 28) -------------------------------------------------
+
+
+def test_a_grade_with_no_case_is_no_data_not_does_not_hold():
+    assert claims._all([]) == claims.NO_DATA
+    assert claims._all([False]) == FAILS and claims._all([True, False]) == PARTLY
+
+
+def _each_k_on_its_own_densities(runs):
+    """Each k's curve keeps only its own share of the densities: no density has every k."""
+    ks = sorted(runs["k"].unique())
+    widths = sorted(runs["L"].unique())
+    own = {k: set(widths[i :: len(ks)]) for i, k in enumerate(ks)}
+    return runs[[L in own[k] for k, L in zip(runs["k"], runs["L"], strict=True)]]
+
+
+@pytest.mark.parametrize(
+    ("name", "world"),
+    [("low_k_explores_more", HOLDS), ("crossover_in_transition", HOLDS)],
+)
+def test_curves_that_share_no_density_are_no_data_for_the_claims_across_k(name, world):
+    runs = _each_k_on_its_own_densities(WORLDS[name][world]())
+    assert claims.evaluate(CHECKS[name], runs).verdict == claims.NO_DATA
+
+
+def test_clustering_curves_that_start_inside_the_transition_are_not_judged_no_data():
+    runs = WORLDS["clustering_onset"][HOLDS]()
+    inside = runs[runs["xi"] >= 0.1]  # no density below the transition: no low-density level
+    claim = claims.evaluate(claims.clustering_onset, inside)
+    assert claim.verdict == claims.NO_DATA and "not judged" in claim.ours
+
+
+# -- where Theta* is constant ----------------------------------------------------------------
+
+
+def test_theta_star_plateau_states_from_which_xi_star_it_stays_within_the_bar():
+    xi = np.linspace(0.15, 0.9, 16)
+    theta = np.where(xi < 0.5, 0.6 + (0.5 - xi), 0.6)  # falls by 0.35, then flat
+    start, upper, lower = claims.theta_star_plateau(
+        pd.DataFrame({"xi_star": xi, "theta_star": theta})
+    )
+    assert upper == pytest.approx(0.0, abs=1e-12) and lower > 0.3
+    first = xi[np.argmax(0.6 + np.maximum(0.5 - xi, 0) <= 0.6 + claims.THETA_STAR_WITHIN)]
+    assert start == pytest.approx(first)  # the first Xi* with 0.5 - Xi* <= 0.1: 0.4
+    assert 0.39 <= start <= 0.45
+    steep = 1.2 - 1.2 * xi  # any three densities span more than 0.1
+    falling = claims.theta_star_plateau(pd.DataFrame({"xi_star": xi, "theta_star": steep}))
+    assert math.isnan(falling[0]) and falling[1] > claims.THETA_STAR_WITHIN
