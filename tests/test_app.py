@@ -373,7 +373,7 @@ def test_on_a_tablet_the_settings_sit_beside_the_swarm(server, browser):
         context.close()
 
 
-def test_the_landscape_panel_shows_the_map_of_n_and_says_when_there_is_none(page):
+def test_the_landscape_panel_shows_the_map_of_n_and_the_predicted_ridge_without_one(page):
     page.wait_for_selector("svg#landscape", state="attached")
     page.wait_for_selector("#landscape-live", state="attached")  # laid over the map
     assert page.locator("svg#landscape").get_attribute("data-n") == "50"
@@ -381,8 +381,9 @@ def test_the_landscape_panel_shows_the_map_of_n_and_says_when_there_is_none(page
     assert page.locator("svg#landscape polyline.ridge").count() == 1
     set_input(page, "N, trackers", "37")
     page.get_by_role("button", name="Reset", exact=True).click()
-    page.wait_for_selector("div#landscape.no-landscape", state="attached")
-    assert "No k-rho landscape for N = 37" in page.inner_text("#landscape")
+    page.wait_for_selector("svg#landscape.predicted[data-n='37']", state="attached")
+    assert page.locator("svg#landscape polyline.ridge.predicted").count() == 1
+    assert "PREDICTED" in page.locator("svg#landscape").text_content()
     set_input(page, "N, trackers", "20")
     page.get_by_role("button", name="Reset", exact=True).click()
     page.wait_for_selector("svg#landscape[data-n='20']", state="attached")

@@ -1,6 +1,8 @@
 """The k-rho landscape: its grid, its analysis (on hand-made tables) and its drawing."""
 
+import itertools
 import math
+import re
 
 import numpy as np
 import pandas as pd
@@ -298,10 +300,35 @@ def test_the_panel_draws_the_shipped_map_with_its_ridge_and_the_live_point(shipp
     assert 'id="landscape-live"' in shipped.landscape_marker_svg(20, 0.02, 7.5)
 
 
-def test_the_panel_says_so_for_an_n_without_a_map(shipped):
-    text = shipped.landscape_svg(37)
-    assert 'id="landscape"' in text and "No k-rho landscape for N = 37" in text
-    assert "N = 20" in text and shipped.landscape_marker_svg(37, 0.02, 5) == ""
+def test_the_panel_draws_the_law_s_predicted_ridge_and_band_for_an_n_without_a_map(shipped):
+    svg = shipped.landscape_svg(37)
+    assert svg.startswith('<svg id="landscape" class="plot predicted"')
+    assert 'class="ridge predicted"' in svg and 'class="band"' in svg
+    assert "PREDICTED" in svg and "maps run for N = 20" in svg and 'class="cell"' not in svg
+    fit, _ = landscape.shipped_law()
+    lo, hi = shipped.landscape_axes(37)  # the rho N the law was fitted on
+    assert (10**lo * 37, 10**hi * 37) == pytest.approx(fit.rho_n)
+    assert 'id="landscape-live"' in shipped.landscape_marker_svg(37, 0.02, 5)
+
+
+def test_the_live_point_says_when_it_lies_outside_the_drawn_range(shipped):
+    inside = shipped.landscape_marker_svg(20, 0.02, 7.5)
+    assert "outside" not in inside
+    right = shipped.landscape_marker_svg(20, 0.5, 7.5)  # the map ends at rho = 0.05
+    assert 'class="outside"' in right and "rho = 0.5: outside the drawn range (right)" in right
+    left = shipped.landscape_marker_svg(20, 0.001, 7.5)
+    assert "(left)" in left
+    x = [float(re.search(r'cx="([\d.]+)"', m).group(1)) for m in (left, inside, right)]
+    assert x[0] < x[1] < x[2]  # on the edges, either side of a point inside
+
+
+def test_the_panel_axes_have_several_readable_rho_ticks_on_a_map_of_a_decade(shipped):
+    ticks = shipped.log_ticks(math.log10(0.007), math.log10(0.075))
+    assert ticks == pytest.approx([0.01, 0.02, 0.05])
+    assert len(shipped.log_ticks(-4, 0)) == 5  # four decades: powers of ten only
+    svg = shipped.landscape_svg(20)  # rho 0.01 .. 0.05
+    labels = re.findall(r'text-anchor="middle">([\d.e-]+)</text>', svg)
+    assert labels[:3] == ["0.01", "0.02", "0.05"]
 
 
 def test_the_free_law_finds_the_power_of_n():
@@ -528,3 +555,88 @@ def test_the_best_k_command_refuses_bad_input_in_one_line_with_status_2(argv, ca
     err = capsys.readouterr().err
     assert exit_.value.code == 2
     assert err.count("\n") == 1 and err.startswith("python -m swarm_abm best-k: error: ")
+
+
+# -- figures that read -------------------------------------------------------------------------
+
+
+def _label_boxes(fig, axis):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)  # the renderer's own bounding boxes of the labels
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    low, high = sorted(axis.get_view_interval())
+    along = 0 if axis.axis_name == "x" else 1
+    return [
+        label.get_window_extent(renderer)
+        for label in axis.get_ticklabels(which="both")
+        if label.get_visible()
+        and label.get_text()
+        and low * (1 - 1e-9) <= label.get_position()[along] <= high * (1 + 1e-9)
+    ]
+
+
+def _overlapping(boxes):
+    return [(a, b) for a, b in itertools.combinations(boxes, 2) if a.overlaps(b)]
+
+
+@pytest.mark.parametrize("limits", [(0.007, 0.08), (0.01, 0.1), (2e-4, 3.0), (0.3, 3.5)], ids=str)
+def test_log_axes_tick_labels_do_not_overlap(limits):
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(4.2, 3.0))
+    ax.plot(limits, limits)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    figures.readable_log_axes(fig)
+    try:
+        for axis in (ax.xaxis, ax.yaxis):
+            boxes = _label_boxes(fig, axis)
+            assert len(boxes) >= 2, "a log axis needs at least two labelled ticks"
+            assert not _overlapping(boxes)
+    finally:
+        plt.close(fig)
+
+
+def test_matplotlib_s_own_log_labels_overlap_on_the_map_s_range_so_the_check_can_fail():
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(4.2, 3.0))
+    ax.plot((0.007, 0.08), (1, 2))
+    ax.set_xscale("log")  # matplotlib's own labels: 2x10^-3 ... 6x10^-2
+    try:
+        assert _overlapping(_label_boxes(fig, ax.xaxis))
+    finally:
+        plt.close(fig)
+
+
+def test_the_ridge_figure_s_log_axes_do_not_overlap_where_matplotlib_s_own_did(tmp_path):
+    import matplotlib.pyplot as plt
+
+    rows = [
+        {
+            "N": 50,
+            "rho": rho,
+            **{
+                f"{c}{e}": v
+                for c, v in (("k_star", 20), ("xi_star", 0.5), ("theta_star", 0.6))
+                for e in ("", "_low", "_high")
+            },
+            "k_band_low": 18,
+            "k_band_high": 22,
+        }
+        for rho in np.geomspace(0.02, 0.07, 8)  # within a decade: matplotlib labels 3x10^-2 ...
+    ]
+    seen = []
+    real_save = figures._save
+    figures._save = lambda fig, stem: (seen.append(fig), real_save(fig, stem))
+    try:
+        figures._ridge_panels(pd.DataFrame(rows), [50], {50: "k"}, "test", tmp_path / "ridge")
+        fig = seen[0]
+        for ax in fig.axes:
+            boxes = _label_boxes(fig, ax.xaxis)
+            assert len(boxes) >= 2 and not _overlapping(boxes)
+    finally:
+        figures._save = real_save
+        plt.close("all")

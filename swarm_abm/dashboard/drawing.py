@@ -14,6 +14,7 @@ import numpy as np
 
 from swarm_abm import SwarmModel
 from swarm_abm.algorithms import nearest
+from swarm_abm.landscape import shipped_law
 from swarm_abm.phases import PHASES, XI_HIGH, XI_LOW, phase_boundaries, phase_of_xi
 
 from .curves import Curve, landscape_sizes, shipped_landscape
@@ -333,13 +334,18 @@ def _viridis(value: float) -> str:
     return "#{:02x}{:02x}{:02x}".format(*rgb)
 
 
-def _landscape_axes(points) -> tuple[float, float]:
-    log_rho = np.log10(points["rho"].to_numpy(dtype=float))
-    return float(log_rho.min()), float(log_rho.max())
+def landscape_axes(n: int) -> tuple[float, float]:
+    """The log10 rho range of N = n's panel: its shipped map's, else the law's fitted rho N."""
+    points = shipped_landscape(n)
+    if points is not None:
+        log_rho = np.log10(points["rho"].to_numpy(dtype=float))
+        return float(log_rho.min()), float(log_rho.max())
+    fit, _ = shipped_law()
+    return math.log10(fit.rho_n[0] / n), math.log10(fit.rho_n[1] / n)
 
 
-def _landscape_xy(points, n: int, log_rho, k):
-    lo, hi = _landscape_axes(points)
+def _landscape_xy(n: int, log_rho, k):
+    lo, hi = landscape_axes(n)
     pad = (hi - lo) / 60
     x = _LS_X0 + (_LS_X1 - _LS_X0) * (np.asarray(log_rho, dtype=float) - lo + pad) / (
         hi - lo + 2 * pad
@@ -348,23 +354,56 @@ def _landscape_xy(points, n: int, log_rho, k):
     return x, y
 
 
+def log_ticks(lo: float, hi: float) -> list[float]:
+    """Readable ticks of a log axis from 10^lo to 10^hi: 1, 2, 5 x 10^e (fewer if it is wide).
+
+    At least two ticks for any range wider than a factor 2.5 (a map spanning 0.007 .. 0.075
+    gets 0.01, 0.02, 0.05, not one tick "1e-2").
+    """
+    decades = hi - lo
+    subs = (1, 2, 5) if decades <= 1.5 else (1, 3) if decades <= 3 else (1,)
+    ticks = [
+        m * 10.0**e
+        for e in range(math.floor(lo) - 1, math.ceil(hi) + 1)
+        for m in subs
+        if lo - 1e-9 <= math.log10(m * 10.0**e) <= hi + 1e-9
+    ]
+    return ticks
+
+
+def _k_ticks(n: int) -> list[int]:
+    """The k axis's ticks: 1, N - 1 and round numbers between (about five in all)."""
+    step = next(s for s in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000) if (n - 1) / s <= 5)
+    return sorted({1, n - 1, *range(step, n - 1, step)} - {n - 2} if n > 3 else {1, n - 1})
+
+
+def _landscape_frame(n: int, parts: list[str]) -> None:
+    """The panel's axes: rho ticks, k ticks, their names."""
+    lo, hi = landscape_axes(n)
+    for value in log_ticks(lo, hi):
+        x, _ = _landscape_xy(n, [math.log10(value)], [1])
+        parts.append(_tick(f"{value:g}", float(x[0]), _LS_H - 16, "middle"))
+    for k in _k_ticks(n):
+        _, y = _landscape_xy(n, [0], [k])
+        parts.append(_tick(str(k), _LS_X0 - 4, float(y[0]) + 3, "end"))
+    parts.append(_tick("rho", (_LS_X0 + _LS_X1) / 2, _LS_H - 3, "middle"))
+    parts.append(_tick("k", 12, (_LS_Y0 + _LS_Y1) / 2, "middle"))
+
+
 @functools.lru_cache(maxsize=16)
 def landscape_svg(n: int) -> str:
-    """The shipped k-rho map of N = n: Xi over (log rho, k) as cells, the ridge k*(rho).
+    """The k-rho map of N = n: the shipped map where there is one, else the law's ridge.
 
-    Element id ``landscape``. For an N the package has no map for, a line that says so
-    (in an element of the same id). Between the k of the map, a cell takes the Xi of the k
-    nearest below it. The same for every frame (the live point is
+    Element id ``landscape``. A shipped map: Xi over (log rho, k) as cells (between the k of
+    the map, a cell takes the Xi of the k nearest below it) and its ridge k*(rho), the white
+    line. Any other N (at least 2): the ridge the law predicts ([`swarm_abm.landscape`][]'s
+    shipped law) over the rho N it was fitted on, with its 95 % band, labelled as predicted
+    (class ``predicted``). The same for every frame (the live point is
     [`landscape_marker_svg`][]).
     """
     points = shipped_landscape(n)
     if points is None:
-        sizes = ", ".join(map(str, landscape_sizes())) or "none"
-        return (
-            '<div id="landscape" class="no-landscape" style="font-size:13px;color:#555">'
-            f"No k-rho landscape for N = {n}: the package ships maps for N = {sizes} "
-            "(docs/landscape).</div>"
-        )
+        return _predicted_landscape_svg(n)
     parts = [
         f'<svg id="landscape" class="plot" data-n="{n}" viewBox="0 0 {_LS_W} {_LS_H}" '
         f'width="100%" style="max-width:{_LS_W}px" xmlns="http://www.w3.org/2000/svg" '
@@ -382,30 +421,23 @@ def landscape_svg(n: int) -> str:
     for i, (_, column) in enumerate(by_rho):
         ks = column["k"].to_numpy()
         xi = column["xi"].to_numpy()
-        (xa, xb), _ = _landscape_xy(points, n, edges[i : i + 2], [1, 1])
+        (xa, xb), _ = _landscape_xy(n, edges[i : i + 2], [1, 1])
         for j, k in enumerate(ks):
             top = ks[j + 1] if j + 1 < len(ks) else n
-            _, (ya, yb) = _landscape_xy(points, n, [0, 0], [k, top])
+            _, (ya, yb) = _landscape_xy(n, [0, 0], [k, top])
             parts.append(
                 f'<rect class="cell" x="{xa:.1f}" y="{yb:.1f}" width="{xb - xa + 0.3:.1f}" '
                 f'height="{ya - yb + 0.3:.1f}" fill="{_viridis(xi[j])}"/>'
             )
         best = int(np.argmax(xi))
-        x, y = _landscape_xy(points, n, [log_rho[i]], [ks[best]])
+        x, y = _landscape_xy(n, [log_rho[i]], [ks[best]])
         ridge_x.append(float(x[0]))
         ridge_y.append(float(y[0]))
     parts.append(
         f'<polyline class="ridge" points="{_points(np.array(ridge_x), np.array(ridge_y))}" '
         'fill="none" stroke="#fff" stroke-width="1.5"/>'
     )
-    for e in range(math.ceil(log_rho.min()), math.floor(log_rho.max()) + 1):
-        x, _ = _landscape_xy(points, n, [e], [1])
-        parts.append(_tick(f"1e{e}", float(x[0]), _LS_H - 16, "middle"))
-    for k in sorted({1, (n - 1) // 2, n - 1}):
-        _, y = _landscape_xy(points, n, [0], [k + 0.5])
-        parts.append(_tick(str(k), _LS_X0 - 4, float(y[0]) + 3, "end"))
-    parts.append(_tick("rho", (_LS_X0 + _LS_X1) / 2, _LS_H - 3, "middle"))
-    parts.append(_tick("k", 12, (_LS_Y0 + _LS_Y1) / 2, "middle"))
+    _landscape_frame(n, parts)
     for level in (0.0, 0.5, 1.0):
         y = _LS_Y0 - (_LS_Y0 - _LS_Y1) * level
         parts.append(
@@ -418,20 +450,81 @@ def landscape_svg(n: int) -> str:
     return "".join(parts)
 
 
-def landscape_marker_svg(n: int, rho: float, k: float) -> str:
-    """This swarm's (rho, k) on the landscape of N = n (its mean k under adaptive_k).
+PREDICTED_RIDGE = 40
+"""Densities the predicted ridge is drawn at."""
 
-    Empty if the package has no map for N = n.
+
+def _predicted_landscape_svg(n: int) -> str:
+    """N = n without a shipped map: the law's predicted k*(rho) and its 95 % band."""
+    if n < 2:
+        return (
+            '<div id="landscape" class="no-landscape" style="font-size:13px;color:#555">'
+            f"No k-rho landscape for N = {n}: a swarm of one has no neighbours.</div>"
+        )
+    fit, _ = shipped_law()
+    lo, hi = landscape_axes(n)
+    log_rho = np.linspace(lo, hi, PREDICTED_RIDGE)
+    k, low, high = fit.interval(10.0**log_rho, np.full_like(log_rho, n))
+    k, low, high = (np.clip(v, 1, n - 1) for v in (k, low, high))
+    x, y = _landscape_xy(n, log_rho, k)
+    _, y_low = _landscape_xy(n, log_rho, low)
+    _, y_high = _landscape_xy(n, log_rho, high)
+    band = _points(np.concatenate([x, x[::-1]]), np.concatenate([y_low, y_high[::-1]]))
+    sizes = ", ".join(map(str, landscape_sizes())) or "none"
+    parts = [
+        f'<svg id="landscape" class="plot predicted" data-n="{n}" viewBox="0 0 {_LS_W} '
+        f'{_LS_H}" width="100%" style="max-width:{_LS_W}px" xmlns="http://www.w3.org/2000/svg" '
+        'font-family="sans-serif">',
+        f'<text x="{_LS_X0}" y="14" font-size="12" font-weight="bold">'
+        f"N = {n}: the best k PREDICTED by the law (no map run)</text>",
+        f'<rect x="{_LS_X0}" y="{_LS_Y1}" width="{_LS_X1 - _LS_X0}" height="{_LS_Y0 - _LS_Y1}" '
+        'fill="#f4f4f4"/>',
+        f'<polygon class="band" points="{band}" fill="#9ecae1" opacity="0.6"/>',
+        f'<polyline class="ridge predicted" points="{_points(x, y)}" fill="none" '
+        'stroke="#08519c" stroke-width="1.8" stroke-dasharray="5 3"/>',
+        f'<text x="{_LS_X1 - 2}" y="{_LS_Y1 + 12}" font-size="10" text-anchor="end">'
+        f"{html.escape(fit.formula())}; band: 95% interval</text>",
+        f'<text x="{_LS_X1 - 2}" y="{_LS_Y1 + 24}" font-size="10" text-anchor="end">'
+        f"maps run for N = {sizes}</text>",
+    ]
+    _landscape_frame(n, parts)
+    parts.append("</svg>")
+    return "".join(parts)
+
+
+def landscape_marker_svg(n: int, rho: float, k: float) -> str:
+    """This swarm's (rho, k) on the landscape panel of N = n (its mean k under adaptive_k).
+
+    Inside the drawn range of rho, a dot; outside it, a dot on the edge with an arrow and its
+    rho written beside it (class ``outside``), so it does not pass for a point of the map.
+    Empty for N < 2 (no panel).
     """
-    points = shipped_landscape(n)
-    if points is None:
+    if n < 2:
         return ""
-    lo, hi = _landscape_axes(points)
-    log_rho = min(max(math.log10(rho), lo), hi)
-    x, y = _landscape_xy(points, n, [log_rho], [k])
-    return (
+    lo, hi = landscape_axes(n)
+    log_rho = math.log10(rho)
+    side = "left" if log_rho < lo else "right" if log_rho > hi else ""
+    x, y = _landscape_xy(n, [min(max(log_rho, lo), hi)], [min(max(k, 1), n - 1)])
+    x, y = float(x[0]), float(y[0])
+    head = (
         f'<svg class="plot" viewBox="0 0 {_LS_W} {_LS_H}" width="100%" '
         f'style="max-width:{_LS_W}px" xmlns="http://www.w3.org/2000/svg">'
-        f'<circle id="landscape-live" cx="{float(x[0]):.1f}" cy="{float(y[0]):.1f}" r="5" '
-        f'fill="{TARGET_COLOUR}" stroke="#000"/></svg>'
     )
+    dot = (
+        f'<circle id="landscape-live" cx="{x:.1f}" cy="{y:.1f}" r="5" '
+        f'fill="{TARGET_COLOUR}" stroke="#000"{' class="outside"' if side else ""}/>'
+    )
+    if not side:
+        return head + dot + "</svg>"
+    sign = -1 if side == "left" else 1
+    arrow = _points(
+        np.array([x + sign * 8, x + sign * 16, x + sign * 8]), np.array([y - 5, y, y + 5])
+    )
+    anchor = "start" if side == "left" else "end"
+    note = (
+        f'<polygon class="outside-arrow" points="{arrow}" fill="{TARGET_COLOUR}"/>'
+        f'<text class="outside" x="{x - sign * 8:.1f}" y="{y - 8:.1f}" font-size="10" '
+        f'text-anchor="{anchor}" fill="{TARGET_COLOUR}">rho = {rho:.3g}: outside the drawn '
+        f"range ({side})</text>"
+    )
+    return head + dot + note + "</svg>"

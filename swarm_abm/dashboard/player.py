@@ -23,16 +23,18 @@ import numpy as np
 import traitlets
 
 from swarm_abm import SwarmModel
+from swarm_abm.landscape import best_k
 from swarm_abm.params import preset_name
 from swarm_abm.phases import phase_of_xi
 
-from .curves import curve_xi_at
+from .curves import curve_xi_at, shipped_landscape
 from .drawing import (
     EXPLORE_COLOUR,
     RHO_LOCAL_COLOUR,
     TARGET_COLOUR,
     TRACK_COLOUR,
     arena_svg,
+    landscape_axes,
     landscape_marker_svg,
     landscape_svg,
     line_plot_svg,
@@ -338,7 +340,7 @@ class LiveWidget(ipyvue.VueTemplate):
             self.frame += 1
 
     def draw_landscape(self, model: SwarmModel) -> None:
-        """The shipped k-rho map of the swarm's N now, with its (rho, k) as a live point."""
+        """The k-rho panel of the swarm's N now (shipped map or predicted), its (rho, k) live."""
         n = model.params.N  # fewer after a failure: that N's map, if shipped
         k = float(model.swarm.k.mean())  # under adaptive_k, each tracker's own: their mean
         self.landscape = landscape_svg(n)
@@ -348,8 +350,22 @@ class LiveWidget(ipyvue.VueTemplate):
             return
         preset = preset_name(model.run_params, own=("N", "k", "L", "strategy"))
         note = "" if preset == "kfamily" else " These settings are not the map's preset."
-        self.landscape_caption = (
-            "The map shipped with the package (kfamily preset; docs/landscape). White line: "
-            f"the best k at each density; dot: this swarm (rho = {model.rho:.3g}, k = {k:.3g})."
-            + note
-        )
+        lo, hi = (10**v for v in landscape_axes(n))
+        if not lo <= model.rho <= hi:
+            note += f" This swarm's rho lies outside the drawn range ({lo:.3g} .. {hi:.3g})."
+        here = f"dot: this swarm (rho = {model.rho:.3g}, k = {k:.3g})."
+        if shipped_landscape(n) is not None:
+            self.landscape_caption = (
+                "The map shipped with the package (kfamily preset; docs/landscape). White "
+                f"line: the best k at each density; {here}" + note
+            )
+        else:
+            best = best_k(n, rho=model.rho)
+            self.landscape_caption = (
+                f"Predicted, not run: no map of N = {n} is shipped, so the panel draws the best "
+                "k the landscape's law predicts (dashed line; shaded: its 95% interval; "
+                f"docs/landscape). At this density: k* = {best.k} ({best.low}..{best.high})"
+                + ("" if best.inside else ", extrapolated beyond the N and rho N it was fitted on")
+                + f"; {here}"
+                + note
+            )
