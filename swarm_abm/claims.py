@@ -944,14 +944,14 @@ from 0.5 to 0.95."""
 
 
 def theta_star_plateau(ridge: pd.DataFrame) -> tuple[float, float, float]:
-    """Where one N's Theta* stays within [`THETA_STAR_WITHIN`][], along its transition.
+    """Where one N's Theta* stays within ``THETA_STAR_WITHIN``, along its transition.
 
     Args:
         ridge: one N's ridge at its transition densities (``xi_star``, ``theta_star``).
 
     Returns:
         The lowest Xi* from which on Theta* stays within the bar (over at least 3 densities;
-        NaN if nowhere), and the range (max - min) of Theta* at Xi* >= [`THETA_STAR_FROM`][]
+        NaN if nowhere), and the range (max - min) of Theta* at Xi* >= ``THETA_STAR_FROM``
         and below it (NaN with fewer than 2 densities there).
     """
     by_xi = ridge.sort_values("xi_star")

@@ -777,14 +777,18 @@ class Analysis:
     """Every number of the landscape, computed once: what the figures and the report read.
 
     Attributes:
-        points: the map ([`points`][]).
-        ridge: its ridge ([`ridge`][]).
-        losses: the best single fixed k per N ([`fixed_k_loss`][]).
-        laws: the power-law candidates ([`law_search`][]; empty with too few N).
-        free: the free law ([`free_law`][]), or None.
-        judged: every form of [`FORMS`][] judged by leave one N out (empty with < 3 N).
-        law: the form adopted ([`adopt`][]), or None.
-        gaps: the runs that would place the ridge ([`ridge_gaps`][]).
+        points: the map ([`points`][swarm_abm.landscape.points]).
+        ridge: its ridge ([`ridge`][swarm_abm.landscape.ridge]).
+        losses: the best single fixed k per N
+            ([`fixed_k_loss`][swarm_abm.landscape.fixed_k_loss]).
+        laws: the power-law candidates ([`law_search`][swarm_abm.landscape.law_search];
+            empty with too few N).
+        free: the free law ([`free_law`][swarm_abm.landscape.free_law]), or None.
+        judged: every form of [`FORMS`][swarm_abm.landscape.FORMS] judged by leave one N
+            out (empty with fewer than 3 N).
+        law: the form adopted ([`adopt`][swarm_abm.landscape.adopt]), or None.
+        gaps: the runs that would place the ridge
+            ([`ridge_gaps`][swarm_abm.landscape.ridge_gaps]).
     """
 
     points: pd.DataFrame
