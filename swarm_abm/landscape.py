@@ -263,9 +263,6 @@ LAW_X = {"rho": lambda rho, n: rho, "rho N": lambda rho, n: rho * n}
 times rho, so it collapses the N exactly as rho does and is not a separate candidate."""
 LAW_Y = {"k*": lambda k, n: k, "k*/N": lambda k, n: k / n}
 """What is fitted: k* itself or the fraction k*/N."""
-LAW = ("k*/N", "rho N")
-"""The form of the law the map found (docs/landscape.md, 2026-12-17: k*/N = 0.557 (rho N)^-0.529
-on N = 20, 30, 50): what the claim checks."""
 COLLAPSE = 1.25
 """A candidate collapses the four N if its one fit for all of them has a residual (RMS in
 log) at most this times that of one fit per N, and no N's mean residual exceeds the

@@ -240,12 +240,19 @@ def test_k_star_falls_holds_when_it_falls_and_fails_when_it_rises():
     assert _verdict(claims.k_star_falls_across_the_map, rises) == claims.FAILS
 
 
-def test_the_law_holds_on_its_form_and_fails_when_k_star_does_not_scale_with_n():
-    assert landscape.LAW == ("k*/N", "rho N")  # the form these cases are built for
-    on_law = _map_runs(lambda rho, n: round(0.3 * n / (rho * n) ** 0.5))
+def test_the_law_holds_on_a_scattered_law_of_rho_n_and_fails_when_each_n_is_out_of_line():
+    # A ridge has noise: k* on k*/N = 0.3 (rho N)^-0.5 times exp(+-0.1) along the densities
+    # (on rounding alone the held-out errors would be rounding, which must not decide).
+    densities = list(np.geomspace(0.01, 0.06, 6))
+
+    def scattered(rho, n, scale=lambda n: 0.3):
+        i = min(range(6), key=lambda j: abs(densities[j] - rho))
+        return round(math.exp(0.1 * (-1) ** i) * scale(n) * n / (rho * n) ** 0.5)
+
+    on_law = _map_runs(scattered)
     assert _verdict(claims.k_star_law, on_law) == claims.HOLDS
-    same_k = _map_runs(lambda rho, n: round(8 * (rho / 0.01) ** -0.5))  # k* not moving with N
-    assert _verdict(claims.k_star_law, same_k) == claims.FAILS
+    out_of_line = _map_runs(lambda rho, n: scattered(rho, n, {20: 0.15, 30: 0.45, 40: 0.15}.get))
+    assert _verdict(claims.k_star_law, out_of_line) == claims.FAILS
 
 
 def test_the_map_claims_have_no_data_without_k_sweeps():
