@@ -232,7 +232,12 @@ def _constants(params: dict[str, float]) -> str:
 def judge(
     strategy: str, study: optuna.Study, fitting: pd.DataFrame, store: sweep.Store, args
 ) -> pd.DataFrame:
-    """The best ``args.finalists`` distinct candidates at T = 100,000 with 3 seeds."""
+    """The finalists at T = 100,000 with 3 seeds, sorted by that score: the first is adopted.
+
+    The best ``args.finalists`` distinct candidates of the search, and the defaults it
+    started from (the incumbent: a search must beat it at full scale, not in its own noisy
+    proxy).
+    """
     trials = sorted(
         (t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE),
         key=lambda t: t.value,
@@ -245,6 +250,9 @@ def judge(
             finalists.append(t)
         if len(finalists) == args.finalists:
             break
+    incumbent = min(trials, key=lambda t: t.number)
+    if incumbent not in finalists:
+        finalists.append(incumbent)
     per = [
         final_runs(candidate(strategy, t.params), fitting, args.final_steps, args.final_seeds)
         for t in finalists
@@ -252,8 +260,9 @@ def judge(
     sweep.execute([r for runs in per for r in runs], store, args.processes, progress=args.progress)
     table = store.table(r.key for runs in per for r in runs)
     rows = []
-    for rank, (t, runs) in enumerate(zip(finalists, per, strict=True), start=1):
+    for t, runs in zip(finalists, per, strict=True):
         result = score(table[table["key"].isin({r.key for r in runs})], fitting)
+        rank = trials.index(t) + 1
         rows.append({"strategy": strategy, "search_rank": rank, **t.params, **result})
     return pd.DataFrame(rows).sort_values("score", ignore_index=True)
 
@@ -319,6 +328,10 @@ def report(studies, finals: pd.DataFrame, fitting: pd.DataFrame, args, wall: flo
         lines += [
             "",
             f"## {strategy}: the finalists at T = {args.final_steps:,}, {args.final_seeds} seeds",
+            "",
+            f"The best {args.finalists} of the search and the defaults it started from (rank "
+            f"{mine['search_rank'].max()} or better), on seeds of their own; the first row, "
+            "the best score here, is the one to adopt.",
             "",
             "| search rank | "
             + " | ".join(names)

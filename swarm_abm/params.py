@@ -42,11 +42,9 @@ PRESETS = ("kfamily", "reference", "paper")
 3, 4c, 6, 7): trackers keep no memory of a sighting (memory = 0: a sighting is used in the
 step it is made only; Fig. 4c's files are tagged ``nm``) and explore with R up to
 R_max = 7. ``reference``: memory = 20 and R_max = 6, the family of the authors' Julia file
-(Fig. 1's ``1T_k*_50agents`` files), with the adaptive_k constants fitted on it. ``paper``:
-``reference`` with the weights printed in the paper (omega = 1, c = 0.5)."""
-_REFERENCE = {"memory": 20, "R_max": 6.0, "theta_target": 0.55, "k_gain": 70.0, "k_window": 3_000}
-"""``reference``: with adaptive_k's constants fitted on it (batch/fit_adaptive_k.py's grid on
-``reference``, 2026-12-13: docs/beyond.md); the defaults' were learned on the k-rho map."""
+(Fig. 1's ``1T_k*_50agents`` files). ``paper``: ``reference`` with the weights printed in
+the paper (omega = 1, c = 0.5)."""
+_REFERENCE = {"memory": 20, "R_max": 6.0}
 PRESET_CHANGES = {
     "kfamily": {},
     "reference": _REFERENCE,
@@ -299,20 +297,20 @@ class Params:
     )
     strategy: str = param("adaptive", "the trackers' strategy", choices=STRATEGY, kernel=False)
     theta_target: float = param(
-        0.577,
+        0.55,
         "the exploring fraction heard around a tracker at which it keeps its starting k",
         low=0,
         high=1,
         needs="adapts_k",
     )
     k_gain: float = param(
-        134.0,
+        70.0,
         "neighbours added per unit of exploring fraction above theta_target",
         low=0,
         needs="adapts_k",
     )
     k_window: int = param(
-        4_570,
+        3_000,
         "steps over which k relaxes to its goal (the running average's time constant)",
         low=1,
         needs="adapts_k",
