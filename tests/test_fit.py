@@ -9,6 +9,8 @@ import optuna
 import pandas as pd
 import pytest
 
+from swarm_abm import Params
+
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "batch" / "fit_adaptive_k.py"
 sys.path.insert(0, str(ROOT / "batch"))
@@ -68,14 +70,18 @@ def test_a_search_started_again_resumes_and_reruns_no_stored_run(tmp_path):
     assert _runs_of_length(tmp_path, 40) == 2 * 11
     report = (tmp_path / "report.md").read_text()
     assert "| law_k | 2 | 22 |" in report
-    assert "law_scale = 0.555, law_exponent = -0.527, law_window = 3000" in report  # trial 0
+    d = Params()
+    defaults = f"law_scale = {d.law_scale:.4g}, law_exponent = {d.law_exponent:.4g}"
+    assert f"{defaults}, law_window = {d.law_window}" in report  # trial 0: the defaults
     again = _search(tmp_path, 3)
     assert again.returncode == 0, again.stderr
     assert _runs_of_length(tmp_path, 40) == 3 * 11  # one new candidate's runs only
     study = optuna.load_study(study_name="law_k", storage=f"sqlite:///{tmp_path / 'study.sqlite'}")
     assert sum(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials) == 3
     finalists = pd.read_csv(tmp_path / "finalists.csv")
-    assert len(finalists) == 1 and _runs_of_length(tmp_path, 50) >= 11
+    # the best candidate, and the defaults the search started from if they are not it
+    assert len(finalists) in (1, 2) and _runs_of_length(tmp_path, 50) == 11 * len(finalists)
+    assert finalists["score"].is_monotonic_increasing
 
 
 @pytest.mark.parametrize(
