@@ -18,6 +18,14 @@ theme:
     - navigation.sections
     - navigation.indexes
     - content.code.copy
+extra:
+  # The offline plugin's search worker shim for pages opened from the file system: the
+  # package iframe-worker 1.0.4 (MIT, docs/assets/vendor/iframe-worker/LICENSE), shipped
+  # here; without this line the plugin would add it from a CDN.
+  polyfills:
+    - assets/vendor/iframe-worker/shim.js
+extra_css:
+  - assets/site.css
 hooks:
   - docs/hooks.py
 plugins:

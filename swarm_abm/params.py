@@ -340,7 +340,7 @@ class Params:
     def identity(self, version: int = MODEL_VERSION) -> dict[str, Any]:
         """What makes a run of these parameters the same run: the fields its key hashes.
 
-        Every field and the model's version, but for the fields of [`Strategy.fields`][]
+        Every field and the model's version, but for those in a [`Strategy`][]'s ``fields``
         that this run's strategy does not read (they change nothing there), a failure's
         fields in a run without one, and a field (or version) at the value of
         [`LATER_FIELDS`][] (so that runs stored before it existed keep their keys).
@@ -457,7 +457,7 @@ class Spec(NamedTuple):
     def strategies(self) -> tuple[str, ...]:
         """The strategies that read this parameter.
 
-        A field in some strategies' [`Strategy.fields`][] is read by those alone; any other
+        A field in some strategies' ``fields`` ([`Strategy`][]) is read by those alone; any other
         by every strategy with the flag it ``needs``.
         """
         owners = tuple(s.name for s in STRATEGY.values() if self.name in s.fields)
