@@ -2,12 +2,14 @@
 
     python batch/phase_sweep.py                  # every figure at the paper's scale
     python batch/phase_sweep.py --quick --figure fig4 --compare published
-    python batch/phase_sweep.py grid --N 20 50 --k 10 15 --L 10 20 40 --seeds 3 --out runs.csv
+    python batch/phase_sweep.py grid --N 20 50 --k 10 15 --L 10 20 40 --seeds 3 --out runs/grid.csv
 
-Finished runs go to an SQLite store (``OUT/runs.sqlite``, or beside the grid's CSV); started
-again with the same command, a sweep skips them. ``--scheduler ADDRESS`` runs on a Dask
-cluster. Bad input: one line on stderr, exit status 2. See the README, "Phase diagrams
-and sweeps".
+What a command writes goes under ``runs/`` of the folder it is started in (git ignores
+it) unless ``--out`` says otherwise: ``runs/phase_diagrams/`` for the figures,
+``runs/runs.csv`` for a grid. Finished runs go to an SQLite store (``OUT/runs.sqlite``, or
+beside the grid's CSV); started again with the same command, a sweep skips them.
+``--scheduler ADDRESS`` runs on a Dask cluster. Bad input: one line on stderr, exit status
+2. See docs/sweeps.md.
 """
 
 from __future__ import annotations
@@ -21,6 +23,11 @@ from typing import NoReturn
 
 from swarm_abm import cli, paper, sweep
 from swarm_abm.params import ENGINES, MODEL_VERSION, PRESETS, Params, describe
+
+DEFAULT_FIGURES_OUT = Path("runs") / "phase_diagrams"
+"""Where the figures, the report and their store go without ``--out`` (git ignores runs/)."""
+DEFAULT_GRID_OUT = Path("runs") / "runs.csv"
+"""Where a grid's CSV (and its store, beside it) goes without ``--out``."""
 
 
 def Parser(**options) -> argparse.ArgumentParser:
@@ -146,8 +153,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
         parser.add_argument(
             "--out",
             type=Path,
-            default=Path("runs.csv"),
-            help="The CSV of the runs, one row each. Default: runs.csv.",
+            default=DEFAULT_GRID_OUT,
+            help=f"The CSV of the runs, one row each. Default: {DEFAULT_GRID_OUT}.",
         )
         parser.add_argument(
             "--store",
@@ -189,14 +196,16 @@ def parse(argv: list[str]) -> argparse.Namespace:
         parser.add_argument(
             "--out",
             type=Path,
-            default=Path("phase_diagrams"),
-            help="The folder of the figures, the report and the store. Default: phase_diagrams.",
+            default=DEFAULT_FIGURES_OUT,
+            help="The folder of the figures, the report and the store. "
+            f"Default: {DEFAULT_FIGURES_OUT}.",
         )
         parser.add_argument(
             "--draw-only",
             action="store_true",
             help="Run nothing: draw the figures and the report from the runs already stored "
-            "(of a sweep stopped part-way; started again without this, it resumes).",
+            "(of a sweep stopped part-way; started again without this, it resumes). A store "
+            "that does not exist, or a figure with none of its runs stored, is an error.",
         )
         args = parser.parse_args(argv)
         args.command = "figures"
@@ -246,6 +255,36 @@ def densities_per_curve(names: list[str], args: argparse.Namespace) -> str:
     return " or ".join(str(n) for n in sorted(counts, reverse=True)) or "-"
 
 
+def nothing_to_draw(args: argparse.Namespace, store_path: Path) -> None:
+    """Fail (one line, exit 2, nothing written) unless every figure asked has a run stored.
+
+    ``--draw-only`` on a mistyped folder, or on a store of another scale (``--quick`` left
+    out), would otherwise draw blank figures over the ones there.
+    """
+    if not store_path.is_file():
+        fail(f"--draw-only: no store at {store_path}, so nothing to draw")
+    names = list(dict.fromkeys(args.figure or paper.DEFAULT_FIGURES))
+    store = sweep.Store(store_path)
+    try:
+        stored = store.keys()
+    finally:
+        store.close()
+    empty = [
+        name
+        for name in names
+        if not any(
+            run.key in stored
+            for run in plan(argparse.Namespace(**{**vars(args), "figure": [name]}))
+        )
+    ]
+    if empty:
+        scale = "quick" if args.quick else "full"
+        fail(
+            f"--draw-only: {store_path} holds none of the runs of {', '.join(empty)} at the "
+            f"{scale} scale and settings asked, so nothing to draw"
+        )
+
+
 def main(argv: list[str]) -> int:
     """Run the command; returns the exit status."""
     args = parse(argv)
@@ -264,6 +303,8 @@ def main(argv: list[str]) -> int:
         store_path = args.store or args.out.with_suffix(".sqlite")
     else:
         store_path = args.out / "runs.sqlite"
+        if args.draw_only:
+            nothing_to_draw(args, store_path)
     try:
         # The scheduler first: a command that cannot reach it leaves no store behind.
         client = sweep.connect(args.scheduler, args.connect_timeout) if args.scheduler else None

@@ -434,14 +434,53 @@ def test_the_published_curves_ship_with_the_package_and_load_by_name():
 def test_draw_only_runs_nothing_and_says_how_much_of_the_sweep_it_drew(tmp_path):
     out = tmp_path / "figs"
     quick = ["--figure", "fig9", "--quick", "--steps", "200", "--out", str(out), "--no-progress"]
-    drawn = cli(*quick, "--draw-only")
-    assert drawn.returncode == 0, drawn.stderr
-    assert stored_rows(out / "runs.sqlite") == 0
-    assert "of which 0 are stored and drawn here" in (out / "report.md").read_text()
     ran = cli(*quick)
     assert ran.returncode == 0, ran.stderr
     assert stored_rows(out / "runs.sqlite") == 34  # 2 curves x 17 widths x 1 seed
     assert "stopped part-way" not in (out / "report.md").read_text()
+    # Twice the seeds: half the runs are stored, and the redraw says so, running none.
+    drawn = cli(*quick, "--seeds", "2", "--draw-only")
+    assert drawn.returncode == 0, drawn.stderr
+    assert stored_rows(out / "runs.sqlite") == 34
+    assert "68, of which 34 are stored and drawn here" in (out / "report.md").read_text()
+
+
+def test_draw_only_on_a_store_that_does_not_exist_says_so_and_writes_nothing(tmp_path):
+    out = tmp_path / "empty_never"  # a mistyped folder
+    done = cli("--draw-only", "--figure", "fig1", "--out", str(out))
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1, done.stderr
+    assert done.stderr.startswith("phase_sweep: error: --draw-only: no store at ")
+    assert not out.exists()
+    assert done.stdout == ""
+
+
+def test_draw_only_with_none_of_the_runs_asked_for_stored_overwrites_nothing(tmp_path):
+    out = tmp_path / "quick"
+    ran = cli("--figure", "fig9", "--quick", "--steps", "200", "--out", str(out), "--no-progress")
+    assert ran.returncode == 0, ran.stderr
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    done = cli("--draw-only", "--figure", "fig9", "--out", str(out))  # --quick left out
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1, done.stderr
+    assert "holds none of the runs of fig9 at the full scale" in done.stderr
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+@pytest.mark.slow
+def test_the_documented_default_commands_write_only_under_runs(tmp_path):
+    """What ``phase_sweep.py`` writes without --out (docs/sweeps.md) goes to runs/, git-ignored."""
+    cwd = tmp_path / "clone"
+    cwd.mkdir()
+    grid = cli("grid", "--N", "10", "--k", "3", "--L", "5", "--steps", "50", "--seeds", "1",
+               "--no-progress", cwd=cwd)  # fmt: skip
+    assert grid.returncode == 0, grid.stderr
+    figures_run = cli("--figure", "fig9", "--quick", "--steps", "50", "--no-progress", cwd=cwd)
+    assert figures_run.returncode == 0, figures_run.stderr
+    assert [p.name for p in cwd.iterdir()] == ["runs"]
+    written = {str(p.relative_to(cwd)) for p in (cwd / "runs").rglob("*") if p.is_file()}
+    assert {"runs/runs.csv", "runs/runs.sqlite", "runs/phase_diagrams/report.md"} <= written
+    assert "/runs/" in (Path(__file__).resolve().parents[1] / ".gitignore").read_text().split()
 
 
 def test_a_panel_with_a_typo_is_refused_where_it_is_written():
