@@ -314,14 +314,14 @@ def test_a_closed_widget_lets_its_model_go():
 
 
 def test_the_installed_entry_serves_the_package_without_app_py():
-    import swarm_abm.dashboard as dashboard
+    import swarm_abm.dashboard.app as app
 
-    assert [route.path for route in dashboard.routes] == ["/"]
-    assert dashboard.routes[0].component is dashboard.Page
+    assert [route.path for route in app.routes] == ["/"]
+    assert app.routes[0].component is app.Page
     assert command(["--port", "1"]) == [
         "solara",
         "run",
-        "swarm_abm.dashboard",
+        "swarm_abm.dashboard.app",
         "--no-check-version",
         "--port",
         "1",
@@ -381,3 +381,66 @@ def test_the_solaraviz_example_of_the_dashboard_page_runs_and_renders():
     slider = {n: v for n, v in names["model_params"].items() if isinstance(v, dict)}
     other = SwarmModel(**{n: v["value"] for n, v in slider.items()}, L=30.0, seed=1)
     assert (other.params.N, other.params.k) == (50, 10)
+
+
+IMPORT_EFFECTS = """
+import importlib, json, sys, threading
+import solara.server.settings as settings
+
+SECTIONS = ("assets", "kernel", "main", "oauth", "search", "server", "session", "ssg",
+            "state", "telemetry", "theme")
+
+
+def state():
+    values = {name: repr(sorted(vars(getattr(settings, name)).items())) for name in SECTIONS}
+    return {"threads": {t.name for t in threading.enumerate()}, "settings": values}
+
+
+effects = {}
+for module in sys.argv[1:]:  # each in turn: what its import did, measured right after it
+    before = state()
+    importlib.import_module(module)
+    after = state()
+    effects[module] = {
+        "changed": [n for n in SECTIONS if before["settings"][n] != after["settings"][n]],
+        "new_threads": sorted(after["threads"] - before["threads"]),
+    }
+print(json.dumps(effects))
+"""
+
+
+def import_effects(*modules: str) -> dict:
+    """For each module, imported in turn in one fresh interpreter: the solara settings
+    sections its import changed and the threads it started."""
+    import json
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, "-c", IMPORT_EFFECTS, *modules], capture_output=True, text=True,
+        timeout=600,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr[-2000:]
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+DASHBOARD = Path(__file__).parents[1] / "swarm_abm" / "dashboard"
+
+
+def test_importing_any_dashboard_module_starts_no_thread_and_changes_no_server_setting():
+    modules = [
+        "swarm_abm.dashboard.harness",  # what the browser tests import first
+        "swarm_abm.dashboard",
+        *(f"swarm_abm.dashboard.{p.stem}" for p in sorted(DASHBOARD.glob("*.py"))),
+    ]
+    modules.remove("swarm_abm.dashboard.__init__")
+    modules.remove("swarm_abm.dashboard.app")
+    effects = import_effects(*dict.fromkeys(modules))
+    assert len(effects) == len(list(DASHBOARD.glob("*.py"))) - 1
+    assert effects == {m: {"changed": [], "new_threads": []} for m in effects}
+
+
+def test_the_app_entry_point_sets_the_server_up_and_starts_the_warm_up():
+    effects = import_effects("swarm_abm.dashboard.app")["swarm_abm.dashboard.app"]
+    assert effects["changed"] == ["telemetry", "theme"]
+    assert "warm-up" in effects["new_threads"]

@@ -94,7 +94,7 @@ EMPTY_CACHE = textwrap.dedent(
     # The warm-up is held until the page has been drawn, however fast this machine compiles.
     gate, work = threading.Event(), warming.WARMING.work
     warming.WARMING.work = lambda: (gate.wait(), work())
-    from swarm_abm.dashboard import page  # starts the warm-up
+    from swarm_abm.dashboard import app, page  # the app starts the warm-up
     from swarm_abm.dashboard.settings import DEFAULTS, build
 
     _box, rc = solara.render(page.Page(), handle_error=False)

@@ -1,6 +1,6 @@
 """``swarm-dashboard`` (or ``python -m swarm_abm.dashboard``): serve the dashboard.
 
-The same as ``solara run swarm_abm.dashboard --no-check-version``; any other option of
+The same as ``solara run swarm_abm.dashboard.app --no-check-version``; any other option of
 ``solara run`` may follow (``--host 0.0.0.0 --production`` for a class).
 """
 
@@ -14,7 +14,7 @@ import sys
 def command(args: list[str]) -> list[str]:
     """The ``solara`` command line that serves the page, with ``args`` added."""
     # No query to the package index at every start (solara asks for a newer version).
-    return ["solara", "run", "swarm_abm.dashboard", "--no-check-version", *args]
+    return ["solara", "run", "swarm_abm.dashboard.app", "--no-check-version", *args]
 
 
 def main() -> None:

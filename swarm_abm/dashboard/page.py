@@ -18,7 +18,6 @@ from typing import Any
 
 import reacton.ipyvuetify as rv
 import solara
-import solara.server.settings
 
 from swarm_abm import Params
 from swarm_abm.params import PARAMETERS, STRATEGY
@@ -45,21 +44,6 @@ from .settings import (
 TITLE = "swarm_abm: search and track"
 CURVE_NICE = 10
 """How much lower than the play the curve's thread runs (a Unix nice value)."""
-
-# Compiled code warmed now, in the background: the first tab need not wait for a compile.
-warming.WARMING.start()
-
-# A classroom server should not report its use to a third party: solara's default sends
-# usage statistics to Mixpanel. SOLARA_TELEMETRY_MIXPANEL_ENABLE=True turns it back on.
-if "SOLARA_TELEMETRY_MIXPANEL_ENABLE" not in os.environ:
-    solara.server.settings.telemetry.mixpanel_enable = False
-# The "runs on Solara" badge would cover the phase diagram's caption.
-if "SOLARA_THEME_SHOW_BANNER" not in os.environ:
-    solara.server.settings.theme.show_banner = False
-# The browser tab's name before the page's own solara.Title takes over.
-if "SOLARA_THEME_TITLE" not in os.environ:
-    solara.server.settings.theme.title = TITLE
-
 
 def background() -> None:
     """Lower this thread's priority (Linux: a nice value per thread), for a curve's runs.
@@ -348,8 +332,14 @@ def Settings(
 def panel(name: str) -> rv.Html:
     """A panel of the page's main column (element id ``panel-NAME``), in the order made.
 
-    ``with panel("live"): ...`` puts what is drawn inside it into that panel; a new view of
-    the model is one more such block in [`Page`][].
+    ``with panel("live"): ...`` puts what is drawn inside it into that panel. A view drawn
+    when the settings change (not at each frame) is one more such block in [`Page`][]. A
+    view that follows the running model frame by frame is drawn by the one widget that steps
+    it, [`LiveWidget`][swarm_abm.dashboard.player.LiveWidget], in three places of
+    ``player.py``: its part of the Vue template (``_TEMPLATE``), a synced traitlet for each
+    piece of SVG or text it sends, and a ``draw_...`` method that the frame calls (the
+    landscape panel: ``landscape``, ``landscape_marker``, ``landscape_caption`` and
+    ``draw_landscape``).
     """
     return rv.Html(tag="section", attributes={"id": f"panel-{name}"}, class_="swarm-panel")
 

@@ -2,7 +2,8 @@
 
 The first step of a model compiles numba code unless the cache has it (``scripts/setup.sh``
 fills it; an edit of a compiled module or a fresh install empties it): a minute or more on a
-slow machine. The server starts [`WARMING`][] when the dashboard is imported; it steps the
+slow machine. The server starts [`WARMING`][] when it imports the app
+([`swarm_abm.dashboard.app`][]; the first page drawn starts it otherwise); it steps the
 tiny models of [`swarm_abm.warmup.cases`][] that the page's fast engine uses. On a warm cache
 that only loads, in about a second. While it runs the page shows [`MESSAGE`][] and Play,
 Step and "Lose half the swarm" are disabled; once done the page carries ``#model-ready``
@@ -70,4 +71,4 @@ class Warming:
 
 
 WARMING = Warming()
-"""The server's warm-up (started by [`page`][swarm_abm.dashboard.page] at import)."""
+"""The server's warm-up (started by [`app`][swarm_abm.dashboard.app] at import)."""
