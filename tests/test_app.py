@@ -323,13 +323,22 @@ def test_a_cold_cache_says_it_is_compiling_then_steps(browser, tmp_path):
 
 
 def in_view(tab, selector: str) -> bool:
-    """Whether the element is inside the viewport as the page opened (no scrolling)."""
-    box, view = tab.locator(selector).first.bounding_box(), tab.viewport_size
+    """Whether the element is inside the viewport as the page stands (no scrolling), and not
+    covered (by the settings' sheet, say) at the middle of its top, centre and bottom."""
+    element = tab.locator(selector).first
+    box, view = element.bounding_box(), tab.viewport_size
     return (
         box is not None
         and box["x"] >= 0
+        and box["y"] >= 0
         and box["x"] + box["width"] <= view["width"] + 0.5
-        and box["y"] + box["height"] <= view["height"]
+        and box["y"] + box["height"] <= view["height"] + 1
+        and element.evaluate(
+            """e => { const r = e.getBoundingClientRect(), x = r.left + r.width / 2;
+            return [r.top + 3, r.top + r.height / 2, r.bottom - 3].every(y => {
+                const top = document.elementFromPoint(x, y);
+                return top !== null && (e.contains(top) || top.contains(e)); }); }"""
+        )
     )
 
 
@@ -352,6 +361,33 @@ def test_on_a_phone_it_opens_on_the_swarm_and_play_runs_it(server, browser):
         wait_arena(tab, "n", "12")
         tab.get_by_role("button", name="Hide settings", exact=True).click()
         expect(settings).to_be_hidden()
+        assert tab.page_errors == []
+    finally:
+        context.close()
+
+
+def test_on_a_phone_a_slider_moved_in_the_open_settings_shows_its_effect_in_view(server, browser):
+    context, tab = open_tab(browser, server, TIMEOUT_MS, viewport={"width": 390, "height": 844})
+    try:
+        tab.get_by_role("button", name="Settings", exact=True).click()
+        expect(tab.get_by_label("N, trackers")).to_be_visible()
+        for slider in ("slider-N", "slider-L", "slider-k", "slider-v_target"):
+            tab.locator(f"#{slider}").scroll_into_view_if_needed()  # within the sheet
+            assert in_view(tab, f"#{slider}"), slider
+            assert in_view(tab, "svg#arena"), f"the arena is out of view beside {slider}"
+        # N's slider is logarithmic, as L's: one key press is 2.3 %, 50 -> 51, then 52
+        expect(tab.locator("#slider-N")).to_contain_text("2..1000, log scale")
+        press(tab, "slider-N", "ArrowRight")
+        wait_arena(tab, "n", "51")
+        press(tab, "slider-N", "ArrowRight")
+        wait_arena(tab, "n", "52")
+        assert tracker_count(tab) == 52
+        assert in_view(tab, "svg#arena") and in_view(tab, "#slider-N")  # seen as it moved
+        press(tab, "slider-L", "ArrowLeft")
+        wait_arena(tab, "l", "29.5")
+        assert in_view(tab, "svg#arena")
+        tab.get_by_role("button", name="Hide settings", exact=True).click()
+        expect(tab.get_by_label("N, trackers")).to_be_hidden()
         assert tab.page_errors == []
     finally:
         context.close()

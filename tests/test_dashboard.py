@@ -123,6 +123,19 @@ def test_the_log_slider_of_l_covers_the_papers_widths_in_round_values():
     assert slider_value(spec, 1.48) == 30.2
 
 
+def test_the_log_slider_of_n_gives_the_papers_sizes_15_percent_of_its_track_in_whole_numbers():
+    spec = INPUT["N"]
+    assert spec.scale == "log"
+    low, high = slider_position(spec, spec.low), slider_position(spec, spec.high)
+    share = (slider_position(spec, 50) - slider_position(spec, 20)) / (high - low)
+    assert 0.14 < share < 0.16 and slider_position(spec, 50) - low > 0.5 * (high - low)
+    positions = np.round(np.arange(low, high + 1e-9, spec.step), 2)
+    values = [slider_value(spec, p) for p in positions]
+    assert all(isinstance(v, int) for v in values) and values[0] == 2 and values[-1] == 1000
+    assert values == sorted(values)
+    assert slider_value(spec, slider_position(spec, 50) + spec.step) == 51  # one key press
+
+
 # -- curves ---------------------------------------------------------------------------------
 
 

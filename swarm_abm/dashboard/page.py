@@ -45,6 +45,7 @@ TITLE = "swarm_abm: search and track"
 CURVE_NICE = 10
 """How much lower than the play the curve's thread runs (a Unix nice value)."""
 
+
 def background() -> None:
     """Lower this thread's priority (Linux: a nice value per thread), for a curve's runs.
 
@@ -283,6 +284,12 @@ NARROW_PX = 760
 """Below this width (a phone; a tablet held upright is wider) the page is one column: the
 swarm first, the settings behind a button at its top."""
 
+SHEET_VH = 30
+"""On a narrow screen the settings open as a sheet over the bottom of the screen, this tall
+(in % of its height) and scrolled on their own, and the line about the model above the
+swarm is hidden: the arena stays in view above the sheet (390 x 844, a phone held upright),
+so a slider's effect is seen as it is moved."""
+
 _CSS = f"""
 .swarm-page {{ display: flex; gap: 20px; align-items: flex-start; padding: 8px 12px; }}
 .swarm-settings {{ flex: 0 0 300px; max-width: 300px; }}
@@ -292,13 +299,20 @@ _CSS = f"""
 @media (max-width: {NARROW_PX - 1}px) {{
   .swarm-page {{ flex-direction: column; gap: 8px; padding: 4px 8px; }}
   .swarm-settings {{ display: none; flex: 0 0 auto; max-width: none; width: 100%; }}
-  .swarm-settings.open {{ display: block; }}
+  .swarm-settings.open {{
+    display: block; position: fixed; left: 0; right: 0; bottom: 0; z-index: 5;
+    max-height: {SHEET_VH}vh; overflow-y: auto; box-sizing: border-box; padding: 0 12px 12px;
+    background: #fff; box-shadow: 0 -2px 10px rgba(0, 0, 0, 0.3);
+  }}
+  .swarm-page.settings-open {{ padding-bottom: {SHEET_VH}vh; }}
+  .swarm-page.settings-open .swarm-intro {{ display: none; }}
   .swarm-main {{ width: 100%; }}
   .settings-toggle {{ display: inline-flex !important; }}
 }}
 """
 """The page's layout: a column of settings beside the panels, or on a narrow screen the
-panels alone, with the settings a tap away (the Settings button) above them."""
+panels alone, with the settings a tap away (the Settings button) in a sheet over the bottom
+of the screen."""
 
 
 @solara.component
@@ -362,7 +376,7 @@ def Page():
     solara.Title(TITLE)
     solara.Style(_CSS)
     ready = use_warmed()
-    with rv.Html(tag="div", class_="swarm-page"):
+    with rv.Html(tag="div", class_="swarm-page" + (" settings-open" if settings_open else "")):
         with rv.Html(
             tag="aside",
             attributes={"id": "settings"},
@@ -389,7 +403,8 @@ def Page():
                 )
                 solara.Text(
                     "N trackers (slower than the target) search an L x L arena and track the "
-                    "target together, each talking to its k nearest neighbours."
+                    "target together, each talking to its k nearest neighbours.",
+                    classes=["swarm-intro"],
                 )
             if not ready:
                 rv.Html(

@@ -60,7 +60,10 @@ def param_input(name: str, label: str, **page: Any) -> Input:
 
 INPUTS: tuple[Input, ...] = (
     Input("preset", "preset", PRESETS[0], choices=PRESETS),
-    param_input("N", "N, trackers", high=1000, scale="linear"),
+    # log10 N from 0.3 (N = 2) to 3 (N = 1000) in steps of 0.01, as L: the paper's N = 20..50
+    # is 15 % of the track (on a linear one, 3 %), N = 50 past its middle; a step is 2.3 %,
+    # rounded to a whole N.
+    param_input("N", "N, trackers", high=1000, scale="log", step=0.01),
     # log10 L from 0.3 (L = 2) to 3 (L = 1000) in steps of 0.01: the paper's sweep is
     # 10^0.6 ... 10^2.65, and one step changes L by 2.3 %.
     param_input("L", "L, arena width", low=2.0, high=1000.0, scale="log", step=0.01),
@@ -110,9 +113,13 @@ def slider_position(spec: Input, value: float) -> float:
 
 
 def slider_value(spec: Input, position: float) -> float:
-    """The value at a slider position: three significant digits on a log slider."""
+    """The value at a slider position: three significant digits on a log slider.
+
+    A whole-number input's value (N) is rounded to a whole number.
+    """
     if spec.scale == "log":
-        return float(f"{10**position:.3g}")
+        value = float(f"{10**position:.3g}")
+        return round(value) if isinstance(spec.default, int) else value
     return position
 
 
