@@ -137,3 +137,71 @@ def test_the_cluster_commands_of_the_sweeps_page_run_as_written(tmp_path):
         for process in started:
             os.killpg(process.pid, signal.SIGTERM)
             process.wait(timeout=60)
+
+
+PAPER_REPORT = ROOT / "docs" / "paper" / "report.md"
+VERDICT_WORDS = {"hold": "holds", "partly": "partly", "no data": "no data"}
+
+
+def report_verdicts(line_start: str) -> dict[str, int]:
+    """A report's verdict counts ("Verdicts, ours: holds: 17, partly: 6, no data: 1")."""
+    (line,) = [x for x in PAPER_REPORT.read_text().splitlines() if x.startswith(line_start)]
+    return {word: int(n) for word, n in re.findall(r"([a-z ]+): (\d+)", line.split(":", 1)[1])}
+
+
+def stated_verdicts(text: str) -> dict[str, int]:
+    """Verdict counts as the README and the pages write them ("17 hold, 6 partly, 1 no data")."""
+    found = re.findall(r"(\d+) (hold|partly|no data)", text)
+    return {VERDICT_WORDS[word]: int(n) for n, word in found}
+
+
+def test_the_claims_counts_in_the_readme_and_the_docs_are_the_reports():
+    ours, published = report_verdicts("Verdicts, ours"), report_verdicts("Verdicts, published")
+    claims = len(re.findall(r"^\| \d+ \| Figs?\.", PAPER_REPORT.read_text(), re.MULTILINE))
+    assert claims == sum(ours.values()) == sum(published.values()) > 20
+    readme = next(x for x in README.read_text().splitlines() if "`swarm_abm.claims`," in x)
+    reproducing = (ROOT / "docs" / "reproducing.md").read_text().replace("\n", " ")
+    page = re.search(
+        r"published data \((\d+) claims; ours: ([^:]*); published: ([^)]*)\)", reproducing
+    )
+    assert f"{claims} claims" in readme and page is not None and int(page.group(1)) == claims
+    readme_ours, readme_published = readme.split("| ours: ")[1].split("; the published data: ")
+    assert stated_verdicts(readme_ours) == ours
+    assert stated_verdicts(readme_published) == published
+    assert stated_verdicts(page.group(2)) == ours and stated_verdicts(page.group(3)) == published
+
+
+def report_runs(folder: str) -> int:
+    text = (ROOT / "docs" / folder / "report.md").read_text()
+    return int(re.search(r"^- runs: (\d+)", text, re.MULTILINE).group(1))
+
+
+def test_the_run_counts_in_the_readme_are_the_reports():
+    readme = README.read_text()
+    paper_row = next(x for x in readme.splitlines() if x.startswith("| the whole paper at full"))
+    assert f"{report_runs('paper'):,} runs" in paper_row
+    densities = re.search(r"^- densities per curve: (\d+)", PAPER_REPORT.read_text(), re.MULTILINE)
+    assert f"{densities.group(1)} densities" in paper_row
+    landscape_row = next(x for x in readme.splitlines() if x.startswith("| the k-rho landscape"))
+    assert f"{report_runs('landscape'):,} runs" in landscape_row
+
+
+def test_the_suite_count_is_stated_once_and_is_the_suites(tmp_path):
+    """docs/development.md's count of the tests and of the `-m "not slow"` selection."""
+    text = (ROOT / "docs" / "development.md").read_text().replace("\n", " ")
+    stated = re.findall(r"(\d+) of the (\d+) tests", text)
+    assert len(stated) == 1, stated
+    assert not re.search(r"(\d+) tests passed", text)  # no second count of the same selection
+    selected, total = map(int, stated[0])
+
+    def collected(*marks: str) -> int:
+        done = subprocess.run(
+            [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider",
+             *marks, str(ROOT / "tests")],
+            cwd=tmp_path, capture_output=True, text=True, timeout=600,
+        )  # fmt: skip
+        match = re.search(r"(\d+)(?:/(\d+))? tests? (?:collected|selected)", done.stdout)
+        assert match is not None, done.stdout[-2000:] + done.stderr[-2000:]
+        return int(match.group(1))
+
+    assert (collected("-m", "not slow"), collected()) == (selected, total)
