@@ -146,7 +146,9 @@ VERDICT_WORDS = {"hold": "holds", "partly": "partly", "no data": "no data"}
 def report_verdicts(line_start: str) -> dict[str, int]:
     """A report's verdict counts ("Verdicts, ours: holds: 17, partly: 6, no data: 1")."""
     (line,) = [x for x in PAPER_REPORT.read_text().splitlines() if x.startswith(line_start)]
-    return {word: int(n) for word, n in re.findall(r"([a-z ]+): (\d+)", line.split(":", 1)[1])}
+    return {
+        word.strip(): int(n) for word, n in re.findall(r"([a-z ]+): (\d+)", line.split(":", 1)[1])
+    }
 
 
 def stated_verdicts(text: str) -> dict[str, int]:
