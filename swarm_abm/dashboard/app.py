@@ -3,7 +3,7 @@
 This is the one module whose import does something beyond defining: it is what a server
 imports to serve the page, so importing it sets solara's server settings for a classroom
 ([`configure_server`][]) and starts the background warm-up of the compiled code
-([`warming.WARMING`][swarm_abm.dashboard.warming.WARMING]). Every other module of
+(``warming.WARMING``). Every other module of
 [`swarm_abm.dashboard`][] imports cleanly: no thread, no setting changed (tests import
 ``drawing`` and ``harness`` without a server).
 """
