@@ -18,7 +18,6 @@ from typing import Any
 
 import reacton.ipyvuetify as rv
 import solara
-import solara.server.settings
 
 from swarm_abm import Params
 from swarm_abm.params import PARAMETERS, STRATEGY
@@ -45,20 +44,6 @@ from .settings import (
 TITLE = "swarm_abm: search and track"
 CURVE_NICE = 10
 """How much lower than the play the curve's thread runs (a Unix nice value)."""
-
-# Compiled code warmed now, in the background: the first tab need not wait for a compile.
-warming.WARMING.start()
-
-# A classroom server should not report its use to a third party: solara's default sends
-# usage statistics to Mixpanel. SOLARA_TELEMETRY_MIXPANEL_ENABLE=True turns it back on.
-if "SOLARA_TELEMETRY_MIXPANEL_ENABLE" not in os.environ:
-    solara.server.settings.telemetry.mixpanel_enable = False
-# The "runs on Solara" badge would cover the phase diagram's caption.
-if "SOLARA_THEME_SHOW_BANNER" not in os.environ:
-    solara.server.settings.theme.show_banner = False
-# The browser tab's name before the page's own solara.Title takes over.
-if "SOLARA_THEME_TITLE" not in os.environ:
-    solara.server.settings.theme.title = TITLE
 
 
 def background() -> None:
@@ -307,6 +292,12 @@ NARROW_PX = 760
 """Below this width (a phone; a tablet held upright is wider) the page is one column: the
 swarm first, the settings behind a button at its top."""
 
+SHEET_VH = 30
+"""On a narrow screen the settings open as a sheet over the bottom of the screen, this tall
+(in % of its height) and scrolled on their own, and the line about the model above the
+swarm is hidden: the arena stays in view above the sheet (390 x 844, a phone held upright),
+so a slider's effect is seen as it is moved."""
+
 _CSS = f"""
 .swarm-page {{ display: flex; gap: 20px; align-items: flex-start; padding: 8px 12px; }}
 .swarm-settings {{ flex: 0 0 300px; max-width: 300px; }}
@@ -316,13 +307,20 @@ _CSS = f"""
 @media (max-width: {NARROW_PX - 1}px) {{
   .swarm-page {{ flex-direction: column; gap: 8px; padding: 4px 8px; }}
   .swarm-settings {{ display: none; flex: 0 0 auto; max-width: none; width: 100%; }}
-  .swarm-settings.open {{ display: block; }}
+  .swarm-settings.open {{
+    display: block; position: fixed; left: 0; right: 0; bottom: 0; z-index: 5;
+    max-height: {SHEET_VH}vh; overflow-y: auto; box-sizing: border-box; padding: 0 12px 12px;
+    background: #fff; box-shadow: 0 -2px 10px rgba(0, 0, 0, 0.3);
+  }}
+  .swarm-page.settings-open {{ padding-bottom: {SHEET_VH}vh; }}
+  .swarm-page.settings-open .swarm-intro {{ display: none; }}
   .swarm-main {{ width: 100%; }}
   .settings-toggle {{ display: inline-flex !important; }}
 }}
 """
 """The page's layout: a column of settings beside the panels, or on a narrow screen the
-panels alone, with the settings a tap away (the Settings button) above them."""
+panels alone, with the settings a tap away (the Settings button) in a sheet over the bottom
+of the screen."""
 
 
 @solara.component
@@ -356,8 +354,14 @@ def Settings(
 def panel(name: str) -> rv.Html:
     """A panel of the page's main column (element id ``panel-NAME``), in the order made.
 
-    ``with panel("live"): ...`` puts what is drawn inside it into that panel; a new view of
-    the model is one more such block in [`Page`][].
+    ``with panel("live"): ...`` puts what is drawn inside it into that panel. A view drawn
+    when the settings change (not at each frame) is one more such block in [`Page`][]. A
+    view that follows the running model frame by frame is drawn by the one widget that steps
+    it, [`LiveWidget`][swarm_abm.dashboard.player.LiveWidget], in three places of
+    ``player.py``: its part of the Vue template (``_TEMPLATE``), a synced traitlet for each
+    piece of SVG or text it sends, and a ``draw_...`` method that the frame calls (the
+    landscape panel: ``landscape``, ``landscape_marker``, ``landscape_caption`` and
+    ``draw_landscape``).
     """
     return rv.Html(tag="section", attributes={"id": f"panel-{name}"}, class_="swarm-panel")
 
@@ -380,7 +384,7 @@ def Page():
     solara.Title(TITLE)
     solara.Style(_CSS)
     ready = use_warmed()
-    with rv.Html(tag="div", class_="swarm-page"):
+    with rv.Html(tag="div", class_="swarm-page" + (" settings-open" if settings_open else "")):
         with rv.Html(
             tag="aside",
             attributes={"id": "settings"},
@@ -407,7 +411,8 @@ def Page():
                 )
                 solara.Text(
                     "N trackers (slower than the target) search an L x L arena and track the "
-                    "target together, each talking to its k nearest neighbours."
+                    "target together, each talking to its k nearest neighbours.",
+                    classes=["swarm-intro"],
                 )
             if not ready:
                 rv.Html(
