@@ -81,6 +81,9 @@ nav:
       - "Report: the landscape": landscape/report.md
       - "Report: adaptive_k (first version)": adaptive_k/report.md
       - "Report: failures": failure/report.md
+      - "Report: learning adaptive k": adaptive_k/search/report.md
+      - "Report: N = 100, never fitted on": landscape_unfitted/report.md
+      - "Report: both density drops": drops/report.md
   - Performance: performance.md
   - API reference:
       - api/index.md
