@@ -432,10 +432,14 @@ def test_the_landscape_panel_shows_the_map_of_n_and_the_predicted_ridge_without_
     assert page.locator("svg#landscape polyline.ridge").count() == 1
     set_input(page, "N, trackers", "37")
     page.get_by_role("button", name="Reset", exact=True).click()
-    page.wait_for_selector("svg#landscape.predicted[data-n='37']", state="attached")
+    # A new N rebuilds the model and its curves: on a loaded machine that can take longer
+    # than an action's 30 s, so these waits end at their event with the warm-up's bound.
+    page.wait_for_selector(
+        "svg#landscape.predicted[data-n='37']", state="attached", timeout=READY_TIMEOUT_MS
+    )
     assert page.locator("svg#landscape polyline.ridge.predicted").count() == 1
     assert "PREDICTED" in page.locator("svg#landscape").text_content()
     set_input(page, "N, trackers", "20")
     page.get_by_role("button", name="Reset", exact=True).click()
-    page.wait_for_selector("svg#landscape[data-n='20']", state="attached")
+    page.wait_for_selector("svg#landscape[data-n='20']", state="attached", timeout=READY_TIMEOUT_MS)
     assert page.locator("#landscape-live").count() == 1

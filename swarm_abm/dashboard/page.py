@@ -292,7 +292,7 @@ NARROW_PX = 760
 """Below this width (a phone; a tablet held upright is wider) the page is one column: the
 swarm first, the settings behind a button at its top."""
 
-SHEET_VH = 30
+SHEET_VH = 27
 """On a narrow screen the settings open as a sheet over the bottom of the screen, this tall
 (in % of its height) and scrolled on their own, and the line about the model above the
 swarm is hidden: the arena stays in view above the sheet (390 x 844, a phone held upright),
