@@ -565,11 +565,18 @@ def _fig4c_optima(runs: pd.DataFrame) -> tuple[list[dict], dict]:
     return optima, _missing(labels, found)
 
 
+THETA_STAR_QUOTE = (
+    "while determining the exact position of $\\Theta^*$ requires further study, it "
+    "appears to remain constant even as $\\rho$ changes"
+)
+"""The paper's conjecture on Theta*, which three checks judge (Fig. 4c's densities, the
+whole map, the map where it can hold)."""
+
+
 @check(
     "fig4",
     panel="c",
-    quote="while determining the exact position of $\\Theta^*$ requires further study, it "
-    "appears to remain constant even as $\\rho$ changes",
+    quote=THETA_STAR_QUOTE,
 )
 def theta_star_constant(runs: pd.DataFrame) -> Claim:
     """Theta* at the three densities of Fig. 4c lies within 0.15 (max - min; partly: 0.25).
@@ -986,8 +993,7 @@ def _map_ridge(runs: pd.DataFrame, at_least: int = 3) -> dict[int, pd.DataFrame]
     "landscape",
     "fig4",
     "fig7",
-    quote="while determining the exact position of $\\Theta^*$ requires further study, it "
-    "appears to remain constant even as $\\rho$ changes",
+    quote=THETA_STAR_QUOTE,
 )
 def theta_star_constant_across_the_map(runs: pd.DataFrame) -> Finding:
     """Theta* is about constant at every transition density of each N (the map)."""
@@ -1015,8 +1021,7 @@ def theta_star_constant_across_the_map(runs: pd.DataFrame) -> Finding:
     "landscape",
     "fig4",
     "fig7",
-    quote="while determining the exact position of $\\Theta^*$ requires further study, it "
-    "appears to remain constant even as $\\rho$ changes",
+    quote=THETA_STAR_QUOTE,
 )
 def theta_star_constant_where_it_can_hold(runs: pd.DataFrame) -> Finding:
     """Theta* is constant over the transition's upper part (Xi* >= 0.5), for each N."""
