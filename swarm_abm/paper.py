@@ -285,15 +285,21 @@ LANDSCAPE_ADAPTING = ("adaptive_k", "law_k")
 at k = 10) and compared there with the ridge (the envelope over every k of the map)."""
 
 
-UNFITTED_SIZES = (100,)
+UNFITTED_SIZES = (100, 150)
 """Swarm sizes that nothing was fitted on, larger than the map's: the strategies that adapt
 k are judged there against a ridge of their own (the ``landscape_unfitted`` figure)."""
-UNFITTED_TRANSITION = {100: (0.005, 0.065)}
+UNFITTED_TRANSITION = {100: (0.005, 0.065), 150: (0.0035, 0.06)}
 """Their transitions, extrapolated (not a pilot): the ends of N = 20..50's transitions
-([`LANDSCAPE_TRANSITION`][]) move as N^-0.49 (low) and N^-0.26 (high)."""
-UNFITTED_DENSITIES = 8
+([`LANDSCAPE_TRANSITION`][]) move as N^-0.49 (low) and N^-0.26 (high); N = 150's low end
+is moved lower still, since at N = 100 the low end's Xi* was already 0.10."""
+UNFITTED_DENSITIES = {100: 8, 150: 9}
 """Densities per unfitted size, log-spaced across its transition, ends included."""
-UNFITTED_BASE_K = {100: (1, 5, 10, 20, 35, 50, 70, 99)}
+UNFITTED_BASE_K = {
+    100: (1, 5, 10, 20, 35, 50, 70, 99),
+    # every part of 1..N-1 at once (at most 36 % apart): at N = 100 the law's guess was low
+    # where k* is large, so the ridge of N = 150 is not looked for round the guess alone.
+    150: (1, 2, 4, 7, 10, 14, 19, 25, 32, 40, 50, 60, 72, 85, 100, 115, 130, 149),
+}
 """The coarse k run at every density of an unfitted size."""
 UNFITTED_GUESS = (0.555, -0.527)
 """Where its k are placed: k*/N = a (rho N)^b with the map's law of 2026-12-17
@@ -304,8 +310,9 @@ is read off them."""
 def unfitted_densities(n: int) -> list[float]:
     """The densities of the unfitted size N = n ([`UNFITTED_TRANSITION`][])."""
     low, high = UNFITTED_TRANSITION[n]
-    step = math.log(high / low) / (UNFITTED_DENSITIES - 1)
-    return [float(f"{low * math.exp(step * i):.12g}") for i in range(UNFITTED_DENSITIES)]
+    count = UNFITTED_DENSITIES[n]
+    step = math.log(high / low) / (count - 1)
+    return [float(f"{low * math.exp(step * i):.12g}") for i in range(count)]
 
 
 def unfitted_k(n: int, rho: float) -> list[int]:
