@@ -41,7 +41,7 @@ from pathlib import Path
 import optuna
 import pandas as pd
 
-from swarm_abm import Params, landscape, paper, sweep
+from swarm_abm import Params, decide, landscape, paper, sweep
 from swarm_abm.claims import runs_of
 from swarm_abm.params import MODEL_VERSION
 
@@ -117,9 +117,8 @@ def search_runs(params: Params, fitting: pd.DataFrame, steps: int, seeds: int) -
     runs = []
     for L in fitting["L"]:
         point = params.replace(L=float(L))
-        shared = Params.preset(paper.KFAMILY_PRESET, N=N, L=float(L))  # the seeds' point
         for r in range(seeds):
-            seed = sweep.run_seed(shared, r, SEARCH_SEED)
+            seed = decide.paired_seed(point, r, SEARCH_SEED)
             runs.append(sweep.Run(point, r, seed, steps, "fast"))
     return runs
 

@@ -1,0 +1,314 @@
+"""The rules that adapt k against the ridge, decided beyond the noise: paired seeds, intervals.
+
+    python batch/decide.py [--sizes 50 40 30 20 100 150] [--out docs/decide] [--processes P]
+        [--most-seeds 128] [--report-only]
+
+At every transition density of each size's map (the ridge's densities with 0.1 <= Xi* <
+0.95), four contenders run on the same seeds (``swarm_abm.decide.paired_seed``): the
+ridge's k* (chosen on the map's own seeds), the best single fixed k of that N, and the
+rules ``adaptive_k`` and ``law_k`` at their defaults (from k = 10). Each rule's shortfall
+from k* is judged against the bar of its N (0.02 for N = 50, 0.03 for the others) with its
+95 % interval; where the interval straddles the bar, every contender of that density gets
+more seeds (8, 16, 32, ...), until the interval clears the bar, the difference's standard
+error is at most 0.005 (the cap) or ``--most-seeds`` is reached (the ceiling). Xi at k* on
+those seeds is the unbiased Xi* (fresh seeds: the map's chose k*).
+
+The maps are read from docs/landscape/runs.sqlite (N = 20..50) and
+docs/landscape_unfitted/runs.sqlite (N = 100, 150); a size with no map there is skipped
+with a line saying so. Everything is stored in ``--out``: the runs (``runs.sqlite``, a sweep
+store: started again, the study resumes and reruns nothing), ``comparisons.csv``,
+``ridge.csv`` (the ridge with ``xi_star_unbiased`` and ``xi_star_unbiased_sem``) and
+``report.md``. Bad input: one line on stderr, exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import math
+import resource
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from swarm_abm import cli, decide, landscape, paper, sweep
+from swarm_abm.claims import runs_of
+from swarm_abm.params import MODEL_VERSION, Params
+
+ROOT = Path(__file__).resolve().parent.parent
+MAPS = {
+    ROOT / "docs" / "landscape" / "runs.sqlite": paper.LANDSCAPE_SIZES,
+    ROOT / "docs" / "landscape_unfitted" / "runs.sqlite": paper.UNFITTED_SIZES,
+}
+"""Each map's store and the sizes it holds."""
+SIZES = (50, 40, 30, 20, *paper.UNFITTED_SIZES)
+"""The sizes judged by default, N = 50 first (the strictest bar)."""
+RULES = paper.LANDSCAPE_ADAPTING
+STEPS = paper.PAPER_STEPS
+OUT = Path("runs") / "decide"
+
+
+def map_runs(sizes: tuple[int, ...]) -> pd.DataFrame:
+    """The fixed-k runs of every map that holds one of ``sizes`` (T = 100,000, k sweeps)."""
+    base = Params.preset(paper.KFAMILY_PRESET)
+    parts = []
+    for path, held in MAPS.items():
+        if path.exists() and set(held) & set(sizes):
+            table = runs_of(sweep.Store(path).table(), base)
+            keep = (table["steps"] == STEPS) & (table["strategy"] == base.strategy)
+            parts.append(table[keep & table["N"].isin(sizes)])
+    table = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=sweep.COLUMNS)
+    return landscape.k_sweeps(table)
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    """The command line."""
+    parser = cli.Parser(name="decide", description=__doc__.split("\n\n")[0])
+    parser.add_argument(
+        "--sizes", type=int, nargs="+", default=list(SIZES), help=f"Default: {SIZES}."
+    )
+    parser.add_argument("--out", type=Path, default=OUT, help=f"Default: {OUT}.")
+    parser.add_argument("--processes", type=int, help="Worker processes. Default: one per core.")
+    parser.add_argument(
+        "--most-seeds",
+        type=int,
+        default=decide.STAGES[-1],
+        help=f"The ceiling of seeds per density. Default: {decide.STAGES[-1]}.",
+    )
+    parser.add_argument("--report-only", action="store_true", help="Run nothing; write the report.")
+    parser.add_argument("--no-progress", action="store_true", help="Show no progress bar.")
+    args = parser.parse_args(argv)
+    if args.processes is not None and args.processes < 1:
+        cli.fail("decide", f"--processes: got {args.processes}, expected an integer >= 1")
+    if args.most_seeds < decide.STAGES[0]:
+        cli.fail("decide", f"--most-seeds: got {args.most_seeds}, expected >= {decide.STAGES[0]}")
+    if any(n < 2 for n in args.sizes):
+        cli.fail("decide", f"--sizes: got {args.sizes}, expected swarm sizes >= 2")
+    args.stages = (*(s for s in decide.STAGES if s < args.most_seeds), args.most_seeds)
+    return args
+
+
+def judge_all(
+    table: pd.DataFrame, envs: list[decide.Environment], stages: tuple[int, ...]
+) -> list[decide.Judged]:
+    """Every rule at every environment on the stored paired runs."""
+    return [j for env in envs for j in decide.judge(table, env, RULES, STEPS, stages)]
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the study stage by stage, then write its tables and report."""
+    sizes = tuple(args.sizes)
+    maps = map_runs(sizes)
+    have = set(maps["N"].unique())
+    for n in sizes:
+        if n not in have:
+            print(f"decide: N = {n}: no map at T = {STEPS:,} in {', '.join(map(str, MAPS))}")
+    envs = decide.environments(maps, tuple(n for n in sizes if n in have))
+    if not envs:
+        cli.fail("decide", "no transition density to judge: run the maps first")
+    store = sweep.Store(args.out / "runs.sqlite")
+    start, cpu_start, ran = time.perf_counter(), _cpu(), 0
+    while not args.report_only:
+        judged = judge_all(store.table(), envs, args.stages)
+        stored = store.keys()
+        todo = [r for r in decide.wanted_runs(judged, RULES, STEPS) if r.key not in stored]
+        if not todo:
+            break
+        stage = max(j.wanted for j in judged)
+        print(f"decide: {len(todo)} runs for up to {stage} paired seeds a density")
+        stats = sweep.execute(todo, store, args.processes, progress=not args.no_progress)
+        ran += stats["ran"]
+    judged = judge_all(store.table(), envs, args.stages)
+    write(args, maps, judged, ran, time.perf_counter() - start, _cpu() - cpu_start)
+    print(f"decide: wrote {args.out / 'report.md'}")
+    return 0
+
+
+def _cpu() -> float:
+    """CPU seconds of this process and its finished children."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def comparisons(judged: list[decide.Judged]) -> pd.DataFrame:
+    """One row per rule and density: the paired differences and their verdicts."""
+    rows = []
+    for j in judged:
+        e = j.environment
+        rows.append(
+            {
+                "N": e.N,
+                "L": e.L,
+                "rho": e.rho,
+                "k_star": e.k_star,
+                "fixed_k": e.fixed_k,
+                "rule": j.rule,
+                "bar": e.bar,
+                "seeds": j.shortfall.n,
+                "xi_star_unbiased": j.ridge.mean,
+                "xi_star_unbiased_sem": j.ridge.sem,
+                "shortfall": j.shortfall.mean,
+                "shortfall_sem": j.shortfall.sem,
+                "shortfall_low": j.shortfall.low,
+                "shortfall_high": j.shortfall.high,
+                "over_fixed": j.over_fixed.mean,
+                "over_fixed_sem": j.over_fixed.sem,
+                "pairing_gain": j.gain,
+                "verdict": j.verdict,
+                "stopped": j.reason,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def write(
+    args: argparse.Namespace,
+    maps: pd.DataFrame,
+    judged: list[decide.Judged],
+    ran: int,
+    wall: float,
+    cpu: float,
+) -> None:
+    """comparisons.csv, ridge.csv and report.md in ``args.out``."""
+    args.out.mkdir(parents=True, exist_ok=True)
+    table = comparisons(judged)
+    table.to_csv(args.out / "comparisons.csv", index=False)
+    fresh = sweep.Store(args.out / "runs.sqlite").table()
+    fresh = fresh[(fresh["strategy"] == Params().strategy) & (fresh["steps"] == STEPS)]
+    ridge_ = decide.unbiased_ridge(landscape.ridge(maps), fresh)
+    ridge_ = ridge_[landscape.in_transition(ridge_)]
+    ridge_.to_csv(args.out / "ridge.csv", index=False)
+    (args.out / "report.md").write_text(report(args, table, ridge_, ran, wall, cpu))
+
+
+def report(
+    args: argparse.Namespace,
+    table: pd.DataFrame,
+    ridge_: pd.DataFrame,
+    ran: int,
+    wall: float,
+    cpu: float,
+) -> str:
+    """The study's report in Markdown."""
+    now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    stored = len(sweep.Store(args.out / "runs.sqlite").keys())
+    command = "python batch/decide.py " + " ".join(sys.argv[1:])
+    check = decide.synthetic_check()
+    lines = [
+        "# The rules that adapt k against the ridge, on paired seeds: report",
+        "",
+        f"- command: {command.strip()}",
+        f"- date: {now}",
+        f"- model version: {MODEL_VERSION}",
+        f"- T (steps): {STEPS}; engine: fast; preset: {paper.KFAMILY_PRESET}",
+        f"- paired runs stored: {stored}; run by this command: {ran} in {wall / 60:.1f} min "
+        f"wall, {cpu / 60:.1f} min CPU",
+        f"- seeds per density: stages {', '.join(map(str, args.stages))}; cap: standard "
+        f"error of a difference <= {decide.SEM_CAP}",
+        "",
+        "## The unbiased ridge",
+        "",
+        "k* is chosen on the map's 3 seeds; Xi* is measured at that k* on the paired seeds "
+        "(fresh: the map never ran them). The map's own Xi* (the largest of its means) sits "
+        "above it by the winner's curse.",
+        "",
+        f"On a landscape with a known optimum (`decide.synthetic_check`: {check.trials:,} "
+        "trials, 15 k, 3 map seeds, 8 fresh seeds, noise 0.04 a run): the map's maximum is "
+        f"{check.naive_bias:+.4f} above the true best on average; the fresh estimate is "
+        f"{check.unbiased_bias:+.4f} +- {check.unbiased_bias_sem:.4f} from the true Xi at the "
+        f"chosen k*, and its 95 % interval holds it in {check.coverage:.1%} of trials. "
+        f"Choosing k* on noisy means costs {check.selection_loss:.4f} of true Xi on average "
+        "(the fresh estimate measures what the chosen k* gives, not the unknown best).",
+        "",
+    ]
+    measured = ridge_[ridge_["xi_star_unbiased_n"] > 0]
+    if not measured.empty:
+        lift = measured["xi_star"] - measured["xi_star_unbiased"]
+        lines += [
+            f"Over the {len(measured)} densities measured, the map's Xi* is "
+            f"{lift.mean():+.4f} above the unbiased one on average "
+            f"(standard error {lift.std(ddof=1) / math.sqrt(len(lift)):.4f}; largest "
+            f"{lift.max():+.3f}).",
+            "",
+        ]
+    for rule in RULES:
+        lines += _rule_section(table[table["rule"] == rule], rule)
+    lines += _allocation(table)
+    return "\n".join(lines) + "\n"
+
+
+def _rule_section(part: pd.DataFrame, rule: str) -> list[str]:
+    lines = [f"## {rule} against the ridge", ""]
+    if part.empty:
+        return [*lines, "No densities judged.", ""]
+    lines += [
+        "| N | densities | within the bar | misses it | undecided | stopped at the cap / "
+        "ceiling | mean shortfall | worst shortfall (interval) | over the fixed k, mean |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for n, every in part.groupby("N", sort=False):
+        rows = every[every["seeds"] > 1]
+        if rows.empty:
+            lines.append(f"| {n} | {len(every)} | no paired runs yet | | | | | | |")
+            continue
+        worst = rows.loc[rows["shortfall"].idxmax()]
+        over, mean = _average(rows, "over_fixed"), _average(rows, "shortfall")
+        counts = rows["verdict"].value_counts()
+        stops = rows["stopped"].value_counts()
+        lines.append(
+            f"| {n} | {len(every)} | {counts.get('within', 0)} | {counts.get('misses', 0)} | "
+            f"{counts.get('undecided', 0)} | {stops.get('cap', 0)} / {stops.get('ceiling', 0)} | "
+            f"{mean.text()} | {worst['shortfall']:+.3f} ({worst['shortfall_low']:+.3f}.."
+            f"{worst['shortfall_high']:+.3f}) at rho = {worst['rho']:.4g} | {over.text()} |"
+        )
+    gain = part["pairing_gain"].dropna()
+    if not gain.empty:
+        quartiles = f"{gain.quantile(0.25):.0%}..{gain.quantile(0.75):.0%}"
+        lines += [
+            "",
+            f"Pairing the seeds removed {gain.median():.0%} of the shortfall's variance "
+            f"(median over densities; quartiles {quartiles}).",
+        ]
+    return [*lines, ""]
+
+
+def _average(rows: pd.DataFrame, column: str) -> decide.Difference:
+    """The average over densities of a column of paired differences, with its error."""
+    return decide.mean_of(
+        [
+            decide.Difference.from_moments(mean, sem, n)
+            for mean, sem, n in zip(rows[column], rows[f"{column}_sem"], rows["seeds"], strict=True)
+        ]
+    )
+
+
+def _allocation(table: pd.DataFrame) -> list[str]:
+    if table.empty:
+        return []
+    per_density = table.groupby(["N", "L"])["seeds"].max()
+    contenders = 2 + len(RULES)
+    used = int(per_density.sum()) * contenders
+    equal = int(per_density.max()) * len(per_density) * contenders
+    return [
+        "## Runs used",
+        "",
+        f"{used:,} paired runs over {len(per_density)} densities ({contenders} contenders "
+        f"each); an equal allocation giving every density the {int(per_density.max())} seeds "
+        f"the most demanding one got would take {equal:,}.",
+        "",
+    ]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The command line's entry point."""
+    args = parse(sys.argv[1:] if argv is None else argv)
+    np.seterr(all="ignore")
+    return run(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

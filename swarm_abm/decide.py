@@ -1,0 +1,489 @@
+"""Decisions beyond the noise: paired seeds, intervals, and more seeds where undecided.
+
+A bar such as "adaptive_k is within 0.02 of the ridge" is judged on means of a few noisy
+runs. Two things make such a judgement unsafe, and this module answers each:
+
+- **The winner's curse.** The ridge's Xi* is the largest of 10-20 noisy means, so it sits
+  above the true best. Here k* is chosen on the map's seeds and Xi* is measured at that k*
+  on fresh seeds ([`unbiased_ridge`][]): an unbiased estimate of what a swarm run at the
+  chosen k* gets, with its standard error. [`synthetic_check`][] measures the bias of both
+  estimates and the coverage of the interval on a landscape whose optimum is known.
+- **Noise in a comparison.** Two contenders (a rule and the ridge's k*, say) are run on the
+  same seeds ([`paired_seed`][]: common random numbers), and the bar is judged on their
+  paired difference with its standard error and 95 % interval ([`Difference`][]). Where
+  the interval straddles the bar, more seeds are run ([`seeds_wanted`][]), until it clears
+  the bar or the standard error reaches [`SEM_CAP`][].
+
+What pairing can share is what the kernel draws before the contenders differ: the start
+(every tracker, the target, its heading and first waypoint are drawn first) and the
+target's path up to the first step where the contenders' trackers make a different number
+of draws (docs/model.md, "Random draws"). [`shared_start`][] checks it; the variance
+pairing removes is measured by [`pairing_gain`][].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from .params import STRATEGY, Params
+from .sweep import Run, run_seed
+
+LEVEL = 0.95
+"""The confidence level of every interval here."""
+SEM_CAP = 0.005
+"""Seeds are added to a comparison until its interval clears the bar or the standard error
+of its difference is at most this (the cap: the report says where it was reached)."""
+STAGES = (8, 16, 32, 64, 128)
+"""The seeds a comparison has after each stage: doubled while it is undecided."""
+CONTENDER_FIELDS = ("k", "strategy", *sorted({f for s in STRATEGY.values() for f in s.fields}))
+"""The fields in which contenders at one environment may differ; a paired seed ignores
+them, so every contender at the same environment and replicate gets the same seed."""
+
+
+PAIRED_BASE_SEED = 2
+"""The base seed of the paired runs: the sweeps' is 0 (the map's seeds), the search's of
+batch/fit_adaptive_k.py 1, so the paired runs are fresh seeds for both."""
+
+
+def environment(params: Params) -> Params:
+    """What contenders at one environment share: ``params`` with their fields reset.
+
+    The fields of [`CONTENDER_FIELDS`][] take their defaults (k at most N - 1, for a swarm
+    smaller than the default k); N, L, the target and the preset's other fields stay.
+    """
+    defaults = Params()
+    reset = {f: getattr(defaults, f) for f in CONTENDER_FIELDS}
+    return params.replace(**reset | {"k": min(defaults.k, params.N - 1)})
+
+
+def paired_seed(params: Params, replicate: int, base_seed: int = PAIRED_BASE_SEED) -> int:
+    """The seed of replicate ``replicate`` at the [`environment`][] of ``params``.
+
+    The same for every contender there (any k, strategy or strategy constant), different
+    for another replicate, environment or ``base_seed``: a sweep's seed
+    ([`swarm_abm.sweep.run_seed`][]) of the environment, so stable across processes and
+    machines.
+    """
+    return run_seed(environment(params), replicate, base_seed)
+
+
+@dataclass(frozen=True)
+class Difference:
+    """A paired difference of two contenders on the same seeds, judged against a bar.
+
+    Attributes:
+        mean: the mean of ``a - b`` over the seeds.
+        sem: its standard error (NaN with one seed).
+        n: the seeds.
+        low: the lower end of its [`LEVEL`][] interval (Student's t).
+        high: the upper end.
+    """
+
+    mean: float
+    sem: float
+    n: int
+    low: float
+    high: float
+
+    @classmethod
+    def of(cls, a: Any, b: Any | None = None) -> Difference:
+        """The difference ``a - b`` of paired samples (or of ``a`` alone: its mean).
+
+        Raises:
+            ValueError: if the samples are empty or of different lengths.
+        """
+        a = np.asarray(a, float)
+        d = a if b is None else a - np.asarray(b, float)
+        if b is not None and np.shape(b) != a.shape:
+            raise ValueError(f"paired samples: got lengths {a.size} and {np.size(b)}")
+        if d.size == 0:
+            raise ValueError("paired samples: got none, expected at least one")
+        return cls.from_moments(float(d.mean()), _sem(d), d.size)
+
+    @classmethod
+    def from_moments(cls, mean: float, sem: float, n: int) -> Difference:
+        """The difference of a mean and its standard error over ``n`` seeds."""
+        if n < 2 or not math.isfinite(sem):
+            return cls(mean, math.nan, n, -math.inf, math.inf)
+        half = stats.t.ppf(0.5 + LEVEL / 2, n - 1) * sem
+        return cls(mean, sem, n, mean - half, mean + half)
+
+    def verdict(self, bar: float) -> str:
+        """``"below"`` (the interval lies below the bar), ``"above"`` or ``"undecided"``."""
+        if self.high < bar:
+            return "below"
+        if self.low > bar:
+            return "above"
+        return "undecided"
+
+    def capped(self) -> bool:
+        """Whether its standard error has reached [`SEM_CAP`][] (no more seeds are added)."""
+        return math.isfinite(self.sem) and self.sem <= SEM_CAP
+
+    def text(self) -> str:
+        """``+0.012 +- 0.004 (-0.001..+0.020, 16 seeds)``."""
+        if not math.isfinite(self.sem):
+            return f"{self.mean:+.3f} ({self.n} seed)"
+        interval = f"{self.low:+.3f}..{self.high:+.3f}"
+        return f"{self.mean:+.3f} +- {self.sem:.3f} ({interval}, {self.n} seeds)"
+
+
+def _sem(values: np.ndarray) -> float:
+    return float(values.std(ddof=1) / math.sqrt(values.size)) if values.size > 1 else math.nan
+
+
+def mean_of(differences: list[Difference]) -> Difference:
+    """The average of independent differences (one per density), with its standard error.
+
+    Its interval takes the fewest seeds among them as the degrees of freedom (conservative).
+
+    Raises:
+        ValueError: for no differences.
+    """
+    if not differences:
+        raise ValueError("mean_of: got no differences")
+    mean = float(np.mean([d.mean for d in differences]))
+    sem = math.sqrt(sum(d.sem**2 for d in differences)) / len(differences)
+    return Difference.from_moments(mean, sem, min(d.n for d in differences))
+
+
+def seeds_wanted(difference: Difference, bar: float, stages: tuple[int, ...] = STAGES) -> int:
+    """The seeds a comparison should have: its own if decided or capped, else the next stage.
+
+    A comparison with fewer seeds than the first stage gets the first stage. Past the last
+    stage nothing more is asked (the report says the comparison stopped there).
+    """
+    if difference.n < stages[0]:
+        return stages[0]
+    if difference.verdict(bar) != "undecided" or difference.capped():
+        return difference.n
+    return next((s for s in stages if s > difference.n), difference.n)
+
+
+def stop_reason(difference: Difference, bar: float, stages: tuple[int, ...] = STAGES) -> str:
+    """Why a comparison has the seeds it has.
+
+    ``decided`` (its interval clears the bar), ``cap`` (its standard error is at
+    [`SEM_CAP`][]), ``ceiling`` (the last stage) or ``running`` (more seeds are wanted).
+    """
+    if difference.n >= stages[0] and difference.verdict(bar) != "undecided":
+        return "decided"
+    if difference.n >= stages[0] and difference.capped():
+        return "cap"
+    return "ceiling" if seeds_wanted(difference, bar, stages) == difference.n else "running"
+
+
+def pairing_gain(a: Any, b: Any) -> float:
+    """The share of the variance of ``a - b`` that pairing the seeds removes.
+
+    Unpaired, the difference of two means of n seeds each has variance (var a + var b) / n;
+    paired, var(a - b) / n. The gain is 1 - var(a - b) / (var a + var b): 0 when the two
+    contenders' results are independent, near 1 when the seed decides most of them.
+    """
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return float(1 - np.var(a - b, ddof=1) / (np.var(a, ddof=1) + np.var(b, ddof=1)))
+
+
+def shared_start(seed: int, *contenders: Params, steps: int = 200) -> dict[str, Any]:
+    """What two or more contenders share at one seed: the start, and the target's path.
+
+    Args:
+        seed: the seed every contender is run with.
+        *contenders: their parameters (the same environment).
+        steps: how far the target's path is compared.
+
+    Returns:
+        ``start`` (True: every tracker, the target and its waypoint start where the first
+        contender's do), ``same_path_steps`` (the steps over which the target's position is
+        the same for every contender, up to ``steps``).
+    """
+    from .model import SwarmModel  # the model only where this check runs
+
+    models = [SwarmModel.from_params(p, seed=seed, engine="fast") for p in contenders]
+
+    def target(m: SwarmModel) -> np.ndarray:
+        return m.target_state.position.copy()
+
+    def start_of(m: SwarmModel) -> np.ndarray:
+        return np.concatenate([m.space.agent_positions.ravel(), m.target_state.waypoint])
+
+    start = all(np.array_equal(start_of(m), start_of(models[0])) for m in models[1:])
+    same = 0
+    for step in range(steps):
+        for m in models:
+            m.step()
+        if not all(np.array_equal(target(m), target(models[0])) for m in models[1:]):
+            break
+        same = step + 1
+    return {"start": start, "same_path_steps": same}
+
+
+def unbiased_ridge(ridge_: pd.DataFrame, fresh: pd.DataFrame) -> pd.DataFrame:
+    """The ridge with Xi* measured on fresh seeds at the k* its own seeds chose.
+
+    Args:
+        ridge_: [`swarm_abm.landscape.ridge`][] of the map (k* chosen on the map's seeds).
+        fresh: runs at (N, L, k*) on seeds the map did not use (columns ``N``, ``L``,
+            ``k``, ``xi``), fixed-k runs of the map's strategy only.
+
+    Returns:
+        ``ridge_`` with ``xi_star_unbiased`` (the fresh runs' mean Xi at k*),
+        ``xi_star_unbiased_sem`` and ``xi_star_unbiased_n`` (NaN and 0 where no fresh run
+        is at k*).
+    """
+    out = ridge_.copy()
+    groups = {key: rows["xi"].to_numpy(float) for key, rows in fresh.groupby(["N", "L", "k"])}
+    mean, sem, n = [], [], []
+    for row in out.itertuples():
+        values = groups.get((row.N, row.L, row.k_star), np.empty(0))
+        mean.append(float(values.mean()) if values.size else math.nan)
+        sem.append(_sem(values))
+        n.append(values.size)
+    return out.assign(xi_star_unbiased=mean, xi_star_unbiased_sem=sem, xi_star_unbiased_n=n)
+
+
+@dataclass(frozen=True)
+class SyntheticCheck:
+    """The two estimates of Xi* on a landscape with a known optimum, over many trials.
+
+    Attributes:
+        trials: the landscapes drawn.
+        naive_bias: the mean of (the largest of the map's means) - (the true best Xi).
+        unbiased_bias: the mean of (the fresh estimate) - (the true Xi at the chosen k*).
+        unbiased_bias_sem: its standard error over the trials.
+        selection_loss: the mean of (the true best Xi) - (the true Xi at the chosen k*): what
+            choosing k* on noisy means costs, which the fresh estimate does not hide.
+        coverage: how often the fresh estimate's [`LEVEL`][] interval holds the true Xi at
+            the chosen k*.
+    """
+
+    trials: int
+    naive_bias: float
+    unbiased_bias: float
+    unbiased_bias_sem: float
+    selection_loss: float
+    coverage: float
+
+
+def synthetic_check(
+    trials: int = 20_000,
+    ks: int = 15,
+    map_seeds: int = 3,
+    fresh_seeds: int = 8,
+    noise: float = 0.04,
+    seed: int = 0,
+) -> SyntheticCheck:
+    """Draw map and fresh seeds on a known landscape and score the two estimates of Xi*.
+
+    The landscape is a ridge like the map's near its optimum: ``ks`` values of k evenly
+    spaced in log k (x from -1 to 1), the true Xi 0.3 - 0.05 (x - x*)^2, the optimum x*
+    drawn anew each trial in -0.8..0.8; each run adds independent Normal noise of standard
+    deviation ``noise`` (the map's seed-to-seed spread at Xi ~ 0.3 is 0.02-0.05).
+
+    Args:
+        trials: landscapes drawn.
+        ks: k compared.
+        map_seeds: runs per k that choose k* (the map's 3).
+        fresh_seeds: fresh runs at the chosen k*.
+        noise: each run's standard deviation.
+        seed: the check's random seed (the same arguments give the same result).
+    """
+    rng = np.random.default_rng(seed)
+    grid = np.linspace(-1, 1, ks)
+    centre = rng.uniform(-0.8, 0.8, (trials, 1))
+    truth = 0.3 - 0.05 * (grid - centre) ** 2  # (trials, ks)
+    means = truth + rng.normal(0, noise, (trials, map_seeds, ks)).mean(axis=1)
+    chosen = np.argmax(means, axis=1)
+    at_chosen = truth[np.arange(trials), chosen]
+    fresh = at_chosen[:, None] + rng.normal(0, noise, (trials, fresh_seeds))
+    estimate = fresh.mean(axis=1)
+    sem = fresh.std(axis=1, ddof=1) / math.sqrt(fresh_seeds)
+    t = stats.t.ppf(0.5 + LEVEL / 2, fresh_seeds - 1)
+    naive = means[np.arange(trials), chosen] - truth.max(axis=1)
+    unbiased = estimate - at_chosen
+    loss = truth.max(axis=1) - at_chosen
+    covered = np.abs(unbiased) <= t * sem
+    return SyntheticCheck(
+        trials,
+        float(np.mean(naive)),
+        float(unbiased.mean()),
+        _sem(unbiased),
+        float(np.mean(loss)),
+        float(np.mean(covered)),
+    )
+
+
+# -- the study: each rule against the ridge, on paired seeds -------------------------------------
+
+RIDGE = "k*"
+"""The contender at the ridge's k* (chosen on the map's seeds): its runs on the paired seeds
+are the unbiased Xi* ([`unbiased_ridge`][])."""
+FIXED = "fixed k"
+"""The contender at the best single fixed k of its N ([`swarm_abm.landscape.fixed_k_loss`][])."""
+
+
+@dataclass(frozen=True)
+class Environment:
+    """One density of one N's transition, where the contenders meet on paired seeds.
+
+    Attributes:
+        N: the swarm size.
+        L: the arena's width (as the map ran it).
+        rho: N / L^2.
+        k_star: the map's k* there (chosen on the map's own seeds).
+        fixed_k: the best single fixed k of this N over its transition.
+        bar: the most a rule may fall short of the ridge ([`swarm_abm.landscape.BAR`][]).
+    """
+
+    N: int
+    L: float
+    rho: float
+    k_star: int
+    fixed_k: int
+    bar: float
+
+    def contenders(self, rules: tuple[str, ...]) -> dict[str, Params]:
+        """Every contender's parameters: the ridge's k*, the fixed k, and each rule.
+
+        The rules start from k = 10, as the landscape starts them.
+        """
+        from .paper import DROPS_START_K, KFAMILY_PRESET  # the catalogue's constants
+
+        base = Params.preset(KFAMILY_PRESET, N=self.N, L=self.L)
+        out = {RIDGE: base.replace(k=self.k_star), FIXED: base.replace(k=self.fixed_k)}
+        return out | {rule: base.replace(strategy=rule, k=DROPS_START_K) for rule in rules}
+
+
+def environments(map_runs: pd.DataFrame, sizes: tuple[int, ...]) -> list[Environment]:
+    """The transition densities of each size of the map, with their k* and fixed k.
+
+    Args:
+        map_runs: the map's fixed-k runs (the map's strategy only).
+        sizes: the N to take.
+    """
+    from .landscape import BAR, fixed_k_loss, in_transition, points, ridge
+
+    part = map_runs[map_runs["N"].isin(sizes)]
+    if part.empty:
+        return []
+    ridge_ = ridge(part, resamples=1)  # k* only: its interval is not needed here
+    fixed = fixed_k_loss(points(part), ridge_)
+    out = []
+    for row in ridge_[in_transition(ridge_)].itertuples():
+        if row.N in fixed:
+            bar = BAR.get(row.N, 0.03)
+            out.append(Environment(row.N, row.L, row.rho, row.k_star, fixed[row.N].k, bar))
+    return sorted(out, key=lambda e: (sizes.index(e.N), e.rho))
+
+
+def paired_run(params: Params, replicate: int, steps: int) -> Run:
+    """Replicate ``replicate`` of a contender, on its environment's paired seed."""
+    return Run(params, replicate, paired_seed(params, replicate), steps, "fast")
+
+
+def paired(table: pd.DataFrame, params: Params, seeds: list[int], steps: int) -> pd.Series:
+    """A contender's Xi on the paired seeds stored, by replicate.
+
+    Args:
+        table: a store's rows ([`swarm_abm.sweep.Store.table`][]).
+        params: the contender.
+        seeds: its environment's paired seeds, replicate 0 first ([`paired_seed`][]).
+        steps: T.
+    """
+    keys = {Run(params, r, seed, steps, "fast").key: r for r, seed in enumerate(seeds)}
+    rows = table[table["key"].isin(keys)]
+    return pd.Series(rows["xi"].to_numpy(float), index=rows["key"].map(keys)).sort_index()
+
+
+@dataclass(frozen=True)
+class Judged:
+    """One rule at one environment, on the paired seeds run so far.
+
+    Attributes:
+        environment: where.
+        rule: the rule's strategy.
+        ridge: Xi at the ridge's k* on the paired seeds (the unbiased Xi*: its mean).
+        shortfall: Xi(k*) - Xi(rule), paired; judged against the environment's bar.
+        over_fixed: Xi(rule) - Xi(fixed k), paired.
+        gain: the share of the shortfall's variance pairing removed ([`pairing_gain`][]).
+        reason: why it has the seeds it has ([`stop_reason`][]).
+        wanted: the seeds it asks for ([`seeds_wanted`][]).
+    """
+
+    environment: Environment
+    rule: str
+    ridge: Difference
+    shortfall: Difference
+    over_fixed: Difference
+    gain: float
+    reason: str
+    wanted: int
+
+    @property
+    def verdict(self) -> str:
+        """``within`` (the interval below the bar), ``misses`` (above it) or ``undecided``."""
+        side = self.shortfall.verdict(self.environment.bar)
+        return {"below": "within", "above": "misses"}.get(side, "undecided")
+
+
+def judge(
+    table: pd.DataFrame,
+    env: Environment,
+    rules: tuple[str, ...],
+    steps: int,
+    stages: tuple[int, ...] = STAGES,
+) -> list[Judged]:
+    """Each rule at ``env`` on the paired seeds in ``table`` (the first ``stages[-1]``).
+
+    A rule with fewer than two seeds shared with the ridge's k* is judged on none (NaN)
+    and asks for the first stage.
+    """
+    contenders = env.contenders(rules)
+    seeds = [paired_seed(contenders[RIDGE], r) for r in range(stages[-1])]
+    xi = {name: paired(table, p, seeds, steps) for name, p in contenders.items()}
+    out = []
+    for rule in rules:
+        common = xi[RIDGE].index.intersection(xi[rule].index).intersection(xi[FIXED].index)
+        ridge_, own, fixed = (xi[name][common].to_numpy() for name in (RIDGE, rule, FIXED))
+        if common.size == 0:
+            empty = Difference(math.nan, math.nan, 0, -math.inf, math.inf)
+            out.append(Judged(env, rule, empty, empty, empty, math.nan, "running", stages[0]))
+            continue
+        shortfall = Difference.of(ridge_, own)
+        gain = pairing_gain(ridge_, own) if common.size > 2 else math.nan
+        out.append(
+            Judged(
+                env,
+                rule,
+                Difference.of(ridge_),
+                shortfall,
+                Difference.of(own, fixed),
+                gain,
+                stop_reason(shortfall, env.bar, stages),
+                seeds_wanted(shortfall, env.bar, stages),
+            )
+        )
+    return out
+
+
+def wanted_runs(judged: list[Judged], rules: tuple[str, ...], steps: int) -> list[Run]:
+    """The runs the judged comparisons ask for.
+
+    Every contender of an environment runs on as many paired seeds as its most demanding
+    rule wants, so every pair stays paired.
+    """
+    most: dict[Environment, int] = {}
+    for j in judged:
+        most[j.environment] = max(most.get(j.environment, 0), j.wanted)
+    return [
+        paired_run(params, r, steps)
+        for env, n in most.items()
+        for params in env.contenders(rules).values()
+        for r in range(n)
+    ]

@@ -1,0 +1,198 @@
+"""Decisions beyond the noise: paired seeds, paired differences, seeds added where undecided."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from swarm_abm import Params, decide, sweep
+
+ROOT = Path(__file__).resolve().parent.parent
+BASE = Params.preset("kfamily", N=50, L=40.0, k=20)
+CONTENDERS = (
+    BASE,
+    BASE.replace(k=7),
+    BASE.replace(strategy="adaptive_k", k=10),
+    BASE.replace(strategy="law_k", k=10),
+    BASE.replace(strategy="adaptive_k", k=10, theta_target=0.7),
+)
+
+
+def test_every_contender_at_one_environment_and_replicate_gets_one_seed():
+    seeds = {decide.paired_seed(p, 3) for p in CONTENDERS}
+    assert len(seeds) == 1
+    seed = seeds.pop()
+    others = {
+        decide.paired_seed(BASE, 4),
+        decide.paired_seed(BASE.replace(L=41.0), 3),
+        decide.paired_seed(BASE.replace(N=40), 3),
+        decide.paired_seed(BASE.replace(v_target=0.3), 3),
+        decide.paired_seed(BASE, 3, base_seed=7),
+    }
+    assert seed not in others and len(others) == 5
+    # fresh for the map: no seed a sweep drew for any contender (base seed 0)
+    assert seed not in {sweep.run_seed(p, r, 0) for p in CONTENDERS for r in range(10)}
+
+
+def test_paired_contenders_start_alike_and_share_the_targets_first_steps():
+    small = Params.preset("kfamily", N=10, L=12.0, k=3)
+    rule = small.replace(strategy="adaptive_k", k=5)
+    seed = decide.paired_seed(small, 0)
+    same = decide.shared_start(seed, small, rule, steps=50)
+    assert same["start"] and same["same_path_steps"] >= 1
+    assert decide.shared_start(seed, small, small, steps=50) == {
+        "start": True,
+        "same_path_steps": 50,
+    }
+    # the check can fail: another arena starts elsewhere
+    unpaired = decide.shared_start(seed, small, small.replace(L=12.5), steps=5)
+    assert not unpaired["start"]
+
+
+def test_a_paired_difference_has_students_interval():
+    rng = np.random.default_rng(1)
+    a, b = rng.normal(0.5, 0.05, 12), rng.normal(0.48, 0.05, 12)
+    d = decide.Difference.of(a, b)
+    diff = a - b
+    assert d.n == 12
+    assert d.mean == pytest.approx(diff.mean())
+    assert d.sem == pytest.approx(stats.sem(diff))
+    low, high = stats.t.interval(0.95, 11, loc=diff.mean(), scale=stats.sem(diff))
+    assert (d.low, d.high) == (pytest.approx(low), pytest.approx(high))
+    alone = decide.Difference.of([0.3])
+    assert math.isnan(alone.sem) and alone.verdict(0.02) == "undecided"
+    with pytest.raises(ValueError, match="lengths"):
+        decide.Difference.of([1, 2], [1])
+    with pytest.raises(ValueError, match="none"):
+        decide.Difference.of([])
+
+
+@pytest.mark.parametrize(
+    ("mean", "sem", "n", "verdict", "wanted", "reason"),
+    [
+        (0.00, 0.005, 8, "below", 8, "decided"),  # well within a bar of 0.02
+        (0.06, 0.005, 8, "above", 8, "decided"),  # clearly misses it
+        (0.02, 0.010, 8, "undecided", 16, "running"),  # straddles: the next stage
+        (0.02, 0.010, 32, "undecided", 64, "running"),
+        (0.02, 0.004, 64, "undecided", 64, "cap"),  # its error is at the cap: stop
+        (0.02, 0.010, 128, "undecided", 128, "ceiling"),  # the last stage
+        (0.00, 0.001, 3, "below", 8, "running"),  # fewer than the first stage
+    ],
+)
+def test_seeds_are_added_only_where_the_interval_straddles_the_bar(
+    mean, sem, n, verdict, wanted, reason
+):
+    d = decide.Difference.from_moments(mean, sem, n)
+    assert d.verdict(0.02) == verdict
+    assert decide.seeds_wanted(d, 0.02) == wanted
+    assert decide.stop_reason(d, 0.02) == reason
+
+
+def test_an_average_over_densities_adds_their_variances():
+    parts = [decide.Difference.from_moments(m, 0.01, 8) for m in (0.01, 0.03, -0.01)]
+    mean = decide.mean_of(parts)
+    assert mean.mean == pytest.approx(0.01)
+    assert mean.sem == pytest.approx(math.sqrt(3) * 0.01 / 3)
+    with pytest.raises(ValueError):
+        decide.mean_of([])
+
+
+def test_pairing_gain_is_what_the_shared_seed_explains():
+    rng = np.random.default_rng(2)
+    seed_effect = rng.normal(0, 0.1, 4000)
+    a = seed_effect + rng.normal(0, 0.01, 4000)
+    b = seed_effect + rng.normal(0, 0.01, 4000)
+    assert decide.pairing_gain(a, b) > 0.95
+    independent = decide.pairing_gain(rng.normal(0, 0.1, 4000), rng.normal(0, 0.1, 4000))
+    assert abs(independent) < 0.1
+
+
+def test_the_unbiased_ridge_reads_fresh_runs_at_k_star_only():
+    ridge = pd.DataFrame({"N": [50, 50], "L": [30.0, 40.0], "k_star": [12, 20]})
+    fresh = pd.DataFrame(
+        {
+            "N": [50, 50, 50, 50],
+            "L": [30.0, 30.0, 30.0, 40.0],
+            "k": [12, 12, 13, 7],
+            "xi": [0.4, 0.6, 0.9, 0.1],
+        }
+    )
+    out = decide.unbiased_ridge(ridge, fresh)
+    assert out["xi_star_unbiased"].iloc[0] == pytest.approx(0.5)
+    assert out["xi_star_unbiased_sem"].iloc[0] == pytest.approx(0.1)
+    assert out["xi_star_unbiased_n"].tolist() == [2, 0]
+    assert math.isnan(out["xi_star_unbiased"].iloc[1])
+
+
+def test_on_a_known_landscape_the_fresh_estimate_is_unbiased_and_the_maximum_is_not():
+    check = decide.synthetic_check(trials=20_000, seed=3)
+    assert check.naive_bias > 0.015  # the winner's curse: max of 15 noisy means
+    assert abs(check.unbiased_bias) < max(3 * check.unbiased_bias_sem, 1e-3)
+    assert 0.93 <= check.coverage <= 0.97  # 95 % nominal; binomial sd 0.0015
+    assert check.selection_loss >= 0
+
+
+def _stored(env: decide.Environment, xi: dict[str, list[float]], steps: int) -> pd.DataFrame:
+    rows = []
+    for name, params in env.contenders(("adaptive_k",)).items():
+        for r, value in enumerate(xi[name]):
+            rows.append({"key": decide.paired_run(params, r, steps).key, "xi": value})
+    return pd.DataFrame(rows)
+
+
+def test_a_rule_is_judged_on_the_seeds_it_shares_with_the_ridge():
+    env = decide.Environment(N=50, L=40.0, rho=50 / 1600, k_star=20, fixed_k=12, bar=0.02)
+    rng = np.random.default_rng(4)
+    noise = rng.normal(0, 0.05, 8)  # the seed's effect, shared by every contender
+    close = {
+        decide.RIDGE: list(0.60 + noise),
+        decide.FIXED: list(0.55 + noise + rng.normal(0, 0.002, 8)),
+        "adaptive_k": list(0.60 + noise + rng.normal(0, 0.002, 8)),
+    }
+    (judged,) = decide.judge(_stored(env, close, 1000), env, ("adaptive_k",), 1000)
+    assert judged.shortfall.n == 8 and judged.verdict == "within"
+    assert judged.over_fixed.mean == pytest.approx(0.05, abs=0.01)
+    assert judged.gain > 0.9 and judged.wanted == 8
+    assert judged.ridge.mean == pytest.approx(np.mean(close[decide.RIDGE]))
+    straddling = close | {"adaptive_k": list(0.58 + noise + rng.normal(0, 0.03, 8))}
+    (judged,) = decide.judge(_stored(env, straddling, 1000), env, ("adaptive_k",), 1000)
+    assert judged.verdict == "undecided" and judged.wanted == 16
+    runs = decide.wanted_runs([judged], ("adaptive_k",), 1000)
+    assert len(runs) == 3 * 16  # every contender on the same 16 seeds
+    assert {r.seed for r in runs} == {
+        decide.paired_seed(env.contenders(())[decide.RIDGE], r) for r in range(16)
+    }
+    (none,) = decide.judge(pd.DataFrame(columns=["key", "xi"]), env, ("adaptive_k",), 1000)
+    assert none.shortfall.n == 0 and none.wanted == decide.STAGES[0]
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location("decide_script", ROOT / "batch" / "decide.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize(
+    ("argv", "says"),
+    [
+        (["--most-seeds", "3"], "--most-seeds: got 3"),
+        (["--sizes", "1"], "--sizes: got [1]"),
+        (["--processes", "0"], "--processes: got 0"),
+        (["--sizez", "50"], "unrecognized arguments"),
+    ],
+)
+def test_bad_input_gets_one_line_and_status_2(argv, says, tmp_path, capsys):
+    with pytest.raises(SystemExit) as stop:
+        _script().main([*argv, "--out", str(tmp_path)])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and says in err
+    assert err.startswith("decide: error:")
+    assert not any(tmp_path.iterdir())  # nothing written
