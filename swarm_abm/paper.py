@@ -645,7 +645,7 @@ FIGURES: dict[str, Figure] = {
 DEFAULT_FIGURES = tuple(
     name for name in FIGURES if not name.startswith("landscape") and name != "drops"
 )
-"""The figures drawn when none is named. The landscape (4,110 runs at full scale, most of an
+"""The figures drawn when none is named. The landscape (4,410 runs at full scale, about an
 hour on 2 cores) is run by name: ``phase_sweep.py --figure landscape``; so is the ``drops``
 study, which reads its fixed k off the landscape's map."""
 

@@ -826,7 +826,7 @@ def test_the_baselines_fifth_lowest_density_counts_too():
     assert claim.verdict == FAILS and "baseline 0.120" in claim.ours, claim.ours
 
 
-# -- nothing to judge reads "no data" (issue 28) -------------------------------------------------
+# -- nothing to judge reads "no data" ------------------------------------------------------------
 
 
 def test_a_grade_with_no_case_is_no_data_not_does_not_hold():

@@ -207,3 +207,57 @@ def test_the_suite_count_is_stated_once_and_is_the_suites(tmp_path):
         return int(match.group(1))
 
     assert (collected("-m", "not slow"), collected()) == (selected, total)
+
+
+def test_a_count_of_tests_is_development_mds_checked_one_or_a_past_one():
+    """A count of the suite goes stale: docs/development.md's is checked against the suite
+    (above); any other says it is a past one ("then")."""
+    for page in PAGES:
+        text = page.read_text().replace("\n", " ")
+        for match in re.finditer(r"\b(\d[\d,]*) (of the \d+ )?tests\b", text):
+            if page.name == "development.md" and match.group(2):
+                continue  # the count checked against the suite
+            around = text[max(0, match.start() - 40) : match.end() + 40]
+            assert re.search(r"\bthen\b", around), f"{page.name}: an unchecked count: {around!r}"
+
+
+def test_the_landscapes_run_count_is_the_catalogues_and_the_reports():
+    from swarm_abm import paper
+
+    runs = len(paper.figure_runs(["landscape"]))
+    assert runs == report_runs("landscape")
+    # paper.py's docstring of DEFAULT_FIGURES, the landscape page's catalogue of its runs
+    source = (ROOT / "swarm_abm" / "paper.py").read_text().replace("\n", " ")
+    stated = re.findall(r"The landscape \(([\d,]+) runs at full scale", source)
+    page = (ROOT / "docs" / "landscape.md").read_text().replace("\n", " ")
+    stated += re.findall(r"\(([\d,]+) runs at full scale\)", page)
+    stated += re.findall(r"That is ([\d,]+) runs", page)
+    assert len(stated) == 3 and {int(n.replace(",", "")) for n in stated} == {runs}, stated
+
+
+def test_the_dashboard_page_gives_the_layouts_numbers_as_the_page_has_them():
+    from swarm_abm.dashboard.page import NARROW_PX, SHEET_VH
+
+    text = (ROOT / "docs" / "dashboard.md").read_text().replace("\n", " ")
+    assert re.findall(r"a phone, below (\d+) px", text) == [str(NARROW_PX)]
+    assert re.findall(r"a sheet over the bottom (\d+) % of the screen", text) == [str(SHEET_VH)]
+
+
+SOURCES = [
+    README,
+    *sorted((ROOT / "docs").rglob("*.md")),
+    *sorted((ROOT / "docs").glob("*.ipynb")),
+    *sorted(ROOT.glob("*.py")),
+    *sorted(ROOT.glob("*/**/*.py")),
+]
+
+
+def test_no_page_docstring_or_test_names_an_issue_number():
+    # The repository speaks of itself: an issue tracker's numbers mean nothing in a clone.
+    named = re.compile(r"\b(?:issue|pull request)s?\s+#?\d+", re.IGNORECASE)
+    for path in SOURCES:
+        if {".venv", "site"} & set(path.relative_to(ROOT).parts[:1]):
+            continue
+        for number, line in enumerate(path.read_text().splitlines(), 1):
+            found = named.search(line)
+            assert found is None, f"{path.relative_to(ROOT)}:{number}: {line.strip()!r}"

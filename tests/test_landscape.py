@@ -360,7 +360,7 @@ def test_the_free_law_finds_the_power_of_n():
     assert math.exp(a) == pytest.approx(0.02)
 
 
-# -- the law that predicts a held-out N (issue 28) -----------------------------------------------
+# -- the law that predicts a held-out N ----------------------------------------------------------
 
 
 def _bent_ridge(scatter=0.0, slope=-0.8, x0=1.0, level=0.7):
