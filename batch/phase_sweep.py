@@ -169,7 +169,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
             name="phase_sweep",
             prog="phase_sweep.py",
             description=__doc__.split("\n")[0],
-            epilog="Any other grid of runs: phase_sweep.py grid --help",
+            commands={"grid": "Any other grid of runs: every combination of the values given."},
         )
         common(parser, grid=False)
         parser.add_argument(

@@ -3,7 +3,9 @@
 One option per parameter (``--N 40 --L 20 --strategy baseline``; ``--help`` lists them,
 with their bounds and defaults). ``python -m swarm_abm best-k --N 37 --L 40`` (or ``--rho``
 instead of ``--L``) prints the best k the landscape's law predicts for that swarm, in one
-line ([`swarm_abm.landscape.best_k`][]). Bad input: one line on stderr, exit status 2.
+line ([`swarm_abm.landscape.best_k`][]); ``--help`` lists the subcommands ([`COMMANDS`][]).
+Bad input: one line on stderr, exit status 2; a mistyped subcommand or option is named with
+the closest there is ("did you mean best-k?").
 """
 
 from __future__ import annotations
@@ -18,6 +20,11 @@ from .runs import simulate
 PROG = "python -m swarm_abm"
 BEST_K = "best-k"
 """The subcommand that prints the best k for a swarm (the first word of the line)."""
+COMMANDS = {
+    BEST_K: "The best k for N trackers in an L x L arena (or at density rho), from the "
+    "k-rho landscape's law, with its 95% interval.",
+}
+"""Every subcommand and what it does, in one line: the run's ``--help`` lists them."""
 
 
 def best_k_main(argv: list[str]) -> int:
@@ -54,7 +61,11 @@ def main(argv: list[str] | None = None) -> int:
     if argv[:1] == [BEST_K]:
         return best_k_main(argv[1:])
     preset = preset_of(argv)
-    parser = Parser(prog=PROG, description="One run of the model, its metrics printed.")
+    parser = Parser(
+        prog=PROG,
+        commands=COMMANDS,
+        description="One run of the model (the options below), its metrics printed; or a command.",
+    )
     parser.add_argument(
         "--preset",
         choices=PRESETS,

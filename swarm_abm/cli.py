@@ -8,6 +8,7 @@ option of both without being named in either.
 from __future__ import annotations
 
 import argparse
+import difflib
 import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, NoReturn
@@ -18,17 +19,83 @@ from .params import PRESETS, Params, Spec, describe
 class Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line on stderr (``NAME: error: ...``), status 2.
 
+    A word or option it does not know is named with the closest it knows ("did you mean
+    best-k?"); an option is never read from a prefix of its name (``--n`` is not
+    ``--n_local``: the parameters' names differ by case and by a suffix). Its commands are
+    words that start the line (``python -m swarm_abm best-k``): the program hands the rest
+    of the line to the command's own parser before this one reads it; this one lists them
+    in its help, a line each, and names the closest to a word it does not know.
+
     Args:
         name: what the error line starts with (default: the program's name).
+        commands: each command's name and what it does, in one line.
         **options: those of ArgumentParser.
     """
 
-    def __init__(self, name: str | None = None, **options: Any) -> None:
-        super().__init__(**options)
+    def __init__(
+        self, name: str | None = None, commands: Mapping[str, str] | None = None, **options: Any
+    ) -> None:
+        super().__init__(**{"allow_abbrev": False, **options})
         self.name = name or self.prog
+        self.commands = dict(commands or {})
 
     def error(self, message: str) -> NoReturn:  # noqa: D102
         fail(self.name, message)
+
+    def parse_args(self, args=None, namespace=None):  # noqa: D102
+        args = list(sys.argv[1:] if args is None else args)
+        positional = any(not action.option_strings for action in self._actions)
+        if self.commands and args and not args[0].startswith("-") and not positional:
+            self.error(f"unrecognized command {args[0]}{self._closest(args[0])}")
+        # Before argparse reads the line: a mistyped option would otherwise be reported as
+        # a missing required one (best-k --n 37 --L 40: "required: --N").
+        for arg in args:
+            if arg == "--":
+                break
+            known = arg.split("=", 1)[0] in self._option_string_actions
+            if arg.startswith("-") and not _is_number(arg) and not known:
+                self.error(f"unrecognized argument {arg}{self._closest(arg)}")
+        parsed, extras = self.parse_known_args(args, namespace)
+        if extras:
+            word = extras[0]
+            what = "command" if self.commands and not word.startswith("-") else "argument"
+            self.error(f"unrecognized {what} {word}{self._closest(word)}")
+        return parsed
+
+    def format_help(self) -> str:  # noqa: D102
+        text = super().format_help()
+        if not self.commands:
+            return text
+        formatter = self.formatter_class(prog=self.prog)
+        formatter.start_section("commands (each has its own --help)")
+        for command, line in self.commands.items():
+            line = line.replace("%", "%%")  # argparse formats a help with %
+            formatter.add_argument(argparse.Action([], command, metavar=command, help=line))
+        formatter.end_section()
+        # After the usage and the description, before the options.
+        parts = text.split("\n\n")
+        parts.insert(2 if self.description else 1, formatter.format_help().strip("\n"))
+        return "\n\n".join(parts)
+
+    def _closest(self, word: str) -> str:
+        """`` (did you mean X?)`` with the option or command nearest to ``word``, or nothing."""
+        name = word.split("=", 1)[0]
+        known = [*self._option_string_actions] if name.startswith("-") else [*self.commands]
+        same = [k for k in known if k.lower() == name.lower()]  # --n for --N
+        # Names compared without their dashes, which every option shares.
+        bare = {k.lstrip("-"): k for k in known}
+        close = difflib.get_close_matches(name.lstrip("-"), list(bare), n=1, cutoff=0.6)
+        found = same or [bare[c] for c in close]
+        return f" (did you mean {found[0]}?)" if found else ""
+
+
+def _is_number(text: str) -> bool:
+    """``-3`` or ``-0.5``: a value, not an option."""
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def fail(prog: str, message: str) -> NoReturn:
