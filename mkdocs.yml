@@ -40,6 +40,9 @@ plugins:
           paths: [.]
           options:
             docstring_style: google
+            # A constant's value longer than a line is "...": its docstring says what it is.
+            extensions:
+              - docs/hooks.py:ShortValues
             # [`name`][] in a docstring is found from where the docstring is.
             scoped_crossrefs: true
             relative_crossrefs: true

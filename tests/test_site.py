@@ -1,8 +1,9 @@
-"""The documentation site as built: every symbol of its sources kept, no raw LaTeX, offline.
+"""The documentation site as built: every symbol of its sources kept, no raw LaTeX, offline,
+no dead link, search results of a heading's length, figures and formulas that read.
 
-One ``mkdocs build --strict`` into a tmp folder for the text checks; ``mkdocs serve`` (what
-``make docs-serve`` runs) for the browser's, with every request that leaves this machine
-aborted and listed.
+One ``mkdocs build --strict`` into a tmp folder for the text checks and the crawl of every
+link; ``mkdocs serve`` (what ``make docs-serve`` runs) for the browser's, with every request
+that leaves this machine aborted and listed.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import signal
 import subprocess
 import sys
 from pathlib import Path
+from urllib.parse import unquote, urlsplit
 
 import pytest
 
@@ -136,6 +138,68 @@ def test_the_hook_refuses_latex_it_cannot_write_as_text(caplog):
     assert "\\alpha" in caplog.text and "fig:nowhere" in caplog.text
 
 
+class _Links(html.parser.HTMLParser):
+    """A page's links and images (``href``, ``src``) and its anchors (``id``, ``name``)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.links, self.anchors = [], set()
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        self.anchors.update(attrs[key] for key in ("id", "name") if attrs.get(key))
+        self.links.extend((tag, attrs[key]) for key in ("href", "src") if attrs.get(key))
+
+
+def test_no_page_has_a_dead_internal_link_or_image(site):
+    """Every link and image of every page (the notebook's too) is a file of the site, and
+    every anchor of a link to a page is on that page."""
+    pages = {}
+    for path in sorted(site.rglob("*.html")):
+        parser = _Links()
+        parser.feed(path.read_text())
+        pages[path] = parser
+    dead, checked = [], 0
+    for path, parser in pages.items():
+        for tag, link in parser.links:
+            url = urlsplit(link)
+            if url.scheme or url.netloc:
+                continue  # another site's (a link to one is fine; nothing is fetched: below)
+            checked += 1
+            # 404.html links from the site's root: it is served at any depth.
+            base = site if url.path.startswith("/") else path.parent
+            target = (base / unquote(url.path).lstrip("/")).resolve() if url.path else path
+            if target.is_dir():
+                target = target / "index.html"
+            if not target.is_file():
+                dead.append(f"{path.relative_to(site)}: <{tag}> {link}")
+            elif url.fragment and target in pages:
+                if unquote(url.fragment) not in pages[target].anchors:
+                    dead.append(f"{path.relative_to(site)}: <{tag}> {link} (no such anchor)")
+    assert checked > 1000 and site / "tutorial.html" in pages
+    assert dead == [], "\n".join(dead)
+
+
+def test_no_line_of_a_source_turned_into_a_quote(site):
+    # A line that starts with ">= 3.12" is a Markdown quote reading "= 3.12".
+    for page in site.rglob("*.html"):
+        for quote in re.findall(r"<blockquote>\s*(?:<p>)?(.{0,40})", page.read_text()):
+            assert not re.match(r"[=\d]", quote), f"{page.relative_to(site)}: {quote!r}"
+    assert "Mesa 3.5 needs 3.12 or later" in article_text(site / "index.html").replace("\n", " ")
+
+
+def test_search_results_are_titled_by_headings_not_by_reprs(site):
+    """The search index's titles are headings: no constant's repr of thousands of
+    characters (``paper.FIGURES``' was the first result for "best-k")."""
+    import json
+
+    index = json.loads((site / "search" / "search_index.json").read_text())
+    titles = {doc["location"]: re.sub(r"<[^>]+>", "", doc["title"]) for doc in index["docs"]}
+    assert len(titles) > 300 and "api/sweeps.html#swarm_abm.paper.FIGURES" in titles
+    long = {where: len(title) for where, title in titles.items() if len(title) > 200}
+    assert long == {}
+
+
 @contextlib.contextmanager
 def docs_served():
     """``mkdocs serve`` (``make docs-serve``) on a free loopback port; yields its URL."""
@@ -172,12 +236,18 @@ def browser():
 
 
 def test_served_site_asks_nothing_of_another_machine_and_search_finds_pages(site, served, browser):
+    """No request leaves this machine, on any page; the search box finds pages.
+
+    A request is listed as it is made (the route), not by how it ends: on a loaded machine a
+    navigation may cut off the last page's search worker mid-load, which is no fault of the
+    site. A missing file is the crawl's to find (test_no_page_has_a_dead_internal_link...).
+    """
     pages = [str(p.relative_to(site)) for p in sorted(site.rglob("*.html")) if p.name != "404.html"]
     context = browser.new_context(viewport={"width": 1280, "height": 900})
     try:
         tab = context.new_page()
         tab.set_default_timeout(TIMEOUT_MS)
-        blocked, failed, errors = [], [], []
+        blocked, errors = [], []
 
         def route(request_route):
             if is_local(request_route.request.url):
@@ -187,19 +257,68 @@ def test_served_site_asks_nothing_of_another_machine_and_search_finds_pages(site
                 request_route.abort()
 
         tab.route("**/*", route)
-        tab.on("requestfailed", lambda request: failed.append(request.url))
-        tab.on("response", lambda r: failed.append(r.url) if r.status >= 400 else None)
         tab.on("pageerror", lambda error: errors.append(str(error)))
         for page in pages:
-            tab.goto(served + page, wait_until="networkidle")  # nothing cut off in flight
+            tab.goto(served + page, wait_until="networkidle")  # every request made
         assert len(pages) > 20
-        assert (blocked, failed, errors) == ([], [], [])
+        assert (blocked, errors) == ([], [])
         tab.goto(served + "index.html")
         tab.keyboard.press("/")  # Material's key for the search box
         tab.locator("input.md-search__input").press_sequentially("exploration ratio")
-        tab.wait_for_selector(".md-search-result__item")
-        assert tab.locator(".md-search-result__item").count() > 0
-        assert (blocked, failed, errors) == ([], [], [])
+        found = tab.locator(".md-search-result__item a").first
+        found.wait_for()  # the worker has built the index and answered
+        assert found.get_attribute("href").split("#")[0].endswith(".html")
+        assert (blocked, errors) == ([], [])
+    finally:
+        context.close()
+
+
+@pytest.mark.parametrize("width", [1280, 1024, 390])
+def test_a_row_of_panels_is_shown_at_the_windows_width_and_opens_full_size(served, browser, width):
+    """The landscape's four panels (2184 px wide) read on its page: at the window's width
+    (they were shrunk to the text column's 690 px at 1280), inside the window, a link to
+    the figure itself."""
+    context = browser.new_context(viewport={"width": width, "height": 800})
+    try:
+        tab = context.new_page()
+        tab.set_default_timeout(TIMEOUT_MS)
+        tab.goto(served + "landscape.html", wait_until="load")  # the figure loaded
+        shown = tab.evaluate(
+            """() => {
+                const img = document.querySelector('article img[src$="landscape/landscape.png"]');
+                const box = img.getBoundingClientRect();
+                return {left: box.left, right: box.right, width: box.width,
+                        natural: img.naturalWidth, window: document.documentElement.clientWidth,
+                        link: img.closest('a') && img.closest('a').getAttribute('href')};
+            }"""
+        )
+        assert shown["natural"] > 2000, shown
+        margins = 60  # 1rem each side, and a scroll bar
+        assert shown["width"] >= min(shown["window"], shown["natural"]) - margins, shown
+        assert shown["left"] >= 0 and shown["right"] <= shown["window"], shown
+        assert shown["link"] == "landscape/landscape.png", shown
+    finally:
+        context.close()
+
+
+def test_the_laws_formulas_do_not_wrap_mid_term(served, browser):
+    context = browser.new_context(viewport={"width": 1280, "height": 800})
+    try:
+        tab = context.new_page()
+        tab.set_default_timeout(TIMEOUT_MS)
+        tab.goto(served + "landscape/report.html", wait_until="load")
+        lines = tab.evaluate(
+            """() => [...document.querySelectorAll('article td')]
+                .filter(td => /^k\\*(\\/N)? = .*\\)\\^/.test(td.textContent.trim()))
+                .map(td => {
+                    const range = document.createRange();
+                    range.selectNodeContents(td);
+                    const tops = new Set([...range.getClientRects()].map(r => Math.round(r.top)));
+                    return [td.textContent.trim(), tops.size];
+                })"""
+        )
+        assert len(lines) >= 8, lines  # the law table's and the forms' formulas
+        assert [text for text, count in lines if count != 1] == []
     finally:
         context.close()
 
