@@ -69,6 +69,7 @@ nav:
   - Getting started: index.md
   - Tutorial (notebook): tutorial.ipynb
   - The model: model.md
+  - "The model in ODD": odd.md
   - Fidelity to the paper: fidelity.md
   - Reproducing the paper:
       - reproducing.md

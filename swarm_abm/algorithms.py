@@ -64,7 +64,15 @@ class Swarm(NamedTuple):
 
 
 class TargetState(NamedTuple):
-    """The target's state: position (2,), unit heading (2,), waypoint (2,), timer (1,)."""
+    """The target's state.
+
+    Attributes:
+        position: where it is (2,).
+        heading: its unit heading (2,).
+        waypoint: the point it heads for (2,).
+        timer: steps since it drew that waypoint (1,); at ``waypoint_timeout`` it draws
+            another.
+    """
 
     position: np.ndarray
     heading: np.ndarray
