@@ -235,12 +235,20 @@ def test_the_landscapes_run_count_is_the_catalogues_and_the_reports():
     assert len(stated) == 3 and {int(n.replace(",", "")) for n in stated} == {runs}, stated
 
 
-def test_the_dashboard_page_gives_the_layouts_numbers_as_the_page_has_them():
+def test_the_dashboard_page_gives_the_pages_numbers_as_the_page_has_them():
     from swarm_abm.dashboard.page import NARROW_PX, SHEET_VH
+    from swarm_abm.dashboard.settings import INPUTS
 
     text = (ROOT / "docs" / "dashboard.md").read_text().replace("\n", " ")
     assert re.findall(r"a phone, below (\d+) px", text) == [str(NARROW_PX)]
     assert re.findall(r"a sheet over the bottom (\d+) % of the screen", text) == [str(SHEET_VH)]
+    inputs = {spec.name: spec for spec in INPUTS}
+    stated = re.search(r"N \((\d+)\.\.(\d+)\) and L \((\d+)\.\.(\d+)\), both on a log scale", text)
+    assert stated is not None
+    ranges = [f"{inputs[name].low:g}..{inputs[name].high:g}" for name in ("N", "L")]
+    assert [f"{stated[1]}..{stated[2]}", f"{stated[3]}..{stated[4]}"] == ranges
+    (step,) = {inputs[name].step for name in ("N", "L")}
+    assert f"(one step is {100 * (10**step - 1):.1f} %;" in text
 
 
 SOURCES = [
