@@ -9,6 +9,8 @@ import importlib
 import importlib.util
 import inspect
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -76,8 +78,13 @@ def resolve(name: str):
 
 
 def test_the_tables_are_the_codes():
-    text = ODD.read_text()
-    assert writer().written(text) == text, "docs/odd.md is stale: run scripts/odd.py"
+    # In a process of its own: the package's strategies, not those a plugin of this
+    # session may have added (docs/contributing.md adds one so, and every test passes).
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "odd.py"), "--check"],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr + "(run .venv/bin/python scripts/odd.py)"
 
 
 def test_a_changed_parameter_or_strategy_would_show_as_a_stale_table(monkeypatch):
