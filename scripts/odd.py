@@ -152,7 +152,11 @@ def written(text: str) -> str:
 def main(argv: list[str]) -> int:
     """Rewrite docs/odd.md's blocks (or, with ``--check``, report those that differ)."""
     text = ODD.read_text()
-    new = written(text)
+    try:
+        new = written(text)
+    except ValueError as error:
+        print(f"scripts/odd.py: error: {error}", file=sys.stderr)
+        return 2
     if "--check" in argv:
         stale = [
             m.group(2)
