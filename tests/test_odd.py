@@ -200,3 +200,11 @@ def test_the_readme_and_the_odd_cite_as_citation_cff_does():
         for author in paper["authors"]:
             assert f"{author['given-names'][0]}. " in text and author["family-names"] in text
         assert paper["title"].lower() in text.lower()
+
+
+def test_the_model_pages_table_of_parameters_names_every_parameter():
+    # docs/model.md's own table (with the paper's values) beside the ODD's written one.
+    text = (ROOT / "docs" / "model.md").read_text()
+    table = sections(text, "##")["Parameters"]
+    named = re.findall(r"`(\w+)`", " ".join(re.findall(r"^\| ([^|]+) \|", table, re.M)))
+    assert sorted(named) == sorted(params.PARAMETERS)
