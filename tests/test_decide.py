@@ -185,7 +185,7 @@ def _script():
         (["--most-seeds", "3"], "--most-seeds: got 3"),
         (["--sizes", "1"], "--sizes: got [1]"),
         (["--processes", "0"], "--processes: got 0"),
-        (["--sizez", "50"], "unrecognized arguments"),
+        (["--sizez", "50"], "(did you mean --sizes?)"),
     ],
 )
 def test_bad_input_gets_one_line_and_status_2(argv, says, tmp_path, capsys):
