@@ -1,11 +1,13 @@
 """The paper's findings, each checked on our runs and on the published data, side by side.
 
 Each check reads the curves of one of the paper's figures (its grid of N, k and densities
-from [`swarm_abm.paper.FIGURES`][]) from a table of runs and returns a [`Finding`][]:
-what the paper says (in our words), the numbers, and ``holds``, ``partly`` or ``does not
-hold``. The bar that turns the numbers into a verdict is stated in each claim's text, so a
-reader can disagree with a bar and still use the numbers. [`check`][] registers a check
-with its figure (the report's label, e.g. "Fig. 4a", comes from it) and the paper's words.
+from [`swarm_abm.paper.FIGURES`][], each curve asked for by its label) from a table of runs
+and returns a [`Finding`][]: what the paper says (in our words), the ``numbers`` it judged
+and the ``bars`` that judge them. The verdict (``holds``, ``partly`` or ``does not hold``)
+is made from those two alone, by [`judge`][], the one way verdicts are combined; the
+claim's sentence is written from the same bars, so a reader can disagree with a bar and
+still use the numbers. [`check`][] registers a check with its figure (the report's label,
+e.g. "Fig. 4a", comes from it) and the paper's words.
 
 [`check_all`][] runs every check twice with the same code: on our runs (those of each
 figure's preset) and on the authors' published files that the figure plots
@@ -17,10 +19,12 @@ in its claim text ("bar changed: ..."). [`report_lines`][] makes the report's ta
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import itertools
 import math
-from collections.abc import Callable, Sequence
+import operator
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -35,29 +39,125 @@ from .params import Params
 from .sweep import FIELDS
 
 HOLDS, PARTLY, FAILS, NO_DATA = "holds", "partly", "does not hold", "no data"
+GRADES = (FAILS, PARTLY, HOLDS)
+"""The grades of a bar, weakest first."""
 LOW_PHASE_RHO, HIGH_PHASE_RHO = 1e-3, 10**-0.5
 """The paper's low phase: rho <~ 1e-3; its high phase: rho >~ 1e-1, read as from half a
 decade above it (Sect. 4.1)."""
 RHO_RTOL = 0.03
 """A curve at a density rho is the one nearest rho within 3% (the published k sweeps are
 at L = 21.2, 26, 30, 33.5: rho = 0.0444 .. 0.0446)."""
+RANK = 0.8
+"""A trend: a rank correlation (Spearman) beyond 0.8 in size."""
+MEAN_RANK = 0.5
+"""A trend over many densities: a mean rank correlation above 0.5."""
+LEAD = 0.02
+"""A lead of one curve's Xi over another's (or a loss) smaller than this is none."""
+
+_COMPARE = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
 
 
-class Finding(NamedTuple):
-    """What a check finds on one data set: the claim with its bar, the numbers, the verdict."""
+class Bar(NamedTuple):
+    """A bar on one quantity of a finding: met at ``holds`` it holds, at ``partly`` partly.
+
+    Attributes:
+        quantity: the name of the number it judges (in each case of ``Finding.numbers``).
+        op: the comparison, ``<``, ``<=``, ``>`` or ``>=``: ``value op holds``.
+        holds: the value the quantity is compared with for "holds".
+        partly: the value for "partly" (None: the bar holds or fails).
+    """
+
+    quantity: str
+    op: str
+    holds: float
+    partly: float | None = None
+
+    def grade(self, value: float) -> str:
+        """``holds``, ``partly`` or ``does not hold`` for one value (NaN does not hold)."""
+        compare = _COMPARE[self.op]
+        if compare(value, self.holds):
+            return HOLDS
+        return PARTLY if self.partly is not None and compare(value, self.partly) else FAILS
+
+
+class Number(NamedTuple):
+    """A number a check judged: its value and, where it is a mean, its standard error."""
+
+    value: float
+    sem: float = math.nan
+
+    @classmethod
+    def mean(cls, values: Iterable[float], skip_nan: bool = True) -> Number:
+        """The mean of ``values`` and its standard error (NaN for one value).
+
+        Args:
+            values: the values averaged.
+            skip_nan: leave NaN values out (else one NaN makes the mean NaN).
+        """
+        a = np.asarray(list(values), float)
+        if not skip_nan and np.isnan(a).any():
+            return cls(math.nan)
+        a = a[~np.isnan(a)]
+        if not a.size:
+            return cls(math.nan)
+        sem = float(np.std(a, ddof=1) / math.sqrt(a.size)) if a.size > 1 else math.nan
+        return cls(float(np.mean(a)), sem)
+
+
+def judge(numbers: Mapping[str, Mapping[str, Number]], bars: Sequence[Bar]) -> str:
+    """The verdict of a finding: the one way its bars and numbers make one.
+
+    Each case (a curve, a swarm size, a panel: a key of ``numbers``) is graded by the bars
+    on the quantities it has: it holds where every one holds, is partly where each is at
+    least partly, and otherwise fails. The finding holds where every case holds; is partly
+    where some case holds or every case is at least partly; and otherwise does not hold.
+    With no case judged by a bar it is ``no data``.
+    """
+    grades = []
+    for case in numbers.values():
+        marks = [bar.grade(case[bar.quantity].value) for bar in bars if bar.quantity in case]
+        if marks:
+            grades.append(min(marks, key=GRADES.index))
+    if not grades:
+        return NO_DATA
+    if all(grade == HOLDS for grade in grades):
+        return HOLDS
+    return PARTLY if HOLDS in grades or FAILS not in grades else FAILS
+
+
+@dataclasses.dataclass(frozen=True)
+class Finding:
+    """What a check finds on one data set: the claim, the numbers, the bars, the verdict.
+
+    Attributes:
+        claim: the paper's finding in our words, with its bars (written from ``bars``).
+        ours: the numbers, as the report's text.
+        numbers: case -> quantity -> [`Number`][] (a float is taken as a number without a
+            standard error).
+        bars: the bars the verdict is made with ([`judge`][]).
+    """
 
     claim: str
     ours: str
-    verdict: str
+    numbers: Mapping[str, Mapping[str, Number]] = dataclasses.field(default_factory=dict)
+    bars: tuple[Bar, ...] = ()
 
+    def __post_init__(self) -> None:
+        numbers = {
+            case: {q: v if isinstance(v, Number) else Number(float(v)) for q, v in qs.items()}
+            for case, qs in self.numbers.items()
+        }
+        object.__setattr__(self, "numbers", numbers)
+        object.__setattr__(self, "bars", tuple(self.bars))
 
-class Claim(NamedTuple):
-    """One finding of the paper and what one data set says of it."""
+    @property
+    def verdict(self) -> str:
+        """``holds``, ``partly``, ``does not hold`` or ``no data`` ([`judge`][])."""
+        return judge(self.numbers, self.bars)
 
-    figure: str
-    claim: str
-    ours: str
-    verdict: str
+    def value(self, case: str, quantity: str) -> float:
+        """The value of one number."""
+        return self.numbers[case][quantity].value
 
 
 class Row(NamedTuple):
@@ -136,23 +236,33 @@ def _grid(figure: str, panel: int) -> tuple[dict[str, Any], ...]:
     return tuple({**p.fixed, **label} for label, _ in p.curve_points())
 
 
-def values(figure: str, name: str, panel: int = 0) -> list[Any]:
-    """The values a parameter takes over a panel's curves (e.g. its k or its N)."""
-    return list(dict.fromkeys(label[name] for label in grid(figure, panel) if name in label))
+def values(figure: str, name: str, panel: int | None = None) -> list[Any]:
+    """The values a parameter takes over a panel's curves (every panel's: ``panel`` None)."""
+    panels = range(len(FIGURES[figure].panels)) if panel is None else (panel,)
+    labels = [label for i in panels for label in grid(figure, i)]
+    return list(dict.fromkeys(label[name] for label in labels if name in label))
+
+
+def listed(figure: str, name: str, panel: int | None = None) -> str:
+    """A parameter's values in a claim's words: "20..50" for the sizes, else "5, 15, 20"."""
+    found = values(figure, name, panel)
+    if name == "N" and len(found) > 2:
+        return f"{min(found)}..{max(found)}"
+    return ", ".join(f"{v:g}" for v in (sorted(found) if name == "rho" else found))
 
 
 def present(
     runs: pd.DataFrame, labels: Sequence[dict[str, Any]], at_least: int = 1
-) -> dict[tuple, pd.DataFrame]:
-    """The curves of ``labels`` that ``runs`` has, keyed by their label's values.
+) -> list[tuple[dict[str, Any], pd.DataFrame]]:
+    """The curves of ``labels`` that ``runs`` has, each with its label.
 
     Raises:
         MissingRuns: if fewer than ``at_least`` of them are there.
     """
-    out = {}
+    out = []
     for label in labels:
         try:
-            out[tuple(label.values())] = curve(runs, **label)
+            out.append((label, curve(runs, **label)))
         except MissingRuns:
             continue
     if len(out) < at_least:
@@ -160,9 +270,10 @@ def present(
     return out
 
 
-def _missing(labels: Sequence[dict[str, Any]], found: dict) -> str:
+def _missing(labels: Sequence[dict[str, Any]], found: Sequence[tuple[dict, Any]]) -> str:
     """'; not in the data: ...' for the labels without runs, or ''."""
-    gone = [label for label in labels if tuple(label.values()) not in found]
+    have = [label for label, _ in found]
+    gone = [label for label in labels if label not in have]
     if not gone:
         return ""
     return "; not in the data: " + ", ".join(_name(label) for label in gone)
@@ -174,30 +285,6 @@ def _name(label: dict[str, Any]) -> str:
 
 def _transition(points: pd.DataFrame) -> pd.DataFrame:
     return points[(points["xi"] >= phases.XI_LOW) & (points["xi"] < phases.XI_HIGH)]
-
-
-def _verdict(fraction: float) -> str:
-    """All of the cases hold: holds; some: partly; none: does not hold; no cases (NaN): no data."""
-    if math.isnan(fraction):
-        return NO_DATA
-    if fraction >= 1.0:
-        return HOLDS
-    return PARTLY if fraction > 0.0 else FAILS
-
-
-def _all(ok: Sequence[bool]) -> str:
-    """Every case of ``ok`` holds: holds; some: partly; none: does not hold; no case: no data."""
-    return _verdict(float(np.mean(ok)) if len(ok) else math.nan)
-
-
-def _both(first: bool, second: bool) -> str:
-    """Both hold: holds; one: partly (numpy booleans add as "or", hence the ints)."""
-    return _verdict((int(bool(first)) + int(bool(second))) / 2)
-
-
-def _graded(holds: bool, partly: bool) -> str:
-    """The bar ``holds`` met: holds; else the lower bar ``partly``: partly; else does not hold."""
-    return HOLDS if holds else PARTLY if partly else FAILS
 
 
 def _g(value: float) -> str:
@@ -278,13 +365,17 @@ def check(*figures: str, quote: str, panel: str = "", cites: Sequence[str] = ())
     return register
 
 
+LOW_PHASE = Bar(f"highest Xi at rho <= {LOW_PHASE_RHO:g}", "<", phases.XI_LOW)
+HIGH_PHASE = Bar(f"lowest Xi at rho >= {HIGH_PHASE_RHO:.2g}", ">=", phases.XI_HIGH)
+
+
 @check(
     "fig1",
     quote="At low density (${\\rho \\lesssim 10^{-3}}$), the system is effectively unable to "
     "track the target. [...] At high density (${\\rho \\gtrsim 10^{-1}}$), the system is able "
     "to carry out near-perfect tracking of the target.",
 )
-def three_phases(runs: pd.DataFrame) -> Claim:
+def three_phases(runs: pd.DataFrame) -> Finding:
     """Three phases at the paper's boundaries.
 
     Xi < 0.1 wherever rho <= 1e-3 and Xi >= 0.95
@@ -296,20 +387,31 @@ def three_phases(runs: pd.DataFrame) -> Claim:
     """
     labels = [label for panel in range(3) for label in grid("fig1", panel)]
     found = present(runs, labels)
-    parts, ok = [], []
-    for key, c in found.items():
-        low = c.loc[c["rho"] <= LOW_PHASE_RHO, "xi"].max()
-        high = c.loc[c["rho"] >= HIGH_PHASE_RHO, "xi"].min()
-        ok.append(low < phases.XI_LOW and high >= phases.XI_HIGH)
-        parts.append(f"k={key[0]}, N={key[1]}: {_g(low)} / {_g(high)}")
+    numbers = {
+        f"k={label['k']}, N={label['N']}": {
+            LOW_PHASE.quantity: c.loc[c["rho"] <= LOW_PHASE_RHO, "xi"].max(),
+            HIGH_PHASE.quantity: c.loc[c["rho"] >= HIGH_PHASE_RHO, "xi"].min(),
+        }
+        for label, c in found
+    }
+    parts = [
+        f"{case}: {_g(n[LOW_PHASE.quantity])} / {_g(n[HIGH_PHASE.quantity])}"
+        for case, n in numbers.items()
+    ]
     return Finding(
-        f"Three phases: Xi < {phases.XI_LOW} at every rho <= {LOW_PHASE_RHO:g} and Xi >= "
-        f"{phases.XI_HIGH} at every rho >= {HIGH_PHASE_RHO:.2g} (N = 20..50, k = 10, 15, 25); "
-        "partly: some curves. Bar changed: the end widths alone could not fail.",
-        f"highest Xi at rho <= 1e-3 / lowest Xi at rho >= 0.32: {'; '.join(parts)}"
+        f"Three phases: Xi < {LOW_PHASE.holds} at every rho <= {LOW_PHASE_RHO:g} and Xi >= "
+        f"{HIGH_PHASE.holds} at every rho >= {HIGH_PHASE_RHO:.2g} (N = {listed('fig1', 'N')}, "
+        f"k = {listed('fig1', 'k')}); partly: some curves. Bar changed: the end widths alone "
+        "could not fail.",
+        f"{LOW_PHASE.quantity} / {HIGH_PHASE.quantity}: {'; '.join(parts)}"
         f"{_missing(labels, found)}.",
-        _all(ok),
+        numbers,
+        (LOW_PHASE, HIGH_PHASE),
     )
+
+
+START_SPREAD = Bar("max/min of rho at Xi = 0.1 over N", "<=", 1.5, 2.0)
+"""Claim 2: how far apart the starts of the transition of different N may be."""
 
 
 @check(
@@ -317,23 +419,39 @@ def three_phases(runs: pd.DataFrame) -> Claim:
     quote="The density at which the transition phase starts appears to be independent of $N$ "
     "(Fig.~\\ref{fig:score-size}).",
 )
-def transition_start_vs_N(runs: pd.DataFrame) -> Claim:
+def transition_start_vs_N(runs: pd.DataFrame) -> Finding:
     """The density where the transition starts hardly depends on N (within a factor 1.5)."""
-    parts, spreads = [], []
+    parts, numbers = [], {}
     for panel in range(3):
         found = present(runs, grid("fig1", panel), at_least=2)
-        starts = [phases.crossing(*_rho_xi(c), phases.XI_LOW) for c in found.values()]
-        spreads.append(max(starts) / min(starts))
-        k = next(iter(found))[0]
+        starts = {label["N"]: phases.crossing(*_rho_xi(c), phases.XI_LOW) for label, c in found}
+        k = found[0][0]["k"]
+        spread = max(starts.values()) / min(starts.values())
+        numbers[f"k={k}"] = {START_SPREAD.quantity: spread}
         parts.append(
-            f"k={k}: " + ", ".join(_g(s) for s in starts) + f" (max/min {spreads[-1]:.2f})"
+            f"k={k}: "
+            + ", ".join(f"N={n}: {_g(s)}" for n, s in starts.items())
+            + f" (max/min {spread:.2f})"
         )
     return Finding(
-        "The density where the transition starts (Xi reaches 0.1) hardly depends on N: "
-        "for N = 20..50 it stays within a factor 1.5 (partly: within 2).",
-        f"rho at Xi = 0.1 for N = 20, 30, 40, 50 (k = 25: N >= 30): {'; '.join(parts)}.",
-        _graded(max(spreads) <= 1.5, min(spreads) <= 2.0),
+        f"The density where the transition starts (Xi reaches {phases.XI_LOW}) hardly depends "
+        f"on N: for N = {listed('fig1', 'N')} it stays within a factor {START_SPREAD.holds:g}"
+        f" (partly: within {START_SPREAD.partly:g}).",
+        f"rho at Xi = {phases.XI_LOW}: {'; '.join(parts)}.",
+        numbers,
+        (START_SPREAD,),
     )
+
+
+LOW_LEVEL = 5
+"""The lowest densities of a curve its low-density level is read from: of rho_L / rho
+(claim 3: all below the curve's transition, or the curve is not judged) and of Xi (Fig. 9)."""
+CLUSTER_RISE = 1.5
+"""Claim 3: clustering starts where rho_L / rho first exceeds 1.5 times its low-density level."""
+CLUSTER_FACTOR = 2.0
+"""Claim 3: the start of clustering lies within a factor 2 of the start of the transition."""
+CLUSTER_AFTER = Bar("clustering / transition", ">=", 1 / CLUSTER_FACTOR)
+CLUSTER_BEFORE = Bar("clustering / transition", "<=", CLUSTER_FACTOR)
 
 
 @check(
@@ -343,40 +461,46 @@ def transition_start_vs_N(runs: pd.DataFrame) -> Claim:
     "effectively cluster around a point of attraction [...] revealed by the increase in "
     "density difference, $\\Delta \\rho$, [...] versus $\\rho$ (Fig.~\\ref{fig:loc-dens_diff}).",
 )
-def clustering_onset(runs: pd.DataFrame) -> Claim:
+def clustering_onset(runs: pd.DataFrame) -> Finding:
     """The start of the transition coincides with a rise of Delta rho (within a factor 2)."""
     labels = grid("fig2", 1)
     found = present(runs, labels)
-    parts, ok = [], []
-    for key, c in found.items():
+    parts, numbers = [], {}
+    for label, c in found:
         start = phases.crossing(*_rho_xi(c), phases.XI_LOW)
         # Delta rho grows with rho even without clustering (rho_L ~ rho); its rise above that
         # is rho_L / rho leaving its low-density level (the mean of the 5 lowest densities,
         # which must lie below the transition: a curve that starts later cannot be judged).
         if not (c["rho"].iloc[:LOW_LEVEL] < start).all() or len(c) <= LOW_LEVEL:
             parts.append(
-                f"k={key[1]}: not judged (fewer than {LOW_LEVEL} densities below its "
+                f"k={label['k']}: not judged (fewer than {LOW_LEVEL} densities below its "
                 f"transition at {_g(start)})"
             )
             continue
         ratio = (c["rho_local"] / c["rho"]).to_numpy()
-        rise = phases.crossing(c["rho"].to_numpy(), ratio / ratio[:LOW_LEVEL].mean(), 1.5)
-        ok.append(math.isfinite(rise) and 0.5 <= rise / start <= 2.0)
-        parts.append(f"k={key[1]}: transition {_g(start)}, clustering {_g(rise)}")
+        level = ratio / ratio[:LOW_LEVEL].mean()
+        rise = phases.crossing(c["rho"].to_numpy(), level, CLUSTER_RISE)
+        numbers[f"k={label['k']}"] = {
+            "transition": start,
+            "clustering": rise,
+            CLUSTER_AFTER.quantity: rise / start,
+        }
+        parts.append(f"k={label['k']}: transition {_g(start)}, clustering {_g(rise)}")
     return Finding(
-        "The transition starts where the trackers start to cluster: the density where Xi "
-        "reaches 0.1 and the one where rho_L / rho first exceeds 1.5 times its low-density "
-        "level (Delta rho rising faster than rho) lie within a factor 2 (N = 50).",
+        f"The transition starts where the trackers start to cluster: the density where Xi "
+        f"reaches {phases.XI_LOW} and the one where rho_L / rho first exceeds {CLUSTER_RISE} "
+        "times its low-density level (Delta rho rising faster than rho) lie within a factor "
+        f"{CLUSTER_FACTOR:g} (N = {listed('fig2', 'N', 1)}).",
         f"{'; '.join(parts)}{_missing(labels, found)}.",
-        _all(ok),
+        numbers,
+        (CLUSTER_AFTER, CLUSTER_BEFORE),
     )
 
 
 THETA_DROP = 0.1
 """Claim 4: how far Theta must fall across the transition."""
-LOW_LEVEL = 5
-"""Claim 3: the lowest densities of a curve its low-density level of rho_L / rho is read from
-(all below the curve's transition, or the curve is not judged)."""
+THETA_WITH_XI = Bar("Spearman(Xi, Theta)", "<", -RANK)
+THETA_FALLS = Bar("fall of Theta", ">=", THETA_DROP)
 
 
 @check(
@@ -384,7 +508,7 @@ LOW_LEVEL = 5
     quote="As $\\Xi$ goes up, more resources become allocated to exploitation, causing the "
     "exploration ratio, $\\Theta$, to go down in tandem.",
 )
-def theta_falls_as_xi_rises(runs: pd.DataFrame) -> Claim:
+def theta_falls_as_xi_rises(runs: pd.DataFrame) -> Finding:
     """Within the transition Theta falls as Xi rises, and by enough.
 
     Rank correlation below -0.8 and a fall
@@ -395,21 +519,31 @@ def theta_falls_as_xi_rises(runs: pd.DataFrame) -> Claim:
     """
     labels = grid("fig3")
     found = present(runs, labels)
-    parts, ok = [], []
-    for key, c in found.items():
+    parts, numbers = [], {}
+    for label, c in found:
         t = _transition(c)
         r = _spearman(t["xi"], t["theta"])
         drop = t["theta"].iloc[0] - t["theta"].iloc[-1] if len(t) > 1 else math.nan
-        ok.append(r < -0.8 and drop >= THETA_DROP)
-        parts.append(f"k={key[1]}: {_g(r)}, fall {_g(drop)} ({len(t)} densities)")
+        numbers[f"k={label['k']}"] = {
+            THETA_WITH_XI.quantity: r,
+            THETA_FALLS.quantity: drop,
+            "densities": len(t),
+        }
+        parts.append(f"k={label['k']}: {_g(r)}, fall {_g(drop)} ({len(t)} densities)")
     return Finding(
-        "Within the transition phase Theta falls as Xi rises (N = 50): the rank correlation "
-        f"of Theta with Xi there is below -0.8 and Theta falls by at least {THETA_DROP} "
-        "across it. Bar changed: the correlation alone cannot fail.",
+        "Within the transition phase Theta falls as Xi rises (N = "
+        f"{listed('fig3', 'N')}): the rank correlation of Theta with Xi there is below "
+        f"{THETA_WITH_XI.holds:g} and Theta falls by at least {THETA_FALLS.holds:g} across "
+        "it. Bar changed: the correlation alone cannot fail.",
         f"Spearman(Xi, Theta) and the fall of Theta over the transition: {'; '.join(parts)}"
         f"{_missing(labels, found)}.",
-        _all(ok),
+        numbers,
+        (THETA_WITH_XI, THETA_FALLS),
     )
+
+
+EARLIER_START = Bar("Spearman(k, rho at Xi = 0.1)", "<", -RANK)
+LATER_FULL = Bar("Spearman(k, rho at Xi = 0.95)", ">", RANK)
 
 
 @check(
@@ -419,28 +553,41 @@ def theta_falls_as_xi_rises(runs: pd.DataFrame) -> Claim:
     "with a higher level of connectivity. However, as the density is gradually increased, "
     "the converse becomes true.",
 )
-def curves_cross(runs: pd.DataFrame) -> Claim:
+def curves_cross(runs: pd.DataFrame) -> Finding:
     """Higher k starts the transition earlier; lower k reaches full tracking earlier."""
     labels = grid("fig4")
     found = present(runs, labels, at_least=3)
-    ks = [key[1] for key in found]
-    bounds = [phases.phase_boundaries(*_rho_xi(c)) for c in found.values()]
+    ks = [label["k"] for label, _ in found]
+    bounds = [phases.phase_boundaries(*_rho_xi(c)) for _, c in found]
     starts, fulls = zip(*bounds, strict=True)
     r_start, r_full = _spearman(ks, starts), _spearman(ks, fulls)
     return Finding(
         "Higher k starts the transition at a lower density, lower k reaches full tracking "
-        "(Xi = 0.95) at a lower density, so the curves cross (N = 50; each trend a rank "
-        "correlation with k beyond 0.8 in size).",
+        f"(Xi = {phases.XI_HIGH}) at a lower density, so the curves cross (N = "
+        f"{listed('fig4', 'N', 0)}; each trend a rank correlation with k beyond {RANK} in "
+        "size).",
         f"k = {', '.join(map(str, ks))}: transition starts at rho = "
-        f"{', '.join(_g(s) for s in starts)} (Spearman with k {_g(r_start)}); Xi = 0.95 at "
-        f"rho = {', '.join(_g(f) for f in fulls)} (Spearman {_g(r_full)})"
+        f"{', '.join(_g(s) for s in starts)} (Spearman with k {_g(r_start)}); Xi = "
+        f"{phases.XI_HIGH} at rho = {', '.join(_g(f) for f in fulls)} (Spearman {_g(r_full)})"
         f"{_missing(labels, found)}.",
-        _both(r_start < -0.8, r_full > 0.8),
+        {
+            "start": {EARLIER_START.quantity: r_start},
+            "full tracking": {LATER_FULL.quantity: r_full},
+        },
+        (EARLIER_START, LATER_FULL),
     )
 
 
 THETA_NEAR_ZERO = 0.25
 """Claim 6: the lowest Theta of k = 35 in the transition that counts as "almost" none."""
+TRACKS_WELL = 0.8
+"""Claim 6: the Xi from which k = 5 "tracks well" (in the band of densities below)."""
+HIGH_END = (0.08, 1.0)
+"""Claim 6: the densities of "the higher density end of the transition phase"."""
+EXPLORES = 0.3
+"""Claim 6: the least Theta of "a relatively high level of exploration"."""
+NEAR_ZERO = Bar("lowest Theta in the transition", "<=", THETA_NEAR_ZERO)
+KEEPS_EXPLORING = Bar(f"lowest Theta where Xi >= {TRACKS_WELL}", ">=", EXPLORES)
 
 
 @check(
@@ -451,31 +598,41 @@ THETA_NEAR_ZERO = 0.25
     "end of the transition phase, high $\\Xi$ values are achieved while still maintaining a "
     "relatively high level of exploration",
 )
-def theta_extremes(runs: pd.DataFrame) -> Claim:
+def theta_extremes(runs: pd.DataFrame) -> Finding:
     """At k = 35 Theta nears 0 across the transition; at k = 5 it stays high as Xi does.
 
     Bar changed: k = 35's Theta had to fall below 0.1; the paper's own curve
     (``50agents_ne_k35_v15_engagement.csv``) bottoms at 0.197, so "almost no exploration" is
     read as at most 0.25 (a quarter of its low-density level of 1).
     """
+    labels = grid("fig3")
     high_k, low_k = max(values("fig3", "k")), min(values("fig3", "k"))
-    t_high = _transition(curve(runs, 50, high_k))
-    c_low = curve(runs, 50, low_k)
-    band = c_low[(c_low["rho"] >= 0.08) & (c_low["rho"] <= 1.0)]
-    high = band[band["xi"] >= 0.8]
+    (high_label,) = [label for label in labels if label["k"] == high_k]
+    (low_label,) = [label for label in labels if label["k"] == low_k]
+    t_high = _transition(curve(runs, **high_label))
+    c_low = curve(runs, **low_label)
+    band = c_low[(c_low["rho"] >= HIGH_END[0]) & (c_low["rho"] <= HIGH_END[1])]
+    high = band[band["xi"] >= TRACKS_WELL]
     low_theta = t_high["theta"].min() if len(t_high) else math.nan
-    ok_high = low_theta <= THETA_NEAR_ZERO
-    ok_low = len(high) > 0 and high["theta"].min() >= 0.3
     return Finding(
         f"At k = {high_k} Theta falls close to zero across the transition (to at most "
-        f"{THETA_NEAR_ZERO}); at k = {low_k} the swarm keeps exploring while it tracks well: "
-        "Theta >= 0.3 wherever Xi >= 0.8 for 0.08 <= rho <= 1 (N = 50). Bar changed: it was "
-        "below 0.1, which the paper's own k = 35 curve (0.197) fails.",
-        f"k={high_k}: lowest Theta in the transition {_g(low_theta)}; k={low_k}, 0.08 <= rho "
-        f"<= 1: {len(high)} of {len(band)} densities with Xi >= 0.8, Theta there "
-        f"{_g(high['theta'].min())}..{_g(high['theta'].max())}.",
-        _both(ok_high, ok_low),
+        f"{NEAR_ZERO.holds}); at k = {low_k} the swarm keeps exploring while it tracks well: "
+        f"Theta >= {KEEPS_EXPLORING.holds} wherever Xi >= {TRACKS_WELL} for {HIGH_END[0]} <= "
+        f"rho <= {HIGH_END[1]:g} (N = {listed('fig3', 'N')}). Bar changed: it was below 0.1, "
+        f"which the paper's own k = {high_k} curve (0.197) fails.",
+        f"k={high_k}: lowest Theta in the transition {_g(low_theta)}; k={low_k}, "
+        f"{HIGH_END[0]} <= rho <= {HIGH_END[1]:g}: {len(high)} of {len(band)} densities with "
+        f"Xi >= {TRACKS_WELL}, Theta there {_g(high['theta'].min())}.."
+        f"{_g(high['theta'].max())}.",
+        {
+            f"k={high_k}": {NEAR_ZERO.quantity: low_theta},
+            f"k={low_k}": {KEEPS_EXPLORING.quantity: high["theta"].min()},
+        },
+        (NEAR_ZERO, KEEPS_EXPLORING),
     )
+
+
+LOW_K_EXPLORES = Bar(f"share of densities with Spearman(k, Theta) < {-RANK}", ">=", 0.9, 0.5)
 
 
 @check(
@@ -484,7 +641,7 @@ def theta_extremes(runs: pd.DataFrame) -> Claim:
     quote="Low degrees of connectivity, $k$, are associated with higher levels of exploration "
     "across the density spectrum (Fig.~\\ref{fig:explore-dens}).",
 )
-def low_k_explores_more(runs: pd.DataFrame) -> Claim:
+def low_k_explores_more(runs: pd.DataFrame) -> Finding:
     """Theta falls with k at every density where some k tracks.
 
     Where max_k Xi >= 0.1: rank
@@ -492,23 +649,28 @@ def low_k_explores_more(runs: pd.DataFrame) -> Claim:
     """
     labels = grid("fig4", 1)
     found = present(runs, labels, at_least=3)
-    ks = [key[1] for key in found]
-    theta = pd.DataFrame({key[1]: c.set_index("rho")["theta"] for key, c in found.items()})
-    xi = pd.DataFrame({key[1]: c.set_index("rho")["xi"] for key, c in found.items()})
+    ks = [label["k"] for label, _ in found]
+    theta = pd.DataFrame({label["k"]: c.set_index("rho")["theta"] for label, c in found})
+    xi = pd.DataFrame({label["k"]: c.set_index("rho")["xi"] for label, c in found})
     rows = theta[(xi.max(axis=1) >= phases.XI_LOW)].dropna()
     r = np.array([_spearman(ks, row) for row in rows.to_numpy()])
     if not r.size:
         raise MissingRuns(f"no density where every k of {ks} was run and some k tracks")
-    share = float(np.mean(r < -0.8))
+    share = float(np.mean(r < -RANK))
+    median = float(np.nanmedian(r))
     return Finding(
         "Lower k explores more at every density where the swarm tracks at all (max over k of "
-        "Xi >= 0.1): the rank correlation of Theta with k is below -0.8 at 90% of those "
-        "densities (partly: half).",
-        f"k = {', '.join(map(str, ks))}: below -0.8 at {int(np.sum(r < -0.8))} of {r.size} "
-        f"densities (median {_g(float(np.nanmedian(r)) if r.size else math.nan)})"
-        f"{_missing(labels, found)}.",
-        _graded(share >= 0.9, share >= 0.5),
+        f"Xi >= {phases.XI_LOW}): the rank correlation of Theta with k is below {-RANK} at "
+        f"{LOW_K_EXPLORES.holds:.0%} of those densities (partly: {LOW_K_EXPLORES.partly:.0%}).",
+        f"k = {', '.join(map(str, ks))}: below {-RANK} at {int(np.sum(r < -RANK))} of {r.size} "
+        f"densities (median {_g(median)}){_missing(labels, found)}.",
+        {"densities": {LOW_K_EXPLORES.quantity: share, "median Spearman(k, Theta)": median}},
+        (LOW_K_EXPLORES,),
     )
+
+
+CROSSING_PAIRS = 0.5
+"""Claim 8: the share of the pairs of k that must cross."""
 
 
 @check(
@@ -517,7 +679,7 @@ def low_k_explores_more(runs: pd.DataFrame) -> Claim:
     quote="[Fig. 4a] reveals the existence of a crossover in performance within the "
     "transition region.",
 )
-def crossover_in_transition(runs: pd.DataFrame) -> Claim:
+def crossover_in_transition(runs: pd.DataFrame) -> Finding:
     """For each pair of k, the lower k overtakes the higher one inside the transition.
 
     Bar changed: a pair that never crosses clearly (k = 5 and 10 on the paper's own e10
@@ -528,40 +690,46 @@ def crossover_in_transition(runs: pd.DataFrame) -> Claim:
     """
     labels = grid("fig4")
     found = present(runs, labels, at_least=2)
-    xi = pd.DataFrame({key[1]: c.set_index("rho")["xi"] for key, c in found.items()}).dropna()
+    xi = pd.DataFrame({label["k"]: c.set_index("rho")["xi"] for label, c in found}).dropna()
     if len(xi) < 3:
         raise MissingRuns(f"{len(xi)} densities where every k of {sorted(xi)} was run (need 3)")
-    parts, ok = [], []
+    parts, inside = [], []
     for low, high in itertools.combinations(sorted(xi), 2):
         lead = xi[high] - xi[low]
-        ahead = lead.index[lead > 0.02]
-        after = lead.index[(lead < -0.02) & (lead.index > (ahead.max() if len(ahead) else 0))]
+        ahead = lead.index[lead > LEAD]
+        after = lead.index[(lead < -LEAD) & (lead.index > (ahead.max() if len(ahead) else 0))]
         if ahead.empty or after.empty:
             parts.append(f"{low}/{high}: no crossing")
             continue
         at = xi.loc[[ahead.max(), after.min()], [low, high]].max(axis=1)
-        inside = bool(((at >= phases.XI_LOW) & (at < phases.XI_HIGH)).all())
-        ok.append(inside)
+        inside.append(bool(((at >= phases.XI_LOW) & (at < phases.XI_HIGH)).all()))
         parts.append(f"{low}/{high}: rho {_g(ahead.max())}..{_g(after.min())}")
+    # Bars on counts of this table's pairs: all crossings inside holds, one partly.
+    bars = (
+        Bar("pairs that cross", ">=", CROSSING_PAIRS * len(parts)),
+        Bar("crossings inside the transition", ">=", len(inside), 1),
+    )
     return Finding(
         "The crossover lies within the transition: for each pair of k, the density where the "
-        "lower k overtakes the higher one (by more than 0.02 each side) has Xi in 0.1..0.95 "
-        "(N = 50; partly: some of the crossings; at least half the pairs must cross). Bar "
-        "changed: pairs that never cross no longer count against it.",
-        f"crossings inside the transition: {sum(ok)} of {len(ok)} crossings, of "
+        f"lower k overtakes the higher one (by more than {LEAD} each side) has Xi in "
+        f"{phases.XI_LOW}..{phases.XI_HIGH} (N = {listed('fig4', 'N', 0)}; partly: some of the "
+        f"crossings; at least {CROSSING_PAIRS:.0%} of the pairs must cross). Bar changed: "
+        "pairs that never cross no longer count against it.",
+        f"crossings inside the transition: {sum(inside)} of {len(inside)} crossings, of "
         f"{len(parts)} pairs ({'; '.join(parts)}){_missing(labels, found)}.",
-        _all(ok) if len(ok) >= len(parts) / 2 else FAILS,
+        {"pairs": {bars[0].quantity: len(inside), bars[1].quantity: sum(inside)}},
+        bars,
     )
 
 
-def _fig4c_optima(runs: pd.DataFrame) -> tuple[list[dict], dict]:
+def _fig4c_optima(runs: pd.DataFrame) -> tuple[list[dict], str]:
     labels = grid("fig4", 2)
     found = present(runs, labels, at_least=2)
     ks = set(FIGURES["fig4"].panels[2].along["k"])
     optima = []
-    for key, c in found.items():
+    for label, c in found:
         k_star, xi_star, theta_star = pub.optimum(c[c["k"].isin(ks)])
-        optima.append({"rho": key[1], "k": k_star, "xi": xi_star, "theta": theta_star})
+        optima.append({"rho": label["rho"], "k": k_star, "xi": xi_star, "theta": theta_star})
     return optima, _missing(labels, found)
 
 
@@ -571,6 +739,10 @@ THETA_STAR_QUOTE = (
 )
 """The paper's conjecture on Theta*, which three checks judge (Fig. 4c's densities, the
 whole map, the map where it can hold)."""
+THETA_STAR_SPREAD = (0.15, 0.25)
+"""Theta* constant: its range over Fig. 4c's densities (over the map's: its 10-90
+percentile range, robust to single densities) at most 0.15 (partly: at most 0.25)."""
+THETA_STAR_RANGE = Bar("range of Theta*", "<=", *THETA_STAR_SPREAD)
 
 
 @check(
@@ -578,7 +750,7 @@ whole map, the map where it can hold)."""
     panel="c",
     quote=THETA_STAR_QUOTE,
 )
-def theta_star_constant(runs: pd.DataFrame) -> Claim:
+def theta_star_constant(runs: pd.DataFrame) -> Finding:
     """Theta* at the three densities of Fig. 4c lies within 0.15 (max - min; partly: 0.25).
 
     Bar changed: 0.1 failed on the paper's own k_nm files (range 0.129).
@@ -587,13 +759,23 @@ def theta_star_constant(runs: pd.DataFrame) -> Claim:
     thetas = [o["theta"] for o in optima]
     spread = max(thetas) - min(thetas)
     return Finding(
-        "The optimal exploration ratio Theta* stays about constant across rho = 0.041, 0.056, "
-        "0.08 (N = 50): its range (max - min) at most 0.15 (partly: 0.25). Bar changed: 0.1 "
+        "The optimal exploration ratio Theta* stays about constant across rho = "
+        f"{listed('fig4', 'rho', 2)} (N = {listed('fig4', 'N', 2)}): its range (max - min) at "
+        f"most {THETA_STAR_RANGE.holds} (partly: {THETA_STAR_RANGE.partly}). Bar changed: 0.1 "
         "failed on the paper's own files (0.129).",
         "; ".join(f"rho={o['rho']}: k* = {o['k']}, Theta* = {o['theta']:.3f}" for o in optima)
         + f"; range {spread:.3f}{missing}.",
-        _graded(spread <= 0.15, spread <= 0.25),
+        {
+            "densities": {THETA_STAR_RANGE.quantity: spread}
+            | {f"Theta* at rho={o['rho']}": o["theta"] for o in optima}
+            | {f"k* at rho={o['rho']}": o["k"] for o in optima}
+        },
+        (THETA_STAR_RANGE,),
     )
+
+
+K_STAR_FALLS = Bar("steps of k* that fall", ">=", 1)
+K_STAR_NEVER_RISES = Bar("steps of k* that rise", "<=", 0, math.inf)
 
 
 @check(
@@ -602,7 +784,7 @@ def theta_star_constant(runs: pd.DataFrame) -> Claim:
     quote="[Theta*] appears to remain constant even as $\\rho$ changes, which is connected to "
     "the changes in $k^*$ from one swarm density to the next.",
 )
-def k_star_falls_with_rho(runs: pd.DataFrame) -> Claim:
+def k_star_falls_with_rho(runs: pd.DataFrame) -> Finding:
     """k* at the densities of Fig. 4c falls as rho rises: never rises and falls overall.
 
     Bar changed: a strict fall at each step failed on the paper's own files (20, 10, 10);
@@ -612,12 +794,22 @@ def k_star_falls_with_rho(runs: pd.DataFrame) -> Claim:
     ks = [o["k"] for o in sorted(optima, key=lambda o: o["rho"])]
     steps = np.diff(ks)
     return Finding(
-        "The optimal k* changes with the density: as rho rises through 0.041, 0.056, 0.08 it "
-        "never rises and falls overall (N = 50; partly: falls but also rises). Bar changed: "
-        "a strict fall at each step failed on the paper's own files.",
+        "The optimal k* changes with the density: as rho rises through "
+        f"{listed('fig4', 'rho', 2)} it never rises and falls overall (N = "
+        f"{listed('fig4', 'N', 2)}; partly: falls but also rises). Bar changed: a strict fall "
+        "at each step failed on the paper's own files.",
         "k* from the lowest density up: " + ", ".join(map(str, ks)) + f"{missing}.",
-        _graded((steps <= 0).all() and ks[-1] < ks[0], (steps < 0).any()),
+        {
+            "densities": {
+                K_STAR_FALLS.quantity: int(np.sum(steps < 0)),
+                K_STAR_NEVER_RISES.quantity: int(np.sum(steps > 0)),
+            }
+        },
+        (K_STAR_FALLS, K_STAR_NEVER_RISES),
     )
+
+
+EXPLORES_WITH_N = Bar("mean Spearman(N, Theta)", ">", MEAN_RANK, 0)
 
 
 @check(
@@ -626,7 +818,7 @@ def k_star_falls_with_rho(runs: pd.DataFrame) -> Claim:
     "connectivity, the figure shows that large systems tend to maintain higher exploration "
     "ratios compared to small systems.",
 )
-def larger_swarms_explore_more(runs: pd.DataFrame) -> Claim:
+def larger_swarms_explore_more(runs: pd.DataFrame) -> Finding:
     """Larger swarms explore more.
 
     Where the mean Xi over N is >= 0.1, Theta rises with N at the highest k of Fig. 5
@@ -634,23 +826,31 @@ def larger_swarms_explore_more(runs: pd.DataFrame) -> Claim:
     """
     panel = len(FIGURES["fig5"].panels) - 1
     found = present(runs, grid("fig5", panel), at_least=2)
-    curves = {key[1]: c for key, c in found.items()}
+    curves = {label["N"]: c for label, c in found}
     xi, theta = _on_log_grid(curves, "xi"), _on_log_grid(curves, "theta")
     theta = theta[xi.mean(axis=1) >= phases.XI_LOW]
-    r = np.nanmean([_spearman(list(theta), row) for row in theta.to_numpy()])
-    k = next(iter(found))[0]
+    r = Number.mean(_spearman(list(theta), row) for row in theta.to_numpy())
+    k = found[0][0]["k"]
     means = ", ".join(f"{n}: {theta[n].mean():.3f}" for n in theta)
     return Finding(
         "Larger swarms explore more once they track (densities where the mean Xi over N is "
-        f">= 0.1, k = {k}): Theta rises with N (mean rank correlation above 0.5).",
-        f"mean Theta by N {means}; mean Spearman(N, Theta) {_g(r)}.",
-        _graded(r > 0.5, r > 0),
+        f">= {phases.XI_LOW}, k = {k}): Theta rises with N (mean rank correlation above "
+        f"{EXPLORES_WITH_N.holds}).",
+        f"mean Theta by N {means}; mean Spearman(N, Theta) {_g(r.value)}.",
+        {f"k={k}": {EXPLORES_WITH_N.quantity: r}},
+        (EXPLORES_WITH_N,),
     )
 
 
 def _k_sweeps(runs: pd.DataFrame, figure: str, panel: int = 0) -> dict[int, pd.DataFrame]:
     found = present(runs, grid(figure, panel), at_least=2)
-    return {key[1]: c for key, c in found.items()}
+    return {label["N"]: c for label, c in found}
+
+
+SPREAD_K_OVER_N = 0.05
+"""Claim 12: the mean spread across N of Theta against k/N that is "one curve"."""
+THETA_ON_K_OVER_N = Bar("mean spread of Theta across N against k/N", "<=", SPREAD_K_OVER_N)
+CLOSER_ON_K_OVER_N = Bar("spread against k/N minus against k", "<", 0)
 
 
 @check(
@@ -658,7 +858,7 @@ def _k_sweeps(runs: pd.DataFrame, figure: str, panel: int = 0) -> dict[int, pd.D
     quote="the level of exploration carried out by the swarm varies according to $k/N$, the "
     "number of neighbors an agent has as a ratio to the total size of the swarm",
 )
-def theta_scales_with_k_over_N(runs: pd.DataFrame) -> Claim:
+def theta_scales_with_k_over_N(runs: pd.DataFrame) -> Finding:
     """Theta of every N falls on one curve of k/N.
 
     Across N it differs by at most 0.05 on
@@ -667,11 +867,16 @@ def theta_scales_with_k_over_N(runs: pd.DataFrame) -> Claim:
     sweeps = _k_sweeps(runs, "fig6")
     spread = _spreads_along_k({n: (c["k"], c["theta"]) for n, c in sweeps.items()})
     return Finding(
-        "Theta depends on k/N (rho = 0.0444): across N = 20..50 the curves differ by at most "
-        "0.05 on average against k/N, and by less than against k.",
+        f"Theta depends on k/N (rho = {listed('fig6', 'rho')}): across N = "
+        f"{listed('fig6', 'N')} the curves differ by at most {THETA_ON_K_OVER_N.holds} on "
+        "average against k/N, and by less than against k.",
         f"mean spread of Theta across N: against k/N {_g(spread['k/N'])}, against k "
         f"{_g(spread['k'])}.",
-        _both(spread["k/N"] <= 0.05, spread["k/N"] < spread["k"]),
+        {
+            "against k/N": {THETA_ON_K_OVER_N.quantity: spread["k/N"]},
+            "k/N against k": {CLOSER_ON_K_OVER_N.quantity: spread["k/N"] - spread["k"]},
+        },
+        (THETA_ON_K_OVER_N, CLOSER_ON_K_OVER_N),
     )
 
 
@@ -682,37 +887,52 @@ def _optima(runs: pd.DataFrame, figure: str) -> dict[int, dict[str, Any]]:
     }
 
 
+INSIDE = Bar("N - 1 - k*", ">", 0)
+PEAKED = Bar("Xi* - Xi at k = N - 1", ">", LEAD)
+BEST_XI_RISES = Bar("smallest rise of Xi* from one N to the next", ">", 0)
+K_STAR_RISES = Bar("smallest rise of k* from one N to the next", ">=", 0)
+
+
 @check(
     "fig7",
     quote="small swarms display lower maximum tracking performances, as well as a lower "
     "$k^*$, when compared to a large swarm.",
 )
-def optimum_per_size(runs: pd.DataFrame) -> Claim:
+def optimum_per_size(runs: pd.DataFrame) -> Finding:
     """At rho = 0.0444 each N has a k*; smaller swarms: lower best Xi and lower k*."""
     optima = _optima(runs, "fig7")
     ns = sorted(optima)
     # An optimum: the best k is inside the range and Xi at k = N - 1 is clearly lower.
-    interior = [
-        o["k_star"] < n - 1 and o["xi_star"] - o["c"]["xi"].iloc[-1] > 0.02
+    numbers = {
+        f"N={n}": {
+            INSIDE.quantity: n - 1 - o["k_star"],
+            PEAKED.quantity: o["xi_star"] - o["c"]["xi"].iloc[-1],
+        }
         for n, o in optima.items()
-    ]
-    xs = [optima[n]["xi_star"] for n in ns]
-    ks = [optima[n]["k_star"] for n in ns]
-    ordered = bool(np.all(np.diff(xs) > 0)) + bool(np.all(np.diff(ks) >= 0))
+    }
+    for bar, name in ((BEST_XI_RISES, "xi_star"), (K_STAR_RISES, "k_star")):
+        rises = np.diff([float(optima[n][name]) for n in ns])
+        numbers[name] = {bar.quantity: float(np.min(rises, initial=math.inf))}
+    interior = sum(
+        all(bar.grade(numbers[f"N={n}"][bar.quantity]) == HOLDS for bar in (INSIDE, PEAKED))
+        for n in ns
+    )
     return Finding(
-        "At rho = 0.0444 every N = 20..50 has an optimal k* inside 1..N-1 (Xi at k = N - 1 "
-        "lower by more than 0.02), and smaller swarms have both a lower best Xi and a "
-        "lower k*.",
+        f"At rho = {listed('fig7', 'rho')} every N = {listed('fig7', 'N')} has an optimal k* "
+        f"inside 1..N-1 (Xi at k = N - 1 lower by more than {PEAKED.holds}), and smaller "
+        "swarms have both a lower best Xi and a lower k*.",
         "; ".join(
             f"N={n}: k* = {optima[n]['k_star']}, Xi* = {optima[n]['xi_star']:.3f}" for n in ns
         )
-        + f"; interior optimum for {sum(interior)} of {len(ns)}.",
-        _verdict((sum(interior) / len(ns) + ordered / 2) / 2),
+        + f"; interior optimum for {interior} of {len(ns)}.",
+        numbers,
+        (INSIDE, PEAKED, BEST_XI_RISES, K_STAR_RISES),
     )
 
 
 LOSS_SPREAD = 0.15
 """Claim: the mean spread across N of the loss beyond k*, against k/N."""
+LOSS_ON_K_OVER_N = Bar("mean spread of the loss across N against k/N", "<=", LOSS_SPREAD)
 
 
 @check(
@@ -720,7 +940,7 @@ LOSS_SPREAD = 0.15
     quote="all systems experience similar losses in performance that are proportional to "
     "$k/N$, regardless of system size.",
 )
-def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Claim:
+def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Finding:
     """Beyond k*, the loss Xi* - Xi of every N falls on one curve of k/N.
 
     Bar changed: the mean spread across N had to be at most 0.05; on the paper's own k
@@ -733,18 +953,24 @@ def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Claim:
     spread = _spreads_along_k(
         {n: (c["k"], optima[n]["xi_star"] - c["xi"]) for n, c in beyond.items()}
     )
+    numbers = {"against k/N": {LOSS_ON_K_OVER_N.quantity: spread["k/N"]}}
+    if math.isfinite(spread["k"]):
+        numbers["k/N against k"] = {CLOSER_ON_K_OVER_N.quantity: spread["k/N"] - spread["k"]}
     return Finding(
-        "Beyond k* (rho = 0.0444), the loss of tracking Xi* - Xi looks alike for every N when "
-        f"plotted against k/N: across N = 20..50 it differs by at most {LOSS_SPREAD} on "
-        "average over the k/N they share, and by less than against k where they share a "
-        "range of k. Bar changed: 0.05 failed on the paper's own k sweeps (0.113).",
+        f"Beyond k* (rho = {listed('fig7', 'rho')}), the loss of tracking Xi* - Xi looks alike "
+        f"for every N when plotted against k/N: across N = {listed('fig7', 'N')} it differs by "
+        f"at most {LOSS_ON_K_OVER_N.holds} on average over the k/N they share, and by less "
+        "than against k where they share a range of k. Bar changed: 0.05 failed on the "
+        "paper's own k sweeps (0.113).",
         f"mean spread of the loss across N: against k/N {_g(spread['k/N'])}, against k "
         f"{_g(spread['k'])}.",
-        _both(
-            spread["k/N"] <= LOSS_SPREAD,
-            not math.isfinite(spread["k"]) or spread["k/N"] < spread["k"],
-        ),
+        numbers,
+        (LOSS_ON_K_OVER_N, CLOSER_ON_K_OVER_N),
     )
+
+
+RISES_WITH_K = Bar("lowest Spearman(k, Xi) over N", ">", RANK)
+CLOSER_ON_K = Bar("spread against k minus against k/N", "<", 0)
 
 
 @check(
@@ -753,7 +979,7 @@ def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Claim:
     "performances are proportional to $k$, the absolute number of neighbors, regardless of "
     "the system size.",
 )
-def below_k_star_scales_with_k(runs: pd.DataFrame) -> Claim:
+def below_k_star_scales_with_k(runs: pd.DataFrame) -> Finding:
     """Below the smallest k*, Xi depends on k, not k/N.
 
     Xi rises with k for every N (rank correlation above 0.8) and the
@@ -762,16 +988,28 @@ def below_k_star_scales_with_k(runs: pd.DataFrame) -> Claim:
     optima = _optima(runs, "fig7")
     k_max = min(o["k_star"] for o in optima.values())
     below = {n: o["c"][o["c"]["k"] <= k_max] for n, o in optima.items()}
-    rising = [_spearman(c["k"], c["xi"]) > 0.8 for c in below.values()]
+    r = {n: _spearman(c["k"], c["xi"]) for n, c in below.items()}
+    rising = sum(v > RANK for v in r.values())
     spread = _spreads_along_k({n: (c["k"], c["xi"]) for n, c in below.items()})
     return Finding(
-        "Below k* (rho = 0.0444, k up to the smallest k* of the N), Xi rises with k for every "
-        "N (rank correlation above 0.8) and depends on k, not k/N: the curves of N = 20..50 "
-        "differ less against k than against k/N.",
-        f"k <= {k_max}: Xi rises with k for {sum(rising)} of {len(rising)}; mean spread "
+        f"Below k* (rho = {listed('fig7', 'rho')}, k up to the smallest k* of the N), Xi rises "
+        f"with k for every N (rank correlation above {RISES_WITH_K.holds}) and depends on k, "
+        f"not k/N: the curves of N = {listed('fig7', 'N')} differ less against k than against "
+        "k/N.",
+        f"k <= {k_max}: Xi rises with k for {rising} of {len(r)}; mean spread "
         f"across N against k {_g(spread['k'])}, against k/N {_g(spread['k/N'])}.",
-        _both(all(rising), spread["k"] < spread["k/N"]),
+        {
+            "rises": {RISES_WITH_K.quantity: float(np.min(list(r.values())))},
+            "k against k/N": {CLOSER_ON_K.quantity: spread["k"] - spread["k/N"]},
+        },
+        (RISES_WITH_K, CLOSER_ON_K),
     )
+
+
+NO_OPTIMUM_SIZES = (20, 30)
+"""Claim 16: the swarm sizes the paper says do not peak ("30 and 20 agents")."""
+BEST_AT_THE_END = Bar("N - 1 - best k", "<=", 2)
+XI_RISES_WITH_K = Bar("Spearman(k, Xi)", ">", RANK)
 
 
 @check(
@@ -779,22 +1017,28 @@ def below_k_star_scales_with_k(runs: pd.DataFrame) -> Claim:
     quote="for the swarms comprised of 30 and 20 agents, tracking performance continues to "
     "rise when $k$ is increased and does not peak.",
 )
-def no_optimum_at_low_density(runs: pd.DataFrame) -> Claim:
+def no_optimum_at_low_density(runs: pd.DataFrame) -> Finding:
     """At rho = 0.02, Xi of N = 20 and 30 keeps rising with k (best k within 2 of N - 1)."""
     optima = _optima(runs, "fig8")
-    parts, ok = [], []
-    for n in (20, 30):
+    parts, numbers = [], {}
+    for n in NO_OPTIMUM_SIZES:
         if n not in optima:
-            raise MissingRuns(f"N={n} at rho = 0.02")
+            raise MissingRuns(f"N={n} at rho = {listed('fig8', 'rho')}")
         c = optima[n]["c"]
         r = _spearman(c["k"], c["xi"])
-        ok.append(optima[n]["k_star"] >= n - 3 and r > 0.8)
+        numbers[f"N={n}"] = {
+            BEST_AT_THE_END.quantity: n - 1 - optima[n]["k_star"],
+            XI_RISES_WITH_K.quantity: r,
+        }
         parts.append(f"N={n}: best k = {optima[n]['k_star']} of {n - 1}, Spearman(k, Xi) {_g(r)}")
+    sizes = " and ".join(f"N = {n}" for n in NO_OPTIMUM_SIZES)
     return Finding(
-        "At rho = 0.02, Xi of N = 20 and N = 30 keeps rising with k, with no optimum: the "
-        "best k is within 2 of N - 1 and Xi rises with k (rank correlation above 0.8).",
+        f"At rho = {listed('fig8', 'rho')}, Xi of {sizes} keeps rising with k, with no "
+        f"optimum: the best k is within {BEST_AT_THE_END.holds} of N - 1 and Xi rises with k "
+        f"(rank correlation above {XI_RISES_WITH_K.holds}).",
         f"{'; '.join(parts)}.",
-        _all(ok),
+        numbers,
+        (BEST_AT_THE_END, XI_RISES_WITH_K),
     )
 
 
@@ -803,7 +1047,7 @@ def no_optimum_at_low_density(runs: pd.DataFrame) -> Claim:
     quote="Here, it can be observed that the tracking performance still increases "
     "proportionally with $k$",
 )
-def xi_rises_with_k_at_low_density(runs: pd.DataFrame) -> Claim:
+def xi_rises_with_k_at_low_density(runs: pd.DataFrame) -> Finding:
     """At rho = 0.02, Xi rises with k for every N.
 
     Rank correlation of Xi with k above 0.8
@@ -812,11 +1056,27 @@ def xi_rises_with_k_at_low_density(runs: pd.DataFrame) -> Claim:
     sweeps = _k_sweeps(runs, "fig8")
     r = {n: _spearman(c["k"], c["xi"]) for n, c in sweeps.items()}
     return Finding(
-        "At rho = 0.02 Xi still rises with k for every N = 20..50: the rank correlation of Xi "
-        "with k over k = 1..N-1 is above 0.8 (partly: for some N).",
+        f"At rho = {listed('fig8', 'rho')} Xi still rises with k for every N = "
+        f"{listed('fig8', 'N')}: the rank correlation of Xi with k over k = 1..N-1 is above "
+        f"{XI_RISES_WITH_K.holds} (partly: for some N).",
         "Spearman(k, Xi): " + ", ".join(f"N={n}: {_g(v)}" for n, v in r.items()) + ".",
-        _all([v > 0.8 for v in r.values()]),
+        {f"N={n}": {XI_RISES_WITH_K.quantity: v} for n, v in r.items()},
+        (XI_RISES_WITH_K,),
     )
+
+
+def _baseline_and_adaptive(runs: pd.DataFrame) -> tuple[int, dict[str, pd.DataFrame]]:
+    """Fig. 9's k and its two curves, by strategy."""
+    labels = grid("fig9")
+    return labels[0]["k"], {label["strategy"]: curve(runs, **label) for label in labels}
+
+
+BASELINE_FACTOR = Bar("factor in rho of full tracking, baseline / adaptive", ">=", 5, 2)
+"""Claim 18: "almost ten times lower" read as a factor of at least 5 (partly: 2)."""
+POOR_AT_LOW_DENSITY = {
+    strategy: Bar(f"mean Xi at the {LOW_LEVEL} lowest densities, {strategy}", "<", phases.XI_LOW)
+    for strategy in ("adaptive", "baseline")
+}
 
 
 @check(
@@ -824,26 +1084,34 @@ def xi_rises_with_k_at_low_density(runs: pd.DataFrame) -> Claim:
     quote="the red tracking performance [...] peaks at one for a density almost ten times "
     "lower than the blue curve.",
 )
-def baseline_vs_adaptive(runs: pd.DataFrame) -> Claim:
+def baseline_vs_adaptive(runs: pd.DataFrame) -> Finding:
     """The baseline is as poor at low density; adaptive reaches Xi = 0.95 ~10x lower in rho."""
-    k = values("fig9", "k")[0]
-    adaptive = curve(runs, 50, k)
-    baseline = curve(runs, 50, k, strategy="baseline")
-    low = (adaptive["xi"].iloc[:5].mean(), baseline["xi"].iloc[:5].mean())
+    k, curves = _baseline_and_adaptive(runs)
+    adaptive, baseline = curves["adaptive"], curves["baseline"]
+    low = {s: Number.mean(c["xi"].iloc[:LOW_LEVEL]) for s, c in curves.items()}
     full = (
         phases.crossing(*_rho_xi(adaptive), phases.XI_HIGH),
         phases.crossing(*_rho_xi(baseline), phases.XI_HIGH),
     )
     ratio = full[1] / full[0] if math.isfinite(full[1]) else math.inf
+    numbers = {POOR_AT_LOW_DENSITY[s].quantity: low[s] for s in POOR_AT_LOW_DENSITY}
     return Finding(
         f"The baseline (memoryless, constant repulsion, k = {k}) is as poor as the adaptive "
-        "strategy at low density (both Xi < 0.1), and the adaptive strategy reaches full "
-        "tracking at a density almost ten times lower (a factor of at least 5; partly: 2).",
-        f"mean Xi at the 5 lowest densities: adaptive {low[0]:.3f}, baseline {low[1]:.3f}; "
-        f"Xi = 0.95 at rho = {_g(full[0])} (adaptive), {_g(full[1])} (baseline): "
-        f"a factor {_g(ratio)}.",
-        _graded(max(low) < phases.XI_LOW and ratio >= 5, max(low) < phases.XI_LOW and ratio >= 2),
+        f"strategy at low density (both Xi < {phases.XI_LOW}), and the adaptive strategy "
+        "reaches full tracking at a density almost ten times lower (a factor of at least "
+        f"{BASELINE_FACTOR.holds}; partly: {BASELINE_FACTOR.partly}).",
+        f"mean Xi at the {LOW_LEVEL} lowest densities: adaptive {low['adaptive'].value:.3f}, "
+        f"baseline {low['baseline'].value:.3f}; Xi = {phases.XI_HIGH} at rho = {_g(full[0])} "
+        f"(adaptive), {_g(full[1])} (baseline): a factor {_g(ratio)}.",
+        {"strategies": numbers | {BASELINE_FACTOR.quantity: ratio}},
+        (*POOR_AT_LOW_DENSITY.values(), BASELINE_FACTOR),
     )
+
+
+OUTSTRIPS = 0.2
+"""Claim 19: the lead of the adaptive strategy over the baseline somewhere in its transition."""
+NEVER_BEHIND = Bar("lowest lead of adaptive over baseline", ">=", -LEAD)
+AHEAD = Bar("highest lead of adaptive over baseline", ">", OUTSTRIPS)
 
 
 @check(
@@ -851,24 +1119,28 @@ def baseline_vs_adaptive(runs: pd.DataFrame) -> Claim:
     quote="As the swarm density increases, the red tracking performance starts outstripping "
     "the blue one, then rapidly increases",
 )
-def adaptive_outstrips_baseline(runs: pd.DataFrame) -> Claim:
+def adaptive_outstrips_baseline(runs: pd.DataFrame) -> Finding:
     """The adaptive strategy outstrips the baseline.
 
     Never clearly below it (by more than 0.02) and
     above it by more than 0.2 somewhere in its transition.
     """
-    k = values("fig9", "k")[0]
-    adaptive = curve(runs, 50, k).set_index("rho")["xi"]
-    baseline = curve(runs, 50, k, strategy="baseline").set_index("rho")["xi"]
+    k, curves = _baseline_and_adaptive(runs)
+    adaptive, baseline = (curves[s].set_index("rho")["xi"] for s in ("adaptive", "baseline"))
     lead = (adaptive - baseline).dropna()
     worst, best = lead.min(), lead.max()
     return Finding(
         f"The adaptive strategy outstrips the baseline as the density rises (k = {k}): never "
-        "below it by more than 0.02, above it by more than 0.2 somewhere.",
+        f"below it by more than {-NEVER_BEHIND.holds}, above it by more than {AHEAD.holds} "
+        "somewhere.",
         f"adaptive minus baseline: lowest {_g(worst)}, highest {_g(best)} (at rho = "
         f"{_g(lead.idxmax())}).",
-        _both(worst >= -0.02, best > 0.2),
+        {"never behind": {NEVER_BEHIND.quantity: worst}, "ahead": {AHEAD.quantity: best}},
+        (NEVER_BEHIND, AHEAD),
     )
+
+
+DIVERGES = Bar("Spearman(n_local, mean log10(rho_L / rho))", "<", -RANK, 0)
 
 
 @check(
@@ -876,7 +1148,7 @@ def adaptive_outstrips_baseline(runs: pd.DataFrame) -> Claim:
     quote="if less agents are used in this calculation, the initial divergence between the "
     "local agent density and the global average swarm density is accentuated.",
 )
-def fewer_neighbours_diverge_more(runs: pd.DataFrame) -> Claim:
+def fewer_neighbours_diverge_more(runs: pd.DataFrame) -> Finding:
     """Fewer neighbours in rho_L: a larger divergence from rho at low density.
 
     At rho <= 1e-3, rho_L / rho is larger the fewer neighbours rho_L counts:
@@ -885,19 +1157,26 @@ def fewer_neighbours_diverge_more(runs: pd.DataFrame) -> Claim:
     labels = grid("figA1")
     found = present(runs, labels, at_least=3)
     ratio = {}
-    for key, c in found.items():
+    for label, c in found:
         low = c[c["rho"] <= LOW_PHASE_RHO]
-        ratio[key[2]] = float(np.mean(np.log10(low["rho_local"] / low["rho"])))
-    r = _spearman(list(ratio), list(ratio.values()))
+        ratio[label["n_local"]] = Number.mean(np.log10(low["rho_local"] / low["rho"]))
+    r = _spearman(list(ratio), [v.value for v in ratio.values()])
     return Finding(
-        "At low density (rho <= 1e-3) rho_L overestimates rho more the fewer neighbours it is "
-        "computed from: the mean log10(rho_L / rho) falls with n_local (rank correlation "
-        "below -0.8).",
+        f"At low density (rho <= {LOW_PHASE_RHO:g}) rho_L overestimates rho more the fewer "
+        "neighbours it is computed from: the mean log10(rho_L / rho) falls with n_local (rank "
+        f"correlation below {DIVERGES.holds}).",
         "mean log10(rho_L / rho) by n_local: "
-        + ", ".join(f"{n}: {v:.2f}" for n, v in ratio.items())
+        + ", ".join(f"{n}: {v.value:.2f}" for n, v in ratio.items())
         + f"; Spearman {_g(r)}{_missing(labels, found)}.",
-        _graded(r < -0.8, r < 0),
+        {"n_local": {DIVERGES.quantity: r}}
+        | {f"n_local={n}": {"mean log10(rho_L / rho)": v} for n, v in ratio.items()},
+        (DIVERGES,),
     )
+
+
+UPPER_TRANSITION = 0.7
+"""Claim 21: near the high-density phase: where the mean Xi over N is 0.7..0.95."""
+TRACKS_WITH_N = Bar("mean Spearman(N, Xi)", ">", MEAN_RANK)
 
 
 @check(
@@ -905,28 +1184,29 @@ def fewer_neighbours_diverge_more(runs: pd.DataFrame) -> Claim:
     quote="when approaching the high density phase, large swarms (i.e., high values of $N$) "
     "outperform smaller ones",
 )
-def larger_swarms_near_high_phase(runs: pd.DataFrame) -> Claim:
+def larger_swarms_near_high_phase(runs: pd.DataFrame) -> Finding:
     """Near the high-density phase, larger swarms track better than smaller ones."""
-    parts, ok = [], []
+    parts, numbers = [], {}
     for panel in range(3):
         found = present(runs, grid("fig1", panel), at_least=2)
-        k = next(iter(found))[0]
-        xi = _on_log_grid({key[1]: c for key, c in found.items()}, "xi")
-        # Densities in the upper transition of the mean curve: 0.7 <= Xi < 0.95.
-        xi = xi[(xi.mean(axis=1) >= 0.7) & (xi.mean(axis=1) < phases.XI_HIGH)]
+        k = found[0][0]["k"]
+        xi = _on_log_grid({label["N"]: c for label, c in found}, "xi")
+        xi = xi[(xi.mean(axis=1) >= UPPER_TRANSITION) & (xi.mean(axis=1) < phases.XI_HIGH)]
         if xi.empty:
             parts.append(f"k={k}: no densities")
-            ok.append(False)
+            numbers[f"k={k}"] = {TRACKS_WITH_N.quantity: math.nan}
             continue
-        r = np.mean([_spearman(list(xi), row) for row in xi.to_numpy()])
-        ok.append(r > 0.5)
+        r = Number.mean((_spearman(list(xi), row) for row in xi.to_numpy()), skip_nan=False)
+        numbers[f"k={k}"] = {TRACKS_WITH_N.quantity: r}
         means = ", ".join(f"{n}: {xi[n].mean():.3f}" for n in xi)
-        parts.append(f"k={k}: mean Xi by N {means}; mean Spearman(N, Xi) {_g(r)}")
+        parts.append(f"k={k}: mean Xi by N {means}; mean Spearman(N, Xi) {_g(r.value)}")
     return Finding(
-        "Near the high-density phase (densities where the mean Xi over N is 0.7..0.95) "
-        "larger swarms track better: Xi rises with N (mean rank correlation above 0.5).",
+        f"Near the high-density phase (densities where the mean Xi over N is "
+        f"{UPPER_TRANSITION}..{phases.XI_HIGH}) larger swarms track better: Xi rises with N "
+        f"(mean rank correlation above {TRACKS_WITH_N.holds}).",
         f"{'; '.join(parts)}.",
-        _all(ok),
+        numbers,
+        (TRACKS_WITH_N,),
     )
 
 
@@ -934,11 +1214,6 @@ def larger_swarms_near_high_phase(runs: pd.DataFrame) -> Claim:
 # Ours: the landscape's map (and any other k sweep of the kfamily preset in the table); the
 # published data: the k sweeps of Fig. 4c (N = 50 at three densities) and Fig. 7 (N = 20..50
 # at rho = 0.0444). Each check reads the ridge of every such density (swarm_abm.landscape).
-
-THETA_STAR_SPREAD = (0.15, 0.25)
-"""Theta* constant across the transition: its 10-90 percentile range at most 0.15 for each N
-(partly: at most 0.25). The range of Fig. 4c's claim, made robust to single densities."""
-
 
 LAW_FLOOR = 0.05
 """Claim of the law: a held-out error in log k* this small is a prediction whatever the fit's
@@ -989,6 +1264,9 @@ def _map_ridge(runs: pd.DataFrame, at_least: int = 3) -> dict[int, pd.DataFrame]
     return out
 
 
+THETA_STAR_PERCENTILES = Bar("10-90% range of Theta*", "<=", *THETA_STAR_SPREAD)
+
+
 @check(
     "landscape",
     "fig4",
@@ -998,23 +1276,27 @@ def _map_ridge(runs: pd.DataFrame, at_least: int = 3) -> dict[int, pd.DataFrame]
 def theta_star_constant_across_the_map(runs: pd.DataFrame) -> Finding:
     """Theta* is about constant at every transition density of each N (the map)."""
     ridges = _map_ridge(runs)
-    parts, spreads = [], []
+    parts, numbers = [], {}
     for n, part in ridges.items():
         low, high = np.percentile(part["theta_star"], (10, 90))
-        spreads.append(high - low)
+        numbers[f"N={n}"] = {THETA_STAR_PERCENTILES.quantity: high - low}
         parts.append(
             f"N={n}: {len(part)} densities, Theta* {part['theta_star'].min():.3f}.."
             f"{part['theta_star'].max():.3f}, 10-90% range {high - low:.3f}"
         )
-    holds, partly = THETA_STAR_SPREAD
-    share = np.mean([s <= holds for s in spreads])
+    bar = THETA_STAR_PERCENTILES
     return Finding(
-        "Theta* stays about constant across the whole transition (Xi* 0.1..0.95), at every "
-        f"density with a k sweep: for each N its 10-90 percentile range is at most {holds} "
-        f"(holds for every N; partly: for some, or all within {partly}).",
+        f"Theta* stays about constant across the whole transition (Xi* {phases.XI_LOW}.."
+        f"{phases.XI_HIGH}), at every density with a k sweep: for each N its 10-90 percentile "
+        f"range is at most {bar.holds} (holds for every N; partly: for some, or all within "
+        f"{bar.partly}).",
         "; ".join(parts) + ".",
-        HOLDS if share == 1 else PARTLY if share > 0 or max(spreads) <= partly else FAILS,
+        numbers,
+        (bar,),
     )
+
+
+THETA_STAR_UPPER = Bar(f"range of Theta* at Xi* >= {THETA_STAR_FROM}", "<=", THETA_STAR_WITHIN)
 
 
 @check(
@@ -1026,13 +1308,13 @@ def theta_star_constant_across_the_map(runs: pd.DataFrame) -> Finding:
 def theta_star_constant_where_it_can_hold(runs: pd.DataFrame) -> Finding:
     """Theta* is constant over the transition's upper part (Xi* >= 0.5), for each N."""
     ridges = _map_ridge(runs)
-    parts, ok = [], []
+    parts, numbers = [], {}
     for n, part in ridges.items():
         start, upper, lower = theta_star_plateau(part)
         if math.isnan(upper):
             parts.append(f"N={n}: fewer than 2 densities with Xi* >= {THETA_STAR_FROM}")
             continue
-        ok.append(upper <= THETA_STAR_WITHIN)
+        numbers[f"N={n}"] = {THETA_STAR_UPPER.quantity: upper, "plateau from Xi*": start}
         where = f"from Xi* = {start:.2f} on" if math.isfinite(start) else "nowhere (3 densities)"
         parts.append(
             f"N={n}: range {upper:.3f} at Xi* >= {THETA_STAR_FROM}, {_g(lower)} below; within "
@@ -1043,8 +1325,12 @@ def theta_star_constant_where_it_can_hold(runs: pd.DataFrame) -> Finding:
         f"- min) over the upper transition, Xi* {THETA_STAR_FROM}..{phases.XI_HIGH}, for each N "
         "(partly: for some N); the numbers say from which Xi* on it does, and its range below.",
         "; ".join(parts) + ".",
-        _all(ok),
+        numbers,
+        (THETA_STAR_UPPER,),
     )
+
+
+K_STAR_WITH_RHO = Bar("Spearman(rho, k*)", "<", -RANK, 0)
 
 
 @check(
@@ -1064,12 +1350,13 @@ def k_star_falls_across_the_map(runs: pd.DataFrame) -> Finding:
         f"{ridges[n]['rho'].iloc[-1]:.3g}"
         for n in ridges
     ]
-    share = float(np.mean([v < -0.8 for v in r.values()]))
     return Finding(
         "k* falls as rho rises across the transition, for each N: the rank correlation of k* "
-        "with rho below -0.8 (partly: for some N, or below 0 for all).",
+        f"with rho below {K_STAR_WITH_RHO.holds} (partly: for some N, or below "
+        f"{K_STAR_WITH_RHO.partly} for all).",
         "; ".join(parts) + ".",
-        HOLDS if share == 1 else PARTLY if share > 0 or all(v < 0 for v in r.values()) else FAILS,
+        {f"N={n}": {K_STAR_WITH_RHO.quantity: v} for n, v in r.items()},
+        (K_STAR_WITH_RHO,),
     )
 
 
@@ -1094,9 +1381,12 @@ def k_star_law(runs: pd.DataFrame) -> Finding:
         raise MissingRuns(str(error)) from None
     law = landscape.adopt(judged)
     bar = max(landscape.COLLAPSE * law.rms_own, LAW_FLOOR)
+    # The error's bar is of these data (the scatter of the form fitted on each N alone).
+    bars = (
+        Bar("held-out RMS error in log k*", "<=", bar, 2 * bar),
+        Bar("share of k* in the interval", ">=", LAW_COVERAGE, 0.0),
+    )
     sizes = sorted(int(n) for n in data["N"].unique())
-    ok = [law.rms(n) <= bar and law.coverage(n) >= LAW_COVERAGE for n in sizes]
-    near = [law.rms(n) <= 2 * bar for n in sizes]
     power = next(j for j in judged if j.form.name == "power")
     per_n = "; ".join(
         f"N={n}: RMS {law.rms(n):.3f}, {law.coverage(n):.0%} in the interval" for n in sizes
@@ -1113,7 +1403,11 @@ def k_star_law(runs: pd.DataFrame) -> Finding:
         f"N, {law.rms_own:.3f} on each N alone: bar {bar:.3f}); held out: {per_n}; the power "
         f"law k*/N = a (rho N)^b held out: RMS {power.rms():.3f} against {law.rms():.3f}; "
         f"{len(data)} densities.",
-        _graded(all(ok), all(near)),
+        {
+            f"N={n}": {bars[0].quantity: law.rms(n), bars[1].quantity: law.coverage(n)}
+            for n in sizes
+        },
+        bars,
     )
 
 
@@ -1128,16 +1422,20 @@ def published_runs(figures: Sequence[str], base: Params | None = None) -> pd.Dat
     return pub.as_runs(files, base)
 
 
-def evaluate(check_: Callable[[pd.DataFrame], Finding], runs: pd.DataFrame) -> Claim:
-    """A check's claim on ``runs``, or a ``no data`` claim naming what is missing."""
+def evaluate(check_: Callable[[pd.DataFrame], Finding], runs: pd.DataFrame) -> Finding:
+    """A check's finding on ``runs``, or a ``no data`` one naming what is missing."""
     try:
-        return Claim(check_.label, *check_(runs))
+        return check_(runs)
     except MissingRuns as missing:
         summary = (check_.__doc__ or check_.__name__).splitlines()[0]
-        return Claim(check_.label, summary, f"runs missing: {missing}", NO_DATA)
+        return Finding(summary, f"runs missing: {missing}")
 
 
-def check_all(table: pd.DataFrame, base: Params | None = None, published: bool = True) -> list[Row]:
+def check_all(
+    table: pd.DataFrame,
+    base: Params | None = None,
+    published: bool = True,
+) -> list[Row]:
     """Every claim of [`CHECKS`][] on our runs and on the published data, side by side.
 
     Args:
@@ -1152,12 +1450,19 @@ def check_all(table: pd.DataFrame, base: Params | None = None, published: bool =
         theirs = (
             evaluate(check_, published_runs(check_.figures))
             if published
-            else Claim(ours.figure, ours.claim, "-", NO_DATA)
+            else Finding(ours.claim, "-")
         )
         claim = ours.claim if ours.verdict != NO_DATA else theirs.claim
-        figure = ours.figure if ours.verdict != NO_DATA else theirs.figure
         rows.append(
-            Row(figure, claim, check_.quote, ours.ours, ours.verdict, theirs.ours, theirs.verdict)
+            Row(
+                check_.label,
+                claim,
+                check_.quote,
+                ours.ours,
+                ours.verdict,
+                theirs.ours,
+                theirs.verdict,
+            )
         )
     return rows
 
@@ -1172,7 +1477,9 @@ def report_lines(rows: Sequence[Row]) -> list[str]:
         "the paper plots in the claim's figure (swarm_abm/data/published.csv). Each claim "
         'states the bar that decides it; "no data" where the runs or the shipped files '
         "cannot decide it (most published curves are of N = 50 only). A bar that failed on "
-        "the paper's own data was changed, and the claim says so.",
+        "the paper's own data was changed, and the claim says so. A claim of several cases "
+        "(curves, swarm sizes, panels) holds where every case meets its bars, and is partly "
+        "true where some case does or every case meets the bars for partly.",
         "",
         "| # | figure | claim | the paper | our runs | ours | published data | published |",
         "|---|---|---|---|---|---|---|---|",

@@ -438,7 +438,8 @@ def test_each_claim_gives_exactly_the_verdict_of_its_table(name, verdict):
 
 
 def test_baseline_factor_is_the_ratio_of_the_densities_of_full_tracking():
-    factor = float(claims.baseline_vs_adaptive(_baseline(1.0)).ours.rsplit("a factor ", 1)[1][:-1])
+    finding = claims.baseline_vs_adaptive(_baseline(1.0))
+    factor = finding.value("strategies", claims.BASELINE_FACTOR.quantity)
     assert 9 < factor < 11  # one decade, interpolated
 
 
@@ -460,7 +461,10 @@ def test_theta_must_fall_by_enough_not_only_monotonically():
 
 def test_theta_star_is_read_at_k_star():
     claim = claims.theta_star_constant(_fig4c(lambda rho: 12, lambda rho: 0.625))
-    assert claim.ours.count("k* = 12, Theta* = 0.625") == 3
+    (densities,) = claim.numbers.values()
+    assert [densities[f"k* at rho={rho}"].value for rho in (0.08, 0.056, 0.041)] == [12] * 3
+    thetas = [densities[f"Theta* at rho={rho}"].value for rho in (0.08, 0.056, 0.041)]
+    assert thetas == pytest.approx([0.625] * 3)
 
 
 # -- reading the table and the report --------------------------------------------------------
@@ -641,7 +645,9 @@ def test_theta_must_fall_with_xi_not_merely_end_lower():
         return zigzag[min(int((xi - 0.1) / 0.85 * 6), 5)] if 0.1 <= xi < 0.95 else 0.5
 
     claim = claims.theta_falls_as_xi_rises(table(density(**N50_K4), xi_of, theta))
-    assert "k=5: -0.058, fall 0.5 (6 densities)" in claim.ours  # -0.8 < r < 0.8
+    k5 = claim.numbers["k=5"]
+    assert k5["Spearman(Xi, Theta)"].value == pytest.approx(-0.058, abs=1e-3)  # -0.8 < r < 0.8
+    assert k5["fall of Theta"].value == pytest.approx(0.5) and k5["densities"].value == 6
     assert claim.verdict == FAILS, claim.ours
 
 
@@ -657,30 +663,40 @@ def test_a_factor_between_2_and_5_is_partly():
     assert claim.verdict == PARTLY, claim.ours
 
 
+def _low_xi(finding):
+    """The mean Xi at the lowest densities of Fig. 9's check, by strategy."""
+    return {
+        strategy: finding.value("strategies", bar.quantity)
+        for strategy, bar in claims.POOR_AT_LOW_DENSITY.items()
+    }
+
+
 def test_as_poor_at_low_density_means_the_five_lowest_densities():
     sixth = sorted({p.rho for p in density(ns=(50,), ks=(10,))})[5]
     world = _baseline(1.0)
     world.loc[(world["rho"] == sixth) & (world["strategy"] == "adaptive"), "xi"] = 0.6
     claim = claims.baseline_vs_adaptive(world)
     assert claim.verdict == HOLDS, claim.ours
-    assert "adaptive 0.000, baseline 0.000" in claim.ours
+    assert _low_xi(claim) == pytest.approx({"adaptive": 0.0, "baseline": 0.0}, abs=5e-4)
 
 
 def test_curves_that_meet_without_the_lower_k_overtaking_do_not_cross():
     meet = curves_table({5: [0.0, 0.02, 0.3, 0.6, 0.9, 1.0], 20: [0.0, 0.1, 0.4, 0.6, 0.9, 1.0]})
     claim = claims.crossover_in_transition(meet)
-    assert claim.verdict == FAILS and "5/20: no crossing" in claim.ours, claim.ours
+    assert claim.verdict == FAILS and claim.value("pairs", "pairs that cross") == 0
 
 
 def test_a_weak_fall_of_theta_with_k_is_not_enough():
     weak = {5: 0.5, 10: 0.7, 20: 0.4, 30: 0.6, 40: 0.3}  # Spearman(k, Theta) = -0.5
     claim = claims.low_k_explores_more(table(density(**N50_K5), xi_of, lambda p: weak[p.k]))
-    assert claim.verdict == FAILS and "(median -0.5)" in claim.ours, claim.ours
+    assert claim.verdict == FAILS, claim.ours
+    assert claim.value("densities", "median Spearman(k, Theta)") == pytest.approx(-0.5)
 
 
 def test_the_baseline_is_named_for_its_own_low_density_xi():
     claim = claims.baseline_vs_adaptive(_baseline(1.0, baseline_floor=0.05))
-    assert claim.verdict == HOLDS and "adaptive 0.000, baseline 0.050" in claim.ours
+    assert claim.verdict == HOLDS, claim.ours
+    assert _low_xi(claim) == pytest.approx({"adaptive": 0.0, "baseline": 0.05}, abs=5e-4)
 
 
 def test_three_neighbour_counts_are_enough_for_fig_a1():
@@ -691,7 +707,11 @@ def test_three_neighbour_counts_are_enough_for_fig_a1():
     )
     claim = claims.fewer_neighbours_diverge_more(world)
     assert claim.verdict == HOLDS, claim.ours
-    assert "not in the data: N=50 k=20 n_local=4, N=50 k=20 n_local=10" in claim.ours
+    assert {case for case in claim.numbers if case.startswith("n_local=")} == {
+        "n_local=3",
+        "n_local=6",
+        "n_local=16",
+    }
 
 
 def test_larger_swarms_near_the_high_phase_reads_all_three_panels():
@@ -708,7 +728,8 @@ def test_adaptive_ahead_by_exactly_0_2_is_not_ahead_by_more():
     behind = {("baseline", 1e-2): 0.3}  # 0.5 - 0.3 is 0.2 exactly
     world = table(points, lambda p: behind.get((p.strategy, round(p.rho, 12)), 0.5))
     claim = claims.adaptive_outstrips_baseline(world)
-    assert "highest 0.2 " in claim.ours and claim.verdict == PARTLY, claim.ours
+    assert claim.value("ahead", claims.AHEAD.quantity) == pytest.approx(0.2)
+    assert claim.verdict == PARTLY, claim.ours
 
 
 def test_two_swarm_sizes_are_enough_for_the_start_of_the_transition():
@@ -730,16 +751,17 @@ def test_larger_swarms_explore_more_names_its_k():
 
 def test_three_phases_names_each_curve_by_k_and_n():
     claim = claims.three_phases(WORLDS["three_phases"][HOLDS]())
-    assert "k=10, N=20: " in claim.ours and "k=25, N=50: " in claim.ours
+    assert {"k=10, N=20", "k=25, N=50"} <= set(claim.numbers)
+    assert claim.value("k=10, N=20", claims.HIGH_PHASE.quantity) == pytest.approx(1.0, abs=1e-3)
 
 
 def test_a_transition_start_within_a_factor_2_but_not_1_5_is_partly():
     shift = math.log10(1.8) / 30  # a factor 1.8 from N = 20 to N = 50, in every panel
     claim = claims.transition_start_vs_N(_transition_start(lambda p: (p.N - 20) * shift))
-    assert (
-        claim.verdict == PARTLY
-        and "k=10: 0.0144, 0.0176, 0.0214, 0.0261 (max/min 1.81)" in claim.ours
-    )
+    assert claim.verdict == PARTLY, claim.ours
+    for k in (10, 15, 25):
+        spread = claim.value(f"k={k}", claims.START_SPREAD.quantity)
+        assert spread == pytest.approx(1.8 if k != 25 else 1.8 ** (2 / 3), rel=0.02)
 
 
 def test_the_fifth_lowest_density_counts_at_low_density():
@@ -747,13 +769,17 @@ def test_the_fifth_lowest_density_counts_at_low_density():
     world = _baseline(1.0)
     world.loc[(world["rho"] == fifth) & (world["strategy"] == "adaptive"), "xi"] = 0.6
     claim = claims.baseline_vs_adaptive(world)
-    assert claim.verdict == FAILS and "adaptive 0.120" in claim.ours, claim.ours
+    assert claim.verdict == FAILS, claim.ours
+    assert _low_xi(claim)["adaptive"] == pytest.approx(0.12, abs=1e-3)
 
 
 def test_fig_a1_reports_the_mean_log_ratio_of_rho_l_to_rho():
     claim = claims.fewer_neighbours_diverge_more(WORLDS["fewer_neighbours_diverge_more"][HOLDS]())
     # log10(1 + excess): log10(4), log10(3.5), log10(3), log10(2.5), log10(2.2)
-    assert "3: 0.60, 4: 0.54, 6: 0.48, 10: 0.40, 16: 0.34" in claim.ours
+    excess = {3: 3.0, 4: 2.5, 6: 2.0, 10: 1.5, 16: 1.2}
+    for n, e in excess.items():
+        ratio = claim.numbers[f"n_local={n}"]["mean log10(rho_L / rho)"]
+        assert ratio.value == pytest.approx(math.log10(1 + e)) and ratio.sem < 1e-9
 
 
 def test_equal_k_star_of_two_sizes_still_counts_as_ordered():
@@ -766,18 +792,22 @@ def test_equal_k_star_of_two_sizes_still_counts_as_ordered():
 def test_a_theta_star_range_of_exactly_0_15_holds():
     thetas = {0.08: 0.01, 0.056: 0.16, 0.041: 0.16}  # 0.16 - 0.01 is 0.15 exactly
     claim = claims.theta_star_constant(_fig4c(lambda rho: 10, thetas.get))
-    assert claim.verdict == HOLDS and "range 0.150" in claim.ours, claim.ours
+    assert claim.verdict == HOLDS, claim.ours
+    assert claim.value("densities", "range of Theta*") == pytest.approx(0.15)
 
 
 def test_a_crossover_at_xi_0_95_is_past_the_transition():
     at_095 = curves_table({5: [0.0, 0.0, 0.3, 0.95, 1.0, 1.0], 20: [0.0, 0.0, 0.4, 0.9, 1.0, 1.0]})
     claim = claims.crossover_in_transition(at_095)
-    assert claim.verdict == FAILS and "5/20: rho 0.01..0.03" in claim.ours, claim.ours
+    assert claim.verdict == FAILS, claim.ours
+    crossings = claim.numbers["pairs"]
+    assert crossings["pairs that cross"].value == 1
+    assert crossings["crossings inside the transition"].value == 0
 
 
 def test_no_optimum_names_the_best_k_of_n_minus_1():
     claim = claims.no_optimum_at_low_density(WORLDS["no_optimum_at_low_density"][HOLDS]())
-    assert "N=20: best k = 19 of 19" in claim.ours and "N=30: best k = 29 of 29" in claim.ours
+    assert claim.value("N=20", "N - 1 - best k") == claim.value("N=30", "N - 1 - best k") == 0
 
 
 def test_low_k_keeps_exploring_only_where_it_tracks_well():
@@ -799,7 +829,8 @@ def test_a_panel_without_densities_near_the_high_phase_does_not_stop_the_others(
         return 0.5 if p.k == 10 else logistic(p.rho, -1.5 - (p.N - 20) / 300)
 
     claim = claims.larger_swarms_near_high_phase(table(density(), xi))
-    assert claim.verdict == PARTLY and claim.ours.startswith("k=10: no densities;"), claim.ours
+    assert claim.verdict == PARTLY, claim.ours
+    assert math.isnan(claim.value("k=10", claims.TRACKS_WITH_N.quantity))
 
 
 def test_a_baseline_that_never_tracks_fully_is_an_infinite_factor_behind():
@@ -810,12 +841,14 @@ def test_a_baseline_that_never_tracks_fully_is_an_infinite_factor_behind():
         lambda p: logistic(p.rho, -2.0, top=1.0 if p.strategy == "adaptive" else 0.9),
     )
     claim = claims.baseline_vs_adaptive(world)
-    assert claim.verdict == HOLDS and "nan (baseline): a factor inf." in claim.ours, claim.ours
+    assert claim.verdict == HOLDS, claim.ours
+    assert claim.value("strategies", claims.BASELINE_FACTOR.quantity) == math.inf
 
 
 def test_theta_falling_with_n_somewhat_fails_fig_5():
     claim = claims.larger_swarms_explore_more(_explore_by_N({30: 0.6, 40: 0.7, 50: 0.5}))
-    assert claim.verdict == FAILS and "Spearman(N, Theta) -0.5" in claim.ours, claim.ours
+    assert claim.verdict == FAILS, claim.ours
+    assert claim.value("k=25", "mean Spearman(N, Theta)") == pytest.approx(-0.5)
 
 
 def test_the_baselines_fifth_lowest_density_counts_too():
@@ -823,15 +856,20 @@ def test_the_baselines_fifth_lowest_density_counts_too():
     world = _baseline(1.0)
     world.loc[(world["rho"] == fifth) & (world["strategy"] == "baseline"), "xi"] = 0.6
     claim = claims.baseline_vs_adaptive(world)
-    assert claim.verdict == FAILS and "baseline 0.120" in claim.ours, claim.ours
+    assert claim.verdict == FAILS, claim.ours
+    assert _low_xi(claim)["baseline"] == pytest.approx(0.12, abs=1e-3)
 
 
 # -- nothing to judge reads "no data" (issue 28) -------------------------------------------------
 
 
 def test_a_grade_with_no_case_is_no_data_not_does_not_hold():
-    assert claims._all([]) == claims.NO_DATA
-    assert claims._all([False]) == FAILS and claims._all([True, False]) == PARTLY
+    bar = claims.Bar("x", ">", 0)
+    assert claims.judge({}, [bar]) == claims.NO_DATA
+    assert claims.judge({"a": {"y": claims.Number(1.0)}}, [bar]) == claims.NO_DATA
+    assert claims.judge({"a": {"x": claims.Number(-1.0)}}, [bar]) == FAILS
+    one_of_two = {"a": {"x": claims.Number(1.0)}, "b": {"x": claims.Number(-1.0)}}
+    assert claims.judge(one_of_two, [bar]) == PARTLY
 
 
 def _each_k_on_its_own_densities(runs):
