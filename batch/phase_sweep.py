@@ -399,8 +399,9 @@ def main(argv: list[str]) -> int:
             f"{len(runs)}, of which {len(table)} are stored and drawn here: the sweep was "
             "stopped part-way (the same command without --draw-only resumes it)"
         )
-    checked = claims.check_all(table, base_of(args))
-    comparisons = claims.curve_comparisons(table)
+    # The report speaks of the figures run: the claims and series of the others are left out.
+    checked = claims.check_all(table, base_of(args), figures=names)
+    comparisons = claims.curve_comparisons(table, figures=names)
     report = figures.write_report(args.out, results, settings, args.compare, checked, comparisons)
     if args.ship_law:
         law = args.out / "landscape_law.json"

@@ -354,7 +354,9 @@ def check(*figures: str, quote: str, panel: str = "", cites: Sequence[str] = ())
         panel: the paper's letter of the panel it reads, e.g. ``"a"`` for Fig. 4a.
         cites: figures its claim names but whose curves it does not read.
     """
-    numbers = [name.removeprefix("fig") for name in (*cites, *figures)]
+    # The label names the paper's figures and the first one (another map read too is not one).
+    named = [name for name in (*cites, *figures) if name.startswith("fig") or name == figures[0]]
+    numbers = [name.removeprefix("fig") for name in named]
     label = ("Figs. " if len(numbers) > 1 else "Fig. ") + ", ".join(numbers) + panel
 
     def register(function: Callable[[pd.DataFrame], Finding]) -> Callable:
@@ -1269,6 +1271,7 @@ THETA_STAR_PERCENTILES = Bar("10-90% range of Theta*", "<=", *THETA_STAR_SPREAD)
 
 @check(
     "landscape",
+    "landscape_unfitted",
     "fig4",
     "fig7",
     quote=THETA_STAR_QUOTE,
@@ -1301,6 +1304,7 @@ THETA_STAR_UPPER = Bar(f"range of Theta* at Xi* >= {THETA_STAR_FROM}", "<=", THE
 
 @check(
     "landscape",
+    "landscape_unfitted",
     "fig4",
     "fig7",
     quote=THETA_STAR_QUOTE,
@@ -1335,6 +1339,7 @@ K_STAR_WITH_RHO = Bar("Spearman(rho, k*)", "<", -RANK, 0)
 
 @check(
     "landscape",
+    "landscape_unfitted",
     "fig4",
     "fig7",
     quote="[Theta*] appears to remain constant even as $\\rho$ changes, which is connected to "
@@ -1362,6 +1367,7 @@ def k_star_falls_across_the_map(runs: pd.DataFrame) -> Finding:
 
 @check(
     "landscape",
+    "landscape_unfitted",
     "fig4",
     "fig7",
     quote="This value of $k^*$ changes depending on the conditions the MRS is operating in.",
@@ -1431,10 +1437,19 @@ def evaluate(check_: Callable[[pd.DataFrame], Finding], runs: pd.DataFrame) -> F
         return Finding(summary, f"runs missing: {missing}")
 
 
+def checks_of(figures: Iterable[str] | None = None) -> list[Callable[[pd.DataFrame], Finding]]:
+    """The checks that read the curves of any of ``figures`` (None: every check)."""
+    if figures is None:
+        return list(CHECKS)
+    asked = set(figures)
+    return [check_ for check_ in CHECKS if asked & set(check_.figures)]
+
+
 def check_all(
     table: pd.DataFrame,
     base: Params | None = None,
     published: bool = True,
+    figures: Iterable[str] | None = None,
 ) -> list[Row]:
     """Every claim of [`CHECKS`][] on our runs and on the published data, side by side.
 
@@ -1442,9 +1457,11 @@ def check_all(
         table: a sweep's tidy table.
         base: the settings of our runs (default: the preset of the check's first figure).
         published: also evaluate each claim on the published files its figures plot.
+        figures: only the claims that read these figures' curves ([`checks_of`][]; None:
+            every claim).
     """
     rows = []
-    for check_ in CHECKS:
+    for check_ in checks_of(figures):
         preset = Params.preset(FIGURES[check_.figures[0]].preset)
         ours = evaluate(check_, runs_of(table, base or preset))
         theirs = (
@@ -1502,7 +1519,7 @@ def report_lines(rows: Sequence[Row]) -> list[str]:
 # -- every published curve against ours ------------------------------------------------------
 
 
-def curve_comparisons(table: pd.DataFrame) -> pd.DataFrame:
+def curve_comparisons(table: pd.DataFrame, figures: Iterable[str] | None = None) -> pd.DataFrame:
     """Each published series the catalogue names, against our curve.
 
     Ours: the curve of the same N, k (or N and rho for a k sweep) under the preset of the
@@ -1510,7 +1527,8 @@ def curve_comparisons(table: pd.DataFrame) -> pd.DataFrame:
 
     One row per series: ``series``, ``sweep`` (its family), ``figures``, ``preset``, ``curve``,
     the differences of [`swarm_abm.published.compare_curve`][] (NaN without our runs), and
-    for a k sweep k*, Xi* and Theta* of ours and of the published curve.
+    for a k sweep k*, Xi* and Theta* of ours and of the published curve. With ``figures``,
+    only the series that one of them plots.
     """
     seen: dict[str, dict[str, Any]] = {}
     for name, figure in FIGURES.items():
@@ -1556,4 +1574,8 @@ def curve_comparisons(table: pd.DataFrame) -> pd.DataFrame:
                     names = (f"k_star_{who}", f"xi_star_{who}", f"theta_star_{who}")
                     row |= dict(zip(names, best, strict=True))
             seen[series] = row
-    return pd.DataFrame(list(seen.values()))
+    rows = list(seen.values())
+    if figures is not None:
+        asked = set(figures)
+        rows = [row for row in rows if asked & set(row["figures"].split(", "))]
+    return pd.DataFrame(rows)

@@ -603,6 +603,23 @@ def test_published_curves_compared_with_themselves_differ_by_nothing():
     assert list(compared.index[3:7]) == [f"50agents_ne_k{k}_v15" for k in (5, 15, 20, 35)]
 
 
+def test_only_the_claims_and_series_of_the_figures_asked_for_are_checked():
+    from swarm_abm import published
+    from swarm_abm.paper import FIGURES
+
+    empty = table([Params(N=10, k=3, L=5.0)], lambda p: 0.5)
+    map_quotes = [c.quote for c in claims.CHECKS if c.__name__ in WORLDS_MAP]
+    for name in ("landscape", "landscape_unfitted"):
+        rows = claims.check_all(empty, published=False, figures=[name])
+        assert [r.quote for r in rows] == map_quotes
+    fig9 = claims.check_all(empty, published=False, figures=["fig9"])
+    assert [r.figure for r in fig9] == ["Fig. 9", "Fig. 9"]
+    ours = published.as_runs(FIGURES["fig7"].published, Params.preset("kfamily"))
+    ours = ours.drop(columns=["series", "sweep"])
+    assert claims.curve_comparisons(ours, figures=["fig7"])["series"].tolist() == K_SWEEP_SERIES
+    assert claims.curve_comparisons(ours, figures=["landscape"]).empty
+
+
 def test_check_all_reads_each_figures_preset_unless_told_a_base():
     runs = WORLDS["three_phases"][HOLDS]()  # kfamily runs; Fig. 1 is of the reference preset
     assert claims.check_all(runs, published=False)[0].verdict == claims.NO_DATA

@@ -1,5 +1,6 @@
 import math
 import os
+import re
 import signal
 import sqlite3
 import subprocess
@@ -310,6 +311,8 @@ def test_quick_figures_write_png_svg_csv_and_a_report(tmp_path):
     assert "![fig9](fig9.png)" in report
     assert "| N=50, k=10 | adaptive | xi |" in report
     assert "Phase boundaries" in report
+    # Of the figures asked for only: Fig. 9's one published series, not every figure's.
+    assert re.findall(r"^\| `([^`]*)` \|", report, re.MULTILINE) == ["1T_k10_50agents_v15"]
 
 
 # -- bad input ------------------------------------------------------------------------------
