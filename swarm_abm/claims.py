@@ -243,6 +243,16 @@ def values(figure: str, name: str, panel: int | None = None) -> list[Any]:
     return list(dict.fromkeys(label[name] for label in labels if name in label))
 
 
+def labelled(figure: str, **where: Any) -> list[dict[str, Any]]:
+    """The curves of a figure's panels whose labels have the values ``where``, each once."""
+    out: list[dict[str, Any]] = []
+    for panel in range(len(FIGURES[figure].panels)):
+        for label in grid(figure, panel):
+            if label not in out and all(label.get(k) == v for k, v in where.items()):
+                out.append(label)
+    return out
+
+
 def listed(figure: str, name: str, panel: int | None = None) -> str:
     """A parameter's values in a claim's words: "20..50" for the sizes, else "5, 15, 20"."""
     found = values(figure, name, panel)
@@ -380,12 +390,11 @@ HIGH_PHASE = Bar(f"lowest Xi at rho >= {HIGH_PHASE_RHO:.2g}", ">=", phases.XI_HI
 def three_phases(runs: pd.DataFrame) -> Finding:
     """Three phases at the paper's boundaries.
 
-    Xi < 0.1 wherever rho <= 1e-3 and Xi >= 0.95
-    wherever rho >= 10^-0.5 (half a decade above the paper's 1e-1).
+    Its bars: `LOW_PHASE` and `HIGH_PHASE`.
 
     Bar changed: it was "Xi < 0.1 at the lowest width and >= 0.95 at the highest", which any
-    sigmoid passes; now a curve fails if it tracks at rho = 1e-3 or is short of full
-    tracking at rho = 0.32.
+    sigmoid passes; now a curve fails if it tracks in the paper's low phase or is short of
+    full tracking half a decade above its high one.
     """
     labels = [label for panel in range(3) for label in grid("fig1", panel)]
     found = present(runs, labels)
@@ -422,7 +431,10 @@ START_SPREAD = Bar("max/min of rho at Xi = 0.1 over N", "<=", 1.5, 2.0)
     "(Fig.~\\ref{fig:score-size}).",
 )
 def transition_start_vs_N(runs: pd.DataFrame) -> Finding:
-    """The density where the transition starts hardly depends on N (within a factor 1.5)."""
+    """The density where the transition starts hardly depends on N.
+
+    Its bar: `START_SPREAD`, for each k.
+    """
     parts, numbers = [], {}
     for panel in range(3):
         found = present(runs, grid("fig1", panel), at_least=2)
@@ -464,7 +476,10 @@ CLUSTER_BEFORE = Bar("clustering / transition", "<=", CLUSTER_FACTOR)
     "density difference, $\\Delta \\rho$, [...] versus $\\rho$ (Fig.~\\ref{fig:loc-dens_diff}).",
 )
 def clustering_onset(runs: pd.DataFrame) -> Finding:
-    """The start of the transition coincides with a rise of Delta rho (within a factor 2)."""
+    """The start of the transition coincides with a rise of Delta rho.
+
+    Its bars: `CLUSTER_AFTER` and `CLUSTER_BEFORE` (within `CLUSTER_FACTOR`), for each k.
+    """
     labels = grid("fig2", 1)
     found = present(runs, labels)
     parts, numbers = [], {}
@@ -513,8 +528,8 @@ THETA_FALLS = Bar("fall of Theta", ">=", THETA_DROP)
 def theta_falls_as_xi_rises(runs: pd.DataFrame) -> Finding:
     """Within the transition Theta falls as Xi rises, and by enough.
 
-    Rank correlation below -0.8 and a fall
-    of at least 0.1 from the transition's first density to its last.
+    A rank correlation (`THETA_WITH_XI`) and a fall from the transition's first density to
+    its last (`THETA_FALLS`).
 
     Bar changed: the rank correlation alone is -1 for any two monotone curves; a Theta that
     barely moves (or falls before the transition) now fails.
@@ -605,12 +620,10 @@ def theta_extremes(runs: pd.DataFrame) -> Finding:
 
     Bar changed: k = 35's Theta had to fall below 0.1; the paper's own curve
     (``50agents_ne_k35_v15_engagement.csv``) bottoms at 0.197, so "almost no exploration" is
-    read as at most 0.25 (a quarter of its low-density level of 1).
+    read as `THETA_NEAR_ZERO` (a quarter of its low-density level of 1).
     """
-    labels = grid("fig3")
     high_k, low_k = max(values("fig3", "k")), min(values("fig3", "k"))
-    (high_label,) = [label for label in labels if label["k"] == high_k]
-    (low_label,) = [label for label in labels if label["k"] == low_k]
+    (high_label,), (low_label,) = labelled("fig3", k=high_k), labelled("fig3", k=low_k)
     t_high = _transition(curve(runs, **high_label))
     c_low = curve(runs, **low_label)
     band = c_low[(c_low["rho"] >= HIGH_END[0]) & (c_low["rho"] <= HIGH_END[1])]
@@ -646,8 +659,7 @@ LOW_K_EXPLORES = Bar(f"share of densities with Spearman(k, Theta) < {-RANK}", ">
 def low_k_explores_more(runs: pd.DataFrame) -> Finding:
     """Theta falls with k at every density where some k tracks.
 
-    Where max_k Xi >= 0.1: rank
-    correlation of Theta with k below -0.8 at 90% of them (partly: half).
+    Its bar: `LOW_K_EXPLORES`.
     """
     labels = grid("fig4", 1)
     found = present(runs, labels, at_least=3)
@@ -686,9 +698,9 @@ def crossover_in_transition(runs: pd.DataFrame) -> Finding:
 
     Bar changed: a pair that never crosses clearly (k = 5 and 10 on the paper's own e10
     files) counted against the claim; it says nothing of where crossings lie, so the verdict
-    is on the pairs that cross (at least half of them must). The
-    last density where the higher k leads by more than 0.02 and the first above it where the
-    lower k leads by more than 0.02 both have max(Xi) of the pair in 0.1..0.95.
+    is on the pairs that cross (`CROSSING_PAIRS` of them must). The last density where the
+    higher k leads by more than `LEAD` and the first above it where the lower k does both
+    have max(Xi) of the pair in the transition.
     """
     labels = grid("fig4")
     found = present(runs, labels, at_least=2)
@@ -753,7 +765,9 @@ THETA_STAR_RANGE = Bar("range of Theta*", "<=", *THETA_STAR_SPREAD)
     quote=THETA_STAR_QUOTE,
 )
 def theta_star_constant(runs: pd.DataFrame) -> Finding:
-    """Theta* at the three densities of Fig. 4c lies within 0.15 (max - min; partly: 0.25).
+    """Theta* at the three densities of Fig. 4c stays about constant.
+
+    Its bar: `THETA_STAR_RANGE`.
 
     Bar changed: 0.1 failed on the paper's own k_nm files (range 0.129).
     """
@@ -823,11 +837,10 @@ EXPLORES_WITH_N = Bar("mean Spearman(N, Theta)", ">", MEAN_RANK, 0)
 def larger_swarms_explore_more(runs: pd.DataFrame) -> Finding:
     """Larger swarms explore more.
 
-    Where the mean Xi over N is >= 0.1, Theta rises with N at the highest k of Fig. 5
-    (mean rank correlation above 0.5 on a shared grid of log rho).
+    Where the mean Xi over N is in the transition or above, Theta rises with N at the highest
+    k of Fig. 5 (a mean rank correlation on a shared grid of log rho, `EXPLORES_WITH_N`).
     """
-    panel = len(FIGURES["fig5"].panels) - 1
-    found = present(runs, grid("fig5", panel), at_least=2)
+    found = present(runs, labelled("fig5", k=max(values("fig5", "k"))), at_least=2)
     curves = {label["N"]: c for label, c in found}
     xi, theta = _on_log_grid(curves, "xi"), _on_log_grid(curves, "theta")
     theta = theta[xi.mean(axis=1) >= phases.XI_LOW]
@@ -863,8 +876,8 @@ CLOSER_ON_K_OVER_N = Bar("spread against k/N minus against k", "<", 0)
 def theta_scales_with_k_over_N(runs: pd.DataFrame) -> Finding:
     """Theta of every N falls on one curve of k/N.
 
-    Across N it differs by at most 0.05 on
-    average over the k/N they share, and by less than against k.
+    Across N it differs little on average over the k/N they share (`THETA_ON_K_OVER_N`),
+    and by less than against k.
     """
     sweeps = _k_sweeps(runs, "fig6")
     spread = _spreads_along_k({n: (c["k"], c["theta"]) for n, c in sweeps.items()})
@@ -901,7 +914,7 @@ K_STAR_RISES = Bar("smallest rise of k* from one N to the next", ">=", 0)
     "$k^*$, when compared to a large swarm.",
 )
 def optimum_per_size(runs: pd.DataFrame) -> Finding:
-    """At rho = 0.0444 each N has a k*; smaller swarms: lower best Xi and lower k*."""
+    """At Fig. 7's density each N has a k*; smaller swarms: lower best Xi and lower k*."""
     optima = _optima(runs, "fig7")
     ns = sorted(optima)
     # An optimum: the best k is inside the range and Xi at k = N - 1 is clearly lower.
@@ -946,7 +959,7 @@ def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Finding:
     """Beyond k*, the loss Xi* - Xi of every N falls on one curve of k/N.
 
     Bar changed: the mean spread across N had to be at most 0.05; on the paper's own k
-    sweeps it is 0.113, so the bar is 0.15. The comparison against k is kept where the
+    sweeps it is 0.113, so the bar is `LOSS_SPREAD`. The comparison against k is kept where the
     curves share a range of k beyond k* (on the paper's k sweeps they do not: N = 20 stops
     at k = 19 where N = 50's optimum is, so only k/N can compare them).
     """
@@ -984,8 +997,8 @@ CLOSER_ON_K = Bar("spread against k minus against k/N", "<", 0)
 def below_k_star_scales_with_k(runs: pd.DataFrame) -> Finding:
     """Below the smallest k*, Xi depends on k, not k/N.
 
-    Xi rises with k for every N (rank correlation above 0.8) and the
-    curves of different N differ less against k than against k/N.
+    Xi rises with k for every N (`RISES_WITH_K`) and the curves of different N differ less
+    against k than against k/N.
     """
     optima = _optima(runs, "fig7")
     k_max = min(o["k_star"] for o in optima.values())
@@ -1020,7 +1033,7 @@ XI_RISES_WITH_K = Bar("Spearman(k, Xi)", ">", RANK)
     "rise when $k$ is increased and does not peak.",
 )
 def no_optimum_at_low_density(runs: pd.DataFrame) -> Finding:
-    """At rho = 0.02, Xi of N = 20 and 30 keeps rising with k (best k within 2 of N - 1)."""
+    """At Fig. 8's density, Xi of the smaller swarms keeps rising with k: no optimum."""
     optima = _optima(runs, "fig8")
     parts, numbers = [], {}
     for n in NO_OPTIMUM_SIZES:
@@ -1050,10 +1063,9 @@ def no_optimum_at_low_density(runs: pd.DataFrame) -> Finding:
     "proportionally with $k$",
 )
 def xi_rises_with_k_at_low_density(runs: pd.DataFrame) -> Finding:
-    """At rho = 0.02, Xi rises with k for every N.
+    """At Fig. 8's density, Xi rises with k for every N.
 
-    Rank correlation of Xi with k above 0.8
-    over k = 1..N-1 (partly: for some N).
+    Its bar: `XI_RISES_WITH_K`, for each N.
     """
     sweeps = _k_sweeps(runs, "fig8")
     r = {n: _spearman(c["k"], c["xi"]) for n, c in sweeps.items()}
@@ -1087,7 +1099,7 @@ POOR_AT_LOW_DENSITY = {
     "lower than the blue curve.",
 )
 def baseline_vs_adaptive(runs: pd.DataFrame) -> Finding:
-    """The baseline is as poor at low density; adaptive reaches Xi = 0.95 ~10x lower in rho."""
+    """The baseline is as poor at low density; adaptive tracks fully ~10x lower in rho."""
     k, curves = _baseline_and_adaptive(runs)
     adaptive, baseline = curves["adaptive"], curves["baseline"]
     low = {s: Number.mean(c["xi"].iloc[:LOW_LEVEL]) for s, c in curves.items()}
@@ -1124,8 +1136,7 @@ AHEAD = Bar("highest lead of adaptive over baseline", ">", OUTSTRIPS)
 def adaptive_outstrips_baseline(runs: pd.DataFrame) -> Finding:
     """The adaptive strategy outstrips the baseline.
 
-    Never clearly below it (by more than 0.02) and
-    above it by more than 0.2 somewhere in its transition.
+    Its bars: `NEVER_BEHIND` and `AHEAD`.
     """
     k, curves = _baseline_and_adaptive(runs)
     adaptive, baseline = (curves[s].set_index("rho")["xi"] for s in ("adaptive", "baseline"))
@@ -1153,8 +1164,8 @@ DIVERGES = Bar("Spearman(n_local, mean log10(rho_L / rho))", "<", -RANK, 0)
 def fewer_neighbours_diverge_more(runs: pd.DataFrame) -> Finding:
     """Fewer neighbours in rho_L: a larger divergence from rho at low density.
 
-    At rho <= 1e-3, rho_L / rho is larger the fewer neighbours rho_L counts:
-    the mean log ratio falls with n_local (rank correlation below -0.8).
+    In the low phase, rho_L / rho is larger the fewer neighbours rho_L counts: the mean log
+    ratio falls with n_local (`DIVERGES`).
     """
     labels = grid("figA1")
     found = present(runs, labels, at_least=3)
@@ -1310,7 +1321,7 @@ THETA_STAR_UPPER = Bar(f"range of Theta* at Xi* >= {THETA_STAR_FROM}", "<=", THE
     quote=THETA_STAR_QUOTE,
 )
 def theta_star_constant_where_it_can_hold(runs: pd.DataFrame) -> Finding:
-    """Theta* is constant over the transition's upper part (Xi* >= 0.5), for each N."""
+    """Theta* is constant over the transition's upper part, for each N."""
     ridges = _map_ridge(runs)
     parts, numbers = [], {}
     for n, part in ridges.items():
