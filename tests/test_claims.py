@@ -675,6 +675,19 @@ def test_the_best_k_within_two_of_n_minus_1_is_no_optimum():
     assert claim.verdict == HOLDS, claim.ours
 
 
+def test_a_bar_is_stated_once_and_the_sentence_and_the_verdict_follow_it(monkeypatch):
+    world = WORLDS["transition_start_vs_N"][HOLDS]()  # every factor 1.0
+    assert claims.transition_start_vs_N(world).verdict == HOLDS
+    monkeypatch.setattr(claims, "START_SPREAD", claims.START_SPREAD._replace(holds=0.5, partly=0.9))
+    finding = claims.transition_start_vs_N(world)
+    assert "within a factor 0.5 (partly: within 0.9)" in finding.claim
+    assert finding.bars == (claims.START_SPREAD,) and finding.verdict == FAILS
+    world = WORLDS["adaptive_outstrips_baseline"][HOLDS]()
+    monkeypatch.setattr(claims, "AHEAD", claims.AHEAD._replace(holds=2.0))
+    finding = claims.adaptive_outstrips_baseline(world)
+    assert "above it by more than 2.0 somewhere" in finding.claim and finding.verdict == PARTLY
+
+
 def test_a_factor_between_2_and_5_is_partly():
     claim = claims.baseline_vs_adaptive(_baseline(0.4))  # a factor 2.5
     assert claim.verdict == PARTLY, claim.ours
