@@ -159,7 +159,7 @@ def test_each_slider_changes_the_model_from_the_keyboard(page):
     press(page, "slider-N", "Home")  # N = 2: k follows, to 1
     wait_arena(page, "n", "2")
     assert arena(page, "k") == "1"
-    assert page.locator(".settings-error").count() == 0
+    assert page.locator(".input-error").count() == 0
 
 
 def test_an_exact_value_can_still_be_typed(page):
@@ -175,25 +175,129 @@ def test_k_is_kept_below_n(page):
     wait_arena(page, "n", "5")
     assert arena(page, "k") == "4"
     expect(page.locator("#slider-k")).to_contain_text("1..4")
-    assert page.locator(".settings-error").count() == 0
+    assert page.locator(".input-error").count() == 0
 
 
-def test_invalid_input_shows_a_message_not_a_traceback(page):
-    set_input(page, "L, arena width", "0.5")
-    message = page.locator(".settings-error")
-    message.wait_for()
-    assert "L: got 0.5" in message.inner_text()
-    assert page.locator("svg#arena").count() == 0
-    assert "Traceback" not in page.inner_text("body")
-    set_input(page, "N, trackers", "5000")
-    page.wait_for_function("document.querySelector('.settings-error')?.innerText.includes('N:')")
-    set_input(page, "N, trackers", "50")
-    set_input(page, "L, arena width", "30")
-    page.wait_for_selector("svg#arena circle.tracker")
-    set_input(page, "seed (blank: random)", "abc")
-    page.wait_for_function(
-        "document.querySelector('.settings-error')?.innerText.includes('seed: got')"
+LABELS = {
+    "N": "N, trackers",
+    "L": "L, arena width",
+    "k": "k, neighbours",
+    "memory": "memory, steps",
+    "v_target": "target speed",
+    "seed": "seed (blank: random)",
+}
+"""Each typed input's field label, by the input's name."""
+
+
+def shown(tab) -> dict:
+    """What the page shows of the model and the inputs: the arena's N, L and k, each slider's
+    caption and position, each field's text."""
+    return {
+        "arena": [arena(tab, name) for name in ("n", "l", "k")],
+        "captions": tab.locator(".number-caption").all_inner_texts(),
+        "sliders": [
+            tab.locator(f"#slider-{name} [role=slider]").get_attribute("aria-valuenow")
+            for name in ("N", "L", "k", "memory", "v_target")
+        ],
+        "fields": {name: tab.get_by_label(label).input_value() for name, label in LABELS.items()},
+    }
+
+
+def watch_models(tab) -> None:
+    """Record in ``window.models`` each model the arena draws (its N, L and k), once each."""
+    tab.evaluate(
+        """() => {
+            window.models = [];
+            const seen = () => {
+                const d = document.querySelector("svg#arena")?.dataset;
+                const now = d && [d.n, d.l, d.k].join(",");
+                if (now && now !== window.models.at(-1)) window.models.push(now);
+            };
+            seen();
+            new MutationObserver(seen).observe(document.body, {
+                childList: true, subtree: true, attributes: true
+            });
+        }"""
     )
+
+
+def type_in(tab, label: str, text: str) -> None:
+    """Type ``text`` into a field as a person does: one key every 150 ms, then Enter."""
+    field = tab.get_by_label(label)
+    field.click()
+    field.press("Control+a")
+    field.press_sequentially(text, delay=150)
+    assert field.input_value() == text, f"{label}: the field lost what was typed"
+    field.press("Enter")
+
+
+@pytest.mark.parametrize("playing", [False, True], ids=["paused", "playing"])
+def test_what_is_typed_while_a_curve_computes_is_what_the_model_gets(page, playing):
+    # k = 7 has no shipped curve: one computes, a render of the page at each of its 20
+    # densities (a tenth of a second apart, for small N). Each new N or k starts another, so
+    # each value is typed while one computes, renders landing between its keys.
+    set_input(page, "k, neighbours", "7")
+    wait_arena(page, "k", "7")
+    page.wait_for_selector(".curve-computing", state="attached")
+    if playing:
+        page.get_by_role("button", name="Play", exact=True).click()
+    watch_models(page)
+    for label, name, text in (
+        ("N, trackers", "n", "37"),
+        ("L, arena width", "l", "30.05"),
+        ("k, neighbours", "k", "29"),
+    ):
+        type_in(page, label, text)
+        wait_arena(page, name, text)
+    # each committed value built one model, and nothing else was ever built
+    assert page.evaluate("window.models") == [
+        "50,30,7",
+        "37,30,7",
+        "37,30.05,7",
+        "37,30.05,29",
+    ]
+    assert page.locator(".input-error").count() == 0
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "message"),
+    [
+        ("N", "0", "N: got 0, expected an integer >= 2"),
+        ("N", "abc", "N: got 'abc', expected a whole number"),
+        ("L", "5000", "L: got 5000, expected at most 1000 in the dashboard"),
+        ("L", "0.5", "L: got 0.5, expected a number > 2 * wall_margin"),
+        ("k", "50", "k: got 50, expected an integer in 1..N-1 = 1..49"),
+        ("seed", "abc", "seed: got 'abc', expected a whole number >= 0"),
+    ],
+    ids=["N=0", "N=abc", "L=5000", "L=0.5", "k=50", "seed=abc"],
+)
+def test_a_bad_value_is_shown_beside_its_field_and_the_swarm_plays_on(page, name, text, message):
+    before = shown(page)
+    page.get_by_role("button", name="Play", exact=True).click()
+    set_input(page, LABELS[name], text)
+    block = page.locator(".swarm-input", has=page.get_by_label(LABELS[name]))
+    expect(block.locator(".input-error")).to_contain_text(message)
+    assert page.locator(".input-error").count() == 1
+    # the last valid swarm stays drawn and running
+    steps = step_count(page)
+    page.wait_for_function(f"Number(document.querySelector('#step-count').innerText) > {steps}")
+    assert tracker_count(page) == 50
+    # the field keeps what was typed; nothing else changes, and the captions, the sliders and
+    # the arena show the model's values
+    after = shown(page)
+    assert after["fields"].pop(name) == text
+    before["fields"].pop(name)
+    assert after == before
+    assert "Traceback" not in page.inner_text("body")
+    # a good value then clears the message and is applied
+    good = {"N": "20", "L": "25", "k": "3", "seed": "7"}[name]
+    set_input(page, LABELS[name], good)
+    expect(page.locator(".input-error")).to_have_count(0)
+    if name == "seed":
+        expect(page.get_by_text("seed 7", exact=True)).to_be_visible()
+    else:
+        wait_arena(page, name.lower(), good)
+    page.get_by_role("button", name="Pause", exact=True).click()
 
 
 def test_teaching_preset_sets_the_controls(page):
@@ -441,12 +545,6 @@ def test_the_landscape_panel_shows_the_map_of_n_and_the_predicted_ridge_without_
     assert "PREDICTED" in page.locator("svg#landscape").text_content()
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="known intermittent bug (2026-12-19): after N = 37's predicted ridge, N = 20's "
-    "shipped map sometimes never appears (2 of 6 full-suite runs, never when run alone); "
-    "to be found and fixed, then this mark removed",
-)
 def test_after_a_predicted_ridge_the_panel_shows_a_shipped_map_again(page):
     set_input(page, "N, trackers", "37")
     page.get_by_role("button", name="Reset", exact=True).click()

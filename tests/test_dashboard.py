@@ -30,11 +30,13 @@ from swarm_abm.dashboard.settings import (
     DEFAULTS,
     INPUT,
     build,
+    changed,
     clamp_k,
     params_of,
     parse_seed,
     slider_position,
     slider_value,
+    typed,
     with_preset,
 )
 from swarm_abm.paper import LOG10_WIDTHS, PAPER_WIDTHS, QUICK, curve_runs, curve_widths, thin
@@ -50,7 +52,6 @@ def settings(**changes):
 def test_the_default_settings_are_the_packages_defaults():
     assert params_of(DEFAULTS) == Params()
     built = build(DEFAULTS)
-    assert built.error is None
     assert built.seed == 1
     assert built.model.params == Params()
     assert built.model.engine == "fast"
@@ -80,9 +81,8 @@ def test_settings_to_params():
     ],
 )
 def test_settings_out_of_bounds_give_a_message(changes, message):
-    built = build(settings(**changes))
-    assert built.model is None
-    assert built.error.startswith(message)
+    with pytest.raises(ValueError, match="^" + re.escape(message)):
+        build(settings(**changes))
 
 
 def test_seed_parsing():
@@ -93,7 +93,8 @@ def test_seed_parsing():
     for text in ("abc", "-1", "1.5"):
         with pytest.raises(ValueError, match=re.escape(f"seed: got {text!r}")):
             parse_seed(text)
-    assert build(settings(seed="abc")).error.startswith("seed: got 'abc'")
+    with pytest.raises(ValueError, match=r"^seed: got 'abc'"):
+        build(settings(seed="abc"))
 
 
 def test_a_blank_seed_draws_a_short_random_one():
@@ -106,10 +107,65 @@ def test_a_blank_seed_draws_a_short_random_one():
 
 @pytest.mark.parametrize(
     ("k", "n", "expected"),
-    [(10, 50, 10), (10, 5, 4), (0, 50, 1), (10, 2, 1), (10, "x", 1), (2000, 5000, 999)],
+    [(10, 50, 10), (10, 5, 4), (0, 50, 1), (10, 2, 1), (10, 0, 1), (2000, 5000, 999)],
 )
 def test_k_is_clamped_to_1_to_n_minus_1(k, n, expected):
     assert clamp_k(k, n) == expected
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "value"),
+    [
+        ("N", "37", 37),
+        ("N", " 37 ", 37),
+        ("L", "30.05", 30.05),
+        ("L", "30", 30.0),
+        ("seed", "", ""),
+    ],
+)
+def test_a_typed_text_is_its_inputs_value(name, text, value):
+    got = typed(INPUT[name], text)
+    assert got == value and type(got) is type(value)
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "message"),
+    [
+        ("N", "abc", "N: got 'abc', expected a whole number"),
+        ("N", "3.5", "N: got '3.5', expected a whole number"),
+        ("k", "", "k: got '', expected a whole number"),
+        ("L", "wide", "L: got 'wide', expected a number"),
+    ],
+)
+def test_a_typed_text_that_is_no_number_gives_a_message(name, text, message):
+    with pytest.raises(ValueError, match="^" + re.escape(message) + "$"):
+        typed(INPUT[name], text)
+
+
+def test_a_valid_change_is_applied_and_a_new_n_takes_k_down_with_it():
+    assert changed(DEFAULTS, "L", 23.75) == settings(L=23.75)
+    assert changed(DEFAULTS, "N", 5) == settings(N=5, k=4)
+    assert changed(settings(N=5, k=4), "N", 50) == settings(N=50, k=4)  # k stays where it was
+    assert changed(DEFAULTS, "preset", "paper") == with_preset(DEFAULTS, "paper")
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "message"),
+    [
+        ("N", 0, "N: got 0, expected an integer >= 2"),
+        ("N", 5000, "N: got 5000, expected at most 1000 in the dashboard"),
+        ("L", 5000.0, "L: got 5000, expected at most 1000 in the dashboard"),
+        # a k typed is judged as typed, not clamped to N - 1
+        ("k", 50, "k: got 50, expected an integer in 1..N-1 = 1..49"),
+        ("k", 0, "k: got 0, expected an integer in 1..N-1 = 1..49"),
+        ("seed", "abc", "seed: got 'abc', expected a whole number >= 0"),
+    ],
+)
+def test_a_change_to_invalid_settings_is_refused_with_a_message(name, value, message):
+    before = dict(DEFAULTS)
+    with pytest.raises(ValueError, match="^" + re.escape(message)):
+        changed(DEFAULTS, name, value)
+    assert before == DEFAULTS  # nothing changed, k neither
 
 
 def test_the_log_slider_of_l_covers_the_papers_widths_in_round_values():

@@ -4,8 +4,9 @@ Every model lives inside a component ([`Page`][]), so each browser session (tab)
 own; nothing model-like is built at module level. The only module-level state is the cache
 of phase-diagram curves ([`curves`][swarm_abm.dashboard.curves]), which are plain data and
 the same for everyone. Inputs are bounded
-([`settings.INPUTS`][swarm_abm.dashboard.settings.INPUTS]) and every invalid combination is
-turned into a message in the page; the page has no code console.
+([`settings.INPUTS`][swarm_abm.dashboard.settings.INPUTS]); a value that would make the
+settings invalid is refused with a message beside its field, and the model plays on. The page
+has no code console.
 """
 
 from __future__ import annotations
@@ -35,9 +36,11 @@ from .settings import (
     TEACHING_PRESETS,
     Input,
     build,
+    changed,
     clamp_k,
     slider_position,
     slider_value,
+    typed,
     with_preset,
 )
 
@@ -63,12 +66,75 @@ def _shown(value: Any) -> str:
 
 
 @solara.component
+def TypedField(
+    spec: Input,
+    value: Any,
+    on_text: Callable[[str], None],
+    on_shown: Callable[[], None],
+    error: bool = False,
+    disabled: bool = False,
+    style: str = "",
+):
+    """A field to type the input's value in (labelled ``spec.label``), kept as typed.
+
+    Enter, or leaving the field, commits it: ``on_text`` gets the text. Until then the text is
+    the browser's alone. The field's element passes no ``v_model``: reacton sets every
+    property of every widget at each render of the page, and a curve computing renders it at
+    each density, so a ``v_model`` of the model's value would write over what is being
+    typed. The field is set to the value only when the value changes (``on_shown`` is then
+    called: the field shows the model again).
+    """
+    text_field = rv.TextField(
+        label=spec.label,
+        error=error,
+        disabled=disabled,
+        hide_details=True,
+        style_=style,
+    )
+    commit = solara.use_ref(on_text)
+    commit.current = on_text  # this render's: the listener is added once
+
+    def show():
+        solara.get_widget(text_field).v_model = str(value)
+        on_shown()
+
+    solara.use_effect(show, [value])
+
+    def listen():
+        widget = solara.get_widget(text_field)
+
+        def on_event(_widget, _event, _data):
+            commit.current(widget.v_model)
+
+        for event in COMMIT_EVENTS:
+            widget.on_event(event, on_event)
+        return lambda: [widget.on_event(event, on_event, remove=True) for event in COMMIT_EVENTS]
+
+    solara.use_effect(listen, [])
+
+
+COMMIT_EVENTS = ("keyup.enter", "focusout")
+"""What commits a field's text: Enter, or leaving the field."""
+
+
+def error_line(message: str | None) -> None:
+    """Why the value typed in the field above was refused (class ``input-error``)."""
+    if message:
+        rv.Html(
+            tag="div", class_="input-error error--text", style_="font-size:12px", children=[message]
+        )
+
+
+@solara.component
 def NumberInput(
     spec: Input,
     value: Any,
     draft: Any,
     on_draft: Callable[[Any], None],
     on_value: Callable[[Any], None],
+    on_text: Callable[[str], None],
+    error: str | None,
+    on_shown: Callable[[], None],
     high: float | None = None,
     disabled: bool = False,
     note: str = "",
@@ -76,7 +142,8 @@ def NumberInput(
     """A slider (element id ``slider-NAME``) showing its value, and a field to type one.
 
     Moving the slider shows the value at once (``on_draft``); the model is built again
-    only when it is let go or a key is pressed (``on_value``), not at every pixel.
+    only when it is let go (``on_value``) or a typed value is committed (``on_text``), not at
+    every pixel or key. ``error`` is why the value typed was refused, shown under them.
     """
     high = spec.high if high is None else high
     shown = value if draft is None else draft
@@ -88,7 +155,9 @@ def NumberInput(
         on_value(round(new) if integer else float(new))
 
     scale = ", log scale" if spec.scale == "log" else ""
-    with rv.Html(tag="div", attributes={"id": f"slider-{spec.name}"}, class_="number-input"):
+    with rv.Html(
+        tag="div", attributes={"id": f"slider-{spec.name}"}, class_="number-input swarm-input"
+    ):
         rv.Html(
             tag="div",
             children=[f"{spec.label} = ", rv.Html(tag="b", children=[_shown(shown)])],
@@ -107,14 +176,16 @@ def NumberInput(
                     dense=True,
                     disabled=disabled,
                 )
-            field = solara.InputInt if integer else solara.InputFloat
-            field(
-                spec.label,
-                value=value,
-                on_value=on_value,
+            TypedField(
+                spec,
+                value,
+                on_text,
+                on_shown,
+                error=error is not None,
                 disabled=disabled,
-                style={"max-width": "90px", "min-width": "70px"},
+                style="max-width:90px;min-width:70px",
             )
+        error_line(error)
         solara.Text(
             f"{_shown(spec.low)}..{_shown(high)}{scale}{note}",
             style={"font-size": "11px", "color": "#777"},
@@ -134,20 +205,47 @@ def NumberInput(
 
 @solara.component
 def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
-    """The model's inputs, one per row of [`INPUTS`][]; k is kept within 1..N-1."""
-    drafts, set_drafts = solara.use_state({})
+    """The model's inputs, one per row of [`INPUTS`][]; k is kept within 1..N-1.
 
-    def change(**fields: Any) -> None:
+    ``settings`` are always valid (those of the model): a value that would make them invalid
+    is not applied, and its message stays beside its field until the field shows the model's
+    value again.
+    """
+    drafts, set_drafts = solara.use_state({})
+    errors, set_errors = solara.use_state({})  # input name: why its typed value was refused
+
+    def change(name: str, value: Any) -> str | None:
+        """Apply one input's new value; the message if the settings would be invalid."""
+        refused = []
+
         # From the settings as they are when the change lands, not as this render saw them:
         # two inputs changed in quick succession (N, then L) must not undo each other.
+        # (A state updater runs at once, so ``refused`` is known on return.)
         def updated(old: dict[str, Any]) -> dict[str, Any]:
-            new = {**old, **fields}
-            if "preset" in fields:
-                new = with_preset(new, fields["preset"])
-            new["k"] = clamp_k(new["k"], new["N"])
-            return new
+            try:
+                return changed(old, name, value)
+            except ValueError as error:
+                refused.append(str(error))
+                return old
 
         on_settings(updated)
+        return refused[0] if refused else None
+
+    def commit(name: str, text: str) -> None:
+        """A field's text committed: applied, or refused with its message (kept beside it).
+
+        The model's own value is no change: Enter then leaving the field applies it once.
+        """
+        message = None
+        try:
+            if text != str(settings[name]):
+                message = change(name, typed(INPUT[name], text))
+        except ValueError as error:
+            message = str(error)
+        set_errors(lambda old: {**old, name: message})
+
+    def shown(name: str) -> None:
+        set_errors(lambda old: {**old, name: None} if old.get(name) else old)
 
     def current(name: str) -> Any:
         draft = drafts.get(name)
@@ -160,21 +258,22 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
             solara.ToggleButtonsSingle(
                 value=settings[name],
                 values=list(spec.choices),
-                on_value=functools.partial(lambda n, v: change(**{n: v}), name),
+                on_value=functools.partial(change, name),
             )
         elif spec.scale is None:
-            solara.InputText(
-                spec.label,
-                value=settings[name],
-                on_value=functools.partial(lambda n, v: change(**{n: v}), name),
-                continuous_update=False,
-            )
+            with rv.Html(tag="div", class_="swarm-input", style_="margin-top:8px"):
+                TypedField(
+                    spec,
+                    settings[name],
+                    functools.partial(commit, name),
+                    functools.partial(shown, name),
+                    error=errors.get(name) is not None,
+                )
+                error_line(errors.get(name))
         else:
             note = ""
             if name == "L":
-                n, width = current("N"), current("L")
-                if isinstance(n, int) and isinstance(width, int | float) and width > 0:
-                    note = f"; rho = N / L^2 = {n / width**2:.4g}"
+                note = f"; rho = N / L^2 = {current('N') / current('L') ** 2:.4g}"
             if name == "v_target":
                 note = f" (trackers: {Params.v_max:g})"
             NumberInput(
@@ -182,7 +281,10 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
                 settings[name],
                 drafts.get(name),
                 functools.partial(lambda n, v: set_drafts(lambda d: {**d, n: v}), name),
-                functools.partial(lambda n, v: change(**{n: v}), name),
+                functools.partial(change, name),
+                functools.partial(commit, name),
+                errors.get(name),
+                functools.partial(shown, name),
                 high=k_high if name == "k" else None,
                 disabled=not _read_by(name, settings["strategy"]),
                 note=note,
@@ -393,7 +495,7 @@ def Page():
             Settings(
                 settings,
                 set_settings,
-                built.model.run_params.N if built.model else 2,
+                built.model.run_params.N,
                 show_links,
                 set_show_links,
                 selected,
@@ -424,9 +526,6 @@ def Page():
                         rv.Html(tag="span", children=[warming.MESSAGE]),
                     ],
                 )
-            if built.error:
-                solara.Error(built.error, classes=["settings-error"])
-                return
             with panel("live"):
                 Live(
                     built.model,

@@ -179,26 +179,62 @@ def params_of(settings: dict[str, Any]) -> Params:
 
 @dataclasses.dataclass
 class Built:
-    """A model built from the controls, or the message saying why it could not be."""
+    """A model built from the controls, and its seed."""
 
-    model: SwarmModel | None = None
-    seed: int | None = None
-    error: str | None = None
+    model: SwarmModel
+    seed: int
 
 
 def build(settings: dict[str, Any]) -> Built:
-    """A new fast-engine model for the controls' values, or a message (never an exception)."""
-    try:
-        params = params_of(settings)
-        seed = parse_seed(settings["seed"])
-    except ValueError as error:
-        return Built(error=str(error))
+    """A new fast-engine model for the controls' values.
+
+    Raises:
+        ValueError: as [`params_of`][] and [`parse_seed`][] do; the page builds only settings
+            that [`changed`][] accepted.
+    """
+    params = params_of(settings)
+    seed = parse_seed(settings["seed"])
     if seed is None:
         seed = secrets.randbelow(1_000_000)  # short, so that a user can type it back in
     return Built(model=SwarmModel.from_params(params, seed=seed, engine="fast"), seed=seed)
 
 
-def clamp_k(k: int, n: Any) -> int:
+def typed(spec: Input, text: str) -> Any:
+    """The value of what was typed in an input's field: a number for a number's field.
+
+    Raises:
+        ValueError: naming the input, what was typed and what it must be.
+    """
+    if isinstance(spec.default, str):
+        return text  # the seed's text: parse_seed judges it
+    kind, words = (int, "a whole number") if isinstance(spec.default, int) else (float, "a number")
+    try:
+        return kind(text)
+    except ValueError:
+        raise ValueError(f"{spec.name}: got {text.strip()!r}, expected {words}") from None
+
+
+def changed(settings: dict[str, Any], name: str, value: Any) -> dict[str, Any]:
+    """The settings with input ``name`` set to ``value``, if they make a valid model.
+
+    Choosing a preset sets the inputs it changes ([`with_preset`][]); a new N (or preset)
+    takes k down to N - 1 with it ([`clamp_k`][]); a k typed is taken as it is.
+
+    Raises:
+        ValueError: as [`build`][] would for the new settings. Nothing changes then: the
+            page keeps its last valid settings, and so its model, and shows the message.
+    """
+    new = {**settings, name: value}
+    if name == "preset":
+        new = with_preset(new, value)
+    if name != "k":
+        new["k"] = clamp_k(new["k"], new["N"])
+    params_of(new)
+    parse_seed(new["seed"])
+    return new
+
+
+def clamp_k(k: int, n: int) -> int:
     """The k to use: within 1..N-1 (N taken within the page's bounds, whatever was typed)."""
-    n = min(max(n, INPUT["N"].low), N_MAX) if isinstance(n, int) else INPUT["N"].low
+    n = min(max(n, INPUT["N"].low), N_MAX)
     return min(max(int(k), 1), int(n) - 1)
