@@ -17,8 +17,10 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
+import ipyvue
 import reacton.ipyvuetify as rv
 import solara
+import traitlets
 
 from swarm_abm import Params
 from swarm_abm.params import PARAMETERS, STRATEGY
@@ -65,56 +67,57 @@ def _shown(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
-@solara.component
-def TypedField(
-    spec: Input,
-    value: Any,
-    on_text: Callable[[str], None],
-    on_shown: Callable[[], None],
-    error: bool = False,
-    disabled: bool = False,
-    style: str = "",
-):
-    """A field to type the input's value in (labelled ``spec.label``), kept as typed.
+class FieldWidget(ipyvue.VueTemplate):
+    """A field to type a value in, whose text is the browser's until it is committed.
 
-    Enter, or leaving the field, commits it: ``on_text`` gets the text. Until then the text is
-    the browser's alone. The field's element passes no ``v_model``: reacton sets every
-    property of every widget at each render of the page, and a curve computing renders it at
-    each density, so a ``v_model`` of the model's value would write over what is being
-    typed. The field is set to the value only when the value changes (``on_shown`` is then
-    called: the field shows the model again).
+    The server sends the model's value (``value``, as the field shows it) and hears the text
+    only when Enter, or leaving the field, commits it: the text comes in that message, to
+    ``on_commit``. A field whose text the server held (a ``v_model``) lost what was typed:
+    reacton sets every property of every widget at each render of the page, which a curve
+    computing renders at each density, and a key's update could reach the server after the
+    Enter that followed it.
     """
-    text_field = rv.TextField(
-        label=spec.label,
-        error=error,
-        disabled=disabled,
-        hide_details=True,
-        style_=style,
+
+    template = traitlets.Unicode(
+        """
+<template>
+  <v-text-field :label="label" v-model="text" :error="error" :disabled="disabled"
+    hide-details :style="field_style" @keyup.enter="commit(text)" @blur="commit(text)">
+  </v-text-field>
+</template>
+<script>
+module.exports = {
+  data() { return { text: "" }; },
+  created() { this.text = this.value; },
+  watch: { value(shown) { this.text = shown; } },
+};
+</script>
+"""
+    ).tag(sync=True)
+    label = traitlets.Unicode("").tag(sync=True)
+    value = traitlets.Unicode("").tag(sync=True)
+    error = traitlets.Bool(False).tag(sync=True)
+    disabled = traitlets.Bool(False).tag(sync=True)
+    field_style = traitlets.Unicode("").tag(sync=True)
+    on_commit = traitlets.Any(None)  # not synced; a trait, so the page sets it as a property
+
+    def vue_commit(self, text: str) -> None:
+        """Called by the browser with the text committed."""
+        if self.on_commit is not None:
+            self.on_commit(text)
+
+
+def typed_field(
+    spec: Input, value: Any, on_text: Callable[[str], None], error: str | None, **props: Any
+):
+    """The input's field (labelled ``spec.label``), showing ``value``.
+
+    ``on_text`` hears a committed text; with an ``error`` (why the last was refused) the
+    field is red.
+    """
+    FieldWidget.element(
+        label=spec.label, value=str(value), on_commit=on_text, error=error is not None, **props
     )
-    commit = solara.use_ref(on_text)
-    commit.current = on_text  # this render's: the listener is added once
-
-    def show():
-        solara.get_widget(text_field).v_model = str(value)
-        on_shown()
-
-    solara.use_effect(show, [value])
-
-    def listen():
-        widget = solara.get_widget(text_field)
-
-        def on_event(_widget, _event, _data):
-            commit.current(widget.v_model)
-
-        for event in COMMIT_EVENTS:
-            widget.on_event(event, on_event)
-        return lambda: [widget.on_event(event, on_event, remove=True) for event in COMMIT_EVENTS]
-
-    solara.use_effect(listen, [])
-
-
-COMMIT_EVENTS = ("keyup.enter", "focusout")
-"""What commits a field's text: Enter, or leaving the field."""
 
 
 def error_line(message: str | None) -> None:
@@ -134,7 +137,6 @@ def NumberInput(
     on_value: Callable[[Any], None],
     on_text: Callable[[str], None],
     error: str | None,
-    on_shown: Callable[[], None],
     high: float | None = None,
     disabled: bool = False,
     note: str = "",
@@ -176,14 +178,13 @@ def NumberInput(
                     dense=True,
                     disabled=disabled,
                 )
-            TypedField(
+            typed_field(
                 spec,
                 value,
                 on_text,
-                on_shown,
-                error=error is not None,
+                error,
                 disabled=disabled,
-                style="max-width:90px;min-width:70px",
+                field_style="max-width:90px;min-width:70px",
             )
         error_line(error)
         solara.Text(
@@ -208,44 +209,41 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
     """The model's inputs, one per row of [`INPUTS`][]; k is kept within 1..N-1.
 
     ``settings`` are always valid (those of the model): a value that would make them invalid
-    is not applied, and its message stays beside its field until the field shows the model's
-    value again.
+    is not applied ([`changed`][swarm_abm.dashboard.settings.changed]), and its message shows
+    beside its field until that input is changed.
     """
     drafts, set_drafts = solara.use_state({})
     errors, set_errors = solara.use_state({})  # input name: why its typed value was refused
 
-    def change(name: str, value: Any) -> str | None:
-        """Apply one input's new value; the message if the settings would be invalid."""
-        refused = []
+    def change(name: str, value: Any) -> None:
+        """Apply one input's new value, or refuse it with its message."""
+        refused, moved = [], set()
 
         # From the settings as they are when the change lands, not as this render saw them:
-        # two inputs changed in quick succession (N, then L) must not undo each other.
-        # (A state updater runs at once, so ``refused`` is known on return.)
+        # two inputs changed in quick succession (N, then L) must not undo each other. (A
+        # state updater runs at once: ``refused`` and ``moved`` are known on return.)
         def updated(old: dict[str, Any]) -> dict[str, Any]:
             try:
-                return changed(old, name, value)
+                new = changed(old, name, value)
             except ValueError as error:
                 refused.append(str(error))
                 return old
+            moved.update(n for n in new if new[n] != old[n])
+            return new
 
         on_settings(updated)
-        return refused[0] if refused else None
+        # the field of an input that changed shows its new value: its old message goes
+        mine = {name: refused[0]} if refused else {}
+        set_errors(lambda old: {n: m for n, m in old.items() if n not in moved | {name}} | mine)
 
     def commit(name: str, text: str) -> None:
-        """A field's text committed: applied, or refused with its message (kept beside it).
-
-        The model's own value is no change: Enter then leaving the field applies it once.
-        """
-        message = None
         try:
-            if text != str(settings[name]):
-                message = change(name, typed(INPUT[name], text))
+            value = typed(INPUT[name], text)
         except ValueError as error:
             message = str(error)
-        set_errors(lambda old: {**old, name: message})
-
-    def shown(name: str) -> None:
-        set_errors(lambda old: {**old, name: None} if old.get(name) else old)
+            set_errors(lambda old: {**old, name: message})
+            return
+        change(name, value)
 
     def current(name: str) -> Any:
         draft = drafts.get(name)
@@ -262,13 +260,7 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
             )
         elif spec.scale is None:
             with rv.Html(tag="div", class_="swarm-input", style_="margin-top:8px"):
-                TypedField(
-                    spec,
-                    settings[name],
-                    functools.partial(commit, name),
-                    functools.partial(shown, name),
-                    error=errors.get(name) is not None,
-                )
+                typed_field(spec, settings[name], functools.partial(commit, name), errors.get(name))
                 error_line(errors.get(name))
         else:
             note = ""
@@ -284,7 +276,6 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
                 functools.partial(change, name),
                 functools.partial(commit, name),
                 errors.get(name),
-                functools.partial(shown, name),
                 high=k_high if name == "k" else None,
                 disabled=not _read_by(name, settings["strategy"]),
                 note=note,
