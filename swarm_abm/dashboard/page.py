@@ -4,8 +4,9 @@ Every model lives inside a component ([`Page`][]), so each browser session (tab)
 own; nothing model-like is built at module level. The only module-level state is the cache
 of phase-diagram curves ([`curves`][swarm_abm.dashboard.curves]), which are plain data and
 the same for everyone. Inputs are bounded
-([`settings.INPUTS`][swarm_abm.dashboard.settings.INPUTS]) and every invalid combination is
-turned into a message in the page; the page has no code console.
+([`settings.INPUTS`][swarm_abm.dashboard.settings.INPUTS]); a value that would make the
+settings invalid is refused with a message beside its field, and the model plays on. The page
+has no code console.
 """
 
 from __future__ import annotations
@@ -16,8 +17,10 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
+import ipyvue
 import reacton.ipyvuetify as rv
 import solara
+import traitlets
 
 from swarm_abm import Params
 from swarm_abm.params import PARAMETERS, STRATEGY
@@ -35,9 +38,11 @@ from .settings import (
     TEACHING_PRESETS,
     Input,
     build,
+    changed,
     clamp_k,
     slider_position,
     slider_value,
+    typed,
     with_preset,
 )
 
@@ -62,6 +67,67 @@ def _shown(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
+class FieldWidget(ipyvue.VueTemplate):
+    """A field to type a value in, whose text is the browser's until it is committed.
+
+    The server sends the model's value (``value``, as the field shows it) and hears the text
+    only when Enter, or leaving the field, commits it: the text comes in that message, to
+    ``on_commit``. A field whose text the server held (a ``v_model``) lost what was typed:
+    reacton sets every property of every widget at each render of the page, which a curve
+    computing renders at each density, and a key's update could reach the server after the
+    Enter that followed it.
+    """
+
+    template = traitlets.Unicode(
+        """
+<template>
+  <v-text-field :label="label" v-model="text" :error="error" :disabled="disabled"
+    hide-details :style="field_style" @keyup.enter="commit(text)" @blur="commit(text)">
+  </v-text-field>
+</template>
+<script>
+module.exports = {
+  data() { return { text: "" }; },
+  created() { this.text = this.value; },
+  watch: { value(shown) { this.text = shown; } },
+};
+</script>
+"""
+    ).tag(sync=True)
+    label = traitlets.Unicode("").tag(sync=True)
+    value = traitlets.Unicode("").tag(sync=True)
+    error = traitlets.Bool(False).tag(sync=True)
+    disabled = traitlets.Bool(False).tag(sync=True)
+    field_style = traitlets.Unicode("").tag(sync=True)
+    on_commit = traitlets.Any(None)  # not synced; a trait, so the page sets it as a property
+
+    def vue_commit(self, text: str) -> None:
+        """Called by the browser with the text committed."""
+        if self.on_commit is not None:
+            self.on_commit(text)
+
+
+def typed_field(
+    spec: Input, value: Any, on_text: Callable[[str], None], error: str | None, **props: Any
+):
+    """The input's field (labelled ``spec.label``), showing ``value``.
+
+    ``on_text`` hears a committed text; with an ``error`` (why the last was refused) the
+    field is red.
+    """
+    FieldWidget.element(
+        label=spec.label, value=str(value), on_commit=on_text, error=error is not None, **props
+    )
+
+
+def error_line(message: str | None) -> None:
+    """Why the value typed in the field above was refused (class ``input-error``)."""
+    if message:
+        rv.Html(
+            tag="div", class_="input-error error--text", style_="font-size:12px", children=[message]
+        )
+
+
 @solara.component
 def NumberInput(
     spec: Input,
@@ -69,6 +135,8 @@ def NumberInput(
     draft: Any,
     on_draft: Callable[[Any], None],
     on_value: Callable[[Any], None],
+    on_text: Callable[[str], None],
+    error: str | None,
     high: float | None = None,
     disabled: bool = False,
     note: str = "",
@@ -76,7 +144,8 @@ def NumberInput(
     """A slider (element id ``slider-NAME``) showing its value, and a field to type one.
 
     Moving the slider shows the value at once (``on_draft``); the model is built again
-    only when it is let go or a key is pressed (``on_value``), not at every pixel.
+    only when it is let go (``on_value``) or a typed value is committed (``on_text``), not at
+    every pixel or key. ``error`` is why the value typed was refused, shown under them.
     """
     high = spec.high if high is None else high
     shown = value if draft is None else draft
@@ -88,7 +157,9 @@ def NumberInput(
         on_value(round(new) if integer else float(new))
 
     scale = ", log scale" if spec.scale == "log" else ""
-    with rv.Html(tag="div", attributes={"id": f"slider-{spec.name}"}, class_="number-input"):
+    with rv.Html(
+        tag="div", attributes={"id": f"slider-{spec.name}"}, class_="number-input swarm-input"
+    ):
         rv.Html(
             tag="div",
             children=[f"{spec.label} = ", rv.Html(tag="b", children=[_shown(shown)])],
@@ -107,14 +178,15 @@ def NumberInput(
                     dense=True,
                     disabled=disabled,
                 )
-            field = solara.InputInt if integer else solara.InputFloat
-            field(
-                spec.label,
-                value=value,
-                on_value=on_value,
+            typed_field(
+                spec,
+                value,
+                on_text,
+                error,
                 disabled=disabled,
-                style={"max-width": "90px", "min-width": "70px"},
+                field_style="max-width:90px;min-width:70px",
             )
+        error_line(error)
         solara.Text(
             f"{_shown(spec.low)}..{_shown(high)}{scale}{note}",
             style={"font-size": "11px", "color": "#777"},
@@ -134,20 +206,44 @@ def NumberInput(
 
 @solara.component
 def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
-    """The model's inputs, one per row of [`INPUTS`][]; k is kept within 1..N-1."""
-    drafts, set_drafts = solara.use_state({})
+    """The model's inputs, one per row of [`INPUTS`][]; k is kept within 1..N-1.
 
-    def change(**fields: Any) -> None:
+    ``settings`` are always valid (those of the model): a value that would make them invalid
+    is not applied ([`changed`][swarm_abm.dashboard.settings.changed]), and its message shows
+    beside its field until that input is changed.
+    """
+    drafts, set_drafts = solara.use_state({})
+    errors, set_errors = solara.use_state({})  # input name: why its typed value was refused
+
+    def change(name: str, value: Any) -> None:
+        """Apply one input's new value, or refuse it with its message."""
+        refused, moved = [], set()
+
         # From the settings as they are when the change lands, not as this render saw them:
-        # two inputs changed in quick succession (N, then L) must not undo each other.
+        # two inputs changed in quick succession (N, then L) must not undo each other. (A
+        # state updater runs at once: ``refused`` and ``moved`` are known on return.)
         def updated(old: dict[str, Any]) -> dict[str, Any]:
-            new = {**old, **fields}
-            if "preset" in fields:
-                new = with_preset(new, fields["preset"])
-            new["k"] = clamp_k(new["k"], new["N"])
+            try:
+                new = changed(old, name, value)
+            except ValueError as error:
+                refused.append(str(error))
+                return old
+            moved.update(n for n in new if new[n] != old[n])
             return new
 
         on_settings(updated)
+        # the field of an input that changed shows its new value: its old message goes
+        mine = {name: refused[0]} if refused else {}
+        set_errors(lambda old: {n: m for n, m in old.items() if n not in moved | {name}} | mine)
+
+    def commit(name: str, text: str) -> None:
+        try:
+            value = typed(INPUT[name], text)
+        except ValueError as error:
+            message = str(error)
+            set_errors(lambda old: {**old, name: message})
+            return
+        change(name, value)
 
     def current(name: str) -> Any:
         draft = drafts.get(name)
@@ -160,21 +256,16 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
             solara.ToggleButtonsSingle(
                 value=settings[name],
                 values=list(spec.choices),
-                on_value=functools.partial(lambda n, v: change(**{n: v}), name),
+                on_value=functools.partial(change, name),
             )
         elif spec.scale is None:
-            solara.InputText(
-                spec.label,
-                value=settings[name],
-                on_value=functools.partial(lambda n, v: change(**{n: v}), name),
-                continuous_update=False,
-            )
+            with rv.Html(tag="div", class_="swarm-input", style_="margin-top:8px"):
+                typed_field(spec, settings[name], functools.partial(commit, name), errors.get(name))
+                error_line(errors.get(name))
         else:
             note = ""
             if name == "L":
-                n, width = current("N"), current("L")
-                if isinstance(n, int) and isinstance(width, int | float) and width > 0:
-                    note = f"; rho = N / L^2 = {n / width**2:.4g}"
+                note = f"; rho = N / L^2 = {current('N') / current('L') ** 2:.4g}"
             if name == "v_target":
                 note = f" (trackers: {Params.v_max:g})"
             NumberInput(
@@ -182,7 +273,9 @@ def Controls(settings: dict[str, Any], on_settings: Callable[[Callable], None]):
                 settings[name],
                 drafts.get(name),
                 functools.partial(lambda n, v: set_drafts(lambda d: {**d, n: v}), name),
-                functools.partial(lambda n, v: change(**{n: v}), name),
+                functools.partial(change, name),
+                functools.partial(commit, name),
+                errors.get(name),
                 high=k_high if name == "k" else None,
                 disabled=not _read_by(name, settings["strategy"]),
                 note=note,
@@ -393,7 +486,7 @@ def Page():
             Settings(
                 settings,
                 set_settings,
-                built.model.run_params.N if built.model else 2,
+                built.model.run_params.N,
                 show_links,
                 set_show_links,
                 selected,
@@ -424,9 +517,6 @@ def Page():
                         rv.Html(tag="span", children=[warming.MESSAGE]),
                     ],
                 )
-            if built.error:
-                solara.Error(built.error, classes=["settings-error"])
-                return
             with panel("live"):
                 Live(
                     built.model,
