@@ -235,10 +235,40 @@ def report(
             f"{lift.max():+.3f}).",
             "",
         ]
+    lines += _shared(table)
     for rule in RULES:
         lines += _rule_section(table[table["rule"] == rule], rule)
     lines += _allocation(table)
     return "\n".join(lines) + "\n"
+
+
+def _shared(table: pd.DataFrame) -> list[str]:
+    """What the contenders share at one seed: the start and the target's first steps."""
+    if table.empty:
+        return []
+    first = table.iloc[0]
+    env = decide.Environment(
+        int(first["N"]),
+        float(first["L"]),
+        float(first["rho"]),
+        int(first["k_star"]),
+        int(first["fixed_k"]),
+        float(first["bar"]),
+    )
+    contenders = list(env.contenders(RULES).values())
+    seed = decide.paired_seed(contenders[0], 0)
+    same = decide.shared_start(seed, *contenders, steps=5000)
+    start = "the same start" if same["start"] else "different starts (a bug)"
+    return [
+        "## What the paired seeds share",
+        "",
+        f"At N = {env.N}, rho = {env.rho:.4g}, replicate 0 (seed {seed}), the {len(contenders)} "
+        f"contenders have {start}, and the target's path is the same for "
+        f"{same['same_path_steps']:,} steps (of 5,000 compared): after that it draws its "
+        "waypoints from a stream their trackers have drawn from differently. Each rule's "
+        "section gives the share of the variance that pairing removed over the whole run.",
+        "",
+    ]
 
 
 def _rule_section(part: pd.DataFrame, rule: str) -> list[str]:

@@ -14,11 +14,12 @@ runs. Two things make such a judgement unsafe, and this module answers each:
   the interval straddles the bar, more seeds are run ([`seeds_wanted`][]), until it clears
   the bar or the standard error reaches [`SEM_CAP`][].
 
-What pairing can share is what the kernel draws before the contenders differ: the start
+What pairing can share is what the model draws before the contenders differ: the start
 (every tracker, the target, its heading and first waypoint are drawn first) and the
-target's path up to the first step where the contenders' trackers make a different number
-of draws (docs/model.md, "Random draws"). [`shared_start`][] checks it; the variance
-pairing removes is measured by [`pairing_gain`][].
+target's path until its first new waypoint after the contenders' trackers first make a
+different number of draws (one stream serves both: docs/model.md, "Random draws"). Over
+T = 100,000 steps that is a small part of a run. [`shared_start`][] checks it; the variance
+pairing removes is measured by [`pairing_gain`][], not assumed.
 """
 
 from __future__ import annotations
