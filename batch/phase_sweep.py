@@ -206,7 +206,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
             action="store_true",
             help="Run nothing: draw the figures and the report from the runs already stored "
             "(of a sweep stopped part-way; started again without this, it resumes). A store "
-            "that does not exist, or a figure with none of its runs stored, is an error.",
+            "that does not exist, or a figure with none of its runs (or of those it reads in "
+            "windows) stored, is an error.",
         )
         parser.add_argument(
             "--ship-law",
@@ -288,7 +289,8 @@ def nothing_to_draw(args: argparse.Namespace, store_path: Path) -> None:
     """Fail (one line, exit 2, nothing written) unless every figure asked has a run stored.
 
     ``--draw-only`` on a mistyped folder, or on a store of another scale (``--quick`` left
-    out), would otherwise draw blank figures over the ones there.
+    out), would otherwise draw blank figures over the ones there. A figure with runs read
+    in windows (the drops' recovery) needs one of those stored too: drawing runs nothing.
     """
     if not store_path.is_file():
         fail(f"--draw-only: no store at {store_path}, so nothing to draw")
@@ -298,19 +300,25 @@ def nothing_to_draw(args: argparse.Namespace, store_path: Path) -> None:
         stored = store.keys()
     finally:
         store.close()
-    empty = [
-        name
-        for name in names
-        if not any(
-            run.key in stored
-            for run in plan(argparse.Namespace(**{**vars(args), "figure": [name]}))
-        )
-    ]
+    planned = {name: plan(argparse.Namespace(**{**vars(args), "figure": [name]})) for name in names}
+    empty = [name for name in names if not any(run.key in stored for run in planned[name])]
+    scale = "quick" if args.quick else "full"
     if empty:
-        scale = "quick" if args.quick else "full"
         fail(
             f"--draw-only: {store_path} holds none of the runs of {', '.join(empty)} at the "
             f"{scale} scale and settings asked, so nothing to draw"
+        )
+    unread = [
+        name
+        for name, runs in planned.items()
+        if (windowed := [run for run in runs if run.windows])
+        and not any(run.key in stored for run in windowed)
+    ]
+    if unread:
+        fail(
+            f"--draw-only: {store_path} holds none of the runs of {', '.join(unread)} read in "
+            f"windows (its recovery) at the {scale} scale, so it cannot be drawn; the same "
+            "command without --draw-only runs them"
         )
 
 
@@ -361,7 +369,8 @@ def main(argv: list[str]) -> int:
         # rounds the grid's values: the digits below are the sums' rounding, not the model.
         order = {run.key: i for i, run in enumerate(runs)}
         table = table.sort_values("key", key=lambda keys: keys.map(order), ignore_index=True)
-        table.drop(columns="key").to_csv(args.out, index=False, float_format="%.12g")
+        table = table.drop(columns=["key", sweep.WINDOWS_COLUMN])
+        table.to_csv(args.out, index=False, float_format="%.12g")
         print(f"wrote {args.out} ({len(table)} rows)")
         return 0
     from swarm_abm import claims, figures

@@ -12,8 +12,9 @@ densities where the k-rho map has the density after the drop
   adapting strategy);
 - [`against_ridge`][]: per density and compared strategy, Xi after the drop (over the
   second half of the run) and its shortfall from the ridge's Xi* at the density after it;
-- [`recovery`][]: how many steps after the drop the swarm takes to settle, from a few runs
-  of the sweep run again and read in windows ([`window_series`][]).
+- [`recovery`][]: how many steps after the drop the swarm takes to settle, from the
+  figure's runs at a few densities that the sweep also ran read in windows
+  ([`swarm_abm.paper.Panel.windowed_points`][]).
 """
 
 from __future__ import annotations
@@ -26,21 +27,15 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from . import landscape, paper
-from .metrics import COVERED
-from .model import SwarmModel
-from .params import PARAMETERS, Params
-from .runs import run_all
-from .sweep import FIELDS
+from . import paper
+from .params import Params
+from .runs import window_ends
+from .sweep import FIELDS, WINDOWS_COLUMN
 
 TOLERANCE = 0.02
 """The bar: Xi after the drop within this of the ridge's Xi*, and the recovery's tolerance."""
-WINDOWS = 100
-"""A re-run is read in this many equal windows of T (1,000 steps each at T = 100,000)."""
 SMOOTH = 5
 """The running Xi of the recovery is over this many windows (5,000 steps at T = 100,000)."""
-RECOVERY_DENSITIES = 3
-"""Densities per drop whose runs are run again for the recovery (spread over the transition)."""
 FIXED = ("k* before", "k* after")
 """How the two fixed-k runs of a density are compared (a run may be both, if the k agree)."""
 
@@ -69,11 +64,11 @@ def study_runs(
         The table's rows of the figure's runs, one per run and way it is compared, with
         the columns of [`swarm_abm.paper.DropPoint`][] (``k``, ``N`` and ``L`` as ``k_run``,
         ``N_before``, ``L_before``), ``compared`` (``k* before``, ``k* after`` or the
-        strategy's name) and ``xi_star``, the ridge's Xi* after the drop.
+        strategy's name) and ``xi_star``, the ridge's Xi* after the drop. A run read in
+        windows has them too, beside the same run read whole.
     """
     figure = paper.FIGURES[name]
     base = base or Params.preset(figure.preset)
-    ridge = landscape.shipped_ridge()
     by_point = {
         _point(key): rows for key, rows in table.groupby(list(FIELDS), sort=False, dropna=False)
     }
@@ -92,11 +87,8 @@ def study_runs(
                     compared = [c for c, k in zip(FIXED, ks, strict=True) if k == params.k]
                 else:
                     compared = [params.strategy]
-                star = ridge[(ridge["N"] == point.N_after)]
-                star = star[np.isclose(star["L"], point.L_after, rtol=1e-9, atol=0)]
                 described = dataclasses.asdict(point) | {
                     "rho_before": point.rho,
-                    "xi_star": float(star["xi_star"].iloc[0]) if len(star) else math.nan,
                     "drop_step": params.drop_step,
                 }
                 described["N_before"], described["L_before"] = (
@@ -114,7 +106,8 @@ def against_ridge(runs: pd.DataFrame) -> pd.DataFrame:
     """Per drop, density and compared strategy: Xi after the drop against the ridge's Xi*.
 
     Args:
-        runs: [`study_runs`][].
+        runs: [`study_runs`][] (its runs read in windows are left out: each is also read
+            whole).
 
     Returns:
         One row per drop, ``rho_after`` and ``compared``: the point's columns, ``k_run``,
@@ -134,7 +127,7 @@ def against_ridge(runs: pd.DataFrame) -> pd.DataFrame:
         "xi_star",
         "k_run",
     ]
-    groups = runs.groupby(keys, sort=True)
+    groups = runs[runs[WINDOWS_COLUMN].isna()].groupby(keys, sort=True)
     out = groups[point].first()
     out[["xi_before", "xi_after", "theta_after"]] = groups[
         ["xi_before", "xi_after", "theta_after"]
@@ -142,28 +135,6 @@ def against_ridge(runs: pd.DataFrame) -> pd.DataFrame:
     out["n"] = groups.size()
     out["shortfall"] = out["xi_star"] - out["xi_after"]
     return out.reset_index()
-
-
-def window_series(
-    params: Params, steps: int, seed: int, windows: int = WINDOWS, engine: str = "fast"
-) -> tuple[np.ndarray, np.ndarray, dict]:
-    """One run, read in ``windows`` windows: the step each window ends at and its Xi.
-
-    The run is the one [`swarm_abm.runs.simulate`][] makes of these arguments (a run
-    advanced in pieces is the same run), so its summary is the stored row's.
-
-    Returns:
-        The end step of each window, Xi over each window (its mean coverage) and the run's
-        summary.
-    """
-    model = SwarmModel(params, seed=seed, engine=engine, steps=steps)
-    ends = np.linspace(0, steps, windows + 1).round().astype(int)[1:]
-    xi = np.empty(windows)
-    for i, end in enumerate(ends):
-        start, covered = model.t, model.totals[COVERED]
-        model.advance(end - start)
-        xi[i] = (model.totals[COVERED] - covered) / (end - start)
-    return ends, xi, model.summary()
 
 
 @dataclass(frozen=True)
@@ -182,8 +153,9 @@ class Recovery:
         noise: the standard deviation of that running Xi over the last half: how far it
             wanders once settled (a recovery time is resolved only where this is well
             below the tolerance).
-        seeds: the replicates run again.
-        same_as_stored: whether each re-run's Xi after the drop equals its stored row's.
+        seeds: the replicates read in windows.
+        same_as_stored: whether each one's Xi after the drop equals that of the same run
+            read whole.
     """
 
     drop: str
@@ -223,70 +195,34 @@ def recovery_of(
     return level, steps, float(running[count // 2 :].std())
 
 
-def _rerun(params: Params, steps: int, seed: int) -> tuple[np.ndarray, np.ndarray, dict]:
-    return window_series(params, steps, seed)
-
-
-def recovery(
-    runs: pd.DataFrame, densities: int = RECOVERY_DENSITIES, processes: int | None = None
-) -> list[Recovery]:
-    """Run again, in windows, the runs of a few densities of each drop, and their recovery.
-
-    At ``densities`` of each drop's densities (spread evenly, both ends of those whose
-    ridge is in the transition kept), every compared strategy's replicates are run again
-    ([`window_series`][]: the same runs, on the fast engine), their windows averaged.
+def recovery(runs: pd.DataFrame) -> list[Recovery]:
+    """The recovery of every drop, density and compared strategy the sweep read in windows.
 
     Args:
-        runs: [`study_runs`][].
-        densities: densities per drop.
-        processes: worker processes (default: every core).
+        runs: [`study_runs`][]; its runs read in windows (at a few densities per drop,
+            [`swarm_abm.paper.Panel.windowed_points`][]) are averaged over replicates.
     """
-    chosen = []
-    for drop, part in runs.groupby("drop", sort=False):
-        inside = part[(part["xi_star"] >= 0.1) & (part["xi_star"] < 0.95)]
-        rhos = sorted((inside if len(inside) else part)["rho_after"].unique())
-        chosen += [(drop, rho) for rho in paper.spaced(rhos, densities)]
-    picked = runs[
-        [(d, r) in set(chosen) for d, r in zip(runs["drop"], runs["rho_after"], strict=True)]
-    ]
-    jobs, owners = [], []
-    for row in picked.drop_duplicates("key").to_dict("records"):
-        jobs.append((_params_of(row), int(row["steps"]), int(row["seed"])))
-        owners.append(row["key"])
-    results = dict(zip(owners, (None,) * len(owners), strict=True))
-    for i, result in run_all(_rerun, jobs, processes):
-        results[owners[i]] = result
+    # A run's seed names it (a hash of its parameters and replicate): its twin read whole.
+    whole = runs[runs[WINDOWS_COLUMN].isna()]
+    read_whole = dict(zip(whole["seed"], whole["xi_after"], strict=True))
+    windowed = runs[runs[WINDOWS_COLUMN].notna()]
     out = []
-    for (drop, rho, compared), part in picked.groupby(["drop", "rho_after", "compared"], sort=True):
-        series = [results[key] for key in part["key"]]
-        ends = series[0][0]
-        xi = np.mean([s[1] for s in series], axis=0)
+    for (drop, rho, compared), part in windowed.groupby(
+        ["drop", "rho_after", "compared"], sort=True
+    ):
+        xi = np.mean(part[WINDOWS_COLUMN].tolist(), axis=0)
+        ends = window_ends(int(part["steps"].iloc[0]), len(xi))
         drop_step = int(part["drop_step"].iloc[0])
         level, steps, noise = recovery_of(ends, xi, drop_step)
         same = all(
-            s[2]["xi_after"] == stored for s, stored in zip(series, part["xi_after"], strict=True)
+            read_whole.get(seed) == mine
+            for seed, mine in zip(part["seed"], part["xi_after"], strict=True)
         )
         out.append(
             Recovery(drop, float(rho), compared, ends, xi, drop_step, level, steps, noise,
-                     len(series), same)
+                     len(part), same)
         )  # fmt: skip
     return out
-
-
-def _params_of(row: dict) -> Params:
-    """A stored row's Params: its fields, a missing optional one None, whole numbers int."""
-    values = {}
-    for name in FIELDS:
-        value = row[name]
-        spec = PARAMETERS[name]
-        if spec.optional and (value is None or (isinstance(value, float) and math.isnan(value))):
-            value = None
-        elif spec.kind is int:
-            value = int(value)
-        elif spec.kind is float:
-            value = float(value)
-        values[name] = value
-    return Params(**values)
 
 
 def summary(compared: pd.DataFrame, strategies: Sequence[str]) -> pd.DataFrame:

@@ -31,7 +31,15 @@ import pandas as pd
 from . import claims, drops, landscape, phases, published
 from .claims import NO_DATA
 from .metrics import FAILURE_METRICS, RUN_METRICS
-from .paper import DROPS_START_K, FIGURES, LANDSCAPE_ADAPTING, LEGACY_PUBLISHED, QUICK, Panel
+from .paper import (
+    DROPS_START_K,
+    FIGURES,
+    LANDSCAPE_ADAPTING,
+    LEGACY_PUBLISHED,
+    QUICK,
+    RECOVERY_DENSITIES,
+    Panel,
+)
 from .params import MODEL_VERSION, Params, preset_name
 from .sweep import FIELDS
 
@@ -516,12 +524,10 @@ def write_report(
     Returns:
         The report's path.
     """
-    if set(results) and all(
-        any("landscape" in p.marks for p in FIGURES[name].panels) for name in results
-    ):
-        lines = ["# The k-rho landscape: report", ""]
-    else:
-        lines = ["# Phase diagrams: reproduction report", ""]
+    # A report of one figure carries its title; of several, the paper's reproduction.
+    names = list(results)
+    title = FIGURES[names[0]].title if len(names) == 1 else "Phase diagrams: reproduction"
+    lines = [f"# {title}: report", ""]
     lines += [f"- {key}: {value}" for key, value in settings.items()]
     lines.append("")
     comparisons = [r["comparisons"] for r in results.values() if not r["comparisons"].empty]
@@ -1137,14 +1143,13 @@ def draw_drops(
     quick: bool = False,
     base: Params | None = None,
     steps: int | None = None,
-    processes: int | None = None,
 ) -> dict[str, Any]:
     """Draw the density-drops study; write its table, figures and recovery into ``out``.
 
     Writes ``NAME.csv`` ([`swarm_abm.drops.against_ridge`][]), as PNG and SVG ``NAME``
     (Xi after the drop against the density after it, per drop, with the ridge's Xi*) and
-    ``NAME_recovery`` (the running Xi of the runs of a few densities, run again in
-    windows: [`swarm_abm.drops.recovery`][]). Every number comes from
+    ``NAME_recovery`` (the running Xi of the runs of a few densities, also stored read in
+    windows: [`swarm_abm.drops.recovery`][]). It runs nothing. Every number comes from
     [`swarm_abm.drops`][].
 
     Returns:
@@ -1190,7 +1195,7 @@ def draw_drops(
         ax.legend(fontsize=7)
     fig.suptitle(textwrap.fill(title, 62 * len(drops_run)), fontsize=9)
     _save(fig, out / name)
-    recoveries = drops.recovery(runs, processes=processes)
+    recoveries = drops.recovery(runs)
     if recoveries:
         _recovery_panels(recoveries, styles, title, out / f"{name}_recovery")
     lines = _drops_lines(name, runs, compared, strategies, recoveries)
@@ -1293,11 +1298,12 @@ def _drops_lines(name, runs, compared, strategies, recoveries) -> list[str]:
     lines += [
         f"![recovery]({name}_recovery.png)",
         "",
-        f"Recovery: at {drops.RECOVERY_DENSITIES} densities per drop, every compared "
-        f"strategy's replicates run again on the fast engine in {drops.WINDOWS} windows of "
-        f"{window:,} steps (the same runs: `same` says whether each re-run's Xi' equals its "
-        "stored row's), their windows averaged. The level is the mean Xi over the last half "
-        "of the steps after the drop; the running Xi at a step is the mean over the "
+        f"Recovery: at {RECOVERY_DENSITIES} densities per drop, every compared "
+        f"strategy's replicates also read in {len(recoveries[0].xi)} windows of "
+        f"{window:,} steps (the same runs, stored beside them: `same` says whether each "
+        "one's Xi' equals that of the run read whole), their windows averaged. The level "
+        "is the mean Xi over the last half of the steps after the drop; the running Xi at "
+        "a step is the mean over the "
         f"{drops.SMOOTH} windows ({drops.SMOOTH * window:,} steps) from there; recovery takes "
         f"the steps from the drop to the first window from which the running Xi stays within "
         f"{drops.TOLERANCE} of the level up to T ('-': it never does). The noise is the "

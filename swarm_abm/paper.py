@@ -21,6 +21,7 @@ import numpy as np
 from . import landscape
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .params import Params
+from .phases import XI_HIGH, XI_LOW
 from .sweep import Run, canonical, expand, make_runs
 
 PAPER_STEPS = 100_000
@@ -81,6 +82,10 @@ class Panel:
             T (``failure_step = fail_at * T``, rounded down).
         expand_at: if set, the arena widens by ``expand_factor`` after this fraction of T
             (``expand_step = expand_at * T``, rounded down).
+        windows: if > 0, the runs at [`RECOVERY_DENSITIES`][] of the panel's widths are
+            also run read in this many windows of T ([`windowed_points`][Panel.windowed_points]:
+            a drop's recovery).
+        windowed: the widths whose runs are preferred for that.
     """
 
     x: str
@@ -91,6 +96,8 @@ class Panel:
     marks: tuple[str, ...] = ()
     fail_at: float | None = None
     expand_at: float | None = None
+    windows: int = 0
+    windowed: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         for name, value, allowed in (
@@ -127,6 +134,23 @@ class Panel:
                     if points:
                         out.append((label, points))
         return out
+
+    def windowed_points(
+        self, quick: bool = False, base: Params | None = None, steps: int | None = None
+    ) -> list[Params]:
+        """The points whose runs are also read in ``windows`` windows of T.
+
+        Every point at [`RECOVERY_DENSITIES`][] of the widths the panel runs (under
+        ``quick``, of its reduced grid), spread evenly in density, both ends kept: of the
+        ``windowed`` widths among them, or of all of them if it has none.
+        """
+        if not self.windows:
+            return []
+        points = [p for _, curve in self.curve_points(quick, base, steps) for p in curve]
+        widths = sorted({p.L for p in points}, reverse=True)  # in rising density
+        chosen = set(spaced([w for w in widths if w in self.windowed] or widths,
+                            RECOVERY_DENSITIES))  # fmt: skip
+        return [p for p in points if p.L in chosen]
 
 
 KFAMILY_PRESET = "kfamily"
@@ -344,6 +368,12 @@ DROPS = {"loss": (40, 20), "widening": (50, 50)}
 lost (20 remain), or the arena of N = 50 widened by sqrt 2 (the ``expand_factor`` default)."""
 DROPS_START_K = 10
 """The k the adapting strategies of the ``drops`` study start from (as in the landscape)."""
+RECOVERY_WINDOWS = 100
+"""A recovery run of the ``drops`` study is read in this many equal windows of T (1,000
+steps each at T = 100,000)."""
+RECOVERY_DENSITIES = 3
+"""Densities per drop whose runs are also run read in windows, for the recovery (spread
+over those whose ridge after the drop is in the transition)."""
 
 
 @dataclass(frozen=True)
@@ -362,6 +392,7 @@ class DropPoint:
         k_before_read: how k_before was read off N's ridge
             ([`landscape.k_star_at`][swarm_abm.landscape.k_star_at]).
         k_after: the ridge's k* of N_after at rho_after (a point of the map).
+        xi_star: the ridge's Xi* there (NaN if the ridge lacks the point).
     """
 
     drop: str
@@ -373,6 +404,7 @@ class DropPoint:
     k_before: int
     k_before_read: str
     k_after: int
+    xi_star: float
 
     @property
     def rho(self) -> float:
@@ -407,20 +439,26 @@ def drop_points(drop: str, ridge: Any = None) -> list[DropPoint]:
         before = width if drop == "loss" else canonical(width / Params.expand_factor)
         k_before, read = landscape.k_star_at(ridge, n, n / before**2)
         k_after, _ = landscape.k_star_at(ridge, n_after, n_after / width**2)
-        out.append(DropPoint(drop, n, before, n_after, width, rho_after, k_before, read, k_after))
+        star = ridge[(ridge["N"] == n_after) & np.isclose(ridge["L"], width, rtol=1e-9, atol=0)]
+        xi_star = float(star["xi_star"].iloc[0]) if len(star) else math.nan
+        out.append(
+            DropPoint(drop, n, before, n_after, width, rho_after, k_before, read, k_after, xi_star)
+        )
     return out
 
 
 def _drop_panel(drop: str) -> Panel:
     """One drop of the ``drops`` figure: per density, the two fixed k and the adapting."""
     n, n_after = DROPS[drop]
+    points = drop_points(drop)
     groups = tuple(
         (
             {"L": (p.L,), "k": tuple(sorted({p.k_before, p.k_after}))},
             {"L": (p.L,), "k": (DROPS_START_K,), "strategy": LANDSCAPE_ADAPTING},
         )
-        for p in drop_points(drop)
+        for p in points
     )
+    inside = tuple(p.L for p in points if XI_LOW <= p.xi_star < XI_HIGH)
     loss = drop == "loss"
     return Panel(
         "rho_after",
@@ -431,6 +469,8 @@ def _drop_panel(drop: str) -> Panel:
         ("drops",),
         fail_at=DROP_AT if loss else None,
         expand_at=None if loss else DROP_AT,
+        windows=RECOVERY_WINDOWS,
+        windowed=inside,
     )
 
 
@@ -677,11 +717,16 @@ def figure_runs(
         base_seed: the sweep's base seed.
         base: the parameters the figures do not set (default: each figure's ``preset``).
 
+    Returns:
+        The runs, then those also read in windows ([`Panel.windowed_points`][]): the same
+        runs, under keys of their own.
+
     Raises:
         ValueError: for an unknown figure name.
     """
     scale = QUICK if quick else FULL
     points = []
+    windowed: dict[int, list[Params]] = {}
     for name in names:
         if name not in FIGURES:
             raise ValueError(f"figure: got {name!r}, expected one of {', '.join(FIGURES)}")
@@ -689,4 +734,12 @@ def figure_runs(
         for panel in FIGURES[name].panels:
             for _, curve in panel.curve_points(quick, preset, steps):
                 points.extend(curve)
-    return make_runs(points, seeds or scale["seeds"], steps or scale["steps"], engine, base_seed)
+            if panel.windows:
+                windowed.setdefault(panel.windows, []).extend(
+                    panel.windowed_points(quick, preset, steps)
+                )
+    seeds, steps = seeds or scale["seeds"], steps or scale["steps"]
+    runs = make_runs(points, seeds, steps, engine, base_seed)
+    for windows, at in windowed.items():
+        runs += make_runs(at, seeds, steps, engine, base_seed, windows)
+    return runs

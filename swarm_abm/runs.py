@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 from tqdm.auto import tqdm
 
+from .metrics import COVERED
 from .model import SwarmModel
 from .params import MODEL_VERSION, Params, check_engine
 
@@ -27,7 +28,14 @@ from .params import MODEL_VERSION, Params, check_engine
 _CHUNK = 10_000
 
 
-def simulate(params: Params, steps: int, seed: int, engine: str = "fast") -> dict[str, Any]:
+def window_ends(steps: int, windows: int) -> np.ndarray:
+    """The step each of ``windows`` equal windows of T = ``steps`` ends at."""
+    return np.linspace(0, steps, windows + 1).round().astype(int)[1:]
+
+
+def simulate(
+    params: Params, steps: int, seed: int, engine: str = "fast", windows: int = 0
+) -> dict[str, Any]:
     """Run the model for ``steps`` steps and return its summary.
 
     Args:
@@ -35,14 +43,25 @@ def simulate(params: Params, steps: int, seed: int, engine: str = "fast") -> dic
         steps: number of steps T.
         seed: seed of the run's random generator.
         engine: ``"fast"`` (compiled) or ``"mesa"`` (agent by agent).
+        windows: if > 0, also Xi over each of this many equal windows of T
+            ([`window_ends`][]). A run advanced in pieces is the same run, so its summary
+            is that of the run read whole.
 
     Returns:
-        The dict of [`SwarmModel.summary`][]: xi, theta, rho, rho_local, delta_rho, steps.
+        The dict of [`SwarmModel.summary`][]: xi, theta, rho, rho_local, delta_rho, steps;
+        with ``windows``, also ``xi_windows``, Xi in each window.
     """
     model = SwarmModel.from_params(params, seed=seed, engine=check_engine(engine), steps=steps)
-    while model.t < steps:
-        model.advance(min(_CHUNK, steps - model.t))
-    return model.summary()
+    if not windows:
+        while model.t < steps:
+            model.advance(min(_CHUNK, steps - model.t))
+        return model.summary()
+    xi = []
+    for end in window_ends(steps, windows):
+        start, covered = model.t, model.totals[COVERED]
+        model.advance(end - start)
+        xi.append(float((model.totals[COVERED] - covered) / (end - start)))
+    return model.summary() | {"xi_windows": xi}
 
 
 def trajectory(params: Params, steps: int, seed: int, engine: str = "fast") -> dict[str, Any]:

@@ -37,6 +37,8 @@ FIELDS = tuple(f.name for f in dataclasses.fields(Params))
 _FLOAT_FIELDS = {f.name for f in dataclasses.fields(Params) if f.type == "float"}
 COLUMNS = (*FIELDS, "model_version", "replicate", "seed", *SUMMARY, "engine", *FAILURE_METRICS)
 """Columns of a sweep's tidy table, one row per run."""
+WINDOWS_COLUMN = "xi_windows"
+"""The column of a run read in windows ([`Run`][]): Xi in each window; None for the others."""
 
 
 def canonical(value: float) -> float:
@@ -73,6 +75,9 @@ class Run:
         seed: the run's seed (see [`run_seed`][]).
         steps: T.
         engine: ``"fast"`` or ``"mesa"``.
+        windows: if > 0, the run is also read in this many equal windows of T (its row's
+            ``xi_windows``, [`swarm_abm.runs.simulate`][]); the same seed, so the same run
+            as the one read whole, stored under a key of its own.
     """
 
     params: Params
@@ -80,17 +85,20 @@ class Run:
     seed: int
     steps: int
     engine: str
+    windows: int = 0
 
     @property
     def key(self) -> str:
         """The run's name in the results store: a hash of what determines its result."""
-        text = json.dumps([_params_json(self.params), self.seed, self.steps, self.engine])
+        what = [_params_json(self.params), self.seed, self.steps, self.engine]
+        # A run read whole keeps the key it had before runs could be read in windows.
+        text = json.dumps([*what, self.windows] if self.windows else what)
         return hashlib.sha256(text.encode()).hexdigest()[:32]
 
     @property
-    def point(self) -> tuple[Params, int, str]:
+    def point(self) -> tuple[Params, int, str, int]:
         """What the replicates of one point share."""
-        return self.params, self.steps, self.engine
+        return self.params, self.steps, self.engine, self.windows
 
 
 def expand(
@@ -149,22 +157,32 @@ def _is_number(value: Any) -> bool:
 
 
 def make_runs(
-    points: Iterable[Params], seeds: int, steps: int, engine: str = "fast", base_seed: int = 0
+    points: Iterable[Params],
+    seeds: int,
+    steps: int,
+    engine: str = "fast",
+    base_seed: int = 0,
+    windows: int = 0,
 ) -> list[Run]:
     """``seeds`` replicates of every point (duplicates dropped), T = ``steps``.
 
+    ``windows``: each run is read in that many windows of T as well ([`Run`][]).
+
     Raises:
-        ValueError: for fewer than one seed or step, or a point whose density drop comes
-            past T ([`Params.check_steps`][swarm_abm.params.Params.check_steps]).
+        ValueError: for fewer than one seed or step, more windows than steps, or a point
+            whose density drop comes past T
+            ([`Params.check_steps`][swarm_abm.params.Params.check_steps]).
     """
     check_engine(engine)
     if seeds < 1 or steps < 1:
         raise ValueError(f"seeds and steps: got {seeds} and {steps}, expected integers >= 1")
+    if not 0 <= windows <= steps:
+        raise ValueError(f"windows: got {windows}, expected 0 .. T = {steps} (a step or more each)")
     runs = {}
     for params in points:
         params.check_steps(steps)
         for r in range(seeds):
-            run = Run(params, r, run_seed(params, r, base_seed), steps, engine)
+            run = Run(params, r, run_seed(params, r, base_seed), steps, engine, windows)
             runs.setdefault(run.key, run)
     return list(runs.values())
 
@@ -186,7 +204,7 @@ def run_chunk(chunk: Sequence[Run]) -> list[dict[str, Any]]:
     """
     rows = []
     for run in chunk:
-        summary = simulate(run.params, run.steps, run.seed, run.engine)
+        summary = simulate(run.params, run.steps, run.seed, run.engine, run.windows)
         rows.append(
             row(run.params, run.seed, summary, run.engine, replicate=run.replicate, key=run.key)
         )
@@ -235,7 +253,9 @@ class Store:
         """The stored rows (of ``keys`` only, if given) as a tidy DataFrame, sorted by key."""
         rows = [json.loads(row) for (row,) in self.db.execute("SELECT row FROM runs")]
         # Rows stored by older versions read as today's Params reads them (stored_fields).
-        frame = pd.DataFrame([row | stored_fields(row) for row in rows], columns=[*COLUMNS, "key"])
+        frame = pd.DataFrame(
+            [row | stored_fields(row) for row in rows], columns=[*COLUMNS, WINDOWS_COLUMN, "key"]
+        )
         if keys is not None:
             frame = frame[frame["key"].isin(set(keys))]
         return frame.sort_values("key", ignore_index=True)

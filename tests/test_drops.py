@@ -1,14 +1,16 @@
 """The density-drops study: its points on the map, its numbers, its figure and report."""
 
 import dataclasses
+import importlib.util
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import Params, drops, figures, landscape, paper, sweep
+from swarm_abm import Params, drops, figures, landscape, model, paper, sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS_RIDGE = ROOT / "docs" / "landscape" / "landscape_ridge.csv"
@@ -85,23 +87,29 @@ def test_recovery_is_the_first_window_from_which_the_running_xi_stays_near_its_l
     assert drops.recovery_of(ends, swinging, 1000)[1] is None
 
 
-def test_the_drops_study_runs_at_small_scale_and_writes_its_figures_and_report(tmp_path):
-    # The figure's panels at three of their densities each (the first, middle and last).
-    name, steps = "drops_test", 300
+@pytest.fixture
+def small_drops():
+    """The drops figure at three of its densities per drop, as ``drops_test``."""
+    name = "drops_test"
     panels = tuple(
         dataclasses.replace(panel, curves=panel.curves[::12])
         for panel in paper.FIGURES["drops"].panels
     )
     paper.FIGURES[name] = paper.Figure("Both drops, a test", panels, paper.KFAMILY_PRESET)
-    try:
-        runs = paper.figure_runs([name], steps=steps, seeds=2)
-        store = sweep.Store(tmp_path / "runs.sqlite")
-        table = sweep.sweep(runs, store, processes=1, progress=False, say=None)
-        store.close()
-        result = figures.draw_drops(name, table, tmp_path, steps=steps, processes=1)
-        report = figures.write_report(tmp_path, {name: result}, {"T (steps)": steps})
-    finally:
-        del paper.FIGURES[name]
+    yield name
+    del paper.FIGURES[name]
+
+
+def test_the_drops_study_runs_at_small_scale_and_writes_its_figures_and_report(
+    small_drops, tmp_path
+):
+    name, steps = small_drops, 300
+    runs = paper.figure_runs([name], steps=steps, seeds=2)
+    store = sweep.Store(tmp_path / "runs.sqlite")
+    table = sweep.sweep(runs, store, processes=1, progress=False, say=None)
+    store.close()
+    result = figures.draw_drops(name, table, tmp_path, steps=steps)
+    report = figures.write_report(tmp_path, {name: result}, {"T (steps)": steps})
     for stem in (name, f"{name}_recovery"):
         assert (tmp_path / f"{stem}.png").exists() and (tmp_path / f"{stem}.svg").exists()
     written = pd.read_csv(tmp_path / f"{name}.csv")
@@ -118,7 +126,7 @@ def test_the_drops_study_runs_at_small_scale_and_writes_its_figures_and_report(t
     # recovery at the densities whose ridge is in the transition (at most 3 a drop)
     inside = written[written["xi_star"].between(0.1, 0.95, inclusive="left")]
     densities = [
-        min(drops.RECOVERY_DENSITIES, inside_n or all_n)
+        min(paper.RECOVERY_DENSITIES, inside_n or all_n)
         for inside_n, all_n in (
             (inside[inside["drop"] == d]["rho_after"].nunique(),
              written[written["drop"] == d]["rho_after"].nunique())
@@ -128,3 +136,72 @@ def test_the_drops_study_runs_at_small_scale_and_writes_its_figures_and_report(t
     assert len(rows) == summary_rows + sum(densities) * per_drop
     assert all(line.endswith("| 2 | yes |") for line in rows[summary_rows:])  # the same runs
     assert "## drops_test: Both drops, a test" in report.read_text()
+
+
+def _phase_sweep():
+    path = ROOT / "batch" / "phase_sweep.py"
+    spec = importlib.util.spec_from_file_location("phase_sweep", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_recovery_runs_are_planned_once_each_at_a_few_densities_per_drop():
+    runs = paper.figure_runs(["drops"])
+    windowed = [r for r in runs if r.windows]
+    assert {r.windows for r in windowed} == {paper.RECOVERY_WINDOWS}
+    whole = {(r.params, r.seed) for r in runs if not r.windows}
+    assert {(r.params, r.seed) for r in windowed} <= whole  # the same runs, read in windows
+    assert len({r.key for r in runs}) == len(runs)
+    for drop, panel in zip(paper.DROPS, paper.FIGURES["drops"].panels, strict=True):
+        widths = {r.params.L for r in windowed if r.params.N == paper.DROPS[drop][0]}
+        assert len(widths) == paper.RECOVERY_DENSITIES
+        assert widths <= set(panel.windowed)  # whose ridge after the drop is in the transition
+
+
+def test_a_sweep_of_the_drops_stores_their_recovery_and_draw_only_runs_nothing(
+    small_drops, tmp_path, monkeypatch, capsys
+):
+    phase_sweep = _phase_sweep()
+    out = tmp_path / "drops"
+    argv = ["--figure", small_drops, "--steps", "300", "--seeds", "2", "--out", str(out)]
+    assert phase_sweep.main([*argv, "--processes", "1", "--no-progress"]) == 0
+    store = sweep.Store(out / "runs.sqlite")
+    table = store.table()
+    store.close()
+    planned = paper.figure_runs([small_drops], steps=300, seeds=2)
+    windowed = table[table[sweep.WINDOWS_COLUMN].notna()]
+    assert len(windowed) == sum(1 for r in planned if r.windows) > 0
+    assert {len(w) for w in windowed[sweep.WINDOWS_COLUMN]} == {paper.RECOVERY_WINDOWS}
+    # Drawn again: any run would be in this process (one core), and none is.
+    (out / "report.md").unlink()
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)
+
+    def no_run(*args, **kwargs):
+        raise AssertionError("--draw-only ran the model")
+
+    monkeypatch.setattr(model.SwarmModel, "__init__", no_run)
+    assert phase_sweep.main([*argv, "--draw-only"]) == 0
+    report = (out / "report.md").read_text()
+    assert report.startswith("# Both drops, a test: report\n")  # the figure's own title
+    recovered = [line for line in report.splitlines() if line.endswith("| 2 | yes |")]
+    per_drop = len(drops.FIXED) + len(paper.LANDSCAPE_ADAPTING)
+    densities = {(r.params.N, r.params.L) for r in planned if r.windows}
+    assert len(recovered) == len(densities) * per_drop
+
+
+def test_draw_only_on_a_drops_store_without_their_recovery_says_so_in_one_line(
+    small_drops, tmp_path, capsys
+):
+    out = tmp_path / "drops"
+    runs = paper.figure_runs([small_drops], steps=300)
+    store = sweep.Store(out / "runs.sqlite")
+    sweep.sweep([r for r in runs if not r.windows], store, 1, progress=False, say=None)
+    store.close()
+    argv = ["--figure", small_drops, "--steps", "300", "--out", str(out), "--draw-only"]
+    with pytest.raises(SystemExit) as stopped:
+        _phase_sweep().main(argv)
+    assert stopped.value.code == 2
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1 and "read in windows (its recovery)" in error, error
+    assert sorted(p.name for p in out.iterdir()) == ["runs.sqlite"]  # nothing drawn

@@ -138,6 +138,21 @@ def test_run_chunk_gives_the_result_of_simulate_for_each_seed():
         assert row["steps"] == 500
 
 
+def test_a_run_read_in_windows_is_the_same_run_under_a_key_of_its_own():
+    whole, windowed = (
+        sweep.make_runs([Params(N=12, L=6.0, k=4)], seeds=1, steps=500, windows=w)[0]
+        for w in (0, 5)
+    )
+    assert windowed.seed == whole.seed and windowed.key != whole.key
+    (read,) = sweep.run_chunk([windowed])
+    expected = simulate(whole.params, 500, whole.seed)
+    assert {name: read[name] for name in expected} == expected
+    assert len(read[sweep.WINDOWS_COLUMN]) == 5  # windows of 100 steps: their mean is Xi
+    assert sum(read[sweep.WINDOWS_COLUMN]) / 5 == pytest.approx(expected["xi"])
+    with pytest.raises(ValueError, match="windows: got 501"):
+        sweep.make_runs([Params(N=12, L=6.0, k=4)], seeds=1, steps=500, windows=501)
+
+
 def test_a_density_curve_is_compared_in_log_rho_inside_the_published_range():
     from swarm_abm.published import compare_curve
 
@@ -155,7 +170,7 @@ def test_store_keeps_each_run_once(tmp_path):
     store.add(rows[:1])
     table = store.table()
     assert len(table) == 2
-    assert set(table.columns) == {*sweep.COLUMNS, "key"}
+    assert set(table.columns) == {*sweep.COLUMNS, sweep.WINDOWS_COLUMN, "key"}
     assert store.keys() == {row["key"] for row in rows}
 
 
