@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import datetime
 import math
-import shutil
 import sys
 from pathlib import Path
 from typing import NoReturn
@@ -212,8 +211,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
         parser.add_argument(
             "--ship-law",
             action="store_true",
-            help="With --figure landscape: also copy the adopted law (OUT/landscape_law.json) "
-            "into the package (swarm_abm/data), where best_k and the dashboard read it.",
+            help="With --figure landscape: also copy the adopted law and the map, with its "
+            "errors (OUT/landscape_law.json, OUT/landscape.csv), into the package "
+            "(swarm_abm/data), where best_k, the drops and the dashboard read them.",
         )
         args = parser.parse_args(argv)
         args.command = "figures"
@@ -413,14 +413,15 @@ def main(argv: list[str]) -> int:
     comparisons = claims.curve_comparisons(table, figures=names)
     report = figures.write_report(args.out, results, settings, args.compare, checked, comparisons)
     if args.ship_law:
-        law = args.out / "landscape_law.json"
-        if "landscape" not in results or not law.exists():
-            fail("--ship-law: no law was drawn (it needs --figure landscape with its runs)")
         from swarm_abm import landscape
 
-        shipped = Path(landscape.__file__).parent / "data" / landscape.SHIPPED_LAW
-        shutil.copyfile(law, shipped)
-        print(f"wrote {shipped}")
+        try:
+            if "landscape" not in results:
+                raise FileNotFoundError("it needs --figure landscape with its runs")
+            shipped = landscape.ship(args.out)
+        except FileNotFoundError as error:
+            fail(f"--ship-law: no law and map were drawn: {error}")
+        print(f"wrote {', '.join(map(str, shipped))}")
     figures_written = f"{len(results)} figure{'s' if len(results) != 1 else ''}"
     print(f"wrote {figures_written} (PNG, SVG, CSV) and {report}")
     return 0

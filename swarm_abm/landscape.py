@@ -30,7 +30,10 @@ import importlib.resources
 import itertools
 import json
 import math
+import os
+import shutil
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -257,28 +260,69 @@ def against_ridge(
 
 
 SHIPPED_MAP = "landscape.csv"
-"""The map shipped in ``swarm_abm/data``: docs/landscape's (``kfamily``, N = 20..50), one row
-per N, k and width with the replicates' mean Xi and Theta."""
+"""The map shipped in ``swarm_abm/data``: docs/landscape's (``kfamily``, N = 20..50), as the
+``landscape`` figure writes it ([`points`][]: per N, k and width the replicates' mean Xi and
+Theta, their standard errors and count)."""
 RIDGE_COLUMNS = ("N", "L", "rho", "k_star", "xi_star", "theta_star")
 """The columns of [`shipped_ridge`][]."""
+
+
+def _data() -> Any:
+    return importlib.resources.files("swarm_abm") / "data"
+
+
+@functools.cache
+def shipped_map() -> pd.DataFrame:
+    """The map shipped with the package ([`SHIPPED_MAP`][]), read once; the only reader.
+
+    Empty (with the columns [`COLUMNS`][]) if the package lacks it.
+    """
+    try:
+        with (_data() / SHIPPED_MAP).open() as handle:
+            return pd.read_csv(handle)
+    except FileNotFoundError:
+        return pd.DataFrame(columns=list(COLUMNS))
 
 
 @functools.cache
 def shipped_ridge() -> pd.DataFrame:
     """The ridge of the map shipped with the package: k*, Xi* and Theta* per N and density.
 
-    [`ridge`][] of the shipped map's points. They are the replicate means of
-    docs/landscape's runs, so k*, Xi* and Theta* are those of
-    ``docs/landscape/landscape_ridge.csv``; the intervals are not shipped (a point's
-    replicates are not). Empty (with [`RIDGE_COLUMNS`][]) if the package lacks the map.
+    [`ridge`][] of [`shipped_map`][]. Its points are the replicate means of docs/landscape's
+    runs, so k*, Xi* and Theta* are those of ``docs/landscape/landscape_ridge.csv``; the
+    intervals are not shipped (a point's replicates are not). Empty (with
+    [`RIDGE_COLUMNS`][]) if the package lacks the map.
     """
-    path = importlib.resources.files("swarm_abm") / "data" / SHIPPED_MAP
-    try:
-        with path.open() as handle:
-            shipped = pd.read_csv(handle)
-    except FileNotFoundError:
+    shipped = shipped_map()
+    if shipped.empty:
         return pd.DataFrame(columns=list(RIDGE_COLUMNS))
     return ridge(shipped, resamples=1)[list(RIDGE_COLUMNS)]
+
+
+def ship(folder: str | os.PathLike, into: str | os.PathLike | None = None) -> list[Path]:
+    """Copy the map and the law the ``landscape`` figure wrote into ``folder`` into the package.
+
+    Args:
+        folder: where the figure was drawn (its ``landscape.csv``, the map with its standard
+            errors, and ``landscape_law.json``, the law adopted).
+        into: where they go (default: the package's ``swarm_abm/data``).
+
+    Returns:
+        The files written.
+
+    Raises:
+        FileNotFoundError: if the folder lacks either.
+    """
+    into = Path(into) if into is not None else Path(str(_data()))
+    written = []
+    for name in (SHIPPED_MAP, SHIPPED_LAW):
+        source = Path(folder) / name
+        if not source.is_file():
+            raise FileNotFoundError(f"{source}: not written (it needs --figure landscape)")
+    for name in (SHIPPED_MAP, SHIPPED_LAW):
+        shutil.copyfile(Path(folder) / name, into / name)
+        written.append(into / name)
+    return written
 
 
 def k_star_at(ridge_: pd.DataFrame, n: int, rho: float) -> tuple[int, str]:
@@ -919,8 +963,7 @@ def law_of_record(record: dict[str, Any]) -> LawFit:
 @functools.cache
 def shipped_law() -> tuple[LawFit, dict[str, Any]]:
     """The law shipped with the package and its provenance (``swarm_abm/data``)."""
-    path = importlib.resources.files("swarm_abm") / "data" / SHIPPED_LAW
-    record = json.loads(path.read_text())
+    record = json.loads((_data() / SHIPPED_LAW).read_text())
     return law_of_record(record), record["provenance"]
 
 

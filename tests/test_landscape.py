@@ -316,7 +316,8 @@ def shipped(monkeypatch):
 
     rows = [(20, k, rho, k / 19, 0.5) for rho in (0.01, 0.05) for k in (1, 5, 10, 19)]
     frame = pd.DataFrame(rows, columns=["N", "k", "rho", "xi", "theta"])
-    monkeypatch.setattr(curves, "_shipped_landscape", lambda: frame)
+    # The dashboard reads the shipped map through the package's one reader.
+    monkeypatch.setattr(landscape, "shipped_map", lambda: frame)
     for cached in (curves.shipped_landscape, drawing.landscape_svg):
         cached.cache_clear()
     yield drawing
@@ -554,6 +555,29 @@ def test_the_shipped_law_is_what_the_analysis_computes_from_the_shipped_ridge():
     assert shipped.rho_n == pytest.approx(computed.rho_n, rel=1e-6)
     assert provenance["model version"] == MODEL_VERSION
     assert {"made by", "date", "runs", "fitted on"} <= set(provenance)
+
+
+def test_the_shipped_map_is_the_one_the_landscape_figure_wrote_with_its_errors():
+    from pathlib import Path
+
+    drawn = pd.read_csv(Path(__file__).parent.parent / "docs/landscape/landscape.csv")
+    shipped = landscape.shipped_map()
+    assert list(shipped.columns) == list(landscape.COLUMNS)  # xi_sem, theta_sem among them
+    pd.testing.assert_frame_equal(shipped, drawn)
+
+
+def test_shipping_copies_the_map_and_the_law_a_landscape_figure_wrote(tmp_path):
+    drawn, package = tmp_path / "drawn", tmp_path / "package"
+    drawn.mkdir()
+    package.mkdir()
+    (drawn / landscape.SHIPPED_MAP).write_text("N,k\n20,1\n")
+    with pytest.raises(FileNotFoundError, match=r"landscape_law\.json: not written"):
+        landscape.ship(drawn, package)
+    assert not any(package.iterdir())  # neither is copied without the other
+    (drawn / landscape.SHIPPED_LAW).write_text("{}")
+    written = landscape.ship(drawn, package)
+    assert sorted(p.name for p in written) == sorted([landscape.SHIPPED_MAP, landscape.SHIPPED_LAW])
+    assert (package / landscape.SHIPPED_MAP).read_text() == "N,k\n20,1\n"
 
 
 def test_the_best_k_command_prints_one_line(capsys):

@@ -19,7 +19,7 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
-from swarm_abm import Params
+from swarm_abm import Params, landscape
 from swarm_abm.paper import curve_runs
 from swarm_abm.params import stored_fields
 from swarm_abm.sweep import run_chunk
@@ -147,25 +147,15 @@ def density_curve(
     return _curves[key]
 
 
-SHIPPED_LANDSCAPE = "landscape.csv"
-"""The k-rho landscape shipped in ``swarm_abm/data`` (the map of docs/landscape: the
-``kfamily`` preset, N = 20, 30, 40, 50)."""
-
-
-@functools.cache
-def _shipped_landscape() -> pd.DataFrame:
-    return _read_shipped(SHIPPED_LANDSCAPE, pd.DataFrame(columns=["N", "k", "rho", "xi", "theta"]))
-
-
 def landscape_sizes() -> list[int]:
     """The N the shipped landscape has a map for."""
-    return sorted(int(n) for n in _shipped_landscape()["N"].unique())
+    return sorted(int(n) for n in landscape.shipped_map()["N"].unique())
 
 
 @functools.cache
 def shipped_landscape(n: int) -> pd.DataFrame | None:
     """The shipped map of N = n (one row per k and density, sorted), or None if none."""
-    frame = _shipped_landscape()
+    frame = landscape.shipped_map()
     rows = frame[frame["N"] == n]
     return rows.sort_values(["rho", "k"]).reset_index(drop=True) if len(rows) else None
 
