@@ -9,10 +9,11 @@ draws them).
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import itertools
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -506,7 +507,22 @@ LEGACY_PUBLISHED = (
 )
 """The four N = 50 curves first compared with (k = 5, 10, 15, 20), one file each."""
 
-FIGURES: dict[str, Figure] = {
+
+class Catalogue(collections.UserDict):
+    """Figures by name; a figure given as a function is made when first asked for, then kept.
+
+    The ``drops`` figure's panels read their k off the shipped map's ridge: made lazily,
+    importing this module reads no file and computes nothing.
+    """
+
+    def __getitem__(self, name: str) -> Figure:
+        figure = self.data[name]
+        if callable(figure):
+            figure = self.data[name] = figure()
+        return figure
+
+
+_FIGURES: dict[str, Figure | Callable[[], Figure]] = {
     "fig1": Figure(
         "Tracking performance vs density, N = 20..50",
         tuple(_density("xi", {"k": k}, {"N": _NS}, ("phases",)) for k in (10, 15, 25)),
@@ -670,7 +686,7 @@ FIGURES: dict[str, Figure] = {
         ),
         KFAMILY_PRESET,
     ),
-    "drops": Figure(
+    "drops": lambda: Figure(
         "Both drops the paper names, at T / 2: half of N = 40 lost, or the arena of N = 50 "
         "widened by sqrt 2; Xi after the drop against the map's ridge",
         tuple(_drop_panel(drop) for drop in DROPS),
@@ -684,6 +700,7 @@ FIGURES: dict[str, Figure] = {
         "the four curves first compared with (one file each, two families)",
     ),
 }
+FIGURES = Catalogue(_FIGURES)
 """Every figure of the paper; ``adaptive_k``, ``failure``, ``landscape`` and ``drops``
 (beyond the paper); and ``published``: the four N = 50 curves first compared with
 (swarm_abm/data/published.csv), whose runs the paper's figures share.

@@ -1,6 +1,9 @@
 """The package's structure: which module may import which."""
 
 import ast
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import swarm_abm
@@ -58,3 +61,29 @@ def test_no_module_of_the_package_imports_itself_through_others():
     for node in sorted(graph):
         if node not in state:
             visit(node, [])
+
+
+def test_importing_a_module_of_the_package_reads_no_shipped_file_and_computes_nothing():
+    # In a fresh interpreter: this one's tests have called the cached readers already.
+    script = """
+import importlib, pkgutil, swarm_abm
+names = [m.name for m in pkgutil.walk_packages(swarm_abm.__path__, "swarm_abm.")
+         if not m.name.endswith(("__main__", "dashboard.app"))]
+modules = [importlib.import_module(name) for name in names]
+for module in modules:
+    for attribute, value in vars(module).items():
+        cached = getattr(value, "cache_info", None)
+        if cached is not None and getattr(value, "__module__", None) == module.__name__:
+            assert cached().currsize == 0, f"importing ran {module.__name__}.{attribute}"
+print(len(modules))
+"""
+    path = os.pathsep.join([str(PACKAGE.parent), os.environ.get("PYTHONPATH", "")])
+    done = subprocess.run(
+        [sys.executable, "-c", script],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env={**os.environ, "PYTHONPATH": path},
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert int(done.stdout) >= 25  # every module was imported
