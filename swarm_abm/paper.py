@@ -84,8 +84,8 @@ class Panel:
         expand_at: if set, the arena widens by ``expand_factor`` after this fraction of T
             (``expand_step = expand_at * T``, rounded down).
         windows: if > 0, the runs at [`RECOVERY_DENSITIES`][] of the panel's widths are
-            also run read in this many windows of T ([`windowed_points`][Panel.windowed_points]:
-            a drop's recovery).
+            also run read in this many windows of T (a drop's recovery:
+            [`windowed_points`][swarm_abm.paper.Panel.windowed_points]).
         windowed: the widths whose runs are preferred for that.
     """
 
@@ -149,8 +149,8 @@ class Panel:
             return []
         points = [p for _, curve in self.curve_points(quick, base, steps) for p in curve]
         widths = sorted({p.L for p in points}, reverse=True)  # in rising density
-        chosen = set(spaced([w for w in widths if w in self.windowed] or widths,
-                            RECOVERY_DENSITIES))  # fmt: skip
+        preferred = [w for w in widths if w in self.windowed] or widths
+        chosen = set(spaced(preferred, RECOVERY_DENSITIES))
         return [p for p in points if p.L in chosen]
 
 
@@ -735,8 +735,9 @@ def figure_runs(
         base: the parameters the figures do not set (default: each figure's ``preset``).
 
     Returns:
-        The runs, then those also read in windows ([`Panel.windowed_points`][]): the same
-        runs, under keys of their own.
+        The runs, then those also read in windows
+        ([`Panel.windowed_points`][swarm_abm.paper.Panel.windowed_points]): the same runs,
+        under keys of their own.
 
     Raises:
         ValueError: for an unknown figure name.
