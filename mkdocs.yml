@@ -88,6 +88,7 @@ nav:
       - "Report: learning adaptive k": adaptive_k/search/report.md
       - "Report: N = 100, never fitted on": landscape_unfitted/report.md
       - "Report: both density drops": drops/report.md
+      - "The rules on paired seeds": decide/index.md
   - Performance: performance.md
   - API reference:
       - api/index.md

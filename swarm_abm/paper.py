@@ -9,10 +9,11 @@ draws them).
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import itertools
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -21,6 +22,7 @@ import numpy as np
 from . import landscape
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .params import Params
+from .phases import XI_HIGH, XI_LOW
 from .sweep import Run, canonical, expand, make_runs
 
 PAPER_STEPS = 100_000
@@ -81,6 +83,10 @@ class Panel:
             T (``failure_step = fail_at * T``, rounded down).
         expand_at: if set, the arena widens by ``expand_factor`` after this fraction of T
             (``expand_step = expand_at * T``, rounded down).
+        windows: if > 0, the runs at [`RECOVERY_DENSITIES`][] of the panel's widths are
+            also run read in this many windows of T (a drop's recovery:
+            [`windowed_points`][swarm_abm.paper.Panel.windowed_points]).
+        windowed: the widths whose runs are preferred for that.
     """
 
     x: str
@@ -91,6 +97,8 @@ class Panel:
     marks: tuple[str, ...] = ()
     fail_at: float | None = None
     expand_at: float | None = None
+    windows: int = 0
+    windowed: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         for name, value, allowed in (
@@ -127,6 +135,23 @@ class Panel:
                     if points:
                         out.append((label, points))
         return out
+
+    def windowed_points(
+        self, quick: bool = False, base: Params | None = None, steps: int | None = None
+    ) -> list[Params]:
+        """The points whose runs are also read in ``windows`` windows of T.
+
+        Every point at [`RECOVERY_DENSITIES`][] of the widths the panel runs (under
+        ``quick``, of its reduced grid), spread evenly in density, both ends kept: of the
+        ``windowed`` widths among them, or of all of them if it has none.
+        """
+        if not self.windows:
+            return []
+        points = [p for _, curve in self.curve_points(quick, base, steps) for p in curve]
+        widths = sorted({p.L for p in points}, reverse=True)  # in rising density
+        preferred = [w for w in widths if w in self.windowed] or widths
+        chosen = set(spaced(preferred, RECOVERY_DENSITIES))
+        return [p for p in points if p.L in chosen]
 
 
 KFAMILY_PRESET = "kfamily"
@@ -344,6 +369,12 @@ DROPS = {"loss": (40, 20), "widening": (50, 50)}
 lost (20 remain), or the arena of N = 50 widened by sqrt 2 (the ``expand_factor`` default)."""
 DROPS_START_K = 10
 """The k the adapting strategies of the ``drops`` study start from (as in the landscape)."""
+RECOVERY_WINDOWS = 100
+"""A recovery run of the ``drops`` study is read in this many equal windows of T (1,000
+steps each at T = 100,000)."""
+RECOVERY_DENSITIES = 3
+"""Densities per drop whose runs are also run read in windows, for the recovery (spread
+over those whose ridge after the drop is in the transition)."""
 
 
 @dataclass(frozen=True)
@@ -362,6 +393,7 @@ class DropPoint:
         k_before_read: how k_before was read off N's ridge
             ([`landscape.k_star_at`][swarm_abm.landscape.k_star_at]).
         k_after: the ridge's k* of N_after at rho_after (a point of the map).
+        xi_star: the ridge's Xi* there (NaN if the ridge lacks the point).
     """
 
     drop: str
@@ -373,6 +405,7 @@ class DropPoint:
     k_before: int
     k_before_read: str
     k_after: int
+    xi_star: float
 
     @property
     def rho(self) -> float:
@@ -407,20 +440,26 @@ def drop_points(drop: str, ridge: Any = None) -> list[DropPoint]:
         before = width if drop == "loss" else canonical(width / Params.expand_factor)
         k_before, read = landscape.k_star_at(ridge, n, n / before**2)
         k_after, _ = landscape.k_star_at(ridge, n_after, n_after / width**2)
-        out.append(DropPoint(drop, n, before, n_after, width, rho_after, k_before, read, k_after))
+        star = ridge[(ridge["N"] == n_after) & np.isclose(ridge["L"], width, rtol=1e-9, atol=0)]
+        xi_star = float(star["xi_star"].iloc[0]) if len(star) else math.nan
+        out.append(
+            DropPoint(drop, n, before, n_after, width, rho_after, k_before, read, k_after, xi_star)
+        )
     return out
 
 
 def _drop_panel(drop: str) -> Panel:
     """One drop of the ``drops`` figure: per density, the two fixed k and the adapting."""
     n, n_after = DROPS[drop]
+    points = drop_points(drop)
     groups = tuple(
         (
             {"L": (p.L,), "k": tuple(sorted({p.k_before, p.k_after}))},
             {"L": (p.L,), "k": (DROPS_START_K,), "strategy": LANDSCAPE_ADAPTING},
         )
-        for p in drop_points(drop)
+        for p in points
     )
+    inside = tuple(p.L for p in points if XI_LOW <= p.xi_star < XI_HIGH)
     loss = drop == "loss"
     return Panel(
         "rho_after",
@@ -431,6 +470,8 @@ def _drop_panel(drop: str) -> Panel:
         ("drops",),
         fail_at=DROP_AT if loss else None,
         expand_at=None if loss else DROP_AT,
+        windows=RECOVERY_WINDOWS,
+        windowed=inside,
     )
 
 
@@ -466,7 +507,22 @@ LEGACY_PUBLISHED = (
 )
 """The four N = 50 curves first compared with (k = 5, 10, 15, 20), one file each."""
 
-FIGURES: dict[str, Figure] = {
+
+class Catalogue(collections.UserDict):
+    """Figures by name; a figure given as a function is made when first asked for, then kept.
+
+    The ``drops`` figure's panels read their k off the shipped map's ridge: made lazily,
+    importing this module reads no file and computes nothing.
+    """
+
+    def __getitem__(self, name: str) -> Figure:
+        figure = self.data[name]
+        if callable(figure):
+            figure = self.data[name] = figure()
+        return figure
+
+
+_FIGURES: dict[str, Figure | Callable[[], Figure]] = {
     "fig1": Figure(
         "Tracking performance vs density, N = 20..50",
         tuple(_density("xi", {"k": k}, {"N": _NS}, ("phases",)) for k in (10, 15, 25)),
@@ -630,7 +686,7 @@ FIGURES: dict[str, Figure] = {
         ),
         KFAMILY_PRESET,
     ),
-    "drops": Figure(
+    "drops": lambda: Figure(
         "Both drops the paper names, at T / 2: half of N = 40 lost, or the arena of N = 50 "
         "widened by sqrt 2; Xi after the drop against the map's ridge",
         tuple(_drop_panel(drop) for drop in DROPS),
@@ -644,6 +700,7 @@ FIGURES: dict[str, Figure] = {
         "the four curves first compared with (one file each, two families)",
     ),
 }
+FIGURES = Catalogue(_FIGURES)
 """Every figure of the paper; ``adaptive_k``, ``failure``, ``landscape`` and ``drops``
 (beyond the paper); and ``published``: the four N = 50 curves first compared with
 (swarm_abm/data/published.csv), whose runs the paper's figures share.
@@ -677,11 +734,17 @@ def figure_runs(
         base_seed: the sweep's base seed.
         base: the parameters the figures do not set (default: each figure's ``preset``).
 
+    Returns:
+        The runs, then those also read in windows
+        ([`Panel.windowed_points`][swarm_abm.paper.Panel.windowed_points]): the same runs,
+        under keys of their own.
+
     Raises:
         ValueError: for an unknown figure name.
     """
     scale = QUICK if quick else FULL
     points = []
+    windowed: dict[int, list[Params]] = {}
     for name in names:
         if name not in FIGURES:
             raise ValueError(f"figure: got {name!r}, expected one of {', '.join(FIGURES)}")
@@ -689,4 +752,12 @@ def figure_runs(
         for panel in FIGURES[name].panels:
             for _, curve in panel.curve_points(quick, preset, steps):
                 points.extend(curve)
-    return make_runs(points, seeds or scale["seeds"], steps or scale["steps"], engine, base_seed)
+            if panel.windows:
+                windowed.setdefault(panel.windows, []).extend(
+                    panel.windowed_points(quick, preset, steps)
+                )
+    seeds, steps = seeds or scale["seeds"], steps or scale["steps"]
+    runs = make_runs(points, seeds, steps, engine, base_seed)
+    for windows, at in windowed.items():
+        runs += make_runs(at, seeds, steps, engine, base_seed, windows)
+    return runs
