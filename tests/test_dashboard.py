@@ -3,17 +3,19 @@
 from __future__ import annotations
 
 import gc
+import io
 import math
 import re
 import threading
 import weakref
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import Params, SwarmModel, sweep
+from swarm_abm import Params, SwarmModel, simulate, sweep
 from swarm_abm.dashboard import curves
 from swarm_abm.dashboard.__main__ import command
 from swarm_abm.dashboard.curves import Curve, density_curve, shipped_curve
@@ -25,6 +27,7 @@ from swarm_abm.dashboard.drawing import (
     metrics_html,
     phase_diagram_svg,
 )
+from swarm_abm.dashboard.export import read_header
 from swarm_abm.dashboard.player import History, LiveWidget
 from swarm_abm.dashboard.settings import (
     DEFAULTS,
@@ -40,6 +43,7 @@ from swarm_abm.dashboard.settings import (
     with_preset,
 )
 from swarm_abm.paper import LOG10_WIDTHS, PAPER_WIDTHS, QUICK, curve_runs, curve_widths, thin
+from swarm_abm.params import MODEL_VERSION
 
 
 def settings(**changes):
@@ -449,6 +453,108 @@ def test_the_curve_caption_names_the_memory_in_use_and_the_preset():
 def test_a_plot_of_one_step_says_step():
     assert ">1 step<" in line_plot_svg("p", "Xi", np.array([1]), np.array([0.5]), (0, 1), "red")
     assert ">2 steps<" in line_plot_svg("p", "Xi", np.array([2]), np.array([0.5]), (0, 1), "red")
+
+
+# -- downloads ------------------------------------------------------------------------------
+
+
+def played(drops: tuple[str, ...] = (), frames: int = 3) -> LiveWidget:
+    """A dense swarm (Xi > 0 soon) played ``frames`` frames of 5 steps, then each drop
+    (a LiveWidget method) followed by as many frames again."""
+    widget = LiveWidget(model=SwarmModel(N=12, L=6.0, k=4, seed=5, engine="fast"), seed=5)
+    widget.playing, widget.steps_per_frame = True, 5
+    for drop in ("", *drops):
+        if drop:
+            getattr(widget, drop)()
+        for _ in range(frames):
+            widget.vue_tick()
+    return widget
+
+
+def read_run(text: str) -> tuple[dict, pd.DataFrame]:
+    return read_header(text), pd.read_csv(io.StringIO(text), comment="#")
+
+
+def reproduces(params: Params, header: dict, row) -> bool:
+    again = simulate(params, int(row.step), header["seed"], header["engine"])
+    return all(
+        again[name] == pytest.approx(getattr(row, name), rel=1e-12, abs=0)
+        for name in ("xi", "theta", "rho_local")
+    )
+
+
+def test_the_runs_csv_is_its_plots_points_under_its_seed_and_params():
+    widget = played()
+    header, rows = read_run(widget.run_csv())
+    assert list(rows.columns) == ["step", "xi", "theta", "rho_local"]
+    assert rows.step.tolist() == [5, 10, 15] == widget.history.series("xi")[0].tolist()
+    assert rows.xi.iloc[-1] > 0  # a dense swarm: something to reproduce
+    assert (header["seed"], header["engine"], header["drops"]) == (5, "fast", [])
+    assert header["model_version"] == MODEL_VERSION
+    params = Params(**header["params"])
+    assert params == widget.model.run_params
+    assert all(reproduces(params, header, row) for row in rows.itertuples())
+    widget.close()
+
+
+@pytest.mark.parametrize(
+    ("drop", "field"), [("lose_half", "failure_step"), ("widen_arena", "expand_step")]
+)
+def test_a_drop_made_on_the_page_is_in_the_csvs_params_and_reproduced(drop, field):
+    widget = played((drop,))
+    text = widget.run_csv()
+    header, rows = read_run(text)
+    params = Params(**header["params"])
+    assert getattr(params, field) == 15 and rows.step.tolist() == [5, 10, 15, 20, 25, 30]
+    assert header["drops"] == [widget.drops[0].json()]
+    assert f"a row at a step up to 15: the same run without {field}" in text
+    without = params.replace(**{field: None})
+    for row in rows.itertuples():  # every row, before the drop and after it
+        assert reproduces(params if row.step > 15 else without, header, row), row
+    widget.close()
+
+
+def test_only_the_first_of_two_drops_is_reproduced_and_the_csv_says_so():
+    widget = played(("lose_half", "widen_arena"))
+    text = widget.run_csv()
+    header, rows = read_run(text)
+    params = Params(**header["params"])
+    assert (params.failure_step, params.expand_step) == (15, None)
+    assert [d["step"] for d in header["drops"]] == [15, 30]
+    assert "not a row after step 30, past a second density drop" in text
+    assert all(reproduces(params, header, row) for row in rows.itertuples() if 15 < row.step <= 30)
+    widget.close()
+
+
+def test_a_drop_after_the_last_row_is_listed_but_not_in_the_params():
+    widget = played()
+    widget.lose_half()
+    header = read_header(widget.run_csv())
+    assert header["drops"] == [{"step": 15, "lost": 6}]
+    assert Params(**header["params"]) == widget.model.run_params  # no failure_step: no row after it
+
+
+@pytest.mark.parametrize(
+    ("method", "dot"), [("diagram_svg", "live-marker"), ("landscape_svg", "landscape-live")]
+)
+def test_a_panels_svg_is_a_document_of_its_own_with_its_live_dot(method, dot):
+    widget = played()
+    widget.curve = density_curve(Params())  # any curve: the one shipped for the defaults
+    text = getattr(widget, method)()
+    assert text.startswith("<?xml")
+    root = ElementTree.fromstring(text.encode())
+    svg = "{http://www.w3.org/2000/svg}"
+    assert root.tag == svg + "svg" and root.get("font-family") == "sans-serif"
+    assert (root.get("width"), root.get("height")) == tuple(root.get("viewBox").split()[2:])
+    assert root.find(f".//{svg}circle[@id='{dot}']") is not None  # drawn into it
+    assert root.find(svg + "title").text  # its caption
+    widget.close()
+
+
+def test_before_its_curve_the_phase_diagram_has_no_svg_to_offer():
+    widget = LiveWidget(model=SwarmModel(seed=1), seed=1)
+    assert widget.diagram_svg() == ""
+    widget.close()
 
 
 def test_the_solaraviz_example_of_the_dashboard_page_runs_and_renders():

@@ -43,6 +43,7 @@ from .drawing import (
     metrics_html,
     phase_diagram_svg,
 )
+from .export import Drop, run_csv, standalone_svg
 from .settings import DEFAULT_STEPS_PER_FRAME
 
 FRAME_INTERVAL_MS = 50
@@ -94,32 +95,33 @@ class History:
     Bounded: once ``capacity`` points are kept, every other one is dropped and points are
     recorded half as often. An hour of play keeps the same few hundred points as a minute
     (the model's DataCollector, which keeps a row per collect, is not used while playing).
+    These points are also the run's table the page offers as CSV.
     """
 
     def __init__(self, capacity: int = HISTORY_POINTS) -> None:
         self.capacity = capacity
         self.stride = 1  # frames per point kept
         self.frames = 0
-        self.steps: list[int] = []
-        self.values: dict[str, list[float]] = {name: [] for name in SERIES}
+        self.rows: list[tuple[int, float, float, float]] = []
+        """One per point kept: (step, *SERIES). A download reads it from a thread of its own
+        while frames run: a row is appended whole and the list is replaced, not edited."""
 
     def record(self, model: SwarmModel) -> None:
         """Count one frame; keep the model's running metrics if it is a frame kept."""
         self.frames += 1
         if self.frames % self.stride:
             return
-        self.steps.append(model.steps)
-        for name, values in self.values.items():
-            values.append(getattr(model, name))
-        if len(self.steps) >= self.capacity:
+        self.rows.append((model.steps, *(getattr(model, name) for name in SERIES)))
+        if len(self.rows) >= self.capacity:
             # keep the points at multiples of the doubled stride: spacing stays even
-            self.steps = self.steps[1::2]
-            self.values = {name: values[1::2] for name, values in self.values.items()}
+            self.rows = self.rows[1::2]
             self.stride *= 2
 
     def series(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """Steps and values of one series."""
-        return np.asarray(self.steps), np.asarray(self.values[name], dtype=float)
+        rows, column = self.rows, 1 + SERIES.index(name)
+        steps = np.array([row[0] for row in rows], dtype=np.int64)
+        return steps, np.array([row[column] for row in rows], dtype=float)
 
 
 def plots_html(history: History, rho: float) -> str:
@@ -215,9 +217,11 @@ module.exports = {
 class LiveWidget(ipyvue.VueTemplate):
     """One model, live: steps it on the browser's clock and sends what each frame changes.
 
-    The page sets ``model``, ``playing``, ``steps_per_frame``, ``selected``, ``curve`` and
-    the curve's progress; the rest is what it draws. A model that fails stops the play
-    (``playing`` is set False, which the page hears) and shows why.
+    The page sets ``model`` and its ``seed``, ``playing``, ``steps_per_frame``,
+    ``selected``, ``curve`` and the curve's progress; the rest is what it draws. A model
+    that fails stops the play (``playing`` is set False, which the page hears) and shows
+    why. What the page offers to download comes from here too: [`run_csv`][],
+    [`diagram_svg`][], [`landscape_svg`][].
     """
 
     template = traitlets.Unicode(
@@ -245,17 +249,20 @@ class LiveWidget(ipyvue.VueTemplate):
     error = traitlets.Unicode("").tag(sync=True)
     # not synced: Python objects of the page
     model = traitlets.Any(None)
+    seed = traitlets.Any(None)
     selected = traitlets.Any(None)
     curve = traitlets.Any(None)
 
     def __init__(self, **kwargs) -> None:
         self.history = History()
+        self.drops: list[Drop] = []  # made with the buttons, in order
         self.plotted = 0.0  # time.monotonic() of the last plots sent
         super().__init__(**kwargs)
 
     @traitlets.observe("model")
     def _new_model(self, change) -> None:
         self.history = History()
+        self.drops = []
         self.error = ""
         self.draw()
 
@@ -295,6 +302,7 @@ class LiveWidget(ipyvue.VueTemplate):
             self.error = f"Only {n} trackers are left: at least 2 must remain after losing half."
             return
         model.remove_trackers(n // 2)
+        self.drops.append(Drop(model.t, lost=n // 2))
         self.draw()
 
     def widen_arena(self) -> None:
@@ -307,6 +315,7 @@ class LiveWidget(ipyvue.VueTemplate):
         if self.model is None:
             return
         self.model.widen(WIDEN_FACTOR)
+        self.drops.append(Drop(self.model.t, factor=WIDEN_FACTOR))
         self.draw()
 
     def advance(self) -> None:
@@ -386,3 +395,19 @@ class LiveWidget(ipyvue.VueTemplate):
                 + f"; {here}"
                 + note
             )
+
+    def run_csv(self) -> str:
+        """The run's table as CSV: the live plots' points, under the run's seed and Params."""
+        model = self.model
+        # copies (each one step under the GIL): frames may run on while this is written
+        rows, drops = list(self.history.rows), list(self.drops)
+        return run_csv(model.run_params, self.seed, model.engine, ("step", *SERIES), rows, drops)
+
+    def diagram_svg(self) -> str:
+        """The phase diagram, its live dot drawn in, as an SVG document ("" before its curve)."""
+        diagram, marker, caption = self.diagram, self.marker, self.caption
+        return standalone_svg(diagram, marker, title=caption) if diagram else ""
+
+    def landscape_svg(self) -> str:
+        """The landscape panel, its live dot drawn in, as an SVG document."""
+        return standalone_svg(self.landscape, self.landscape_marker, title=self.landscape_caption)
