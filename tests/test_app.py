@@ -12,12 +12,16 @@ from __future__ import annotations
 import re
 import sys
 from pathlib import Path
+from xml.etree import ElementTree
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
 import pytest
 from playwright.sync_api import expect
 
+from swarm_abm import Params, simulate
+from swarm_abm.dashboard.export import read_header
 from swarm_abm.dashboard.harness import READY_TIMEOUT_MS, chromium, open_tab, served
 from swarm_abm.dashboard.warming import MESSAGE
 
@@ -408,6 +412,60 @@ def test_widening_the_arena_halves_the_density_and_the_arena_follows(page):
     page.get_by_role("button", name="Step", exact=True).click()  # and the swarm runs on
     page.wait_for_function("document.querySelector('#step-count').innerText !== '0'")
     assert tracker_count(page) == 50 and page.page_errors == []
+
+
+def download(tab, label: str, folder: Path) -> Path:
+    """Click a download button; the file the browser saves, under the name it suggests."""
+    with tab.expect_download() as info:
+        tab.get_by_role("button", name=label, exact=True).click()
+    path = folder / info.value.suggested_filename
+    info.value.save_as(path)
+    return path
+
+
+def step_to(tab, steps: int) -> None:
+    tab.get_by_role("button", name="Step", exact=True).click()
+    tab.wait_for_function(f"document.querySelector('#step-count').innerText === '{steps}'")
+
+
+def test_the_runs_table_downloads_as_csv_that_simulate_reproduces(page, tmp_path):
+    set_input(page, "L, arena width", "10")  # dense: Xi > 0 within a few frames
+    wait_arena(page, "l", "10")
+    step_to(page, 10)  # a frame is 10 steps
+    step_to(page, 20)
+    page.get_by_role("button", name="Lose half the swarm").click()
+    wait_arena(page, "n", "25")
+    step_to(page, 30)
+    path = download(page, "Data (CSV)", tmp_path)
+    assert path.name == "swarm_abm_N50_L10_k10_seed1.csv"
+    rows = pd.read_csv(path, comment="#")
+    assert rows.step.tolist() == [10, 20, 30]  # one row per frame run
+    header = read_header(path.read_text())
+    assert header["seed"] == 1 and page.get_by_text("seed 1", exact=True).count() == 1
+    params = Params(**header["params"])
+    assert (params.N, params.L, params.k, params.failure_step) == (50, 10.0, 10, 20)
+    assert header["drops"] == [{"step": 20, "lost": 25}]
+    again = simulate(params, 30, header["seed"], header["engine"])
+    last = rows.iloc[-1]
+    assert last["xi"] > 0
+    for name in ("xi", "theta", "rho_local"):
+        assert again[name] == pytest.approx(last[name], rel=1e-12, abs=0), name
+
+
+def test_the_phase_diagram_and_the_landscape_download_as_svg_documents(page, tmp_path):
+    page.wait_for_selector("svg#phase-diagram", state="attached")  # its curve is shipped
+    step_to(page, 10)  # a live Xi: the diagram's dot (none before the first step)
+    for label, panel, dot in (
+        ("Phase diagram (SVG)", "phase-diagram", "live-marker"),
+        ("Landscape (SVG)", "landscape", "landscape-live"),
+    ):
+        path = download(page, label, tmp_path)
+        assert path.name == f"swarm_abm_N50_L30_k10_seed1_{panel.replace('-', '_')}.svg"
+        root = ElementTree.parse(path).getroot()
+        svg = "{http://www.w3.org/2000/svg}"
+        assert root.tag == svg + "svg" and root.get("id") == panel
+        assert len(root) > page.locator(f"svg#{panel} > *").count()  # all the page draws, ...
+        assert root.find(f"{svg}circle[@id='{dot}']") is not None  # ... and the live dot
 
 
 def test_the_installed_command_serves_the_page_without_app_py(browser, tmp_path):

@@ -45,6 +45,8 @@ from swarm_abm.dashboard.settings import (
 from swarm_abm.paper import LOG10_WIDTHS, PAPER_WIDTHS, QUICK, curve_runs, curve_widths, thin
 from swarm_abm.params import MODEL_VERSION
 
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+
 
 def settings(**changes):
     return {**DEFAULTS, **changes}
@@ -551,6 +553,27 @@ def test_a_panels_svg_is_a_document_of_its_own_with_its_live_dot(method, dot):
     widget.close()
 
 
+def python_blocks(page: Path) -> list[str]:
+    return re.findall(r"```python\n(.*?)```", page.read_text(), re.DOTALL)
+
+
+def test_the_pages_recipe_reads_a_downloaded_csv_back_and_reproduces_its_last_row(
+    tmp_path, monkeypatch
+):
+    widget = played(("lose_half",))
+    (code,) = [c for c in python_blocks(DOCS / "dashboard.md") if "read_header" in c]
+    name = re.search(r'Path\("([^"]+\.csv)"\)', code)[1]
+    (tmp_path / name).write_text(widget.run_csv())
+    monkeypatch.chdir(tmp_path)
+    names: dict = {}
+    exec(compile(code, "docs/dashboard.md (Downloads)", "exec"), names)
+    last = names["rows"].iloc[-1]
+    assert last["step"] == 30 and names["header"]["drops"] == [{"step": 15, "lost": 6}]
+    for metric in ("xi", "theta", "rho_local"):
+        assert names["again"][metric] == pytest.approx(last[metric], rel=1e-12, abs=0)
+    widget.close()
+
+
 def test_before_its_curve_the_phase_diagram_has_no_svg_to_offer():
     widget = LiveWidget(model=SwarmModel(seed=1), seed=1)
     assert widget.diagram_svg() == ""
@@ -560,8 +583,7 @@ def test_before_its_curve_the_phase_diagram_has_no_svg_to_offer():
 def test_the_solaraviz_example_of_the_dashboard_page_runs_and_renders():
     import solara
 
-    page = Path(__file__).resolve().parent.parent / "docs" / "dashboard.md"
-    (code,) = re.findall(r"```python\n(.*?)```", page.read_text(), re.DOTALL)
+    (code,) = [c for c in python_blocks(DOCS / "dashboard.md") if "SolaraViz" in c]
     names: dict = {"__name__": "viz"}
     exec(compile(code, "docs/dashboard.md (SolaraViz)", "exec"), names)
     model = names["model"]

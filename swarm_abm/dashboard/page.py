@@ -351,6 +351,7 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None], r
         solara.Error(f"Could not compute the phase diagram: {result.error}")
     live = LiveWidget.element(
         model=model,
+        seed=seed,
         playing=playing,
         on_playing=set_playing,
         steps_per_frame=steps_per_frame,
@@ -364,10 +365,44 @@ def Live(model, seed: int, selected: int | None, on_reset: Callable[[], None], r
         curve_total=total,
     )
 
+    p = model.run_params
+    Downloads(widget, f"swarm_abm_N{p.N}_L{p.L:g}_k{p.k}_seed{seed}", finished)
+
     def remember():
         widget.current = solara.get_widget(live)
 
     solara.use_effect(remember, [])
+
+
+def _later(widget: solara.Ref, method: str) -> Callable[[], str]:
+    """A download's data, made when it is clicked: what the live widget's ``method`` gives."""
+    return lambda: getattr(widget.current, method)()
+
+
+@solara.component
+def Downloads(widget, stem: str, diagram: bool):
+    """The run's table (CSV) and panels (SVG), made from the live widget when clicked.
+
+    Files ``STEM.csv``, ``STEM_phase_diagram.svg`` (once ``diagram``: its curve is drawn)
+    and ``STEM_landscape.svg``.
+    """
+    # One callable each for the component's life: a FileDownload whose data changes starts
+    # again, dropping a download under way, and the page renders at each density of a curve.
+    data = solara.use_memo(
+        lambda: {m: _later(widget, m) for m in ("run_csv", "diagram_svg", "landscape_svg")}, []
+    )
+    files = [
+        ("run_csv", ".csv", "Data (CSV)", "text/csv"),
+        ("diagram_svg", "_phase_diagram.svg", "Phase diagram (SVG)", "image/svg+xml"),
+        ("landscape_svg", "_landscape.svg", "Landscape (SVG)", "image/svg+xml"),
+    ]
+    with solara.Row(style={"align-items": "center", "flex-wrap": "wrap"}, classes=["downloads"]):
+        solara.Text("Download:", style={"color": "#555"})
+        for method, suffix, label, mime_type in files:
+            if method != "diagram_svg" or diagram:
+                solara.FileDownload(
+                    data[method], filename=stem + suffix, label=label, mime_type=mime_type
+                ).key(method)  # each keeps its own state as the diagram's comes and goes
 
 
 def use_warmed() -> bool:
