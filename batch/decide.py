@@ -272,7 +272,15 @@ def _shared(table: pd.DataFrame) -> list[str]:
 
 
 def _rule_section(part: pd.DataFrame, rule: str) -> list[str]:
-    lines = [f"## {rule} against the ridge", ""]
+    lines = [
+        f"## {rule} against the ridge",
+        "",
+        "Shortfall: Xi at k* minus the rule's Xi on the same seeds (> 0: below the ridge); over "
+        "the fixed k: the rule's Xi minus the best single fixed k's. A mean over densities "
+        "averages each density's paired difference (its error from theirs; the seeds shown are "
+        "the fewest any density had).",
+        "",
+    ]
     if part.empty:
         return [*lines, "No densities judged.", ""]
     lines += [

@@ -704,12 +704,30 @@ def _save(fig, stem: Path) -> None:
     plt.close(fig)
 
 
+GRID_COLUMNS = 2
+"""Panels a row in a figure of one panel per N: four in a row are too small at a page's width."""
+
+
+def panel_grid(count: int, width: float, height: float, **options: Any):
+    """A figure of ``count`` panels, [`GRID_COLUMNS`][] a row; the axes in reading order.
+
+    Panels past ``count`` in the last row are hidden.
+    """
+    columns = min(count, GRID_COLUMNS)
+    rows = math.ceil(count / columns)
+    fig, grid = plt.subplots(
+        rows, columns, figsize=(width * columns, height * rows), squeeze=False, **options
+    )
+    axes = list(grid.ravel())
+    for ax in axes[count:]:
+        ax.set_visible(False)
+    return fig, axes[:count]
+
+
 def _heatmaps(points: pd.DataFrame, ridge: pd.DataFrame, sizes, title: str, stem: Path) -> None:
     """Xi over (log rho, k) per N; between the k that were run Xi is interpolated along k."""
-    fig, axes = plt.subplots(
-        1, len(sizes), figsize=(4.2 * len(sizes), 3.8), squeeze=False, layout="constrained"
-    )
-    for ax, n in zip(axes[0], sizes, strict=True):
+    fig, axes = panel_grid(len(sizes), 4.6, 3.8, layout="constrained")
+    for ax, n in zip(axes, sizes, strict=True):
         part = points[points["N"] == n]
         ks = np.arange(1, n)
         by_width = sorted(part.groupby("L"), key=lambda item: -item[0])  # rho rising
@@ -742,8 +760,8 @@ def _heatmaps(points: pd.DataFrame, ridge: pd.DataFrame, sizes, title: str, stem
         ax.set_ylabel(LABELS["k"])
         ax.set_title(f"N = {n}")
         ax.legend(fontsize=7, loc="lower left")
-    fig.colorbar(mesh, ax=axes[0, -1], label=LABELS["xi"])
-    fig.suptitle(textwrap.fill(title, 62 * len(sizes)), fontsize=9)
+    fig.colorbar(mesh, ax=axes, label=LABELS["xi"], shrink=0.8)
+    fig.suptitle(textwrap.fill(title, 62 * min(len(sizes), GRID_COLUMNS)), fontsize=9)
     readable_log_axes(fig)
     for suffix in ("png", "svg"):
         fig.savefig(stem.with_suffix(f".{suffix}"), dpi=130)
@@ -1084,20 +1102,30 @@ def _band_lines(ridge: pd.DataFrame, gaps: pd.DataFrame) -> list[str]:
 def _adapting_panels(ridge: pd.DataFrame, compared, title: str, stem: Path) -> None:
     """Per N: the ridge's Xi*, the best single fixed k and each adapting strategy."""
     sizes = sorted({c.N for c in compared})
-    fig, axes = plt.subplots(1, len(sizes), figsize=(4.2 * len(sizes), 3.6), squeeze=False)
-    for ax, n in zip(axes[0], sizes, strict=True):
+    fig, axes = panel_grid(len(sizes), 4.6, 3.6)
+    for ax, n in zip(axes, sizes, strict=True):
         star = ridge[(ridge["N"] == n) & landscape.in_transition(ridge)]
         ax.plot(star["rho"], star["xi_star"], "k-", lw=1.4, label="ridge Xi* (every k)")
-        for c in (c for c in compared if c.N == n):
-            ax.plot(c.xi.index, c.xi, "o-", ms=2.5, color="tab:red", label=c.strategy)
-            if c.fixed is not None:
-                ax.plot(c.fixed_xi.index, c.fixed_xi, "k:", lw=1.2, label=f"fixed k = {c.fixed.k}")
+        mine = [c for c in compared if c.N == n]
+        for c, colour in zip(
+            mine, ("tab:red", "tab:blue", "tab:green", "tab:purple"), strict=False
+        ):
+            ax.plot(c.xi.index, c.xi, "o-", ms=2.5, color=colour, label=c.strategy)
+        fixed = next((c for c in mine if c.fixed is not None), None)
+        if fixed is not None:  # the same fixed k for every strategy of this N
+            ax.plot(
+                fixed.fixed_xi.index,
+                fixed.fixed_xi,
+                "k:",
+                lw=1.2,
+                label=f"fixed k = {fixed.fixed.k}",
+            )
         ax.set_xscale("log")
         ax.set_xlabel(LABELS["rho"])
         ax.set_ylabel(LABELS["xi"])
         ax.set_title(f"N = {n}")
         ax.legend(fontsize=7)
-    fig.suptitle(textwrap.fill(title, 62 * len(sizes)), fontsize=9)
+    fig.suptitle(textwrap.fill(title, 62 * min(len(sizes), GRID_COLUMNS)), fontsize=9)
     _save(fig, stem)
 
 

@@ -695,3 +695,18 @@ def test_the_ridge_figure_s_log_axes_do_not_overlap_where_matplotlib_s_own_did(t
     finally:
         figures._save = real_save
         plt.close("all")
+
+
+@pytest.mark.parametrize(("count", "shape"), [(1, (1, 1)), (3, (2, 2)), (4, (2, 2)), (5, (3, 2))])
+def test_a_figure_of_one_panel_per_n_is_a_grid_two_panels_wide(count, shape):
+    import matplotlib.pyplot as plt
+
+    fig, axes = figures.panel_grid(count, 4.0, 3.0)
+    try:
+        assert len(axes) == count and all(ax.get_visible() for ax in axes)
+        rows, columns = shape
+        assert len(fig.axes) == rows * columns
+        assert sum(ax.get_visible() for ax in fig.axes) == count  # the rest hidden
+        assert tuple(fig.get_size_inches()) == pytest.approx((4.0 * columns, 3.0 * rows))
+    finally:
+        plt.close(fig)
