@@ -327,16 +327,20 @@ def _average(rows: pd.DataFrame, column: str) -> decide.Difference:
 def _allocation(table: pd.DataFrame) -> list[str]:
     if table.empty:
         return []
-    per_density = table.groupby(["N", "L"])["seeds"].max()
-    contenders = 2 + len(RULES)
-    used = int(per_density.sum()) * contenders
-    equal = int(per_density.max()) * len(per_density) * contenders
+    per_density = table.groupby(["N", "L"]).agg(
+        seeds=("seeds", "max"), k_star=("k_star", "first"), fixed_k=("fixed_k", "first")
+    )
+    # k* and the fixed k are one contender where they are the same k
+    contenders = 2 + len(RULES) - (per_density["k_star"] == per_density["fixed_k"])
+    used = int((per_density["seeds"] * contenders).sum())
+    most = int(per_density["seeds"].max())
+    equal = int((most * contenders).sum())
     return [
         "## Runs used",
         "",
-        f"{used:,} paired runs over {len(per_density)} densities ({contenders} contenders "
-        f"each); an equal allocation giving every density the {int(per_density.max())} seeds "
-        f"the most demanding one got would take {equal:,}.",
+        f"{used:,} paired runs over {len(per_density)} densities (the ridge's k*, the fixed k "
+        f"where it is another k, and {len(RULES)} rules); an equal allocation giving every "
+        f"density the {most} seeds the most demanding one got would take {equal:,}.",
         "",
     ]
 
