@@ -89,6 +89,7 @@ nav:
       - "Report: N = 100, never fitted on": landscape_unfitted/report.md
       - "Report: both density drops": drops/report.md
       - "The rules on paired seeds": decide/index.md
+      - "Report: the rules on paired seeds": decide/report.md
   - Performance: performance.md
   - API reference:
       - api/index.md

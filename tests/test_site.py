@@ -274,10 +274,12 @@ def test_served_site_asks_nothing_of_another_machine_and_search_finds_pages(site
 
 
 @pytest.mark.parametrize("width", [1280, 1024, 390])
-def test_a_row_of_panels_is_shown_at_the_windows_width_and_opens_full_size(served, browser, width):
-    """The landscape's four panels (2184 px wide) read on its page: at the window's width
-    (they were shrunk to the text column's 690 px at 1280), inside the window, a link to
-    the figure itself."""
+def test_the_landscapes_panels_read_at_the_pages_width(served, browser, width):
+    """The landscape's map, one panel per N, is a grid two panels wide (figures.panel_grid):
+    each panel is shown at least as wide as when the four were a row across the whole
+    window (they were a row shrunk to the text column's 690 px at 1280), inside the window."""
+    from swarm_abm.figures import GRID_COLUMNS
+
     context = browser.new_context(viewport={"width": width, "height": 800})
     try:
         tab = context.new_page()
@@ -288,15 +290,13 @@ def test_a_row_of_panels_is_shown_at_the_windows_width_and_opens_full_size(serve
                 const img = document.querySelector('article img[src$="landscape/landscape.png"]');
                 const box = img.getBoundingClientRect();
                 return {left: box.left, right: box.right, width: box.width,
-                        natural: img.naturalWidth, window: document.documentElement.clientWidth,
-                        link: img.closest('a') && img.closest('a').getAttribute('href')};
+                        window: document.documentElement.clientWidth};
             }"""
         )
-        assert shown["natural"] > 2000, shown
         margins = 60  # 1rem each side, and a scroll bar
-        assert shown["width"] >= min(shown["window"], shown["natural"]) - margins, shown
+        row_of_four = (shown["window"] - margins) / 4
+        assert shown["width"] / GRID_COLUMNS >= row_of_four, shown
         assert shown["left"] >= 0 and shown["right"] <= shown["window"], shown
-        assert shown["link"] == "landscape/landscape.png", shown
     finally:
         context.close()
 
