@@ -46,7 +46,6 @@ from swarm_abm.claims import runs_of
 from swarm_abm.params import MODEL_VERSION
 
 N = 50
-K_START = 10
 FINAL_STEPS = paper.PAPER_STEPS
 FINAL_SEEDS = 3
 SEARCH_SEED = 1
@@ -108,8 +107,9 @@ def fitting_set(map_store: Path) -> pd.DataFrame:
 
 
 def candidate(strategy: str, constants: dict[str, float]) -> Params:
-    """The defaults with ``strategy`` and its ``constants``, from k = K_START."""
-    return Params.preset(paper.KFAMILY_PRESET, strategy=strategy, k=K_START, **constants)
+    """The defaults with ``strategy`` and its ``constants``, from ``paper.ADAPTING_START_K``."""
+    k = paper.ADAPTING_START_K
+    return Params.preset(paper.KFAMILY_PRESET, strategy=strategy, k=k, **constants)
 
 
 def search_runs(params: Params, fitting: pd.DataFrame, steps: int, seeds: int) -> list:

@@ -352,13 +352,13 @@ class Environment:
     def contenders(self, rules: tuple[str, ...]) -> dict[str, Params]:
         """Every contender's parameters: the ridge's k*, the fixed k, and each rule.
 
-        The rules start from k = 10, as the landscape starts them.
+        The rules start from ``paper.ADAPTING_START_K``, as the landscape starts them.
         """
-        from .paper import DROPS_START_K, KFAMILY_PRESET  # the catalogue's constants
+        from .paper import ADAPTING_START_K, KFAMILY_PRESET  # the catalogue's constants
 
         base = Params.preset(KFAMILY_PRESET, N=self.N, L=self.L)
         out = {RIDGE: base.replace(k=self.k_star), FIXED: base.replace(k=self.fixed_k)}
-        return out | {rule: base.replace(strategy=rule, k=DROPS_START_K) for rule in rules}
+        return out | {rule: base.replace(strategy=rule, k=ADAPTING_START_K) for rule in rules}
 
 
 def environments(map_runs: pd.DataFrame, sizes: tuple[int, ...]) -> list[Environment]:

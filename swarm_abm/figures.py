@@ -32,7 +32,7 @@ from . import claims, drops, landscape, phases, published
 from .claims import NO_DATA
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .paper import (
-    DROPS_START_K,
+    ADAPTING_START_K,
     FIGURES,
     LANDSCAPE_ADAPTING,
     LEGACY_PUBLISHED,
@@ -1277,7 +1277,7 @@ def _drops_lines(name, runs, compared, strategies, recoveries) -> list[str]:
         "ridge of the N before at rho = N / L^2 (`map`: a point of it; `interpolated`: "
         "linearly in log rho between two; `nearest end`: beyond the map's densities, its "
         "nearest end's). A fixed k above the N' - 1 that remain runs as N' - 1. The "
-        f"adapting strategies start at k = {DROPS_START_K}. Shortfall = Xi* - Xi' "
+        f"adapting strategies start at k = {ADAPTING_START_K}. Shortfall = Xi* - Xi' "
         f"(> 0: below the ridge); the bar: within {drops.TOLERANCE}.",
         "",
     ]

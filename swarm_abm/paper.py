@@ -307,7 +307,12 @@ def landscape_k(n: int, rho: float) -> list[int]:
 
 LANDSCAPE_ADAPTING = ("adaptive_k", "law_k")
 """The strategies that adapt k, run at every transition density of the landscape (starting
-at k = 10) and compared there with the ridge (the envelope over every k of the map)."""
+at [`ADAPTING_START_K`][]) and compared there with the ridge (the envelope over every k of
+the map)."""
+ADAPTING_START_K = 10
+"""The k the strategies that adapt k start from wherever they are judged against a ridge:
+the landscape, the unfitted sizes, the drops, the search (batch/fit_adaptive_k.py) and the
+paired study (swarm_abm.decide)."""
 
 
 UNFITTED_SIZES = (100, 150)
@@ -367,8 +372,6 @@ the drop after 50,000, recovery judged over the 50,000 after it)."""
 DROPS = {"loss": (40, 20), "widening": (50, 50)}
 """The two drops the paper names, each halving rho, as (N before, N after): half of N = 40
 lost (20 remain), or the arena of N = 50 widened by sqrt 2 (the ``expand_factor`` default)."""
-DROPS_START_K = 10
-"""The k the adapting strategies of the ``drops`` study start from (as in the landscape)."""
 RECOVERY_WINDOWS = 100
 """A recovery run of the ``drops`` study is read in this many equal windows of T (1,000
 steps each at T = 100,000)."""
@@ -455,7 +458,7 @@ def _drop_panel(drop: str) -> Panel:
     groups = tuple(
         (
             {"L": (p.L,), "k": tuple(sorted({p.k_before, p.k_after}))},
-            {"L": (p.L,), "k": (DROPS_START_K,), "strategy": LANDSCAPE_ADAPTING},
+            {"L": (p.L,), "k": (ADAPTING_START_K,), "strategy": LANDSCAPE_ADAPTING},
         )
         for p in points
     )
@@ -646,7 +649,7 @@ _FIGURES: dict[str, Figure | Callable[[], Figure]] = {
                 Panel(
                     "rho",
                     "xi",
-                    {"N": n, "k": 10},
+                    {"N": n, "k": ADAPTING_START_K},
                     {"strategy": LANDSCAPE_ADAPTING},
                     {"rho": landscape_transition(n)},
                     ("landscape",),
@@ -676,7 +679,7 @@ _FIGURES: dict[str, Figure | Callable[[], Figure]] = {
                 Panel(
                     "rho",
                     "xi",
-                    {"N": n, "k": 10},
+                    {"N": n, "k": ADAPTING_START_K},
                     {"strategy": LANDSCAPE_ADAPTING},
                     {"rho": unfitted_densities(n)},
                     ("landscape",),

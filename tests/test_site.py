@@ -273,6 +273,19 @@ def test_served_site_asks_nothing_of_another_machine_and_search_finds_pages(site
         context.close()
 
 
+@contextlib.contextmanager
+def opened(browser, url: str, width: int = 1280, wait_until: str = "load"):
+    """A tab at ``url`` in a browser context of its own (800 px tall), closed after."""
+    context = browser.new_context(viewport={"width": width, "height": 800})
+    try:
+        tab = context.new_page()
+        tab.set_default_timeout(TIMEOUT_MS)
+        tab.goto(url, wait_until=wait_until)
+        yield tab
+    finally:
+        context.close()
+
+
 @pytest.mark.parametrize("width", [1280, 1024, 390])
 def test_the_landscapes_panels_read_at_the_pages_width(served, browser, width):
     """The landscape's map, one panel per N, is a grid two panels wide (figures.panel_grid):
@@ -280,11 +293,7 @@ def test_the_landscapes_panels_read_at_the_pages_width(served, browser, width):
     window (they were a row shrunk to the text column's 690 px at 1280), inside the window."""
     from swarm_abm.figures import GRID_COLUMNS
 
-    context = browser.new_context(viewport={"width": width, "height": 800})
-    try:
-        tab = context.new_page()
-        tab.set_default_timeout(TIMEOUT_MS)
-        tab.goto(served + "landscape.html", wait_until="load")  # the figure loaded
+    with opened(browser, served + "landscape.html", width=width) as tab:  # the figure loaded
         shown = tab.evaluate(
             """() => {
                 const img = document.querySelector('article img[src$="landscape/landscape.png"]');
@@ -297,16 +306,10 @@ def test_the_landscapes_panels_read_at_the_pages_width(served, browser, width):
         row_of_four = (shown["window"] - margins) / 4
         assert shown["width"] / GRID_COLUMNS >= row_of_four, shown
         assert shown["left"] >= 0 and shown["right"] <= shown["window"], shown
-    finally:
-        context.close()
 
 
 def test_the_laws_formulas_do_not_wrap_mid_term(served, browser):
-    context = browser.new_context(viewport={"width": 1280, "height": 800})
-    try:
-        tab = context.new_page()
-        tab.set_default_timeout(TIMEOUT_MS)
-        tab.goto(served + "landscape/report.html", wait_until="load")
+    with opened(browser, served + "landscape/report.html") as tab:
         lines = tab.evaluate(
             """() => [...document.querySelectorAll('article td')]
                 .filter(td => /^k\\*(\\/N)? = .*\\)\\^/.test(td.textContent.trim()))
@@ -319,16 +322,10 @@ def test_the_laws_formulas_do_not_wrap_mid_term(served, browser):
         )
         assert len(lines) >= 8, lines  # the law table's and the forms' formulas
         assert [text for text, count in lines if count != 1] == []
-    finally:
-        context.close()
 
 
 def test_the_reports_wide_tables_scroll_sideways_with_their_scroll_bar_on_screen(served, browser):
-    context = browser.new_context(viewport={"width": 1280, "height": 800})
-    try:
-        tab = context.new_page()
-        tab.set_default_timeout(TIMEOUT_MS)
-        tab.goto(served + "paper/report.html", wait_until="networkidle")
+    with opened(browser, served + "paper/report.html", wait_until="networkidle") as tab:
         tables = tab.evaluate(
             """() => [...document.querySelectorAll('article table')].map(t => {
                 // the box that scrolls it: the nearest that is narrower than its content
@@ -352,5 +349,3 @@ def test_the_reports_wide_tables_scroll_sideways_with_their_scroll_bar_on_screen
             assert table["scroll"] > table["width"], table
             assert table["right"] <= table["page"] + 1, table  # not past the page's edge
             assert table["height"] <= 800, table  # its sideways scroll bar within one screen
-    finally:
-        context.close()
