@@ -318,39 +318,47 @@ paired study (swarm_abm.decide)."""
 UNFITTED_SIZES = (100, 150)
 """Swarm sizes that nothing was fitted on, larger than the map's: the strategies that adapt
 k are judged there against a ridge of their own (the ``landscape_unfitted`` figure)."""
-UNFITTED_TRANSITION = {100: (0.005, 0.065), 150: (0.0035, 0.06)}
-"""Their transitions, extrapolated (not a pilot): the ends of N = 20..50's transitions
-([`LANDSCAPE_TRANSITION`][]) move as N^-0.49 (low) and N^-0.26 (high); N = 150's low end
-is moved lower still, since at N = 100 the low end's Xi* was already 0.10."""
-UNFITTED_DENSITIES = {100: 8, 150: 9}
-"""Densities per unfitted size, log-spaced across its transition, ends included."""
-UNFITTED_BASE_K = {
+FIT_SIZES = (30, 70)
+"""The sizes the strategies that adapt k are fitted on together (batch/fit_adaptive_k.py):
+N = 30 from the landscape's map, N = 70 from a map of its own (the ``landscape_fit``
+figure). Every other size mapped (N = 20, 40, 50 and the unfitted ones) is one the fit
+never saw."""
+SIZE_TRANSITION = {70: (0.005, 0.07), 100: (0.005, 0.065), 150: (0.0035, 0.06)}
+"""The transitions of the sizes mapped one by one, outside the landscape: extrapolated (not
+a pilot): the ends of N = 20..50's transitions ([`LANDSCAPE_TRANSITION`][]) move as
+N^-0.49 (low) and N^-0.26 (high); the low ends of N = 70 and 150 are moved lower still,
+since at N = 100 the low end's Xi* was already 0.10."""
+SIZE_DENSITIES = {70: 8, 100: 8, 150: 9}
+"""Densities per size mapped one by one, log-spaced across its transition, ends included."""
+SIZE_BASE_K = {
+    # every part of 1..N-1 at once (at most 40 % apart), as for N = 150
+    70: (1, 2, 4, 6, 9, 13, 18, 24, 31, 40, 50, 60, 69),
     100: (1, 5, 10, 20, 35, 50, 70, 99),
     # every part of 1..N-1 at once (at most 36 % apart): at N = 100 the law's guess was low
     # where k* is large, so the ridge of N = 150 is not looked for round the guess alone.
     150: (1, 2, 4, 7, 10, 14, 19, 25, 32, 40, 50, 60, 72, 85, 100, 115, 130, 149),
 }
-"""The coarse k run at every density of an unfitted size."""
-UNFITTED_GUESS = (0.555, -0.527)
-"""Where its k are placed: k*/N = a (rho N)^b with the map's law of 2026-12-17
+"""The coarse k run at every density of a size mapped one by one."""
+SIZE_GUESS = (0.555, -0.527)
+"""Where its other k are placed: k*/N = a (rho N)^b with the map's law of 2026-12-17
 (docs/landscape.md); k is run at 0.7 .. 1.4 times that. It places the runs only: the ridge
 is read off them."""
 
 
-def unfitted_densities(n: int) -> list[float]:
-    """The densities of the unfitted size N = n ([`UNFITTED_TRANSITION`][])."""
-    low, high = UNFITTED_TRANSITION[n]
-    count = UNFITTED_DENSITIES[n]
+def size_densities(n: int) -> list[float]:
+    """The densities of the size N = n mapped one by one ([`SIZE_TRANSITION`][])."""
+    low, high = SIZE_TRANSITION[n]
+    count = SIZE_DENSITIES[n]
     step = math.log(high / low) / (count - 1)
     return [float(f"{low * math.exp(step * i):.12g}") for i in range(count)]
 
 
-def unfitted_k(n: int, rho: float) -> list[int]:
-    """The k run at density rho for the unfitted size N = n: coarse, and round the guess."""
-    a, b = UNFITTED_GUESS
+def size_k(n: int, rho: float) -> list[int]:
+    """The k run at density rho for the size N = n mapped one by one: coarse, round the guess."""
+    a, b = SIZE_GUESS
     guess = n * a * (rho * n) ** b
     near = {round(guess * f) for f in (0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.4)}
-    return sorted({k for k in (*UNFITTED_BASE_K[n], *near) if 1 <= k <= n - 1})
+    return sorted({k for k in (*SIZE_BASE_K[n], *near) if 1 <= k <= n - 1})
 
 
 def landscape_transition(n: int) -> list[float]:
@@ -482,6 +490,33 @@ def _landscape(n: int) -> Panel:
     """The landscape of N = n: at each density, its k (one curve set per density)."""
     curves = tuple({"rho": (rho,), "k": landscape_k(n, rho)} for rho in landscape_densities(n))
     return Panel("k", "xi", {"N": n}, curves, {}, ("landscape",))
+
+
+def _size_maps(sizes: tuple[int, ...]) -> tuple[Panel, ...]:
+    """Sizes mapped one by one: each size's map along k, then the strategies that adapt k."""
+    maps = tuple(
+        Panel(
+            "k",
+            "xi",
+            {"N": n},
+            tuple({"rho": (rho,), "k": size_k(n, rho)} for rho in size_densities(n)),
+            {},
+            ("landscape",),
+        )
+        for n in sizes
+    )
+    adapting = tuple(
+        Panel(
+            "rho",
+            "xi",
+            {"N": n, "k": ADAPTING_START_K},
+            {"strategy": LANDSCAPE_ADAPTING},
+            {"rho": size_densities(n)},
+            ("landscape",),
+        )
+        for n in sizes
+    )
+    return maps + adapting
 
 
 def _density(y: str, fixed: dict, curves: dict, marks: tuple[str, ...] = ()) -> Panel:
@@ -661,32 +696,13 @@ _FIGURES: dict[str, Figure | Callable[[], Figure]] = {
     ),
     "landscape_unfitted": Figure(
         "Strategies that adapt k against the ridge of a swarm size nothing was fitted on",
-        (
-            *(
-                Panel(
-                    "k",
-                    "xi",
-                    {"N": n},
-                    tuple(
-                        {"rho": (rho,), "k": unfitted_k(n, rho)} for rho in unfitted_densities(n)
-                    ),
-                    {},
-                    ("landscape",),
-                )
-                for n in UNFITTED_SIZES
-            ),
-            *(
-                Panel(
-                    "rho",
-                    "xi",
-                    {"N": n, "k": ADAPTING_START_K},
-                    {"strategy": LANDSCAPE_ADAPTING},
-                    {"rho": unfitted_densities(n)},
-                    ("landscape",),
-                )
-                for n in UNFITTED_SIZES
-            ),
-        ),
+        _size_maps(UNFITTED_SIZES),
+        KFAMILY_PRESET,
+    ),
+    "landscape_fit": Figure(
+        "The map of N = 70, the second size the strategies that adapt k are fitted on, and "
+        "those strategies against its ridge",
+        _size_maps(tuple(n for n in FIT_SIZES if n in SIZE_TRANSITION)),
         KFAMILY_PRESET,
     ),
     "drops": lambda: Figure(

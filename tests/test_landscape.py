@@ -64,24 +64,46 @@ def test_the_landscape_is_a_catalogue_figure_of_the_grid_and_not_run_by_default(
 def test_the_unfitted_sizes_are_mapped_round_the_laws_k_and_not_run_by_default():
     runs = paper.figure_runs(["landscape_unfitted"])
     assert {r.params.N for r in runs} == set(paper.UNFITTED_SIZES) == {100, 150}
-    densities = paper.unfitted_densities(100)
+    densities = paper.size_densities(100)
     assert len(densities) == 8 and densities[0] == 0.005 and densities[-1] == 0.065
-    ks = paper.unfitted_k(100, 0.02)
+    ks = paper.size_k(100, 0.02)
     guess = 100 * 0.555 * (0.02 * 100) ** -0.527
     assert {1, 99} <= set(ks) and any(abs(k - guess) < 1 for k in ks)
     assert max(ks) <= 99 and len(ks) == len(set(ks))
     # N = 150 is mapped over all of 1..N-1 (at least 6 densities), not round the guess alone:
     # no two neighbouring k run there are more than 36 % (or 4) apart.
-    wide = paper.unfitted_densities(150)
+    wide = paper.size_densities(150)
     assert len(wide) == 9 >= 6
     for rho in wide:
-        ks = paper.unfitted_k(150, rho)
+        ks = paper.size_k(150, rho)
         assert ks[0] == 1 and ks[-1] == 149
         assert all(b <= max(1.36 * a, a + 4) for a, b in itertools.pairwise(ks))
     adapting = [r for r in runs if r.params.strategy != "adaptive"]
     assert {r.params.strategy for r in adapting} == set(paper.LANDSCAPE_ADAPTING)
     assert len(adapting) == 3 * (8 + 9) * len(paper.LANDSCAPE_ADAPTING)
     assert "landscape_unfitted" not in paper.DEFAULT_FIGURES
+
+
+def test_the_fit_sizes_are_one_of_the_landscapes_and_one_mapped_on_its_own():
+    # The fit needs a ridge at each fit size: N = 30 is the landscape's, N = 70 its own map's,
+    # which spans 1..N-1 at every density (no two neighbouring k more than 40 % or 4 apart)
+    # and is not run by default.
+    assert set(paper.FIT_SIZES) & set(paper.UNFITTED_SIZES) == set()
+    assert [n for n in paper.FIT_SIZES if n in paper.LANDSCAPE_SIZES] == [30]
+    runs = paper.figure_runs(["landscape_fit"])
+    assert {r.params.N for r in runs} == {70}
+    densities = paper.size_densities(70)
+    assert len(densities) == 8 and densities[0] == 0.005 and densities[-1] == 0.07
+    for rho in densities:
+        ks = paper.size_k(70, rho)
+        assert ks[0] == 1 and ks[-1] == 69
+        assert all(b <= max(1.4 * a, a + 4) for a, b in itertools.pairwise(ks))
+    adapting = [r for r in runs if r.params.strategy != "adaptive"]
+    assert len(adapting) == 3 * 8 * len(paper.LANDSCAPE_ADAPTING)
+    assert {r.params.k for r in adapting} == {paper.ADAPTING_START_K}
+    assert "landscape_fit" not in paper.DEFAULT_FIGURES
+    # The unfitted sizes' runs are those they were (their keys are stored).
+    assert len(paper.figure_runs(["landscape_unfitted"])) == 1101
 
 
 # -- the analysis ------------------------------------------------------------------------------

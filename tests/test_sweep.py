@@ -193,7 +193,15 @@ def test_a_row_stored_under_other_adaptive_k_defaults_still_matches_its_point(tm
 
 def test_every_figure_of_the_paper_is_defined():
     papers = {f"fig{i}" for i in range(1, 10)} | {"figA1"}
-    beyond = {"published", "adaptive_k", "failure", "landscape", "landscape_unfitted", "drops"}
+    beyond = {
+        "published",
+        "adaptive_k",
+        "failure",
+        "landscape",
+        "landscape_unfitted",
+        "landscape_fit",
+        "drops",
+    }
     assert set(paper.FIGURES) == papers | beyond
 
 
