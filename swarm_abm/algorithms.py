@@ -89,6 +89,7 @@ _DERIVED: dict[str, tuple[type, Callable[[Params], Any]]] = {
     "adaptive_repulsion": (bool, lambda p: p.rules.adaptive_repulsion),
     "adaptive_k": (bool, lambda p: p.rules.adapts_k and not p.rules.k_from_density),
     "k_from_density": (bool, lambda p: p.rules.k_from_density),
+    "k_feedback": (bool, lambda p: p.rules.k_feedback),
     "k_start": (int, lambda p: p.k),
     "k_explorers_only": (bool, lambda p: p.k_adapted_for == "explorers"),
 }
@@ -344,7 +345,21 @@ def share_and_steer(i, t, nearest_idx, nearest_d2, s, p, rng):
     if p.adaptive_k:
         adapt_connectivity(i, neighbours, s.tracking, s.k, s.k_level, p)
     elif p.k_from_density:
-        connectivity_from_density(i, s.density, s.k, s.k_level, p)
+        connectivity_from_density(i, neighbours, s.tracking, s.density, s.k, s.k_level, p)
+
+
+@njit(cache=True, inline="always")
+def exploring_heard(i, neighbours, tracking):
+    """The exploring fraction tracker i hears, f: of itself and its k neighbours.
+
+    Their modes as it hears them: this step's for those before it in the order, last
+    step's for those after.
+    """
+    exploring = 0 if tracking[i] else 1
+    for a in range(neighbours.shape[0]):
+        if not tracking[neighbours[a]]:
+            exploring += 1
+    return exploring / (neighbours.shape[0] + 1)
 
 
 @njit(cache=True, inline="always")
@@ -376,11 +391,7 @@ def adapt_connectivity(i, neighbours, tracking, k, k_level, p):
 
     No global quantity is used: no N, L or swarm-wide Theta (N - 1 is only the bound of any k).
     """
-    exploring = 0 if tracking[i] else 1
-    for a in range(neighbours.shape[0]):
-        if not tracking[neighbours[a]]:
-            exploring += 1
-    f = exploring / (neighbours.shape[0] + 1)
+    f = exploring_heard(i, neighbours, tracking)
     goal = p.k_start + p.k_gain * (f - p.theta_target)
     level = k_level[i] + (goal - k_level[i]) / p.k_window
     k_level[i] = min(max(level, 1.0), p.N - 1.0)
@@ -390,7 +401,7 @@ def adapt_connectivity(i, neighbours, tracking, k, k_level, p):
 
 
 @njit(cache=True, inline="always")
-def connectivity_from_density(i, density, k, k_level, p):
+def connectivity_from_density(i, neighbours, tracking, density, k, k_level, p):
     """The ``law_k`` rule (beyond the paper): k from the law of k* at the tracker's own rho_L.
 
     The k-rho map (docs/landscape.md) finds the best k of a swarm of N at density rho near
@@ -408,12 +419,27 @@ def connectivity_from_density(i, density, k, k_level, p):
     (``law_scale``) and b (``law_exponent``) need not be the map's: they are fitted for
     rho_L, not rho (batch/fit_adaptive_k.py). A step with rho_L undefined (every one of
     the n_local nearest on the tracker's own point) leaves the level as it is.
+
+    ``law_feedback_k`` (``k_feedback``) corrects the law's k as ``adaptive_k`` steers its
+    own ([`adapt_connectivity`][]): by the exploring fraction f the tracker hears against a
+    set point that may follow rho_L, both in fractions of N, since the law is one:
+
+        goal = N (a (rho_L N)^b + law_gain (f - theta_target - theta_slope ln(rho_L N)))
+
+    and k_level stays at most k_cap (N - 1): at the lowest densities the feedback of
+    ``adaptive_k`` drives explorers to N - 1, where Xi is about half of the ridge's.
     """
+    highest = p.N - 1.0
+    if p.k_feedback:
+        highest = max(1.0, p.k_cap * highest)
     rho = density[i]
     if rho > 0.0:
         goal = p.N * p.law_scale * (rho * p.N) ** p.law_exponent
+        if p.k_feedback:
+            set_point = p.theta_target + p.theta_slope * math.log(rho * p.N)
+            goal += p.N * p.law_gain * (exploring_heard(i, neighbours, tracking) - set_point)
         level = k_level[i] + (goal - k_level[i]) / p.law_window
-        k_level[i] = min(max(level, 1.0), p.N - 1.0)
+        k_level[i] = min(max(level, 1.0), highest)
     k[i] = int(k_level[i] + 0.5)
 
 

@@ -71,6 +71,8 @@ class Strategy:
             by its own local density; otherwise every tracker keeps ``k``.
         k_from_density: under ``adapts_k``, k follows the k-rho map's law of k* at the
             tracker's own rho_L ([`swarm_abm.algorithms.connectivity_from_density`][]).
+        k_feedback: under ``k_from_density``, the exploring fraction a tracker hears corrects
+            the law's k, as it steers ``adaptive_k``'s, and k has a ceiling below N - 1.
         fields: the Params fields this strategy reads and some strategies do not: they name
             the runs of every strategy that reads them, and no other's.
     """
@@ -81,6 +83,7 @@ class Strategy:
     memory: bool = True
     adapts_k: bool = False
     k_from_density: bool = False
+    k_feedback: bool = False
     fields: tuple[str, ...] = ()
 
     def uses(self, feature: str | None) -> bool:
@@ -92,6 +95,8 @@ ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window", "k_adapted_for")
 """The fields ``adaptive_k`` reads and the paper's strategies do not."""
 LAW_K_FIELDS = ("law_scale", "law_exponent", "law_window")
 """The fields ``law_k`` reads and the paper's strategies do not."""
+LAW_FEEDBACK_K_FIELDS = (*LAW_K_FIELDS, "theta_target", "law_gain", "theta_slope", "k_cap")
+"""The fields ``law_feedback_k`` reads and the paper's strategies do not."""
 
 STRATEGY: dict[str, Strategy] = {
     s.name: s
@@ -116,6 +121,15 @@ STRATEGY: dict[str, Strategy] = {
             adapts_k=True,
             k_from_density=True,
             fields=LAW_K_FIELDS,
+        ),
+        Strategy(
+            "law_feedback_k",
+            "law_k, with the law's k corrected by the exploring fraction each tracker hears "
+            "(beyond the paper)",
+            adapts_k=True,
+            k_from_density=True,
+            k_feedback=True,
+            fields=LAW_FEEDBACK_K_FIELDS,
         ),
     )
 }
@@ -343,6 +357,28 @@ class Params:
         "steps over which k relaxes to the law's k at the tracker's rho_L",
         low=1,
         needs="adapts_k",
+    )
+    law_gain: float = param(
+        1.4,
+        "the fraction of N added to the law's k per unit of exploring fraction above the set "
+        "point (70 neighbours at N of 50, as adaptive_k's k_gain)",
+        low=0,
+        needs="k_feedback",
+    )
+    theta_slope: float = param(
+        0.0,
+        "how the set point follows the tracker's rho_L: theta_target + theta_slope ln(rho_L N)",
+        low=-1,
+        high=1,
+        needs="k_feedback",
+    )
+    k_cap: float = param(
+        1.0,
+        "the largest k a tracker takes, as a fraction of N - 1",
+        low=0,
+        high=1,
+        above=True,
+        needs="k_feedback",
     )
     failure_step: int | None = param(
         None,

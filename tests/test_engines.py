@@ -28,6 +28,9 @@ CASES = {
         N=30, L=20.0, k=5, strategy="adaptive_k", k_gain=40.0, k_window=50, k_adapted_for="all"
     ),
     "law_k-N30": Params(N=30, L=20.0, k=5, strategy="law_k", law_window=50),
+    "law_feedback_k-N30": Params(
+        N=30, L=20.0, k=5, strategy="law_feedback_k", law_window=50, theta_slope=0.05, k_cap=0.7
+    ),
 }
 
 

@@ -92,7 +92,7 @@ def test_a_strategy_sharing_a_field_leaves_adaptive_ks_keys_and_stored_runs_as_t
         own = Params(strategy=toy.name, theta_target=0.5).identity()
         assert own["theta_target"] == 0.5 and "k_gain" not in own
         assert "theta_target" not in Params().identity()
-        assert PARAMETERS["theta_target"].strategies == ("adaptive_k", toy.name)
+        assert PARAMETERS["theta_target"].strategies == ("adaptive_k", "law_feedback_k", toy.name)
         assert PARAMETERS["k_gain"].strategies == ("adaptive_k",)
     finally:
         del STRATEGY[toy.name]

@@ -362,15 +362,21 @@ def test_adaptive_k_rule_names_only_its_new_runs():
         Params(k_adapted_for="some")
 
 
-def _law_connectivity_after(density, steps, N=50, k=10, **changes):
-    params = Params(N=N, k=k, L=30.0, strategy="law_k").replace(**changes)
+def _law_connectivity_after(density, steps, N=50, k=10, strategy="law_k", heard=None, **changes):
+    """Tracker 0's k under the law at a fixed rho_L; ``heard``: the modes of its k
+    neighbours (True: tracking) and its own, first (none: all tracking)."""
+    params = Params(N=N, k=k, L=30.0, strategy=strategy).replace(**changes)
     p = alg.KernelParams.of(params)
     k_of = np.full(N, k, dtype=np.int64)
     level = np.full(N, float(k))
     rho_local = np.full(N, density)
+    tracking = np.ones(N, dtype=np.bool_)
+    if heard is not None:
+        tracking[: len(heard)] = heard
+    neighbours = np.arange(1, k + 1)
     history = []
     for _ in range(steps):
-        alg.connectivity_from_density(0, rho_local, k_of, level, p)
+        alg.connectivity_from_density(0, neighbours, tracking, rho_local, k_of, level, p)
         history.append(int(k_of[0]))
     return history, level[0]
 
@@ -395,6 +401,49 @@ def test_law_k_listens_to_fewer_where_it_is_denser_within_1_and_n_minus_1():
 def test_law_k_holds_its_level_where_the_local_density_is_undefined():
     history, level = _law_connectivity_after(-1.0, 50, k=7, law_window=5)
     assert set(history) == {7} and level == 7.0
+
+
+def test_law_feedback_k_corrects_the_law_by_the_exploring_fraction_it_hears():
+    # N = 50, rho_L = 0.04: the law's goal 17.68 (as above). Of the tracker and its 10
+    # neighbours 8 explore: f = 8 / 11; set point 0.5 + 0.1 ln(2): the goal rises by
+    # 50 * 0.4 * (f - set point).
+    law = {"law_scale": 0.5, "law_exponent": -0.5, "law_window": 10}
+    rule = {**law, "law_gain": 0.4, "theta_target": 0.5, "theta_slope": 0.1}
+    heard = [False] * 8 + [True] * 3
+    f = 8 / 11
+    goal = 50 * 0.5 * 2**-0.5 + 50 * 0.4 * (f - 0.5 - 0.1 * math.log(2))
+    _, level = _law_connectivity_after(0.04, 400, strategy="law_feedback_k", heard=heard, **rule)
+    assert level == pytest.approx(goal, abs=1e-9)
+    # No gain: the law's own k, step for step; without feedback, the same under law_k.
+    plain = _law_connectivity_after(0.04, 50, **law)
+    assert (
+        _law_connectivity_after(
+            0.04, 50, strategy="law_feedback_k", heard=heard, **law, law_gain=0.0
+        )
+        == plain
+    )
+    assert _law_connectivity_after(0.04, 50, heard=heard, **rule) == plain
+    # All explore and the gain is large: k is held at k_cap (N - 1), rounded.
+    history, level = _law_connectivity_after(
+        0.04, 400, strategy="law_feedback_k", heard=[False] * 11, **rule | {"law_gain": 5.0},
+        k_cap=0.5,
+    )  # fmt: skip
+    assert level == pytest.approx(0.5 * 49) and history[-1] == 25
+    assert _law_connectivity_after(0.04, 400, heard=[False] * 11, **law)[0][-1] == 18
+
+
+def test_law_feedback_k_runs_the_same_on_both_engines(engine):
+    params = Params(N=30, L=20.0, k=10, strategy="law_feedback_k", law_window=50, k_cap=0.6)
+    model = SwarmModel.from_params(params, seed=5, engine=engine)
+    model.advance(600)
+    other = SwarmModel.from_params(params, seed=5, engine="mesa" if engine == "fast" else "fast")
+    other.advance(600)
+    assert (model.swarm.k != 10).any() and model.swarm.k.max() <= round(0.6 * 29)
+    assert np.array_equal(model.swarm.k, other.swarm.k)
+    assert model.running_metrics() == other.running_metrics()
+    # its own constants decide it, adaptive_k's do not
+    assert simulate(params, 600, seed=5) != simulate(params.replace(law_gain=0.0), 600, seed=5)
+    assert simulate(params, 600, seed=5) == simulate(params.replace(k_gain=1.0), 600, seed=5)
 
 
 def test_law_k_runs_the_same_on_both_engines_and_moves_k(engine):

@@ -30,17 +30,18 @@ def test_a_toy_strategy_added_from_a_test_runs_the_same_on_both_engines(toy):
 
 
 def test_the_flags_of_the_packages_strategies():
-    own = ("adaptive", "baseline", "adaptive_k", "law_k")  # one added later leaves them alone
-    flags = {
-        n: (s.adaptive_repulsion, s.memory, s.adapts_k, s.k_from_density)
+    own = ("adaptive", "baseline", "adaptive_k", "law_k", "law_feedback_k")
+    flags = {  # one added later leaves them alone
+        n: (s.adaptive_repulsion, s.memory, s.adapts_k, s.k_from_density, s.k_feedback)
         for n, s in STRATEGY.items()
         if n in own
     }
     assert flags == {
-        "adaptive": (True, True, False, False),
-        "baseline": (False, False, False, False),
-        "adaptive_k": (True, True, True, False),
-        "law_k": (True, True, True, True),
+        "adaptive": (True, True, False, False, False),
+        "baseline": (False, False, False, False, False),
+        "adaptive_k": (True, True, True, False, False),
+        "law_k": (True, True, True, True, False),
+        "law_feedback_k": (True, True, True, True, True),
     }
 
 
