@@ -83,7 +83,7 @@ def transition_widths(series: str, every: int) -> list[float]:
     """Every ``every``-th width where the published Xi of ``series`` is in the transition."""
     data = published.load()
     xi = data[(data["series"] == series) & (data["metric"] == "xi")].sort_values("L")
-    inside = xi[(xi["value"] >= phases.XI_LOW) & (xi["value"] < phases.XI_HIGH)]
+    inside = xi[phases.in_transition(xi["value"])]
     return [sweep.canonical(float(v)) for v in inside["L"].iloc[::every]]
 
 

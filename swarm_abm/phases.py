@@ -18,8 +18,12 @@ From a sweep's tidy table, [`curve_boundaries`][] gives the boundaries of every 
 
 From a figure's points (one row per point of a curve), [`adaptive_envelope`][] compares a
 strategy that adapts k with the best fixed k at each density, and [`failure_recovery`][]
-with the fixed k best before and after a failure. [`swarm_abm.figures`][] draws these
-numbers and writes them into its report; nothing is computed there.
+with the fixed k best before and after a failure. [`swarm_abm.analysis`][] computes them
+once per panel, [`swarm_abm.figures`][] draws them and [`swarm_abm.report`][] writes them.
+
+One place each for the rules the rest reads: [`in_transition`][] (the transition phase),
+[`argmax_k`][] (k* = argmax_k Xi, a tie to the smallest k), [`within`][] (a shortfall
+within a bar) and [`cell_edges`][] (a map's cells along log rho).
 """
 
 from __future__ import annotations
@@ -67,6 +71,44 @@ def crossing(rho, xi, level: float) -> float:
     return float(math.exp(x0 + fraction * (x1 - x0)))
 
 
+def in_transition(xi):
+    """Whether each Xi is in the transition phase (``XI_LOW`` <= Xi < ``XI_HIGH``).
+
+    Args:
+        xi: a value, an array or a Series of Xi (a mask of the same shape comes back).
+    """
+    return (xi >= XI_LOW) & (xi < XI_HIGH)
+
+
+def within(gap, bar):
+    """Whether a shortfall or a difference is within a bar: at most it (elementwise)."""
+    return gap <= bar
+
+
+def argmax_k(xi, axis: int = -1):
+    """Where Xi is highest along k: the paper's k* = argmax_k Xi (Sect. 4.2).
+
+    Args:
+        xi: mean Xi at each k, the k in rising order along ``axis``.
+        axis: the axis of k.
+
+    Returns:
+        The position of the highest Xi along ``axis``; a tie goes to the smallest k.
+    """
+    return np.argmax(np.asarray(xi), axis=axis)
+
+
+def cell_edges(log_rho) -> np.ndarray:
+    """The edges of a map's cells along log rho, one cell per density (in rising order).
+
+    Each edge lies halfway between two densities; the outer ones as far beyond the first
+    and last density as the nearest edge lies inside.
+    """
+    log_rho = np.asarray(log_rho, dtype=float)
+    middles = (log_rho[1:] + log_rho[:-1]) / 2
+    return np.concatenate([[2 * log_rho[0] - middles[0]], middles, [2 * log_rho[-1] - middles[-1]]])
+
+
 def phase_boundaries(rho, xi) -> tuple[float, float]:
     """The densities where the curve enters the transition phase and the high phase."""
     return crossing(rho, xi, XI_LOW), crossing(rho, xi, XI_HIGH)
@@ -88,6 +130,19 @@ def point_means(runs: pd.DataFrame, by: Sequence[str]) -> pd.DataFrame:
     return means.reset_index()
 
 
+def best_k_rows(frame: pd.DataFrame, by: Sequence[str], column: str = "xi") -> pd.DataFrame:
+    """Per group of ``by``, the row of the k where ``column`` is highest ([`argmax_k`][]).
+
+    Args:
+        frame: one row per k (column ``k``) of each group.
+        by: the columns that name a group; the rows come back in their order.
+        column: the value maximised over k.
+    """
+    ordered = frame.sort_values([*by, "k"], kind="stable")
+    groups = ordered.groupby(list(by), sort=True)[column]
+    return ordered.loc[[part.index[argmax_k(part.to_numpy())] for _, part in groups]]
+
+
 def optimal_k(runs: pd.DataFrame, by: Sequence[str] = ("N", "rho")) -> pd.DataFrame:
     """Per density, the connectivity k* that maximises Xi and the Theta there (Theta*).
 
@@ -102,8 +157,8 @@ def optimal_k(runs: pd.DataFrame, by: Sequence[str] = ("N", "rho")) -> pd.DataFr
         One row per density: the ``by`` columns, ``k_star``, ``xi_star``, ``theta_star`` and
         ``n_k`` (how many k were compared).
     """
-    means = point_means(runs, [*by, "k"]).sort_values([*by, "k"], kind="stable")
-    best = means.loc[means.groupby(list(by), sort=True)["xi"].idxmax()]
+    means = point_means(runs, [*by, "k"])
+    best = best_k_rows(means, by, "xi")
     out = best[[*by, "k", "xi", "theta"]].rename(
         columns={"k": "k_star", "xi": "xi_star", "theta": "theta_star"}
     )
@@ -125,7 +180,7 @@ def crossover_region(runs: pd.DataFrame, by: Sequence[str] = ("N",)) -> tuple[fl
     """
     optima = optimal_k(runs, (*by, "rho"))
     ks = runs["k"]
-    transition = optima[(optima["xi_star"] >= XI_LOW) & (optima["xi_star"] < XI_HIGH)]
+    transition = optima[in_transition(optima["xi_star"])]
     low = transition.loc[transition["k_star"] < ks.max(), "rho"]
     high = transition.loc[transition["k_star"] > ks.min(), "rho"]
     if low.empty or high.empty:
@@ -185,11 +240,6 @@ def k_star_segments(optima: pd.DataFrame) -> pd.DataFrame:
 def adapts_k(points: pd.DataFrame) -> pd.Series:
     """Which rows are of a strategy that adapts k (its record's ``adapts_k``)."""
     return points["strategy"].map(lambda name: STRATEGY[name].adapts_k).astype(bool)
-
-
-def _in_transition(xi: pd.Series) -> pd.Index:
-    """The index of the values of Xi in the transition phase (XI_LOW <= Xi < XI_HIGH)."""
-    return xi[(xi >= XI_LOW) & (xi < XI_HIGH)].index
 
 
 @dataclass(frozen=True)
@@ -253,7 +303,7 @@ def adaptive_envelope(points: pd.DataFrame) -> Envelope:
     adaptive, sem = by_rho["y"].mean(), by_rho["y_sem"].mean()
     by_k = fixed.pivot_table(index="rho", columns="k", values="y")
     envelope = by_k.max(axis=1)
-    transition = _in_transition(envelope).intersection(adaptive.index)
+    transition = envelope[in_transition(envelope)].index.intersection(adaptive.index)
     return Envelope(
         by_k=by_k,
         envelope=envelope,
@@ -300,7 +350,7 @@ class Recovery:
 
         That is, its mean shortfall from the k best after is at most ``RECOVERED``.
         """
-        return bool(self.gap_after.mean() <= self.RECOVERED)
+        return bool(within(self.gap_after.mean(), self.RECOVERED))
 
 
 def failure_recovery(points: pd.DataFrame) -> Recovery:
@@ -313,9 +363,9 @@ def failure_recovery(points: pd.DataFrame) -> Recovery:
     adapting = adapts_k(points)
     fixed = points[~adapting]
     adaptive = points[adapting].groupby("x")["y"].mean()
-    before = fixed.loc[fixed.groupby("x")["xi_before"].idxmax()].set_index("x")
-    after = fixed.loc[fixed.groupby("x")["y"].idxmax()].set_index("x")
-    inside = _in_transition(after["y"]).intersection(adaptive.index)
+    before = best_k_rows(fixed, ["x"], "xi_before").set_index("x")
+    after = best_k_rows(fixed, ["x"], "y").set_index("x")
+    inside = after.index[in_transition(after["y"])].intersection(adaptive.index)
     return Recovery(
         before=before,
         after=after,

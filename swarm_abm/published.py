@@ -156,7 +156,7 @@ def compare_curve(
     for metric in {"xi", *metrics}:
         ref = published.dropna(subset=[metric]) if metric in published else published.iloc[:0]
         values[metric] = _on(x, ref[along].to_numpy(dtype=float), ref[metric].to_numpy(), along)
-    transition = (values["xi"] >= phases.XI_LOW) & (values["xi"] < phases.XI_HIGH)
+    transition = phases.in_transition(values["xi"])
     for metric in metrics:
         mine = ours[metric].to_numpy(dtype=float) if metric in ours else np.full(len(x), np.nan)
         difference = np.abs(mine - values[metric])

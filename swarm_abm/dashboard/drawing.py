@@ -15,7 +15,15 @@ import numpy as np
 from swarm_abm import SwarmModel
 from swarm_abm.algorithms import nearest
 from swarm_abm.landscape import shipped_law
-from swarm_abm.phases import PHASES, XI_HIGH, XI_LOW, phase_boundaries, phase_of_xi
+from swarm_abm.phases import (
+    PHASES,
+    XI_HIGH,
+    XI_LOW,
+    argmax_k,
+    cell_edges,
+    phase_boundaries,
+    phase_of_xi,
+)
 
 from .curves import Curve, landscape_sizes, shipped_landscape
 
@@ -415,10 +423,7 @@ def landscape_svg(n: int) -> str:
     ]
     by_rho = list(points.groupby("rho", sort=True))
     log_rho = np.log10([rho for rho, _ in by_rho])
-    middles = (log_rho[1:] + log_rho[:-1]) / 2
-    edges = np.concatenate(
-        [[2 * log_rho[0] - middles[0]], middles, [2 * log_rho[-1] - middles[-1]]]
-    )
+    edges = cell_edges(log_rho)
     ridge_x, ridge_y = [], []
     for i, (_, column) in enumerate(by_rho):
         ks = column["k"].to_numpy()
@@ -431,7 +436,7 @@ def landscape_svg(n: int) -> str:
                 f'<rect class="cell" x="{xa:.1f}" y="{yb:.1f}" width="{xb - xa + 0.3:.1f}" '
                 f'height="{ya - yb + 0.3:.1f}" fill="{_viridis(xi[j])}"/>'
             )
-        best = int(np.argmax(xi))
+        best = int(argmax_k(xi))
         x, y = _landscape_xy(n, [log_rho[i]], [ks[best]])
         ridge_x.append(float(x[0]))
         ridge_y.append(float(y[0]))
