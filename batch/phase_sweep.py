@@ -329,9 +329,9 @@ def main(argv: list[str]) -> int:
         runs = plan(args)
         compared = None
         if args.command == "figures" and args.compare:
-            from swarm_abm import figures
+            from swarm_abm import analysis
 
-            compared = figures.load_compared(args.compare)
+            compared = analysis.load_compared(args.compare)
     except ValueError as error:
         fail(str(error))
     if args.command == "grid":
@@ -373,13 +373,16 @@ def main(argv: list[str]) -> int:
         table.to_csv(args.out, index=False, float_format="%.12g")
         print(f"wrote {args.out} ({len(table)} rows)")
         return 0
-    from swarm_abm import claims, figures
+    from swarm_abm import analysis, claims, figures, report
 
     names = args.figure or list(paper.DEFAULT_FIGURES)
     results = {
-        name: figures.draw(name, table, args.out, compared, args.quick, base_of(args), args.steps)
+        name: analysis.analyse(name, table, compared, args.quick, base_of(args), args.steps)
         for name in dict.fromkeys(names)
     }
+    for result in results.values():
+        figures.draw(result, args.out)
+        report.write_tables(result, args.out)
     scale = paper.QUICK if args.quick else paper.FULL
     stats = table.attrs.get("stats")
     settings = {
@@ -411,7 +414,7 @@ def main(argv: list[str]) -> int:
     # The report speaks of the figures run: the claims and series of the others are left out.
     checked = claims.check_all(table, base_of(args), figures=names)
     comparisons = claims.curve_comparisons(table, figures=names)
-    report = figures.write_report(args.out, results, settings, args.compare, checked, comparisons)
+    written = report.write(args.out, results, settings, args.compare, checked, comparisons)
     if args.ship_law:
         from swarm_abm import landscape
 
@@ -423,7 +426,7 @@ def main(argv: list[str]) -> int:
             fail(f"--ship-law: no law and map were drawn: {error}")
         print(f"wrote {', '.join(map(str, shipped))}")
     figures_written = f"{len(results)} figure{'s' if len(results) != 1 else ''}"
-    print(f"wrote {figures_written} (PNG, SVG, CSV) and {report}")
+    print(f"wrote {figures_written} (PNG, SVG, CSV) and {written}")
     return 0
 
 

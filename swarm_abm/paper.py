@@ -22,7 +22,7 @@ import numpy as np
 from . import landscape
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .params import Params
-from .phases import XI_HIGH, XI_LOW
+from .phases import in_transition
 from .sweep import Run, canonical, expand, make_runs
 
 PAPER_STEPS = 100_000
@@ -76,9 +76,9 @@ class Panel:
             density, and how the ``adaptive_k`` curve compares with it), ``failure``
             (the fixed k best before a failure and the one best after it, against
             ``adaptive_k``), ``landscape`` (the panel is part of the k-rho map: the figure
-            is drawn as one, [`draw_landscape`][swarm_abm.figures.draw_landscape]),
-            ``drops`` (the panel is one density drop of the ``drops`` study, drawn by
-            [`draw_drops`][swarm_abm.figures.draw_drops]).
+            is analysed as one, [`Landscape`][swarm_abm.analysis.Landscape]),
+            ``drops`` (the panel is one density drop of the ``drops`` study:
+            [`Drops`][swarm_abm.analysis.Drops]).
         fail_at: if set, ``failure_fraction`` of the trackers fail after this fraction of
             T (``failure_step = fail_at * T``, rounded down).
         expand_at: if set, the arena widens by ``expand_factor`` after this fraction of T
@@ -462,7 +462,7 @@ def _drop_panel(drop: str) -> Panel:
         )
         for p in points
     )
-    inside = tuple(p.L for p in points if XI_LOW <= p.xi_star < XI_HIGH)
+    inside = tuple(p.L for p in points if in_transition(p.xi_star))
     loss = drop == "loss"
     return Panel(
         "rho_after",

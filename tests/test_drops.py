@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import Params, drops, figures, landscape, model, paper, sweep
+from swarm_abm import Params, analysis, drops, figures, landscape, model, paper, report, sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS_RIDGE = ROOT / "docs" / "landscape" / "landscape_ridge.csv"
@@ -108,8 +108,10 @@ def test_the_drops_study_runs_at_small_scale_and_writes_its_figures_and_report(
     store = sweep.Store(tmp_path / "runs.sqlite")
     table = sweep.sweep(runs, store, processes=1, progress=False, say=None)
     store.close()
-    result = figures.draw_drops(name, table, tmp_path, steps=steps)
-    report = figures.write_report(tmp_path, {name: result}, {"T (steps)": steps})
+    result = analysis.analyse(name, table, steps=steps)
+    figures.draw(result, tmp_path)
+    report.write_tables(result, tmp_path)
+    written_report = report.write(tmp_path, {name: result}, {"T (steps)": steps})
     for stem in (name, f"{name}_recovery"):
         assert (tmp_path / f"{stem}.png").exists() and (tmp_path / f"{stem}.svg").exists()
     written = pd.read_csv(tmp_path / f"{name}.csv")
@@ -118,7 +120,7 @@ def test_the_drops_study_runs_at_small_scale_and_writes_its_figures_and_report(
     assert (written["n"] == 2).all()
     assert written["xi_after"].between(0, 1).all() and written["xi_star"].between(0, 1).all()
     assert np.allclose(written["shortfall"], written["xi_star"] - written["xi_after"])
-    lines = result["analysis"]
+    lines = report.figure_lines(result)
     assert any(line.startswith("| rho before | rho' after | k* before (read)") for line in lines)
     rows = [line for line in lines if line.startswith(("| loss |", "| widening |"))]
     per_drop = len(drops.FIXED) + len(paper.LANDSCAPE_ADAPTING)
@@ -135,7 +137,7 @@ def test_the_drops_study_runs_at_small_scale_and_writes_its_figures_and_report(
     ]  # fmt: skip
     assert len(rows) == summary_rows + sum(densities) * per_drop
     assert all(line.endswith("| 2 | yes |") for line in rows[summary_rows:])  # the same runs
-    assert "## drops_test: Both drops, a test" in report.read_text()
+    assert "## drops_test: Both drops, a test" in written_report.read_text()
 
 
 def _phase_sweep():
@@ -182,9 +184,9 @@ def test_a_sweep_of_the_drops_stores_their_recovery_and_draw_only_runs_nothing(
 
     monkeypatch.setattr(model.SwarmModel, "__init__", no_run)
     assert phase_sweep.main([*argv, "--draw-only"]) == 0
-    report = (out / "report.md").read_text()
-    assert report.startswith("# Both drops, a test: report\n")  # the figure's own title
-    recovered = [line for line in report.splitlines() if line.endswith("| 2 | yes |")]
+    text = (out / "report.md").read_text()
+    assert text.startswith("# Both drops, a test: report\n")  # the figure's own title
+    recovered = [line for line in text.splitlines() if line.endswith("| 2 | yes |")]
     per_drop = len(drops.FIXED) + len(paper.LANDSCAPE_ADAPTING)
     densities = {(r.params.N, r.params.L) for r in planned if r.windows}
     assert len(recovered) == len(densities) * per_drop

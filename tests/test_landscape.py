@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import claims, figures, landscape, paper
+from swarm_abm import analysis, claims, figures, landscape, paper, report
 from swarm_abm.params import Params
 from swarm_abm.sweep import expand, make_runs, run_chunk
 
@@ -213,15 +213,18 @@ def test_draw_writes_the_map_with_its_columns_and_the_report_lines(tmp_path):
     )
     paper.FIGURES[name] = paper.Figure("test", panels)
     try:
-        result = figures.draw(name, table, tmp_path, steps=300)
+        result = analysis.analyse(name, table, steps=300)
     finally:
         del paper.FIGURES[name]
+    figures.draw(result, tmp_path)
+    report.write_tables(result, tmp_path)
     written = pd.read_csv(tmp_path / f"{name}.csv")
     assert tuple(written.columns) == landscape.COLUMNS and len(written) == 2 * 4 * 3
     assert (written["n"] == 2).all()
     for stem in (name, f"{name}_ridge", f"{name}_loss"):
         assert (tmp_path / f"{stem}.png").exists()
-    assert any(line.startswith("| N | rho | k* | near-optimal band") for line in result["analysis"])
+    lines = report.figure_lines(result)
+    assert any(line.startswith("| N | rho | k* | near-optimal band") for line in lines)
 
 
 # -- the claims on the map (both ways) ---------------------------------------------------------

@@ -184,7 +184,7 @@ def test_failure_recovery_recovers_when_adaptive_k_matches_the_k_best_after():
 
 
 def test_the_report_lines_format_the_envelope():
-    from swarm_abm import figures
+    from swarm_abm import report
 
     curves = {
         ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
@@ -192,7 +192,7 @@ def test_the_report_lines_format_the_envelope():
         ("adaptive_k", 10): [0.07, 0.39, 0.55, 0.96],
     }
     envelope = phases.adaptive_envelope(figure_points(curves, RHO))
-    text = "\n".join(figures._envelope_lines(envelope, 50, "(a)"))
+    text = "\n".join(report._envelope_lines(envelope, 50, "(a)"))
     assert "(2 densities)" in text
     assert "mean +0.030, worst +0.050 (at rho = 0.03)" in text
     assert "more than 0.02: 1, by more than 0.04: 1 (of 2)" in text

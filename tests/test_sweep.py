@@ -11,7 +11,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from swarm_abm import Params, figures, paper, simulate, sweep
+from swarm_abm import Params, analysis, paper, simulate, sweep
 from swarm_abm.metrics import SUMMARY
 
 SCRIPT = Path(__file__).resolve().parents[1] / "batch" / "phase_sweep.py"
@@ -184,7 +184,7 @@ def test_a_row_stored_under_other_adaptive_k_defaults_still_matches_its_point(tm
     assert table.loc[0, "theta_target"] == Params().theta_target
     assert table.loc[0, "k_gain"] == Params().k_gain
     panel = paper.Panel("rho", "xi", {"N": 10, "k": 3}, {"strategy": ("adaptive",)}, {"L": (5.0,)})
-    points = figures.panel_points("fig", 0, panel, table, False, None)
+    points = analysis.panel_points("fig", 0, panel, table, False, None)
     assert len(points) == 1 and points.loc[0, "n"] == 1
 
 
@@ -440,9 +440,7 @@ def test_a_worker_killed_mid_sweep_loses_no_runs(tmp_path, cluster):
 
 
 def test_the_published_curves_ship_with_the_package_and_load_by_name():
-    from swarm_abm import figures
-
-    shipped = figures.load_compared("published")
+    shipped = analysis.load_compared("published")
     curves = shipped.groupby(["N", "k", "metric"]).size()
     assert set(shipped["k"]) == {5, 10, 15, 20} and set(shipped["N"]) == {50}
     assert {"xi", "theta"} <= set(shipped["metric"])
