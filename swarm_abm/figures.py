@@ -73,14 +73,19 @@ def draw(result: Result, out: str | Path) -> list[Path]:
     raise TypeError(f"no drawing for a result of type {type(result).__name__}")
 
 
-def _suptitle(result: Result, lines: list[str]) -> list[str]:
-    """The title lines of a figure: a reduced figure says so on the image."""
-    if result.quick:
-        lines.append(
-            f"REDUCED SWEEP (--quick): T = {result.steps or QUICK['steps']:,}, "
-            f"{QUICK['seeds']} seed, {QUICK['widths']} densities; not the paper's scale"
-        )
-    return lines
+def _title(result: Result, widths: bool = False) -> list[str]:
+    """The title lines of a figure: a reduced figure says so on the image.
+
+    ``widths``: a figure of density curves also says how many densities they have.
+    """
+    if not result.quick:
+        return [result.title]
+    reduced = (
+        f"REDUCED SWEEP (--quick): T = {result.steps or QUICK['steps']:,}, {QUICK['seeds']} seed"
+    )
+    if widths:
+        return [result.title, f"{reduced}, {QUICK['widths']} densities; not the paper's scale"]
+    return [f"{result.title}; {reduced}"]
 
 
 @draw.register
@@ -93,7 +98,7 @@ def _(result: Curves, out: str | Path) -> list[Path]:
             ax.set_title(f"{found.letter} no runs")
             continue
         _draw_panel(ax, found)
-    lines = _suptitle(result, [result.title])
+    lines = _title(result, widths=True)
     width = 62 * n  # characters that fit over n panels at this size
     fig.suptitle("\n".join(textwrap.fill(line, width) for line in lines), fontsize=9)
     readable_log_axes(fig)
@@ -204,9 +209,7 @@ def _(result: Landscape, out: str | Path) -> list[Path]:
     if found is None:
         return []
     out.mkdir(parents=True, exist_ok=True)
-    title = result.title
-    if result.quick:
-        title += f"; REDUCED SWEEP (--quick): T = {result.steps or QUICK['steps']:,}, 1 seed"
+    (title,) = _title(result)
     points, ridge = found.points, found.ridge
     sizes = sorted(points["N"].unique())
     colours = dict(zip(sizes, plt.cm.viridis(np.linspace(0.0, 0.85, len(sizes))), strict=True))
@@ -441,9 +444,7 @@ def _(result: Drops, out: str | Path) -> list[Path]:
         return []
     out.mkdir(parents=True, exist_ok=True)
     compared = result.against
-    title = result.title
-    if result.quick:
-        title += f"; REDUCED SWEEP (--quick): T = {result.steps or QUICK['steps']:,}, 1 seed"
+    (title,) = _title(result)
     styles = {"k* before": ("k", "--"), "k* after": ("k", ":")}
     colours = plt.cm.tab10(np.arange(10))
     for i, strategy in enumerate(LANDSCAPE_ADAPTING):

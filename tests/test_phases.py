@@ -22,6 +22,24 @@ def test_phase_of_xi_uses_the_documented_thresholds():
     assert phases.phase_of_xi(phases.XI_HIGH) == "high"
 
 
+def test_the_transition_is_the_phase_of_xi_from_xi_low_up_to_xi_high():
+    xi = pd.Series([0.05, phases.XI_LOW, 0.5, phases.XI_HIGH])
+    assert phases.in_transition(xi).tolist() == [False, True, True, False]
+    assert [phases.phase_of_xi(x) == "transition" for x in xi] == phases.in_transition(xi).tolist()
+
+
+def test_k_star_is_the_argmax_over_k_a_tie_going_to_the_smallest_k():
+    assert phases.argmax_k([0.2, 0.5, 0.5, 0.1]) == 1
+    assert phases.argmax_k([[0.1, 0.3], [0.4, 0.4]]).tolist() == [1, 0]
+    # optimal_k reads it whatever order the runs come in: k = 10 and 20 tie, 10 is k*.
+    table = runs_table([(50, 0.01, k, xi, 0.5) for k, xi in ((20, 0.6), (10, 0.6), (5, 0.2))])
+    assert phases.optimal_k(table)["k_star"].tolist() == [10]
+
+
+def test_a_maps_cells_along_log_rho_meet_halfway_and_end_as_far_out():
+    assert phases.cell_edges([0.0, 1.0, 3.0]).tolist() == pytest.approx([-0.5, 0.5, 2.0, 4.0])
+
+
 def test_crossing_interpolates_in_log_rho():
     rho = [0.001, 0.01, 0.1]
     assert phases.crossing(rho, [0.0, 0.0, 0.2], 0.1) == pytest.approx(math.sqrt(0.001))
