@@ -13,10 +13,11 @@ more seeds (8, 16, 32, ...), until the interval clears the bar, the difference's
 error is at most 0.005 (the cap) or ``--most-seeds`` is reached (the ceiling). Xi at k* on
 those seeds is the unbiased Xi* (fresh seeds: the map's chose k*).
 
-The maps are read from docs/landscape/runs.sqlite (N = 20..50) and
-docs/landscape_unfitted/runs.sqlite (N = 100, 150); a size with no map there is skipped
-with a line saying so. Everything is stored in ``--out``: the runs (``runs.sqlite``, a sweep
-store: started again, the study resumes and reruns nothing), ``comparisons.csv``,
+The maps are read from docs/landscape/runs.sqlite (N = 20..50),
+docs/landscape_fit/runs.sqlite (N = 70) and docs/landscape_unfitted/runs.sqlite (N = 100,
+150); a size with no map there is skipped with a line saying so. Everything is stored in
+``--out``: the runs (``runs.sqlite``, a sweep store: started again, the study resumes and
+reruns nothing), ``comparisons.csv``,
 ``ridge.csv`` (the ridge with ``xi_star_unbiased`` and ``xi_star_unbiased_sem``) and
 ``report.md``. Bad input: one line on stderr, exit status 2.
 """
@@ -35,33 +36,16 @@ import numpy as np
 import pandas as pd
 
 from swarm_abm import cli, decide, landscape, paper, sweep
-from swarm_abm.claims import runs_of
 from swarm_abm.params import MODEL_VERSION, Params
 
 ROOT = Path(__file__).resolve().parent.parent
-MAPS = {
-    ROOT / "docs" / "landscape" / "runs.sqlite": paper.LANDSCAPE_SIZES,
-    ROOT / "docs" / "landscape_unfitted" / "runs.sqlite": paper.UNFITTED_SIZES,
-}
-"""Each map's store and the sizes it holds."""
+MAPS = ROOT / "docs"
+"""Where each map's store is (``<MAPS>/<figure>/runs.sqlite``, ``swarm_abm.paper.MAPS``)."""
 SIZES = (50, 40, 30, 20, *paper.UNFITTED_SIZES)
 """The sizes judged by default, N = 50 first (the strictest bar)."""
 RULES = paper.LANDSCAPE_ADAPTING
 STEPS = paper.PAPER_STEPS
 OUT = Path("runs") / "decide"
-
-
-def map_runs(sizes: tuple[int, ...]) -> pd.DataFrame:
-    """The fixed-k runs of every map that holds one of ``sizes`` (T = 100,000, k sweeps)."""
-    base = Params.preset(paper.KFAMILY_PRESET)
-    parts = []
-    for path, held in MAPS.items():
-        if path.exists() and set(held) & set(sizes):
-            table = runs_of(sweep.Store(path).table(), base)
-            keep = (table["steps"] == STEPS) & (table["strategy"] == base.strategy)
-            parts.append(table[keep & table["N"].isin(sizes)])
-    table = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=sweep.COLUMNS)
-    return landscape.k_sweeps(table)
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -101,11 +85,11 @@ def judge_all(
 def run(args: argparse.Namespace) -> int:
     """Run the study stage by stage, then write its tables and report."""
     sizes = tuple(args.sizes)
-    maps = map_runs(sizes)
+    maps = decide.map_runs(MAPS, sizes, STEPS)
     have = set(maps["N"].unique())
     for n in sizes:
         if n not in have:
-            print(f"decide: N = {n}: no map at T = {STEPS:,} in {', '.join(map(str, MAPS))}")
+            print(f"decide: N = {n}: no map at T = {STEPS:,} under {MAPS}")
     envs = decide.environments(maps, tuple(n for n in sizes if n in have))
     if not envs:
         cli.fail("decide", "no transition density to judge: run the maps first")

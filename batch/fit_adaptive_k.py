@@ -1,30 +1,34 @@
-"""Learn the constants of the strategies that adapt k, against the k-rho map's ridge.
+"""Learn the constants of the rules that adapt k on two swarm sizes at once, seeds in stages.
 
-    python batch/fit_adaptive_k.py [--strategy adaptive_k law_k] [--trials 96] [--batch 8]
-        [--steps 50000] [--seeds 1] [--finalists 3] [--out docs/adaptive_k/search]
-        [--map docs/landscape/runs.sqlite] [--processes P]
+    python batch/fit_adaptive_k.py [--rule adaptive_k law_k law_prior ...] [--sizes 30 70]
+        [--trials 32] [--batch 8] [--most-seeds 8] [--finalists 3] [--final-seeds 8]
+        [--out docs/adaptive_k/across] [--processes P]
 
-The fitting set is N = 50 at every other density of the map's transition (the ridge's
-densities with 0.1 <= Xi* < 0.95, ``swarm_abm.landscape.in_transition``: 11 of 22); the
-others, and N = 20, 30, 40, are never fitted on (the ``landscape`` figure judges the
-adopted constants at all of them). Every candidate starts from k = 10, as in that figure.
+The fitting set is the transition of each fit size's map (the ridge's densities with
+0.1 <= Xi* < 0.95), at most ``DENSITIES_PER_SIZE`` of them spread evenly: N = 30 from the
+landscape's map, N = 70 from its own (``paper.FIT_SIZES``; run ``phase_sweep.py --figure
+landscape --figure landscape_fit`` first). Every other size mapped (N = 20, 40, 50, 100,
+150) is one the fit never sees: ``batch/decide.py`` judges the rules there.
 
-The search is Optuna's CMA-ES sampler (a black-box optimiser for noisy objectives) over
-each strategy's constants ([`SPACE`][]), started at today's defaults. A candidate's score
-is its mean shortfall from the ridge (Xi* of the map at T = 100,000, 3 seeds) plus its worst
-one, over the fitting set, from runs of ``--steps`` steps with ``--seeds`` seeds. Every
-candidate runs on the same seeds (common random numbers: one seed per density and
-replicate, whatever the constants), so two candidates' difference is less noisy than either.
-The best ``--finalists`` candidates by that score are judged again at T = 100,000 with 3
-seeds of their own (a sweep's seeds: the runs the ``landscape`` figure makes once they are
-the defaults), since the best of many noisy scores is biased upwards.
+A rule ([`RULES`][]) is a strategy and which of its constants are learned (the others fixed):
+the two rules of today (``adaptive_k``, ``law_k``) and those of ``law_feedback_k`` (the law
+as a prior with feedback, k a fraction of N, a set point that follows rho_L, a ceiling on
+k). The search is Optuna's CMA-ES over a rule's constants, started at its defaults. A
+candidate's score is its mean shortfall from the ridge plus its worst one, over the fitting
+set, from runs at the paper's T = 100,000 (a shorter T ranked candidates backwards: the
+search of docs/adaptive_k/search), on seeds every candidate shares (common random numbers).
+Seeds come in stages, 1, 2, 4 and 8 per density (the multi-fidelity: successive halving,
+[`kept`][], keeps the better half of the candidates at each stage), so a score at one stage
+is the same quantity as at the last, with more noise. The best
+``--finalists`` candidates that reached the last stage, and the rule's defaults, are judged
+again on ``--final-seeds`` seeds of their own (a sweep's seeds), since the best of many
+noisy scores is biased upwards; the report gives each with its standard error, and the rank
+correlation of the first stage's scores with the last's (how well the cheap stage ranks).
 
-Everything is stored in ``--out``: the Optuna study (``study.sqlite``, one study per
-strategy), every run (``runs.sqlite``, a sweep store), and ``report.md`` (the fitting set,
-the budget: candidates, runs and CPU time; the best candidates; the finalists). Started
-again, it resumes: candidates asked but not scored are scored from the stored runs first,
-then the search asks only for the trials still missing; runs already stored are not rerun.
-Run the map first (``phase_sweep.py --figure landscape``).
+Everything is stored in ``--out``: the Optuna studies (``study.sqlite``, one per rule), every
+run (``runs.sqlite``, a sweep store), ``finalists.csv`` and ``report.md``. Started again, it
+resumes: candidates asked but not told are scored from the stored runs first, and runs
+already stored are not rerun. Bad input: one line on stderr, exit status 2.
 """
 
 from __future__ import annotations
@@ -34,25 +38,26 @@ import math
 import resource
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 
+import numpy as np
 import optuna
 import pandas as pd
+from scipy import stats
 
-from swarm_abm import Params, decide, landscape, paper, sweep
-from swarm_abm.claims import runs_of
+from swarm_abm import Params, cli, decide, landscape, paper, sweep
 from swarm_abm.params import MODEL_VERSION
 
-N = 50
-FINAL_STEPS = paper.PAPER_STEPS
-FINAL_SEEDS = 3
+STEPS = paper.PAPER_STEPS
+SEED_STAGES = (1, 2, 4, 8)
+"""Seeds per density at each stage of a candidate (the pruner's steps)."""
+DENSITIES_PER_SIZE = 8
 SEARCH_SEED = 1
 """The base seed of the search's runs (the sweeps' own is 0: the finalists' runs)."""
 ROOT = Path(__file__).resolve().parent.parent
-MAP = ROOT / "docs" / "landscape" / "runs.sqlite"
-OUT = ROOT / "docs" / "adaptive_k" / "search"
+OUT = ROOT / "docs" / "adaptive_k" / "across"
 
 
 @dataclass(frozen=True)
@@ -71,95 +76,147 @@ class Range:
         return trial.suggest_float(name, self.low, self.high, log=self.log)
 
 
-SPACE: dict[str, dict[str, Range]] = {
-    # k_adapted_for stays "explorers" (a choice, which CMA-ES does not search; the runs
-    # that chose it are in docs/beyond.md).
-    "adaptive_k": {
-        "theta_target": Range(0.2, 0.95),
-        "k_gain": Range(0.0, 250.0),
-        "k_window": Range(200, 20_000, log=True, integer=True),
-    },
-    "law_k": {
-        "law_scale": Range(0.05, 5.0, log=True),
-        "law_exponent": Range(-1.5, 0.0),
-        "law_window": Range(100, 20_000, log=True, integer=True),
-    },
+@dataclass(frozen=True)
+class Rule:
+    """A rule to learn: a strategy, the constants searched and those held fixed.
+
+    Attributes:
+        strategy: the strategy (``swarm_abm.params.STRATEGY``).
+        doc: one line on what the rule is.
+        space: each learned constant's range.
+        fixed: constants held at a value other than the default.
+        start: where the search starts, where not at the defaults.
+    """
+
+    strategy: str
+    doc: str
+    space: dict[str, Range]
+    fixed: dict[str, float] = field(default_factory=dict)
+    start: dict[str, float] = field(default_factory=dict)
+
+    def constants(self, learned: dict[str, float]) -> dict[str, float]:
+        """Every constant this rule sets: the fixed ones and the learned ``learned``."""
+        return {**self.fixed, **learned}
+
+    def first(self) -> dict[str, float]:
+        """The constants the search starts from (its yardstick, the search's trial 0)."""
+        defaults = Params()
+        return {n: self.start.get(n, getattr(defaults, n)) for n in self.space}
+
+
+_WINDOW = Range(200, 20_000, log=True, integer=True)
+_LAW = {"law_scale": Range(0.05, 5.0, log=True), "law_exponent": Range(-1.5, 0.0)}
+_FEEDBACK = {"law_gain": Range(0.0, 4.0), "theta_target": Range(0.2, 0.95)}
+RULES: dict[str, Rule] = {
+    "adaptive_k": Rule(
+        "adaptive_k",
+        "adaptive_k: k anchored on k_start, steered by the exploring fraction heard",
+        {"theta_target": Range(0.2, 0.95), "k_gain": Range(0.0, 250.0), "k_window": _WINDOW},
+    ),
+    "law_k": Rule(
+        "law_k",
+        "law_k: the law of k* at the tracker's own rho_L",
+        {**_LAW, "law_window": _WINDOW},
+    ),
+    "law_prior": Rule(
+        "law_feedback_k",
+        "the law as a prior, the exploring fraction heard as its correction",
+        {**_LAW, **_FEEDBACK, "law_window": _WINDOW},
+    ),
+    "fraction_of_N": Rule(
+        "law_feedback_k",
+        "k a fraction of N (the law with b = 0), steered by the exploring fraction heard",
+        {"law_scale": Range(0.02, 1.0, log=True), **_FEEDBACK, "law_window": _WINDOW},
+        fixed={"law_exponent": 0.0},
+        start={"law_scale": 0.3},
+    ),
+    "set_point": Rule(
+        "law_feedback_k",
+        "the law with feedback, its set point following rho_L as Theta* follows rho",
+        {**_LAW, **_FEEDBACK, "theta_slope": Range(-0.2, 0.2), "law_window": _WINDOW},
+    ),
+    "bounded": Rule(
+        "law_feedback_k",
+        "the law with feedback, k at most a fraction k_cap of N - 1",
+        {**_LAW, **_FEEDBACK, "k_cap": Range(0.2, 1.0), "law_window": _WINDOW},
+    ),
 }
-"""Each strategy's constants and where they are searched."""
+"""Every rule the search learns, by name."""
 
 
-def fitting_set(map_store: Path) -> pd.DataFrame:
-    """The ridge of N = 50 at every other transition density of the map (rows of ``ridge``).
+def fitting_set(sizes: tuple[int, ...]) -> pd.DataFrame:
+    """The ridge at the fit sizes' transition densities (rows of ``landscape.ridge``).
+
+    At most [`DENSITIES_PER_SIZE`][] per size, spread evenly over its transition.
 
     Raises:
-        SystemExit: (status 2) if the map lacks N = 50's k sweeps.
+        SystemExit: (status 2) if a size has no map with a transition.
     """
-    base = Params.preset(paper.KFAMILY_PRESET)
-    table = runs_of(sweep.Store(map_store).table(), base)
-    maps = table[
-        (table["steps"] == FINAL_STEPS) & (table["N"] == N) & (table["strategy"] == base.strategy)
-    ]
-    maps = landscape.k_sweeps(maps)
-    if maps.empty:
-        sys.exit(f"fit_adaptive_k: no N = {N} k sweeps at T = {FINAL_STEPS:,} in {map_store}")
-    ridge = landscape.ridge(maps, resamples=1)
-    return ridge[landscape.in_transition(ridge)].iloc[::2].reset_index(drop=True)
+    maps = decide.map_runs(ROOT / "docs", sizes)
+    ridge = landscape.ridge(maps, resamples=1) if not maps.empty else maps
+    parts = []
+    for n in sizes:
+        part = ridge[ridge["N"] == n] if not ridge.empty else ridge
+        part = part[landscape.in_transition(part)] if not part.empty else part
+        if part.empty:
+            cli.fail("fit_adaptive_k", f"no transition of N = {n} in a map (run its map first)")
+        take = np.unique(np.linspace(0, len(part) - 1, DENSITIES_PER_SIZE).round().astype(int))
+        parts.append(part.iloc[take])
+    return pd.concat(parts, ignore_index=True)
 
 
-def candidate(strategy: str, constants: dict[str, float]) -> Params:
-    """The defaults with ``strategy`` and its ``constants``, from ``paper.ADAPTING_START_K``."""
-    k = paper.ADAPTING_START_K
-    return Params.preset(paper.KFAMILY_PRESET, strategy=strategy, k=k, **constants)
+def candidate(rule: Rule, learned: dict[str, float], n: int, L: float) -> Params:
+    """The rule's strategy with ``learned`` at (N, L), from ``paper.ADAPTING_START_K``."""
+    return Params.preset(
+        paper.KFAMILY_PRESET,
+        strategy=rule.strategy,
+        k=paper.ADAPTING_START_K,
+        N=n,
+        L=L,
+        **rule.constants(learned),
+    )
 
 
-def search_runs(params: Params, fitting: pd.DataFrame, steps: int, seeds: int) -> list:
-    """A candidate's runs: every fitting density, on seeds shared by every candidate."""
+def search_runs(rule: Rule, learned: dict, fitting: pd.DataFrame, seeds: int) -> list:
+    """A candidate's runs: every fitting density, replicates 0..seeds-1 on shared seeds."""
     runs = []
-    for L in fitting["L"]:
-        point = params.replace(L=float(L))
+    for row in fitting.itertuples():
+        point = candidate(rule, learned, int(row.N), float(row.L))
         for r in range(seeds):
             seed = decide.paired_seed(point, r, SEARCH_SEED)
-            runs.append(sweep.Run(point, r, seed, steps, "fast"))
+            runs.append(sweep.Run(point, r, seed, STEPS, "fast"))
     return runs
 
 
-def final_runs(params: Params, fitting: pd.DataFrame, steps: int, seeds: int) -> list:
-    """A finalist's runs (T = 100,000 and 3 seeds by default), with a sweep's own seeds."""
-    points = [params.replace(L=float(L)) for L in fitting["L"]]
-    return sweep.make_runs(points, seeds, steps)
+def final_runs(rule: Rule, learned: dict, fitting: pd.DataFrame, seeds: int) -> list:
+    """A finalist's runs on seeds of its own (a sweep's), every fitting density."""
+    points = [candidate(rule, learned, int(r.N), float(r.L)) for r in fitting.itertuples()]
+    return sweep.make_runs(points, seeds, STEPS)
 
 
 def score(rows: pd.DataFrame, fitting: pd.DataFrame) -> dict[str, float]:
-    """Mean Xi, mean and worst shortfall from the ridge, and the search's score (their sum).
+    """Mean Xi, mean and worst shortfall from the ridge, and the score (their sum).
 
-    ``rows``: one candidate's runs at the fitting densities.
+    With the mean shortfall's standard error over the replicates (paired across densities).
+    ``rows``: one candidate's runs at the fitting densities (columns N, L, xi, replicate).
     """
-    xi = rows.groupby("L")["xi"].mean()
-    star = fitting.set_index("L")["xi_star"]
-    shortfall = star - xi.reindex(star.index)
-    if shortfall.isna().any():
+    star = fitting.set_index(["N", "L"])["xi_star"]
+    xi = rows.groupby(["N", "L"])["xi"].mean().reindex(star.index)
+    if xi.isna().any():
         raise ValueError("score: runs missing at some fitting densities")
+    shortfall = star - xi
+    # The mean shortfall of each replicate over the densities: the replicates share seeds
+    # across densities only by chance, so they are independent draws of the mean.
+    star_of_row = star.reindex(pd.MultiIndex.from_frame(rows[["N", "L"]])).to_numpy()
+    per_replicate = (star_of_row - rows["xi"]).groupby(rows["replicate"].to_numpy()).mean()
+    sem = per_replicate.std(ddof=1) / math.sqrt(len(per_replicate))
     return {
         "xi": float(xi.mean()),
         "mean_shortfall": float(shortfall.mean()),
+        "mean_shortfall_sem": float(sem),
         "worst_shortfall": float(shortfall.max()),
         "score": float(shortfall.mean() + shortfall.max()),
     }
-
-
-def run_and_score(
-    batch: list[tuple[optuna.trial.FrozenTrial | optuna.Trial, dict[str, float]]],
-    strategy: str,
-    fitting: pd.DataFrame,
-    store: sweep.Store,
-    args: argparse.Namespace,
-) -> list[dict[str, float]]:
-    """Run a batch of candidates together (one pool for all) and score each."""
-    per = [search_runs(candidate(strategy, c), fitting, args.steps, args.seeds) for _, c in batch]
-    every = [run for runs in per for run in runs]
-    sweep.execute(every, store, args.processes, progress=args.progress)
-    table = store.table(run.key for run in every)
-    return [score(table[table["key"].isin({r.key for r in runs})], fitting) for runs in per]
 
 
 def cpu_seconds() -> float:
@@ -169,242 +226,302 @@ def cpu_seconds() -> float:
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
-def search(strategy: str, fitting: pd.DataFrame, store: sweep.Store, args) -> optuna.Study:
-    """Run (or resume) the search of ``strategy``'s constants up to ``args.trials``."""
-    space = SPACE[strategy]
-    defaults = Params()
+def study_of(name: str, rule: Rule, args: argparse.Namespace) -> optuna.Study:
+    """The rule's study (created or resumed), its first trial the rule's defaults."""
     sampler = optuna.samplers.CmaEsSampler(
-        x0={name: getattr(defaults, name) for name in space},
+        x0=rule.first(),
         popsize=args.batch,
         seed=0,
+        consider_pruned_trials=True,  # a pruned score is the same quantity, noisier
         warn_independent_sampling=False,
     )
     study = optuna.create_study(
-        study_name=strategy,
+        study_name=name,
         storage=f"sqlite:///{args.out / 'study.sqlite'}",
         sampler=sampler,
         direction="minimize",
         load_if_exists=True,
     )
-    if not study.trials:  # the first candidate is the defaults: the search's yardstick
-        study.enqueue_trial({name: getattr(defaults, name) for name in space})
-    study.set_user_attr("steps", args.steps)
-    study.set_user_attr("seeds", args.seeds)
+    if not study.trials:
+        study.enqueue_trial(rule.first())
+    return study
+
+
+def stages(study, batch, rule, fitting, store, args) -> None:
+    """Score a batch of asked trials stage by stage; tell each when pruned or complete.
+
+    At each stage the trials still in run their seeds together (one pool), report their
+    score at that many seeds, and successive halving drops the worse half ([`kept`][]).
+    """
+    alive = list(batch)
+    last: dict[int, float] = {}
+    spent: dict[int, float] = dict.fromkeys((t.number for t, _ in batch), 0.0)
+    for seeds in (s for s in SEED_STAGES if s <= args.most_seeds):
+        if not alive:
+            break
+        per = [search_runs(rule, learned, fitting, seeds) for _, learned in alive]
+        every = [run for runs in per for run in runs]
+        start = cpu_seconds()
+        sweep.execute(every, store, args.processes, progress=args.progress)
+        share = (cpu_seconds() - start) / len(alive)
+        table = store.table(run.key for run in every)
+        for (trial, _), runs in zip(alive, per, strict=True):
+            result = score(table[table["key"].isin({r.key for r in runs})], fitting)
+            trial.report(result["score"], seeds)
+            last[trial.number] = result["score"]
+            spent[trial.number] += share
+            for name, value in {**result, "cpu_seconds": spent[trial.number]}.items():
+                trial.set_user_attr(name if name == "cpu_seconds" else f"{name}@{seeds}", value)
+        # Every candidate of the batch has reported before any is judged, so each is ranked
+        # against all of them (Optuna's pruner ranks one against those that asked before it:
+        # the first of a batch would always go on).
+        reached = [
+            t.intermediate_values[seeds]
+            for t in study.get_trials(deepcopy=False)
+            if seeds in t.intermediate_values
+        ]
+        still = []
+        for trial, learned in alive:
+            if seeds < args.most_seeds and not kept(last[trial.number], reached):
+                study.tell(trial, state=optuna.trial.TrialState.PRUNED)
+            else:
+                still.append((trial, learned))
+        alive = still
+    for trial, _ in alive:
+        study.tell(trial, last[trial.number])
+
+
+def kept(value: float, reached: list[float]) -> bool:
+    """Successive halving: whether a score is in the better half of those at its stage.
+
+    ``reached``: every score at that stage so far, this one among them (lower is better).
+    """
+    ranked = sorted(reached)
+    return value <= ranked[max(len(ranked) // 2, 1) - 1]
+
+
+def search(name: str, fitting: pd.DataFrame, store: sweep.Store, args) -> optuna.Study:
+    """Run (or resume) the search of rule ``name`` up to ``args.trials`` told trials."""
+    rule = RULES[name]
+    study = study_of(name, rule, args)
     # Asked before a stop and never told: their runs are stored, so scoring them is cheap.
     stale = [t for t in study.trials if t.state == optuna.trial.TrialState.RUNNING]
     if stale:
-        tell(study, [(t, t.params) for t in stale], strategy, fitting, store, args)
-    while (done := _complete(study)) < args.trials:
-        size = min(args.batch, args.trials - done)
-        asked = [study.ask() for _ in range(size)]
-        batch = [(t, {name: r.suggest(t, name) for name, r in space.items()}) for t in asked]
-        tell(study, batch, strategy, fitting, store, args)
+        batch = [(optuna.Trial(study, t._trial_id), t.params) for t in stale]
+        stages(study, batch, rule, fitting, store, args)
+    while (done := _told(study)) < args.trials:
+        asked = [study.ask() for _ in range(min(args.batch, args.trials - done))]
+        batch = [(t, {n: r.suggest(t, n) for n, r in rule.space.items()}) for t in asked]
+        stages(study, batch, rule, fitting, store, args)
         best = study.best_trial
         print(
-            f"{strategy}: {_complete(study)}/{args.trials} candidates; best score "
+            f"{name}: {_told(study)}/{args.trials} candidates; best score "
             f"{best.value:+.4f} at {_constants(best.params)}",
             flush=True,
         )
     return study
 
 
-def tell(study, batch, strategy, fitting, store, args) -> None:
-    """Score a batch of asked trials and tell the study, with their CPU time."""
-    start = cpu_seconds()
-    results = run_and_score(batch, strategy, fitting, store, args)
-    used = (cpu_seconds() - start) / len(batch)
-    for (trial, _), result in zip(batch, results, strict=True):
-        for name, value in result.items():
-            study._storage.set_trial_user_attr(trial._trial_id, name, value)
-        study._storage.set_trial_user_attr(trial._trial_id, "cpu_seconds", used)
-        study.tell(trial.number, result["score"])
+def _told(study: optuna.Study) -> int:
+    told = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED)
+    return sum(t.state in told for t in study.trials)
 
 
-def _complete(study: optuna.Study) -> int:
-    return sum(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials)
+def _complete(study: optuna.Study) -> list:
+    done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    return sorted(done, key=lambda t: t.value)
 
 
 def _constants(params: dict[str, float]) -> str:
     return ", ".join(f"{k} = {v:.4g}" for k, v in params.items())
 
 
-def judge(
-    strategy: str, study: optuna.Study, fitting: pd.DataFrame, store: sweep.Store, args
-) -> pd.DataFrame:
-    """The finalists at T = 100,000 with 3 seeds, sorted by that score: the first is adopted.
+def judge(name: str, study: optuna.Study, fitting, store, args) -> pd.DataFrame:
+    """The finalists on seeds of their own, sorted by score: the first is the rule's best.
 
-    The best ``args.finalists`` distinct candidates of the search, and the defaults it
-    started from (the incumbent: a search must beat it at full scale, not in its own noisy
-    proxy).
+    The best ``args.finalists`` distinct candidates that reached the last stage, and the
+    rule's defaults (trial 0: a search must beat them on fresh seeds, not in its own noisy
+    proxy), whether pruned or not.
     """
-    trials = sorted(
-        (t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE),
-        key=lambda t: t.value,
-    )
+    rule = RULES[name]
     finalists, seen = [], set()
-    for t in trials:
+    for t in _complete(study):
         key = tuple(sorted(t.params.items()))
         if key not in seen:
             seen.add(key)
             finalists.append(t)
         if len(finalists) == args.finalists:
             break
-    incumbent = min(trials, key=lambda t: t.number)
-    if incumbent not in finalists:
-        finalists.append(incumbent)
-    per = [
-        final_runs(candidate(strategy, t.params), fitting, args.final_steps, args.final_seeds)
-        for t in finalists
-    ]
+    first = min(study.trials, key=lambda t: t.number)
+    if first not in finalists and first.state.is_finished():
+        finalists.append(first)
+    per = [final_runs(rule, t.params, fitting, args.final_seeds) for t in finalists]
     sweep.execute([r for runs in per for r in runs], store, args.processes, progress=args.progress)
     table = store.table(r.key for runs in per for r in runs)
     rows = []
     for t, runs in zip(finalists, per, strict=True):
         result = score(table[table["key"].isin({r.key for r in runs})], fitting)
-        rank = trials.index(t) + 1
-        rows.append({"strategy": strategy, "search_rank": rank, **t.params, **result})
+        stage = max(t.intermediate_values)
+        rows.append(
+            {
+                "rule": name,
+                "trial": t.number,
+                "defaults": t.number == first.number,
+                "search_score": t.intermediate_values[stage],
+                "search_seeds": stage,
+                "first_stage_score": t.intermediate_values[SEED_STAGES[0]],
+                **rule.constants(t.params),
+                **result,
+            }
+        )
     return pd.DataFrame(rows).sort_values("score", ignore_index=True)
+
+
+def rank_agreement(study: optuna.Study, finals: pd.DataFrame) -> dict[str, float]:
+    """Spearman's rank correlation of the first stage's scores with later ones.
+
+    ``last_stage``: over the candidates that reached the last stage, their first-stage score
+    against their last-stage score; ``finalists``: the finalists' first-stage score against
+    their score on fresh seeds. NaN where fewer than 3 candidates.
+    """
+
+    def rho(a, b) -> float:
+        return float(stats.spearmanr(a, b).statistic) if len(a) >= 3 else math.nan
+
+    done = _complete(study)
+    return {
+        "last_stage": rho(
+            [t.intermediate_values[SEED_STAGES[0]] for t in done], [t.value for t in done]
+        ),
+        "last_stage_n": len(done),
+        "finalists": rho(finals["first_stage_score"], finals["score"]),
+        "finalists_n": len(finals),
+    }
 
 
 def report(studies, finals: pd.DataFrame, fitting: pd.DataFrame, args, wall: float) -> str:
     """The search's report (Markdown)."""
+    sizes = ", ".join(str(n) for n in args.sizes)
     lines = [
-        "# Learning the constants of the strategies that adapt k",
+        "# The rules that adapt k, learned on two swarm sizes at once",
         "",
-        f"- command: python batch/fit_adaptive_k.py {' '.join(sys.argv[1:])}".rstrip(),
+        f"- command: python batch/fit_adaptive_k.py {' '.join(args.argv)}".rstrip(),
         f"- date: {datetime.now(UTC):%Y-%m-%d %H:%M} UTC; model version {MODEL_VERSION}",
-        f"- fitting set: N = {N}, the {len(fitting)} densities of every other transition "
-        "density of the map (docs/landscape/runs.sqlite): rho = "
-        + ", ".join(f"{r:.4g}" for r in fitting["rho"]),
-        f"- the ridge there (Xi*, map at T = {FINAL_STEPS:,}, 3 seeds): mean "
-        f"{fitting['xi_star'].mean():.3f}; k* = {', '.join(map(str, fitting['k_star']))}",
+        f"- fitting set: N = {sizes}, {len(fitting)} transition densities of their maps (at "
+        f"most {DENSITIES_PER_SIZE} per size, spread evenly): "
+        + "; ".join(
+            f"N = {n}: rho = " + ", ".join(f"{r:.4g}" for r in part["rho"])
+            for n, part in fitting.groupby("N")
+        ),
+        f"- the ridge there (Xi* of the maps, T = {STEPS:,}, 3 seeds): mean "
+        f"{fitting['xi_star'].mean():.3f}",
         f"- search: Optuna {optuna.__version__} CMA-ES (population {args.batch}, started at "
-        f"the defaults), runs of T = {args.steps:,} with {args.seeds} seed(s) per density "
-        "(common random numbers); score = mean + worst shortfall from Xi* (lower is better)",
-        f"- finalists: the best {args.finalists} by score, judged at T = "
-        f"{args.final_steps:,} with {args.final_seeds} seeds of their own",
+        "each rule's defaults), successive halving over seeds: "
+        + ", ".join(str(s) for s in SEED_STAGES if s <= args.most_seeds)
+        + f" seeds per density at T = {STEPS:,} (common random numbers); score = mean + "
+        "worst shortfall from Xi* (lower is better)",
+        f"- finalists: the best {args.finalists} of the last stage and the defaults, on "
+        f"{args.final_seeds} seeds of their own",
         f"- wall time of this invocation: {wall / 60:.1f} min",
         "",
-        "## Budget",
+        "## The rules, each at its best finalist on fresh seeds",
         "",
-        "| strategy | candidates | search runs | search CPU | finalist runs |",
-        "|---|---|---|---|---|",
+        "| rule | what it is | candidates (pruned) | CPU | mean shortfall | worst | score "
+        "| first stage ranks the last (Spearman, n) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    for strategy, study in studies.items():
-        done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
-        cpu = sum(t.user_attrs.get("cpu_seconds", math.nan) for t in done)
+    for name, study in studies.items():
+        told = [t for t in study.trials if t.state.is_finished()]
+        pruned = sum(t.state == optuna.trial.TrialState.PRUNED for t in told)
+        cpu = sum(t.user_attrs.get("cpu_seconds", 0.0) for t in told)
+        mine = finals[finals["rule"] == name]
+        best = mine.iloc[0]
+        agree = rank_agreement(study, mine)
         lines.append(
-            f"| {strategy} | {len(done)} | {len(done) * len(fitting) * args.seeds} | "
-            f"{cpu / 60:.1f} min | {args.finalists * len(fitting) * args.final_seeds} |"
+            f"| {name} | {RULES[name].doc} | {len(told)} ({pruned}) | {cpu / 3600:.1f} h | "
+            f"{best['mean_shortfall']:+.3f} ± {best['mean_shortfall_sem']:.3f} | "
+            f"{best['worst_shortfall']:+.3f} | {best['score']:+.3f} | "
+            f"{agree['last_stage']:.2f} ({agree['last_stage_n']}) |"
         )
-    for strategy, study in studies.items():
-        names = list(SPACE[strategy])
-        done = sorted(
-            (t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE),
-            key=lambda t: t.value,
-        )
+    for name in studies:
+        names = [*RULES[name].fixed, *RULES[name].space]
+        mine = finals[finals["rule"] == name]
+        agree = rank_agreement(studies[name], mine)
         lines += [
             "",
-            f"## {strategy}: the best candidates of the search (T = {args.steps:,})",
+            f"## {name}: the finalists on {args.final_seeds} fresh seeds",
             "",
-            "| trial | " + " | ".join(names) + " | mean Xi | mean shortfall | worst | score |",
-            "|---" * (len(names) + 5) + "|",
-        ]
-        for t in done[:10]:
-            a = t.user_attrs
-            values = " | ".join(f"{t.params[n]:.4g}" for n in names)
-            lines.append(
-                f"| {t.number} | {values} | {a['xi']:.3f} | {a['mean_shortfall']:+.3f} | "
-                f"{a['worst_shortfall']:+.3f} | {t.value:+.3f} |"
-            )
-        first = [t for t in done if t.number == min(u.number for u in study.trials)]
-        for t in first:
-            lines.append(
-                f"\nThe first trial ({t.number}) is the defaults the search started from "
-                f"({_constants(t.params)}): score {t.value:+.3f}."
-            )
-        mine = finals[finals["strategy"] == strategy]
-        lines += [
+            f"{RULES[name].doc}. Rank correlation of the finalists' first-stage scores with "
+            f"their fresh ones: {agree['finalists']:.2f} ({agree['finalists_n']} finalists).",
             "",
-            f"## {strategy}: the finalists at T = {args.final_steps:,}, {args.final_seeds} seeds",
-            "",
-            f"The best {args.finalists} of the search and the defaults it started from (rank "
-            f"{mine['search_rank'].max()} or better), on seeds of their own; the first row, "
-            "the best score here, is the one to adopt.",
-            "",
-            "| search rank | "
-            + " | ".join(names)
-            + " | mean Xi | mean shortfall | worst | score |",
+            "| trial | " + " | ".join(names) + " | search score (seeds) | mean shortfall "
+            "| worst | score |",
             "|---" * (len(names) + 5) + "|",
         ]
         for _, row in mine.iterrows():
             values = " | ".join(f"{row[n]:.4g}" for n in names)
+            mark = " (defaults)" if row["defaults"] else ""
             lines.append(
-                f"| {row['search_rank']} | {values} | {row['xi']:.3f} | "
-                f"{row['mean_shortfall']:+.3f} | {row['worst_shortfall']:+.3f} | "
+                f"| {row['trial']}{mark} | {values} | {row['search_score']:+.3f} "
+                f"({row['search_seeds']}) | {row['mean_shortfall']:+.3f} ± "
+                f"{row['mean_shortfall_sem']:.3f} | {row['worst_shortfall']:+.3f} | "
                 f"{row['score']:+.3f} |"
             )
     return "\n".join(lines) + "\n"
 
 
-def main() -> int:
-    """Search, judge the finalists and write the report; returns the exit status."""
-    parser = argparse.ArgumentParser(
-        description="Learn the constants of the strategies that adapt k against the map's "
-        "ridge (N = 50, every other transition density), with Optuna's CMA-ES; resumable."
-    )
+def parse(argv: list[str]) -> argparse.Namespace:
+    """The command line."""
+    parser = cli.Parser(name="fit_adaptive_k", description=__doc__.split("\n\n")[0])
     parser.add_argument(
-        "--strategy", nargs="+", default=list(SPACE), choices=list(SPACE),
-        help=f"The strategies whose constants are learned. Default: {' '.join(SPACE)}.",
+        "--rule", nargs="+", default=list(RULES), choices=list(RULES),
+        help=f"The rules learned. Default: {' '.join(RULES)}.",
     )  # fmt: skip
     parser.add_argument(
-        "--trials", type=int, default=96, help="Candidates per strategy. Default: 96."
-    )
-    parser.add_argument(
-        "--batch", type=int, default=8, help="CMA-ES population, run together. Default: 8."
-    )
-    parser.add_argument(
-        "--steps", type=int, default=50_000, help="T of a search run. Default: 50000."
-    )
-    parser.add_argument(
-        "--seeds", type=int, default=1, help="Seeds per density in the search. Default: 1."
-    )
-    parser.add_argument(
-        "--finalists", type=int, default=3, help="Candidates judged at full scale. Default: 3."
-    )
-    parser.add_argument(
-        "--final-steps", type=int, default=FINAL_STEPS,
-        help=f"T of a finalist's runs. Default: {FINAL_STEPS}.",
+        "--sizes", type=int, nargs="+", default=list(paper.FIT_SIZES),
+        help=f"The sizes fitted on together. Default: {' '.join(map(str, paper.FIT_SIZES))}.",
     )  # fmt: skip
+    parser.add_argument("--trials", type=int, default=32, help="Candidates per rule. Default: 32.")
+    parser.add_argument("--batch", type=int, default=8, help="CMA-ES population. Default: 8.")
     parser.add_argument(
-        "--final-seeds", type=int, default=FINAL_SEEDS,
-        help=f"Seeds per density of a finalist. Default: {FINAL_SEEDS}.",
+        "--most-seeds", type=int, default=SEED_STAGES[-1],
+        help=f"The last stage's seeds per density. Default: {SEED_STAGES[-1]}.",
     )  # fmt: skip
+    parser.add_argument("--finalists", type=int, default=3, help="Judged again. Default: 3.")
     parser.add_argument(
-        "--out", type=Path, default=OUT, help=f"The search's folder. Default: {OUT}."
+        "--final-seeds", type=int, default=8, help="A finalist's fresh seeds. Default: 8."
     )
-    parser.add_argument("--map", type=Path, default=MAP, help=f"The map's store. Default: {MAP}.")
-    parser.add_argument(
-        "--processes", type=int, default=None, help="Worker processes. Default: one per core."
-    )
+    parser.add_argument("--out", type=Path, default=OUT, help=f"Default: {OUT}.")
+    parser.add_argument("--processes", type=int, help="Worker processes. Default: one per core.")
     parser.add_argument(
         "--no-progress", dest="progress", action="store_false", help="No progress bars."
     )
-    args = parser.parse_args()
-    for name in ("trials", "batch", "steps", "seeds", "finalists", "final_steps", "final_seeds"):
-        if getattr(args, name) < 1:
-            option = name.replace("_", "-")
-            parser.error(f"--{option}: got {getattr(args, name)}, expected an integer >= 1")
-    if not args.map.exists():
-        parser.error(f"--map: no store at {args.map} (run phase_sweep.py --figure landscape)")
+    args = parser.parse_args(argv)
+    for name in ("trials", "batch", "most_seeds", "finalists", "final_seeds", "processes"):
+        value = getattr(args, name)
+        if value is not None and value < 1:
+            parser.error(f"--{name.replace('_', '-')}: got {value}, expected an integer >= 1")
+    if args.most_seeds not in SEED_STAGES:
+        parser.error(f"--most-seeds: got {args.most_seeds}, expected one of {SEED_STAGES}")
+    for n in args.sizes:
+        if n < 2:
+            parser.error(f"--sizes: got {n}, expected swarm sizes >= 2")
+    args.sizes = tuple(args.sizes)
+    args.argv = argv
+    return args
+
+
+def main(argv: list[str]) -> int:
+    """Search, judge the finalists and write the report; returns the exit status."""
+    args = parse(argv)
     start = time.perf_counter()
     optuna.logging.set_verbosity(optuna.logging.WARNING)
+    fitting = fitting_set(args.sizes)
     args.out.mkdir(parents=True, exist_ok=True)
-    fitting = fitting_set(args.map)
     store = sweep.Store(args.out / "runs.sqlite")
-    print(f"fitting set: N = {N}, rho = {', '.join(f'{r:.4g}' for r in fitting['rho'])}")
-    studies = {s: search(s, fitting, store, args) for s in args.strategy}
-    finals = pd.concat([judge(s, studies[s], fitting, store, args) for s in args.strategy])
+    print(f"fitting set: {len(fitting)} densities of N = {', '.join(map(str, args.sizes))}")
+    studies = {name: search(name, fitting, store, args) for name in args.rule}
+    finals = pd.concat([judge(n, studies[n], fitting, store, args) for n in args.rule])
     finals.to_csv(args.out / "finalists.csv", index=False)
     text = report(studies, finals, fitting, args, time.perf_counter() - start)
     (args.out / "report.md").write_text(text)
@@ -413,4 +530,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

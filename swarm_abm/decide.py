@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -381,6 +382,32 @@ def environments(map_runs: pd.DataFrame, sizes: tuple[int, ...]) -> list[Environ
             bar = BAR.get(row.N, 0.03)
             out.append(Environment(row.N, row.L, row.rho, row.k_star, fixed[row.N].k, bar))
     return sorted(out, key=lambda e: (sizes.index(e.N), e.rho))
+
+
+def map_runs(folder: Path, sizes: tuple[int, ...], steps: int = 100_000) -> pd.DataFrame:
+    """The fixed-k runs of every map of ``sizes`` stored under ``folder`` (k sweeps only).
+
+    Args:
+        folder: where each map's store is, ``folder/<figure>/runs.sqlite``
+            (``swarm_abm.paper.MAPS``); a map not there is left out.
+        sizes: the N to take.
+        steps: T of the runs taken (the paper's).
+    """
+    from .claims import runs_of
+    from .landscape import k_sweeps
+    from .paper import KFAMILY_PRESET, MAPS
+    from .sweep import COLUMNS, Store
+
+    base = Params.preset(KFAMILY_PRESET)
+    parts = []
+    for figure, held in MAPS.items():
+        path = Path(folder) / figure / "runs.sqlite"
+        if path.exists() and set(held) & set(sizes):
+            table = runs_of(Store(path).table(), base)
+            keep = (table["steps"] == steps) & (table["strategy"] == base.strategy)
+            parts.append(table[keep & table["N"].isin(sizes)])
+    table = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=COLUMNS)
+    return k_sweeps(table)
 
 
 def paired_run(params: Params, replicate: int, steps: int) -> Run:

@@ -345,6 +345,11 @@ SIZE_GUESS = (0.555, -0.527)
 is read off them."""
 
 
+MAPS = {"landscape": LANDSCAPE_SIZES, "landscape_unfitted": UNFITTED_SIZES, "landscape_fit": (70,)}
+"""Each figure that maps the k-rho landscape, and the sizes it maps (its store is
+``<folder>/<figure>/runs.sqlite``, e.g. docs/landscape/runs.sqlite)."""
+
+
 def size_densities(n: int) -> list[float]:
     """The densities of the size N = n mapped one by one ([`SIZE_TRANSITION`][])."""
     low, high = SIZE_TRANSITION[n]

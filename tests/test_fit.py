@@ -1,15 +1,16 @@
-"""batch/fit_adaptive_k.py: candidates scored against the ridge, a search that resumes."""
+"""batch/fit_adaptive_k.py: rules learned on two sizes at once, seeds in stages, resumable."""
 
 import sqlite3
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import optuna
 import pandas as pd
 import pytest
 
-from swarm_abm import Params
+from swarm_abm import paper
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "batch" / "fit_adaptive_k.py"
@@ -19,77 +20,119 @@ import fit_adaptive_k  # noqa: E402
 
 
 def test_a_candidates_score_is_its_mean_plus_its_worst_shortfall_from_the_ridge():
-    fitting = pd.DataFrame({"L": [20.0, 30.0, 40.0], "xi_star": [0.9, 0.5, 0.2]})
-    rows = pd.DataFrame({"L": [20.0, 20.0, 30.0, 40.0], "xi": [0.85, 0.87, 0.52, 0.1]})
+    fitting = pd.DataFrame({"N": [30, 30, 70], "L": [20.0, 30.0, 40.0], "xi_star": [0.9, 0.5, 0.2]})
+    rows = pd.DataFrame(
+        {
+            "N": [30, 30, 30, 30, 70, 70],
+            "L": [20.0, 20.0, 30.0, 30.0, 40.0, 40.0],
+            "xi": [0.85, 0.87, 0.52, 0.50, 0.1, 0.2],
+            "replicate": [0, 1, 0, 1, 0, 1],
+        }
+    )
     result = fit_adaptive_k.score(rows, fitting)
-    shortfall = [0.9 - 0.86, 0.5 - 0.52, 0.2 - 0.1]
-    assert result["xi"] == pytest.approx((0.86 + 0.52 + 0.1) / 3)
+    shortfall = [0.9 - 0.86, 0.5 - 0.51, 0.2 - 0.15]
+    assert result["xi"] == pytest.approx((0.86 + 0.51 + 0.15) / 3)
     assert result["mean_shortfall"] == pytest.approx(sum(shortfall) / 3)
-    assert result["worst_shortfall"] == pytest.approx(0.1)
-    assert result["score"] == pytest.approx(sum(shortfall) / 3 + 0.1)
+    assert result["worst_shortfall"] == pytest.approx(0.05)
+    assert result["score"] == pytest.approx(sum(shortfall) / 3 + 0.05)
+    # the standard error of the mean shortfall over the two replicates' own means
+    by_replicate = [(0.05 - 0.02 + 0.1) / 3, (0.03 + 0.0 + 0.0) / 3]
+    assert result["mean_shortfall_sem"] == pytest.approx(abs(by_replicate[0] - by_replicate[1]) / 2)
     with pytest.raises(ValueError, match="missing"):
-        fit_adaptive_k.score(rows[rows["L"] != 40.0], fitting)
+        fit_adaptive_k.score(rows[rows["N"] != 70], fitting)
 
 
-def test_every_candidate_runs_on_the_same_seeds_and_the_fitting_set_is_half_the_transition():
-    fitting = fit_adaptive_k.fitting_set(fit_adaptive_k.MAP)
-    assert len(fitting) == 11 and (fitting["N"] == 50).all()
-    assert fitting["xi_star"].between(0.1, 0.95).all()
-    one = fit_adaptive_k.candidate("law_k", {"law_scale": 0.3})
-    two = fit_adaptive_k.candidate("law_k", {"law_scale": 0.9})
-    runs = [fit_adaptive_k.search_runs(p, fitting, 100, 2) for p in (one, two)]
-    assert [r.seed for r in runs[0]] == [r.seed for r in runs[1]]
-    assert len({r.seed for r in runs[0]}) == 22
-    assert {r.key for r in runs[0]}.isdisjoint(r.key for r in runs[1])
-
-
-def _search(out, trials):
-    return subprocess.run(
-        [
-            sys.executable,
-            str(SCRIPT),
-            *("--strategy", "law_k", "--trials", str(trials), "--batch", "2"),
-            *("--steps", "40", "--finalists", "1", "--final-steps", "50", "--final-seeds", "1"),
-            *("--out", str(out), "--processes", "1", "--no-progress"),
-        ],
-        capture_output=True,
-        text=True,
+def test_the_fitting_set_spreads_over_each_fit_sizes_transition():
+    fitting = fit_adaptive_k.fitting_set((30, 20))
+    assert set(fitting["N"]) == {30, 20}
+    for _, part in fitting.groupby("N"):
+        assert len(part) == fit_adaptive_k.DENSITIES_PER_SIZE
+        assert part["xi_star"].between(0.1, 0.95).all()
+        assert part["rho"].is_monotonic_increasing and part["rho"].is_unique
+    # its ends are the ends of the transition
+    maps = fit_adaptive_k.decide.map_runs(ROOT / "docs", (30,))
+    ridge = fit_adaptive_k.landscape.ridge(maps, resamples=1)
+    inside = ridge[fit_adaptive_k.landscape.in_transition(ridge)]
+    mine = fitting[fitting["N"] == 30]
+    assert (
+        mine["rho"].iloc[0] == inside["rho"].min() and mine["rho"].iloc[-1] == inside["rho"].max()
     )
 
 
-def _runs_of_length(out, steps):
+def test_every_candidate_runs_on_the_same_seeds_and_a_rule_holds_its_fixed_constants():
+    fitting = fit_adaptive_k.fitting_set((20,))
+    rule = fit_adaptive_k.RULES["fraction_of_N"]
+    assert rule.strategy == "law_feedback_k" and rule.first()["law_scale"] == 0.3
+    one, two = ({"law_scale": s, "law_gain": 1.0} for s in (0.2, 0.4))
+    runs = [fit_adaptive_k.search_runs(rule, c, fitting, 2) for c in (one, two)]
+    assert [r.seed for r in runs[0]] == [r.seed for r in runs[1]]
+    assert len({r.seed for r in runs[0]}) == 2 * len(fitting)
+    assert {r.key for r in runs[0]}.isdisjoint(r.key for r in runs[1])
+    assert {r.params.law_exponent for r in runs[0]} == {0.0}
+    assert {r.params.k for r in runs[0]} == {paper.ADAPTING_START_K}
+    # the first stage's seeds are the later stages' first replicates
+    more = fit_adaptive_k.search_runs(rule, one, fitting, 4)
+    assert {r.key for r in runs[0]} < {r.key for r in more}
+
+
+def _search(out, trials, monkeypatch):
+    monkeypatch.setattr(fit_adaptive_k, "STEPS", 3000)  # a short T: the mechanics, not the science
+    argv = [
+        *("--rule", "law_k", "--sizes", "20", "--trials", str(trials), "--batch", "4"),
+        *("--most-seeds", "2", "--finalists", "1", "--final-seeds", "2"),
+        *("--out", str(out), "--processes", "1", "--no-progress"),
+    ]
+    # Optuna steps just inside a range's end of 0 (law_exponent's), a subnormal number that
+    # the suite's strict numerics would raise on: that underflow is Optuna's, not ours.
+    with np.errstate(under="ignore"):
+        assert fit_adaptive_k.main(argv) == 0
+
+
+def _runs(out):
     with sqlite3.connect(out / "runs.sqlite") as db:
-        rows = [r for (r,) in db.execute("SELECT row FROM runs")]
-    return sum(f'"steps": {steps},' in r for r in rows)
+        return db.execute("SELECT count(*) FROM runs").fetchone()[0]
 
 
 @pytest.mark.slow
-def test_a_search_started_again_resumes_and_reruns_no_stored_run(tmp_path):
-    first = _search(tmp_path, 2)
-    assert first.returncode == 0, first.stderr
-    assert _runs_of_length(tmp_path, 40) == 2 * 11
-    report = (tmp_path / "report.md").read_text()
-    assert "| law_k | 2 | 22 |" in report
-    d = Params()
-    defaults = f"law_scale = {d.law_scale:.4g}, law_exponent = {d.law_exponent:.4g}"
-    assert f"{defaults}, law_window = {d.law_window}" in report  # trial 0: the defaults
-    again = _search(tmp_path, 3)
-    assert again.returncode == 0, again.stderr
-    assert _runs_of_length(tmp_path, 40) == 3 * 11  # one new candidate's runs only
+def test_a_search_prunes_by_stages_and_started_again_reruns_no_stored_run(tmp_path, monkeypatch):
+    _search(tmp_path, 4, monkeypatch)
     study = optuna.load_study(study_name="law_k", storage=f"sqlite:///{tmp_path / 'study.sqlite'}")
-    assert sum(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials) == 3
-    finalists = pd.read_csv(tmp_path / "finalists.csv")
-    # the best candidate, and the defaults the search started from if they are not it
-    assert len(finalists) in (1, 2) and _runs_of_length(tmp_path, 50) == 11 * len(finalists)
-    assert finalists["score"].is_monotonic_increasing
+    states = [t.state for t in study.trials]
+    pruned = [t for t in study.trials if t.state == optuna.trial.TrialState.PRUNED]
+    complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    assert len(states) == 4 and pruned and complete  # successive halving dropped some
+    assert all(set(t.intermediate_values) == {1} for t in pruned)
+    assert all(set(t.intermediate_values) == {1, 2} for t in complete)
+    # the defaults are trial 0, the yardstick, judged on fresh seeds whether pruned or not
+    assert study.trials[0].params == fit_adaptive_k.RULES["law_k"].first()
+    finals = pd.read_csv(tmp_path / "finalists.csv")
+    assert finals["defaults"].any() and finals["score"].is_monotonic_increasing
+    densities = fit_adaptive_k.DENSITIES_PER_SIZE
+    searched = densities * (4 + 2 * len(complete) - len(complete))  # 1 seed each, +1 if kept
+    assert _runs(tmp_path) == searched + densities * 2 * len(finals)
+    report = (tmp_path / "report.md").read_text()
+    assert "| law_k | law_k: the law of k* at the tracker's own rho_L | 4 (" in report
+    assert "(defaults)" in report
+    before = _runs(tmp_path)
+    _search(tmp_path, 5, monkeypatch)
+    study = optuna.load_study(study_name="law_k", storage=f"sqlite:///{tmp_path / 'study.sqlite'}")
+    assert len(study.trials) == 5
+    new = study.trials[4]
+    kept = 2 if new.state == optuna.trial.TrialState.COMPLETE else 1
+    added = densities * kept
+    finals_again = pd.read_csv(tmp_path / "finalists.csv")
+    added += densities * 2 * len(set(finals_again["trial"]) - set(finals["trial"]))
+    assert _runs(tmp_path) == before + added  # the new candidate's runs and new finalists' only
 
 
 @pytest.mark.parametrize(
     ("args", "message"),
     [
         (["--trials", "0"], "--trials: got 0, expected an integer >= 1"),
-        (["--map", "no/such.sqlite"], "--map: no store at no/such.sqlite"),
-        (["--strategy", "adaptive"], "invalid choice: 'adaptive'"),
+        (["--most-seeds", "3"], "--most-seeds: got 3, expected one of (1, 2, 4, 8)"),
+        (["--sizes", "1"], "--sizes: got 1, expected swarm sizes >= 2"),
+        (["--sizes", "12"], "no transition of N = 12 in a map"),
+        (["--rule", "adaptive"], "invalid choice: 'adaptive'"),
     ],
 )
 def test_a_bad_option_is_one_line_and_exit_2(tmp_path, args, message):
