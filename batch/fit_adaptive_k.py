@@ -13,7 +13,7 @@ landscape --figure landscape_fit`` first). Every other size mapped (N = 20, 40, 
 A rule ([`RULES`][]) is a strategy and which of its constants are learned (the others fixed):
 the two rules of today (``adaptive_k``, ``law_k``) and those of ``law_feedback_k`` (the law
 as a prior with feedback, k a fraction of N, a set point that follows rho_L, a ceiling on
-k). The search is Optuna's CMA-ES over a rule's constants, started at its defaults. A
+k). The search is Optuna's CMA-ES over a rule's constants, its first trial the defaults. A
 candidate's score is its mean shortfall from the ridge plus its worst one, over the fitting
 set, from runs at the paper's T = 100,000 (a shorter T ranked candidates backwards: the
 search of docs/adaptive_k/search), on seeds every candidate shares (common random numbers).
@@ -228,8 +228,9 @@ def cpu_seconds() -> float:
 
 def study_of(name: str, rule: Rule, args: argparse.Namespace) -> optuna.Study:
     """The rule's study (created or resumed), its first trial the rule's defaults."""
+    # CMA-ES starts at the middle of the ranges (its x0 is deprecated since Optuna 4.9); the
+    # defaults are trial 0, the yardstick every finalist is judged beside.
     sampler = optuna.samplers.CmaEsSampler(
-        x0=rule.first(),
         popsize=args.batch,
         seed=0,
         consider_pruned_trials=True,  # a pruned score is the same quantity, noisier
@@ -415,7 +416,7 @@ def report(studies, finals: pd.DataFrame, fitting: pd.DataFrame, args, wall: flo
         ),
         f"- the ridge there (Xi* of the maps, T = {STEPS:,}, 3 seeds): mean "
         f"{fitting['xi_star'].mean():.3f}",
-        f"- search: Optuna {optuna.__version__} CMA-ES (population {args.batch}, started at "
+        f"- search: Optuna {optuna.__version__} CMA-ES (population {args.batch}; trial 0 "
         "each rule's defaults), successive halving over seeds: "
         + ", ".join(str(s) for s in SEED_STAGES if s <= args.most_seeds)
         + f" seeds per density at T = {STEPS:,} (common random numbers); score = mean + "
