@@ -345,7 +345,13 @@ SIZE_GUESS = (0.555, -0.527)
 is read off them."""
 
 
-MAPS = {"landscape": LANDSCAPE_SIZES, "landscape_unfitted": UNFITTED_SIZES, "landscape_fit": (70,)}
+FIT_MAPPED = tuple(n for n in FIT_SIZES if n in SIZE_TRANSITION)
+"""The fit sizes with a map of their own (the ``landscape_fit`` figure): N = 70."""
+MAPS = {
+    "landscape": LANDSCAPE_SIZES,
+    "landscape_unfitted": UNFITTED_SIZES,
+    "landscape_fit": FIT_MAPPED,
+}
 """Each figure that maps the k-rho landscape, and the sizes it maps (its store is
 ``<folder>/<figure>/runs.sqlite``, e.g. docs/landscape/runs.sqlite)."""
 
@@ -707,7 +713,7 @@ _FIGURES: dict[str, Figure | Callable[[], Figure]] = {
     "landscape_fit": Figure(
         "The map of N = 70, the second size the strategies that adapt k are fitted on, and "
         "those strategies against its ridge",
-        _size_maps(tuple(n for n in FIT_SIZES if n in SIZE_TRANSITION)),
+        _size_maps(FIT_MAPPED),
         KFAMILY_PRESET,
     ),
     "drops": lambda: Figure(
