@@ -1,12 +1,13 @@
 """The rules that adapt k against the ridge, decided beyond the noise: paired seeds, intervals.
 
     python batch/decide.py [--sizes 50 40 30 20 100 150] [--out docs/decide] [--processes P]
-        [--most-seeds 128] [--report-only]
+        [--most-seeds 128] [--rules-from docs/adaptive_k/across/finalists.csv] [--report-only]
 
 At every transition density of each size's map (the ridge's densities with 0.1 <= Xi* <
 0.95), four contenders run on the same seeds (``swarm_abm.decide.paired_seed``): the
 ridge's k* (chosen on the map's own seeds), the best single fixed k of that N, and the
-rules ``adaptive_k`` and ``law_k`` at their defaults (from k = 10). Each rule's shortfall
+rules ``adaptive_k`` and ``law_k`` at their defaults (from k = 10), and with ``--rules-from``
+each rule's best finalist of the search across sizes (batch/fit_adaptive_k.py). Each rule's shortfall
 from k* is judged against the bar of its N (0.02 for N = 50, 0.03 for the others) with its
 95 % interval; where the interval straddles the bar, every contender of that density gets
 more seeds (8, 16, 32, ...), until the interval clears the bar, the difference's standard
@@ -36,14 +37,15 @@ import numpy as np
 import pandas as pd
 
 from swarm_abm import cli, decide, landscape, paper, sweep
-from swarm_abm.params import MODEL_VERSION, Params
+from swarm_abm.params import MODEL_VERSION, PARAMETERS, Params
 
 ROOT = Path(__file__).resolve().parent.parent
 MAPS = ROOT / "docs"
 """Where each map's store is (``<MAPS>/<figure>/runs.sqlite``, ``swarm_abm.paper.MAPS``)."""
 SIZES = (50, 40, 30, 20, *paper.UNFITTED_SIZES)
 """The sizes judged by default, N = 50 first (the strictest bar)."""
-RULES = paper.LANDSCAPE_ADAPTING
+RULES = decide.at_defaults(paper.LANDSCAPE_ADAPTING)
+"""The rules judged by default: the landscape's, at their defaults."""
 STEPS = paper.PAPER_STEPS
 OUT = Path("runs") / "decide"
 
@@ -62,6 +64,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
         default=decide.STAGES[-1],
         help=f"The ceiling of seeds per density. Default: {decide.STAGES[-1]}.",
     )
+    parser.add_argument(
+        "--rules-from",
+        type=Path,
+        help="Also judge the best finalist of each rule in this finalists.csv "
+        "(batch/fit_adaptive_k.py), named RULE (learned).",
+    )
     parser.add_argument("--report-only", action="store_true", help="Run nothing; write the report.")
     parser.add_argument("--no-progress", action="store_true", help="Show no progress bar.")
     args = parser.parse_args(argv)
@@ -72,14 +80,38 @@ def parse(argv: list[str]) -> argparse.Namespace:
     if any(n < 2 for n in args.sizes):
         cli.fail("decide", f"--sizes: got {args.sizes}, expected swarm sizes >= 2")
     args.stages = (*(s for s in decide.STAGES if s < args.most_seeds), args.most_seeds)
+    args.rules = dict(RULES)
+    if args.rules_from is not None:
+        try:
+            args.rules |= learned_rules(pd.read_csv(args.rules_from))
+        except (OSError, ValueError, KeyError) as error:
+            cli.fail("decide", f"--rules-from: cannot read {args.rules_from}: {error}")
     return args
 
 
+def learned_rules(finalists: pd.DataFrame) -> dict[str, dict]:
+    """Each rule's best finalist (the lowest score on fresh seeds) as a rule to judge.
+
+    ``finalists``: batch/fit_adaptive_k.py's finalists.csv (columns ``rule``, ``score``,
+    ``strategy`` and the rule's constants).
+
+    Raises:
+        KeyError: if a column is missing.
+    """
+    out = {}
+    for name, rows in finalists.groupby("rule", sort=False):
+        best = rows.sort_values("score").iloc[0]
+        fields = [c for c in rows.columns if c in PARAMETERS and c != "strategy"]
+        constants = {c: best[c].item() for c in fields if pd.notna(best[c])}
+        out[f"{name} (learned)"] = {"strategy": best["strategy"], **constants}
+    return out
+
+
 def judge_all(
-    table: pd.DataFrame, envs: list[decide.Environment], stages: tuple[int, ...]
+    table: pd.DataFrame, envs: list[decide.Environment], rules: decide.Rules, stages
 ) -> list[decide.Judged]:
     """Every rule at every environment on the stored paired runs."""
-    return [j for env in envs for j in decide.judge(table, env, RULES, STEPS, stages)]
+    return [j for env in envs for j in decide.judge(table, env, rules, STEPS, stages)]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -96,16 +128,16 @@ def run(args: argparse.Namespace) -> int:
     store = sweep.Store(args.out / "runs.sqlite")
     start, cpu_start, ran = time.perf_counter(), _cpu(), 0
     while not args.report_only:
-        judged = judge_all(store.table(), envs, args.stages)
+        judged = judge_all(store.table(), envs, args.rules, args.stages)
         stored = store.keys()
-        todo = [r for r in decide.wanted_runs(judged, RULES, STEPS) if r.key not in stored]
+        todo = [r for r in decide.wanted_runs(judged, args.rules, STEPS) if r.key not in stored]
         if not todo:
             break
         stage = max(j.wanted for j in judged)
         print(f"decide: {len(todo)} runs for up to {stage} paired seeds a density")
         stats = sweep.execute(todo, store, args.processes, progress=not args.no_progress)
         ran += stats["ran"]
-    judged = judge_all(store.table(), envs, args.stages)
+    judged = judge_all(store.table(), envs, args.rules, args.stages)
     write(args, maps, judged, ran, time.perf_counter() - start, _cpu() - cpu_start)
     print(f"decide: wrote {args.out / 'report.md'}")
     return 0
@@ -219,14 +251,14 @@ def report(
             f"{lift.max():+.3f}).",
             "",
         ]
-    lines += _shared(table)
-    for rule in RULES:
+    lines += _shared(table, args.rules)
+    for rule in args.rules:
         lines += _rule_section(table[table["rule"] == rule], rule)
-    lines += _allocation(table)
+    lines += _allocation(table, args.rules)
     return "\n".join(lines) + "\n"
 
 
-def _shared(table: pd.DataFrame) -> list[str]:
+def _shared(table: pd.DataFrame, rules: decide.Rules) -> list[str]:
     """What the contenders share at one seed: the start and the target's first steps."""
     if table.empty:
         return []
@@ -239,7 +271,7 @@ def _shared(table: pd.DataFrame) -> list[str]:
         int(first["fixed_k"]),
         float(first["bar"]),
     )
-    contenders = list(env.contenders(RULES).values())
+    contenders = list(env.contenders(rules).values())
     seed = decide.paired_seed(contenders[0], 0)
     same = decide.shared_start(seed, *contenders, steps=5000)
     start = "the same start" if same["start"] else "different starts (a bug)"
@@ -308,14 +340,14 @@ def _average(rows: pd.DataFrame, column: str) -> decide.Difference:
     )
 
 
-def _allocation(table: pd.DataFrame) -> list[str]:
+def _allocation(table: pd.DataFrame, rules: decide.Rules) -> list[str]:
     if table.empty:
         return []
     per_density = table.groupby(["N", "L"]).agg(
         seeds=("seeds", "max"), k_star=("k_star", "first"), fixed_k=("fixed_k", "first")
     )
     # k* and the fixed k are one contender where they are the same k
-    contenders = 2 + len(RULES) - (per_density["k_star"] == per_density["fixed_k"])
+    contenders = 2 + len(rules) - (per_density["k_star"] == per_density["fixed_k"])
     used = int((per_density["seeds"] * contenders).sum())
     most = int(per_density["seeds"].max())
     equal = int((most * contenders).sum())
@@ -323,7 +355,7 @@ def _allocation(table: pd.DataFrame) -> list[str]:
         "## Runs used",
         "",
         f"{used:,} paired runs over {len(per_density)} densities (the ridge's k*, the fixed k "
-        f"where it is another k, and {len(RULES)} rules); an equal allocation giving every "
+        f"where it is another k, and {len(rules)} rules); an equal allocation giving every "
         f"density the {most} seeds the most demanding one got would take {equal:,}.",
         "",
     ]

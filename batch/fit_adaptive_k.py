@@ -366,6 +366,7 @@ def judge(name: str, study: optuna.Study, fitting, store, args) -> pd.DataFrame:
         rows.append(
             {
                 "rule": name,
+                "strategy": rule.strategy,
                 "trial": t.number,
                 "defaults": t.number == first.number,
                 "search_score": t.intermediate_values[stage],

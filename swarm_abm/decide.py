@@ -25,6 +25,7 @@ pairing removes is measured by [`pairing_gain`][], not assumed.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -330,6 +331,17 @@ FIXED = "fixed k"
 """The contender at the best single fixed k of its N ([`swarm_abm.landscape.fixed_k_loss`][])."""
 
 
+Rules = Mapping[str, Mapping[str, Any]]
+"""The rules a study judges, by name: each a strategy and constants, e.g. ``{"adaptive_k":
+{"strategy": "adaptive_k"}}`` (its defaults) or a learned rule's ``{"strategy":
+"law_feedback_k", "law_gain": 0.8, ...}``."""
+
+
+def at_defaults(strategies: Iterable[str]) -> dict[str, dict[str, Any]]:
+    """The [`Rules`][] of these strategies at their defaults, each named by its strategy."""
+    return {name: {"strategy": name} for name in strategies}
+
+
 @dataclass(frozen=True)
 class Environment:
     """One density of one N's transition, where the contenders meet on paired seeds.
@@ -350,7 +362,7 @@ class Environment:
     fixed_k: int
     bar: float
 
-    def contenders(self, rules: tuple[str, ...]) -> dict[str, Params]:
+    def contenders(self, rules: Rules) -> dict[str, Params]:
         """Every contender's parameters: the ridge's k*, the fixed k, and each rule.
 
         The rules start from ``paper.ADAPTING_START_K``, as the landscape starts them.
@@ -359,7 +371,9 @@ class Environment:
 
         base = Params.preset(KFAMILY_PRESET, N=self.N, L=self.L)
         out = {RIDGE: base.replace(k=self.k_star), FIXED: base.replace(k=self.fixed_k)}
-        return out | {rule: base.replace(strategy=rule, k=ADAPTING_START_K) for rule in rules}
+        return out | {
+            name: base.replace(k=ADAPTING_START_K, **changes) for name, changes in rules.items()
+        }
 
 
 def environments(map_runs: pd.DataFrame, sizes: tuple[int, ...]) -> list[Environment]:
@@ -435,7 +449,7 @@ class Judged:
 
     Attributes:
         environment: where.
-        rule: the rule's strategy.
+        rule: the rule's name ([`Rules`][]).
         ridge: Xi at the ridge's k* on the paired seeds (the unbiased Xi*: its mean).
         shortfall: Xi(k*) - Xi(rule), paired; judged against the environment's bar.
         over_fixed: Xi(rule) - Xi(fixed k), paired.
@@ -463,7 +477,7 @@ class Judged:
 def judge(
     table: pd.DataFrame,
     env: Environment,
-    rules: tuple[str, ...],
+    rules: Rules,
     steps: int,
     stages: tuple[int, ...] = STAGES,
 ) -> list[Judged]:
@@ -500,7 +514,7 @@ def judge(
     return out
 
 
-def wanted_runs(judged: list[Judged], rules: tuple[str, ...], steps: int) -> list[Run]:
+def wanted_runs(judged: list[Judged], rules: Rules, steps: int) -> list[Run]:
     """The runs the judged comparisons ask for.
 
     Every contender of an environment runs on as many paired seeds as its most demanding

@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from swarm_abm import Params, decide, sweep
+from swarm_abm import Params, decide, paper, sweep
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE = Params.preset("kfamily", N=50, L=40.0, k=20)
@@ -138,9 +138,12 @@ def test_on_a_known_landscape_the_fresh_estimate_is_unbiased_and_the_maximum_is_
     assert check.selection_loss >= 0
 
 
+ADAPTIVE = decide.at_defaults(["adaptive_k"])
+
+
 def _stored(env: decide.Environment, xi: dict[str, list[float]], steps: int) -> pd.DataFrame:
     rows = []
-    for name, params in env.contenders(("adaptive_k",)).items():
+    for name, params in env.contenders(ADAPTIVE).items():
         for r, value in enumerate(xi[name]):
             rows.append({"key": decide.paired_run(params, r, steps).key, "xi": value})
     return pd.DataFrame(rows)
@@ -155,20 +158,20 @@ def test_a_rule_is_judged_on_the_seeds_it_shares_with_the_ridge():
         decide.FIXED: list(0.55 + noise + rng.normal(0, 0.002, 8)),
         "adaptive_k": list(0.60 + noise + rng.normal(0, 0.002, 8)),
     }
-    (judged,) = decide.judge(_stored(env, close, 1000), env, ("adaptive_k",), 1000)
+    (judged,) = decide.judge(_stored(env, close, 1000), env, ADAPTIVE, 1000)
     assert judged.shortfall.n == 8 and judged.verdict == "within"
     assert judged.over_fixed.mean == pytest.approx(0.05, abs=0.01)
     assert judged.gain > 0.9 and judged.wanted == 8
     assert judged.ridge.mean == pytest.approx(np.mean(close[decide.RIDGE]))
     straddling = close | {"adaptive_k": list(0.58 + noise + rng.normal(0, 0.03, 8))}
-    (judged,) = decide.judge(_stored(env, straddling, 1000), env, ("adaptive_k",), 1000)
+    (judged,) = decide.judge(_stored(env, straddling, 1000), env, ADAPTIVE, 1000)
     assert judged.verdict == "undecided" and judged.wanted == 16
-    runs = decide.wanted_runs([judged], ("adaptive_k",), 1000)
+    runs = decide.wanted_runs([judged], ADAPTIVE, 1000)
     assert len(runs) == 3 * 16  # every contender on the same 16 seeds
     assert {r.seed for r in runs} == {
-        decide.paired_seed(env.contenders(())[decide.RIDGE], r) for r in range(16)
+        decide.paired_seed(env.contenders({})[decide.RIDGE], r) for r in range(16)
     }
-    (none,) = decide.judge(pd.DataFrame(columns=["key", "xi"]), env, ("adaptive_k",), 1000)
+    (none,) = decide.judge(pd.DataFrame(columns=["key", "xi"]), env, ADAPTIVE, 1000)
     assert none.shortfall.n == 0 and none.wanted == decide.STAGES[0]
 
 
@@ -186,6 +189,7 @@ def _script():
         (["--sizes", "1"], "--sizes: got [1]"),
         (["--processes", "0"], "--processes: got 0"),
         (["--sizez", "50"], "(did you mean --sizes?)"),
+        (["--rules-from", "no/such.csv"], "--rules-from: cannot read no/such.csv"),
     ],
 )
 def test_bad_input_gets_one_line_and_status_2(argv, says, tmp_path, capsys):
@@ -196,3 +200,38 @@ def test_bad_input_gets_one_line_and_status_2(argv, says, tmp_path, capsys):
     assert err.count("\n") == 1 and says in err
     assert err.startswith("decide: error:")
     assert not any(tmp_path.iterdir())  # nothing written
+
+
+def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
+    finalists = pd.DataFrame(
+        {
+            "rule": ["law_prior", "law_prior", "adaptive_k"],
+            "strategy": ["law_feedback_k", "law_feedback_k", "adaptive_k"],
+            "score": [0.08, 0.05, 0.04],
+            "law_gain": [0.5, 0.9, float("nan")],
+            "k_gain": [float("nan"), float("nan"), 90.0],
+            "search_score": [0.1, 0.1, 0.1],  # not a parameter: left out
+        }
+    )
+    rules = _script().learned_rules(finalists)
+    assert rules == {
+        "law_prior (learned)": {"strategy": "law_feedback_k", "law_gain": 0.9},
+        "adaptive_k (learned)": {"strategy": "adaptive_k", "k_gain": 90.0},
+    }
+    env = decide.Environment(N=50, L=40.0, rho=50 / 1600, k_star=20, fixed_k=12, bar=0.02)
+    learned = env.contenders(rules)["law_prior (learned)"]
+    assert learned.strategy == "law_feedback_k" and learned.law_gain == 0.9
+    assert learned.k == paper.ADAPTING_START_K
+    # A rule at its defaults is the run it was when the rules were strategy names: the
+    # stored paired runs of N = 50 are found again.
+    store = sweep.Store(ROOT / "docs" / "decide" / "runs.sqlite")
+    defaults = env.contenders(_script().RULES)
+    assert defaults["law_k"] == Params.preset(paper.KFAMILY_PRESET, N=50, L=40.0).replace(
+        strategy="law_k", k=paper.ADAPTING_START_K
+    )
+    row = store.table().query("N == 50 and strategy == 'adaptive_k'").iloc[0]
+    again = decide.Environment(50, float(row["L"]), 50 / row["L"] ** 2, 20, 12, 0.02)
+    run = decide.paired_run(
+        again.contenders(ADAPTIVE)["adaptive_k"], int(row["replicate"]), 100_000
+    )
+    assert run.key in store.keys()
