@@ -4,15 +4,15 @@
         [--most-seeds 128] [--rules-from docs/adaptive_k/across/finalists.csv] [--report-only]
 
 At every transition density of each size's map (the ridge's densities with 0.1 <= Xi* <
-0.95), four contenders run on the same seeds (``swarm_abm.decide.paired_seed``): the
-ridge's k* (chosen on the map's own seeds), the best single fixed k of that N, and the
-rules ``adaptive_k`` and ``law_k`` at their defaults (from k = 10), and with ``--rules-from``
-each rule's best finalist of the search across sizes (batch/fit_adaptive_k.py). Each rule's shortfall
-from k* is judged against the bar of its N (0.02 for N = 50, 0.03 for the others) with its
-95 % interval; where the interval straddles the bar, every contender of that density gets
-more seeds (8, 16, 32, ...), until the interval clears the bar, the difference's standard
-error is at most 0.005 (the cap) or ``--most-seeds`` is reached (the ceiling). Xi at k* on
-those seeds is the unbiased Xi* (fresh seeds: the map's chose k*).
+0.95), four contenders run on the same seeds (``swarm_abm.decide.paired_seed``): the ridge's
+k* (chosen on the map's own seeds), the best single fixed k of that N, and the rules
+``adaptive_k`` and ``law_k`` at their defaults (from k = 10), and with ``--rules-from`` each
+rule's best finalist of the search across sizes (batch/fit_adaptive_k.py). Each rule's
+shortfall from k* is judged against the bar of its N (0.02 for N = 50, 0.03 for the others)
+with its 95 % interval; where the interval straddles the bar, every contender of that
+density gets more seeds (8, 16, 32, ...), until the interval clears the bar, the
+difference's standard error is at most 0.005 (the cap) or ``--most-seeds`` is reached (the
+ceiling). Xi at k* on those seeds is the unbiased Xi* (fresh seeds: the map's chose k*).
 
 The maps are read from docs/landscape/runs.sqlite (N = 20..50),
 docs/landscape_fit/runs.sqlite (N = 70) and docs/landscape_unfitted/runs.sqlite (N = 100,
