@@ -1,0 +1,242 @@
+"""The law of k* refitted on every size mapped, each form judged on the sizes it left out.
+
+    python batch/law.py [--sizes 20 30 40 50 70 100 150] [--out runs/law] [--partial]
+
+Reads every k-rho map under docs/ (``swarm_abm.paper.MAPS``: the landscape's N = 20..50,
+N = 70's and the unfitted sizes'); a size whose map is not complete (fewer of its runs
+stored than its figure plans) is left out with a line saying so, unless ``--partial``.
+Every form of the law (``swarm_abm.landscape.FORMS``) is fitted on every size but one and
+predicts the one left out (``swarm_abm.landscape.judge``). At a left-out size, a density of
+its transition where k* is placed (``landscape.law_points``) is missed twice over:
+
+- **band**: the law's k lies outside the near-optimal band: the k run whose mean Xi is
+  within [`NEAR_XI`][] of Xi*, or within one standard error of it (the ridge's band),
+  whichever reaches further;
+- **interval**: the law's 95 % prediction interval does not hold the ridge's k*.
+
+The bar: at most one of each per left-out size. The adopted form is the one-standard-error
+rule's (``landscape.adopt``), and the report says which forms clear the bar at every size.
+It also shows the collapse (k*/N against rho N for every size: the sizes on one curve if rho
+N is the variable). Written to ``--out``: ``report.md``, ``misses.csv`` (one row per form,
+left-out size and density), ``collapse.png`` and ``law.json`` (the adopted form fitted on
+every size, in the shipped law's format; copy it to swarm_abm/data/landscape_law.json to
+ship it). Bad input: one line on stderr, exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from swarm_abm import cli, decide, landscape, paper, sweep
+from swarm_abm.params import MODEL_VERSION
+
+ROOT = Path(__file__).resolve().parent.parent
+MAPS = ROOT / "docs"
+SIZES = tuple(sorted(n for sizes in paper.MAPS.values() for n in sizes))
+OUT = Path("runs") / "law"
+NEAR_XI = 0.01
+"""A k whose mean Xi is within this of Xi* is near-optimal."""
+MOST_MISSES = 1
+"""Misses of each kind a left-out size may have (the bar)."""
+
+
+def complete_sizes(sizes: tuple[int, ...]) -> dict[int, tuple[int, int]]:
+    """Per size, its map's runs stored and planned (the fixed-k runs of its figure)."""
+    out = {}
+    for figure, held in paper.MAPS.items():
+        store = MAPS / figure / "runs.sqlite"
+        stored = sweep.Store(store).keys() if store.exists() else set()
+        for n in set(held) & set(sizes):
+            planned = {
+                r.key
+                for r in paper.figure_runs([figure])
+                if r.params.N == n and not r.params.rules.adapts_k
+            }
+            out[n] = (len(planned & stored), len(planned))
+    return out
+
+
+def bands(points: pd.DataFrame, ridge: pd.DataFrame) -> pd.DataFrame:
+    """The ridge with ``near_low`` and ``near_high``: the near-optimal band of k.
+
+    The k run whose mean Xi is within [`NEAR_XI`][] of Xi*, widened to the ridge's own band
+    (within one standard error) where that reaches further.
+    """
+    rows = []
+    for r in ridge.itertuples():
+        on = points[(points["N"] == r.N) & np.isclose(points["L"], r.L, rtol=1e-12)]
+        near = on.loc[on["xi"] >= r.xi_star - NEAR_XI, "k"]
+        rows.append((min(near.min(), r.k_band_low), max(near.max(), r.k_band_high)))
+    low, high = zip(*rows, strict=True) if rows else ((), ())
+    return ridge.assign(near_low=list(low), near_high=list(high))
+
+
+def misses(judged: list[landscape.Judged], banded: pd.DataFrame) -> pd.DataFrame:
+    """Per form, left-out size and density: the law's k and both misses.
+
+    The law's k is that of the form fitted on the other sizes, read off its held-out errors
+    (``landscape.Judged.held_out``: log k* minus that prediction).
+    """
+    data = landscape.law_points(banded).set_index(["N", "rho"])
+    rows = []
+    for j in judged:
+        for (n, rho), error in j.held_out.items():
+            r = data.loc[(n, rho)]
+            law_k = float(r["k_star"] * np.exp(-error))  # error = log k* - the prediction
+            rows.append(
+                {
+                    "form": j.form.name,
+                    "N": n,
+                    "rho": rho,
+                    "k_star": int(r["k_star"]),
+                    "near_low": int(r["near_low"]),
+                    "near_high": int(r["near_high"]),
+                    "law_k": law_k,
+                    "band_miss": not (r["near_low"] <= round(law_k) <= r["near_high"]),
+                    "interval_miss": not bool(j.covered[(n, rho)]),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def verdicts(table: pd.DataFrame) -> pd.DataFrame:
+    """Per form and left-out size: the densities judged, both misses, and the bar."""
+    out = table.groupby(["form", "N"], sort=False).agg(
+        densities=("rho", "size"), band=("band_miss", "sum"), interval=("interval_miss", "sum")
+    )
+    out["clears"] = (out["band"] <= MOST_MISSES) & (out["interval"] <= MOST_MISSES)
+    return out.reset_index()
+
+
+def draw_collapse(banded: pd.DataFrame, path: Path) -> None:
+    """k*/N against rho N, one colour per size, with the near-optimal band as bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    data = landscape.law_points(banded)
+    fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
+    for n, part in data.groupby("N"):
+        x = part["rho"] * n
+        y = part["k_star"] / n
+        err = [y - part["near_low"] / n, part["near_high"] / n - y]
+        ax.errorbar(x, y, yerr=err, fmt="o", ms=4, capsize=2, label=f"N = {n}")
+    ax.set(xscale="log", yscale="log", xlabel="rho N", ylabel="k* / N")
+    ax.set_title("The ridge of every size mapped against rho N (bars: the near-optimal band)")
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def report(args, counts, judged, adopted, table, fit) -> str:
+    """The report (Markdown)."""
+    now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    used = sorted(table["N"].unique())
+    lines = [
+        "# The law of k* on every size mapped, judged on the sizes it left out: report",
+        "",
+        f"- command: python batch/law.py {' '.join(args.argv)}".rstrip(),
+        f"- date: {now}; model version {MODEL_VERSION}; maps of T = {paper.PAPER_STEPS:,}, "
+        "3 seeds a point",
+        "- maps (runs stored of planned): "
+        + ", ".join(f"N = {n}: {s:,} of {p:,}" for n, (s, p) in sorted(counts.items())),
+        f"- sizes fitted: {', '.join(map(str, used))}",
+        f"- near-optimal band: every k run with mean Xi within {NEAR_XI} of Xi*, or within "
+        "one standard error (the ridge's band), whichever reaches further",
+        f"- the bar: at most {MOST_MISSES} density a left-out size with the law's k outside "
+        f"the band, and at most {MOST_MISSES} with k* outside its 95 % interval",
+        "",
+        "![collapse](collapse.png)",
+        "",
+        "## Each form, left out one size at a time",
+        "",
+        "Per left-out size: band misses / interval misses of its transition densities; a form "
+        "clears the bar at a size with at most one of each.",
+        "",
+        "| form | held-out RMS error (log k*) | coverage of the 95 % interval | "
+        + " | ".join(f"N = {n}" for n in used)
+        + " | clears at every size |",
+        "|---|---|---|" + "---|" * len(used) + "---|",
+    ]
+    per = verdicts(table)
+    for j in judged:
+        mine = per[per["form"] == j.form.name].set_index("N")
+        cells = [
+            f"{mine.loc[n, 'band']} / {mine.loc[n, 'interval']} of {mine.loc[n, 'densities']}"
+            for n in used
+        ]
+        every = "yes" if mine["clears"].all() else "no"
+        lines.append(
+            f"| {j.form.text} | {j.rms():.3f} | {j.coverage():.0%} | "
+            + " | ".join(cells)
+            + f" | {every} |"
+        )
+    lines += [
+        "",
+        f"Adopted (the one-standard-error rule on the held-out mean squared error): "
+        f"**{adopted.form.text}**, fitted on every size: `{fit.formula()}` (residual s = "
+        f"{fit.s:.3f} in log k*, {fit.dof} degrees of freedom). Written to law.json.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    """The command line."""
+    parser = cli.Parser(name="law", description=__doc__.split("\n\n")[0])
+    parser.add_argument(
+        "--sizes", type=int, nargs="+", default=list(SIZES),
+        help=f"The sizes fitted. Default: {' '.join(map(str, SIZES))}.",
+    )  # fmt: skip
+    parser.add_argument("--out", type=Path, default=OUT, help=f"Default: {OUT}.")
+    parser.add_argument(
+        "--partial", action="store_true", help="Fit on sizes whose map is not complete too."
+    )
+    args = parser.parse_args(argv)
+    unknown = sorted(set(args.sizes) - set(SIZES))
+    if unknown:
+        cli.fail("law", f"--sizes: no map of N = {unknown[0]} (mapped: {SIZES})")
+    args.argv = argv
+    return args
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Fit, judge, draw and write the report; returns the exit status."""
+    args = parse(sys.argv[1:] if argv is None else argv)
+    counts = complete_sizes(tuple(args.sizes))
+    sizes = []
+    for n in args.sizes:
+        stored, planned = counts[n]
+        if stored < planned and not args.partial:
+            print(f"law: N = {n} left out: its map has {stored} of {planned} runs (--partial)")
+        elif stored:
+            sizes.append(n)
+    if len(sizes) < 3:
+        cli.fail("law", f"{len(sizes)} sizes with a map, need 3 to leave one out")
+    maps = decide.map_runs(MAPS, tuple(sizes))
+    ridge = landscape.ridge(maps)
+    banded = bands(landscape.points(maps), ridge)
+    judged = landscape.judge_forms(ridge)
+    adopted = landscape.adopt(judged)
+    table = misses(judged, banded)
+    args.out.mkdir(parents=True, exist_ok=True)
+    table.to_csv(args.out / "misses.csv", index=False)
+    draw_collapse(banded, args.out / "collapse.png")
+    fit = adopted.fit
+    provenance = {"command": "python batch/law.py " + " ".join(args.argv), "sizes": sizes}
+    (args.out / "law.json").write_text(json.dumps(landscape.law_record(fit, provenance), indent=1))
+    text = report(args, counts, judged, adopted, table, fit)
+    (args.out / "report.md").write_text(text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

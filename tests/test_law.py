@@ -1,0 +1,86 @@
+"""batch/law.py: the law refitted on every size mapped, judged on the sizes it left out."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from swarm_abm import landscape
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location("law_script", ROOT / "batch" / "law.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_near_optimal_band_is_every_k_within_0_01_or_the_ridges_band():
+    law = _script()
+    points = pd.DataFrame(
+        {"N": 50, "L": 40.0, "k": [5, 10, 15, 20, 25], "xi": [0.40, 0.495, 0.50, 0.489, 0.3]}
+    )
+    ridge = pd.DataFrame(
+        {"N": [50], "L": [40.0], "xi_star": [0.50], "k_band_low": [15], "k_band_high": [15]}
+    )
+    assert law.bands(points, ridge)[["near_low", "near_high"]].values.tolist() == [[10, 15]]
+    wide = ridge.assign(k_band_low=5, k_band_high=25)  # the standard error reaches further
+    assert law.bands(points, wide)[["near_low", "near_high"]].values.tolist() == [[5, 25]]
+
+
+def test_a_miss_is_read_off_the_held_out_error_and_the_bar_allows_one_of_each():
+    law = _script()
+    index = pd.MultiIndex.from_tuples([(50, 0.01), (50, 0.02), (50, 0.04)], names=["N", "rho"])
+    banded = pd.DataFrame(
+        {
+            "N": [50] * 3,
+            "rho": [0.01, 0.02, 0.04],
+            "k_star": [30, 20, 10],
+            "near_low": [25, 18, 9],
+            "near_high": [35, 22, 11],
+            "xi_star": [0.3, 0.5, 0.8],
+            "edge": [False] * 3,
+        }
+    )
+    # held-out errors log k* - log(law's k): the law says 30, 30 and 10
+    held_out = pd.Series(np.log([30 / 30, 20 / 30, 10 / 10]), index=index)
+    covered = pd.Series([True, False, False], index=index)
+
+    class Fake:
+        form = landscape.FORMS[0]
+
+    judged = Fake()
+    judged.held_out, judged.covered = held_out, covered
+    table = law.misses([judged], banded)
+    assert table["law_k"].tolist() == pytest.approx([30, 30, 10])
+    assert table["band_miss"].tolist() == [False, True, False]
+    assert table["interval_miss"].tolist() == [False, True, True]
+    (verdict,) = law.verdicts(table).itertuples()
+    assert (verdict.band, verdict.interval, verdict.densities) == (1, 2, 3)
+    assert not verdict.clears  # two interval misses: one more than the bar allows
+
+
+def test_a_size_without_a_map_is_one_line_and_status_2(capsys):
+    with pytest.raises(SystemExit) as stop:
+        _script().main(["--sizes", "20", "33"])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--sizes: no map of N = 33" in err
+
+
+@pytest.mark.slow
+def test_on_three_mapped_sizes_it_writes_the_law_in_the_shipped_format(tmp_path, capsys):
+    assert _script().main(["--sizes", "20", "30", "40", "--out", str(tmp_path)]) == 0
+    fit = landscape.law_of_record(json.loads((tmp_path / "law.json").read_text()))
+    assert fit.sizes == (20, 30, 40)
+    table = pd.read_csv(tmp_path / "misses.csv")
+    assert set(table["N"]) == {20, 30, 40}
+    assert table.groupby("form").size().nunique() == 1  # every form judged at each density
+    assert len(set(table["form"])) == len(landscape.FORMS)
+    report = (tmp_path / "report.md").read_text()
+    assert "N = 20: 756 of 756" in report and (tmp_path / "collapse.png").stat().st_size > 0
