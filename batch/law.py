@@ -130,7 +130,7 @@ def draw_collapse(banded: pd.DataFrame, path: Path) -> None:
         err = [y - part["near_low"] / n, part["near_high"] / n - y]
         ax.errorbar(x, y, yerr=err, fmt="o", ms=4, capsize=2, label=f"N = {n}")
     ax.set(xscale="log", yscale="log", xlabel="rho N", ylabel="k* / N")
-    ax.set_title("The ridge of every size mapped against rho N (bars: the near-optimal band)")
+    ax.set_title("The ridge of every size mapped (bars: the near-optimal band)", fontsize=10)
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=120)
     plt.close(fig)
