@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Mutation testing with cosmic-ray: `make mutants` (all five modules) or
-# `bash scripts/mutants.sh phases published` (some); `bash scripts/mutants.sh --again phases`
-# runs the surviving mutants again, on the tests as they are now. Not in CI: it runs the
-# covering tests once per mutant, 5 to 30 s each on the project's 2 cores.
+# Mutation testing with cosmic-ray: `make mutants` (the scored modules, SCORED below) or
+# `bash scripts/mutants.sh phases published` (any module of swarm_abm: `claims`,
+# `dashboard/player`, ...); `bash scripts/mutants.sh --again phases` runs the surviving mutants
+# again, on the tests as they are now; `--sample N` runs a seeded random sample of N mutants
+# of a new session, the others marked skipped (algorithms.py is sampled by default, SAMPLE).
+# Not in CI: it runs the covering tests once per mutant, 5 to 60 s each on the project's 2 cores.
 #
 # Each module is mutated in a scratch copy of the repository (the work tree is never touched),
 # one mutant at a time, and only the test files that cover it run (`-x`: the first failure
@@ -10,40 +12,97 @@
 # it; delete the file to start afresh after changing the module or its tests. The report of
 # each module (every surviving mutant with its diff) goes to mutants/<module>.txt, and the
 # share killed is printed. docs/development.md lists the survivors judged equivalent.
+# VENV names the environment to use (default: the repository's .venv).
 set -euo pipefail
-cd "$(dirname "$0")/.."
-ROOT=$PWD
-PY=$ROOT/.venv/bin
 
+# Every module and the test files that run its code (the browser tests, marked slow, are left
+# out by `-m 'not slow'`: a module that only they reach has no covering tests here).
 declare -A TESTS=(
+    [__init__]="tests/test_params.py tests/test_structure.py"
+    [__main__]="tests/test_cli.py"
+    [agents]="tests/test_engines.py tests/test_model.py"
+    [algorithms]="tests/test_algorithms.py tests/test_properties.py tests/test_golden.py -k 'not N1000'"
+    [claims]="tests/test_claims.py"
+    [cli]="tests/test_cli.py"
+    [decide]="tests/test_decide.py"
+    [drops]="tests/test_drops.py"
+    [figures]="tests/test_claims.py tests/test_landscape.py tests/test_drops.py tests/test_failure.py tests/test_widening.py"
+    [kernel]="tests/test_engines.py tests/test_model.py"
+    [landscape]="tests/test_landscape.py tests/test_drops.py"
     [metrics]="tests/test_metrics.py"
+    [model]="tests/test_model.py tests/test_engines.py tests/test_identity.py"
+    [neighbours]="tests/test_engines.py tests/test_model.py"
+    [paper]="tests/test_claims.py tests/test_landscape.py tests/test_drops.py"
+    [params]="tests/test_params.py"
     [phases]="tests/test_phases.py tests/test_claims.py"
     [published]="tests/test_published.py tests/test_claims.py"
-    [claims]="tests/test_claims.py"
-    [algorithms]="tests/test_algorithms.py tests/test_properties.py tests/test_golden.py -k 'not N1000'"
+    [runs]="tests/test_sweep.py tests/test_failure.py"
+    [sweep]="tests/test_sweep.py"
+    [warmup]="tests/test_warmup.py"
+    [dashboard/__init__]="tests/test_dashboard.py"
+    [dashboard/__main__]="tests/test_dashboard.py"
+    [dashboard/app]="tests/test_dashboard.py"
+    [dashboard/curves]="tests/test_dashboard.py"
+    [dashboard/drawing]="tests/test_dashboard.py"
+    [dashboard/export]="tests/test_dashboard.py"
+    [dashboard/harness]="tests/test_harness.py"
+    [dashboard/page]="tests/test_dashboard.py"
+    [dashboard/player]="tests/test_dashboard.py"
+    [dashboard/settings]="tests/test_dashboard.py"
+    [dashboard/warming]="tests/test_warming.py"
 )
+# The modules with a score in docs/development.md: what `make mutants` runs.
+SCORED=(metrics phases published drops landscape algorithms claims)
 # The compiled modules run as plain Python (the same results bit for bit, docs/development.md):
 # a mutant of them would otherwise recompile every function, a minute each. Their tests are
 # those that stay quick without the compiler (small swarms, few steps).
 declare -A ENV=([metrics]="NUMBA_DISABLE_JIT=1" [algorithms]="NUMBA_DISABLE_JIT=1")
+# A module scored on a random sample of its mutants (a new session only), and the seed of
+# every sample: the same mutants each time.
+declare -A SAMPLE=([algorithms]=150)
+SEED=2026
 
-again=""
-if [ "${1:-}" = "--again" ]; then again=1; shift; fi
-modules=("$@")
-[ $# -gt 0 ] || modules=(metrics phases published claims algorithms)
-mkdir -p mutants
-for m in "${modules[@]}"; do
-    [ -n "${TESTS[$m]:-}" ] || { echo "mutants: no module $m (one of ${!TESTS[*]})" >&2; exit 2; }
-    work=$(mktemp -d /tmp/mutants-"$m".XXXX)
+usage() { echo "mutants: $1 (usage: mutants.sh [--again] [--sample N] [MODULE ...])" >&2; exit 2; }
+
+main() {
+    cd "$(dirname "$0")/.."
+    local ROOT=$PWD PY=${VENV:-$PWD/.venv}/bin again="" sample=""
+    while [ $# -gt 0 ]; do
+        case $1 in
+            --again) again=1; shift ;;
+            --sample)
+                [[ ${2:-} =~ ^[1-9][0-9]*$ ]] || usage "--sample takes a number of mutants, got '${2:-}'"
+                sample=$2; shift 2 ;;
+            -*) usage "no option $1" ;;
+            *) break ;;
+        esac
+    done
+    local modules=("$@")
+    [ $# -gt 0 ] || modules=("${SCORED[@]}")
+    for m in "${modules[@]}"; do
+        [ -n "${TESTS[$m]:-}" ] || usage "no module $m (one of ${!TESTS[*]})"
+    done
+    mkdir -p mutants/dashboard
+    for m in "${modules[@]}"; do
+        one "$m" "${sample:-${SAMPLE[$m]:-}}"
+    done
+}
+
+# Mutate module $1 (a sample of $2 mutants if given, for a new session).
+one() {
+    local m=$1 n=$2 work session=$ROOT/mutants/$m.sqlite map=$ROOT/mutants/$m.lines.json
+    local pytest="-x -q -p no:cacheprovider -m 'not slow' ${TESTS[$m]}"
+    work=$(mktemp -d /tmp/mutants-"${m//\//-}".XXXX)
     # A copy without the venv and git (tar keeps the timestamps the compile cache checks).
     tar -C "$ROOT" --exclude=./.venv --exclude=./.git --exclude=./mutants --exclude=./site \
         -cf - . | tar -C "$work" -xf -
+    cp "$work/swarm_abm/$m.py" "$work/original.py"
     cat >"$work/cosmic-ray.toml" <<EOF
 [cosmic-ray]
 module-path = "swarm_abm/$m.py"
 timeout = 300.0
 excluded-modules = []
-test-command = "env ${ENV[$m]:-} PYTHONPATH=$work $PY/python -m pytest -x -q -p no:cacheprovider -m 'not slow' ${TESTS[$m]}"
+test-command = "env ${ENV[$m]:-} PYTHONPATH=$work $PY/python $work/scripts/mutant_tests.py run $m $work/original.py $map -- $pytest"
 
 [cosmic-ray.distributor]
 name = "local"
@@ -59,12 +118,37 @@ exclude-operators = [
     "core/RemoveDecorator",
 ]
 EOF
-    session=$ROOT/mutants/$m.sqlite
     (
         cd "$work"
+        if [ ! -f "$session" ] || [ ! -f "$map" ]; then
+            # Which tests run each line (coverage, if installed): a mutant's run puts them first.
+            eval "args=($pytest)"
+            env ${ENV[$m]:-} PYTHONPATH="$work${PYTHONPATH:+:$PYTHONPATH}" nice -n 15 \
+                "$PY/python" scripts/mutant_tests.py map "$m" "$map" -- "${args[@]}"
+        fi
         if [ ! -f "$session" ]; then
             "$PY/cosmic-ray" init cosmic-ray.toml "$session"
             "$PY/cr-filter-operators" "$session" cosmic-ray.toml
+            [ -z "$n" ] || "$PY/python" - "$session" "$n" "$SEED" <<'PY'
+import random, sys
+
+from cosmic_ray.work_db import WorkDB, use_db
+from cosmic_ray.work_item import WorkerOutcome, WorkResult
+
+# The pending mutants in a fixed order (their job ids are drawn afresh by each init), a
+# sample of them drawn with the fixed seed, and the others skipped: the score counts the sample.
+session, n, seed = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+with use_db(session, WorkDB.Mode.open) as db:
+    def where(item):
+        (spec,) = item.mutations
+        return spec.operator_name, spec.occurrence, tuple(spec.start_pos)
+
+    pending = sorted(db.pending_work_items, key=where)
+    keep = {item.job_id for item in random.Random(seed).sample(pending, min(n, len(pending)))}
+    skip = WorkResult(output="Not in the sample", worker_outcome=WorkerOutcome.SKIPPED)
+    db.set_multiple_results([i.job_id for i in pending if i.job_id not in keep], skip)
+print(f"mutants: a sample of {len(keep)} of {len(pending)} mutants, seed {seed}")
+PY
         elif [ -n "$again" ]; then
             # The survivors become pending again: exec runs them on the tests as they are now.
             "$PY/python" -c 'import sqlite3, sys
@@ -78,7 +162,7 @@ with sqlite3.connect(sys.argv[1]) as db:
     )
     "$PY/cr-report" "$session" --show-diff --surviving-only >"mutants/$m.txt"
     rm -rf "$work"
-    # The share killed of the mutants run (cr-report counts the filtered ones as done).
+    # The share killed of the mutants run (cr-report counts the skipped ones as done).
     "$PY/cosmic-ray" dump "$session" >"$work.json"
     "$PY/python" - "$m" "$work.json" <<'PY'
 import collections, json, sys
@@ -95,4 +179,7 @@ share = 100 * outcomes["killed"] / max(run, 1)
 print(f"mutants: {sys.argv[1]}: {outcomes['killed']} of {run} killed ({share:.1f} %);", dict(outcomes))
 PY
     rm -f "$work.json"
-done
+}
+
+main "$@"
+exit
