@@ -87,6 +87,47 @@ def test_recovery_is_the_first_window_from_which_the_running_xi_stays_near_its_l
     assert drops.recovery_of(ends, swinging, 1000)[1] is None
 
 
+def test_a_series_at_its_level_from_the_drop_recovers_in_no_steps_even_at_the_last_windows():
+    ends = np.arange(1, 41) * 100
+    flat = np.full(40, 0.6)
+    assert drops.recovery_of(ends, flat, 0) == (pytest.approx(0.6), 0, pytest.approx(0.0))
+    # Five windows after the drop are one running Xi (over 5 windows): recovered at once.
+    assert drops.recovery_of(ends, flat, 3500) == (pytest.approx(0.6), 0, pytest.approx(0.0))
+    assert drops.recovery_of(ends, flat, 3600)[1:] == (None, pytest.approx(math.nan, nan_ok=True))
+    # One window 0.11 off is 0.022 off over five: recovery waits for it to leave the running Xi.
+    spike = flat.copy()
+    spike[15] += 0.11
+    assert drops.recovery_of(ends, spike, 1000)[1] == 600
+    spike[15] = 0.6 + 0.09  # 0.018 off over five: within the tolerance, no delay
+    assert drops.recovery_of(ends, spike, 1000)[1] == 0
+
+
+def test_the_noise_is_that_of_the_running_xi_over_the_last_half_after_the_drop():
+    ends = np.arange(1, 41) * 100
+    # 30 windows after the drop: 26 running Xi, the last 13 all over windows of 0.6
+    xi = np.r_[np.full(10, 0.2), np.full(12, 0.4), np.full(18, 0.6)]
+    _, steps, noise = drops.recovery_of(ends, xi, 1000)
+    assert steps == 1200
+    assert noise == pytest.approx(0.0, abs=1e-12)
+
+
+def test_the_tables_run_in_order_of_drop_density_and_strategy_whatever_the_stores_order():
+    point = ["rho_before", "N_before", "L_before", "N_after", "L_after", "k_before"]
+    point += ["k_before_read", "k_after", "xi_star", "k_run"]
+    keys = [(d, r, c) for d in ("widening", "loss") for r in (0.02, 0.01) for c in drops.FIXED]
+    keys += [(d, 0.01, "adaptive_k") for d in ("widening", "loss")]
+    rows = []
+    for seed, (drop, rho, compared) in enumerate(keys):
+        run = dict.fromkeys(point, 1) | {"drop": drop, "rho_after": rho, "compared": compared}
+        run |= {"xi_before": 0.5, "xi_after": 0.5, "theta_after": 1.0, "seed": seed}
+        run |= {"steps": 4000, "drop_step": 2000}
+        rows += [run | {sweep.WINDOWS_COLUMN: None}, run | {sweep.WINDOWS_COLUMN: [0.5] * 40}]
+    runs = pd.DataFrame(rows).sample(frac=1, random_state=1)
+    compared = drops.against_ridge(runs)[["drop", "rho_after", "compared"]]
+    assert list(compared.itertuples(index=False, name=None)) == sorted(keys)
+    assert [(r.drop, r.rho_after, r.compared) for r in drops.recovery(runs)] == sorted(keys)
+
+
 @pytest.fixture
 def small_drops():
     """The drops figure at three of its densities per drop, as ``drops_test``."""
