@@ -125,7 +125,16 @@ def test_the_tables_run_in_order_of_drop_density_and_strategy_whatever_the_store
     runs = pd.DataFrame(rows).sample(frac=1, random_state=1)
     compared = drops.against_ridge(runs)[["drop", "rho_after", "compared"]]
     assert list(compared.itertuples(index=False, name=None)) == sorted(keys)
-    assert [(r.drop, r.rho_after, r.compared) for r in drops.recovery(runs)] == sorted(keys)
+    recovered = drops.recovery(runs)
+    assert [(r.drop, r.rho_after, r.compared) for r in recovered] == sorted(keys)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        recovered[0].steps = 0  # a recovery is read, never changed
+    # The summary: the drops in order, each drop's strategies in the order given.
+    strategies = ["k* before", "k* after", "adaptive_k"]
+    summary = drops.summary(drops.against_ridge(runs), strategies)
+    assert list(summary[["drop", "compared"]].itertuples(index=False, name=None)) == [
+        (drop, name) for drop in ("loss", "widening") for name in strategies
+    ]
 
 
 @pytest.fixture
