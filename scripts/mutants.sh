@@ -15,8 +15,9 @@
 # VENV names the environment to use (default: the repository's .venv).
 set -euo pipefail
 
-# Every module and the test files that run its code (the browser tests, marked slow, are left
-# out by `-m 'not slow'`: a module that only they reach has no covering tests here).
+# Every module and the test files that run its code: those that import it (and, for the scored
+# modules, every file that runs a line of it that the others do not, by coverage). The browser
+# tests, marked slow, are left out by `-m 'not slow'`.
 declare -A TESTS=(
     [__init__]="tests/test_params.py tests/test_structure.py"
     [__main__]="tests/test_cli.py"
@@ -26,29 +27,29 @@ declare -A TESTS=(
     [cli]="tests/test_cli.py"
     [decide]="tests/test_decide.py"
     [drops]="tests/test_drops.py"
-    [figures]="tests/test_claims.py tests/test_landscape.py tests/test_drops.py tests/test_failure.py tests/test_widening.py"
-    [kernel]="tests/test_engines.py tests/test_model.py"
+    [figures]="tests/test_claims.py tests/test_landscape.py tests/test_drops.py tests/test_phases.py tests/test_sweep.py tests/test_failure.py tests/test_widening.py"
+    [kernel]="tests/test_engines.py tests/test_model.py tests/test_odd.py"
     [landscape]="tests/test_landscape.py tests/test_drops.py"
     [metrics]="tests/test_metrics.py"
-    [model]="tests/test_model.py tests/test_engines.py tests/test_identity.py"
+    [model]="tests/test_model.py tests/test_engines.py tests/test_identity.py tests/test_contributing.py"
     [neighbours]="tests/test_engines.py tests/test_model.py"
-    [paper]="tests/test_claims.py tests/test_landscape.py tests/test_drops.py"
+    [paper]="tests/test_claims.py tests/test_landscape.py tests/test_drops.py tests/test_published.py tests/test_sweep.py tests/test_failure.py tests/test_fidelity.py"
     [params]="tests/test_params.py"
     [phases]="tests/test_phases.py tests/test_claims.py"
     [published]="tests/test_published.py tests/test_claims.py"
     [runs]="tests/test_sweep.py tests/test_failure.py"
-    [sweep]="tests/test_sweep.py"
+    [sweep]="tests/test_sweep.py tests/test_drops.py tests/test_landscape.py tests/test_failure.py tests/test_widening.py tests/test_identity.py"
     [warmup]="tests/test_warmup.py"
     [dashboard/__init__]="tests/test_dashboard.py"
     [dashboard/__main__]="tests/test_dashboard.py"
-    [dashboard/app]="tests/test_dashboard.py"
+    [dashboard/app]="tests/test_dashboard.py tests/test_structure.py tests/test_warming.py"
     [dashboard/curves]="tests/test_dashboard.py"
     [dashboard/drawing]="tests/test_dashboard.py"
     [dashboard/export]="tests/test_dashboard.py"
     [dashboard/harness]="tests/test_harness.py"
-    [dashboard/page]="tests/test_dashboard.py"
+    [dashboard/page]="tests/test_dashboard.py tests/test_warming.py"
     [dashboard/player]="tests/test_dashboard.py"
-    [dashboard/settings]="tests/test_dashboard.py"
+    [dashboard/settings]="tests/test_dashboard.py tests/test_warming.py"
     [dashboard/warming]="tests/test_warming.py"
 )
 # The modules with a score in docs/development.md: what `make mutants` runs.
@@ -80,7 +81,7 @@ main() {
     local modules=("$@")
     [ $# -gt 0 ] || modules=("${SCORED[@]}")
     for m in "${modules[@]}"; do
-        [ -n "${TESTS[$m]:-}" ] || usage "no module $m (one of ${!TESTS[*]})"
+        [ -n "${TESTS[$m]:-}" ] || usage "no module $m (one of $(printf "%s\n" "${!TESTS[@]}" | sort | xargs))"
     done
     mkdir -p mutants/dashboard
     for m in "${modules[@]}"; do
@@ -120,8 +121,9 @@ exclude-operators = [
 EOF
     (
         cd "$work"
-        if [ ! -f "$session" ] || [ ! -f "$map" ]; then
-            # Which tests run each line (coverage, if installed): a mutant's run puts them first.
+        if [ ! -f "$session" ] || [ ! -f "$map" ] || [ -n "$again" ]; then
+            # Which tests run each line (coverage, if installed): a mutant's run puts them first
+            # (made again with --again, for the tests added to kill the survivors).
             eval "args=($pytest)"
             env ${ENV[$m]:-} PYTHONPATH="$work${PYTHONPATH:+:$PYTHONPATH}" nice -n 15 \
                 "$PY/python" scripts/mutant_tests.py map "$m" "$map" -- "${args[@]}"
