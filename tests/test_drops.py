@@ -119,7 +119,10 @@ def test_the_tables_run_in_order_of_drop_density_and_strategy_whatever_the_store
     rows = []
     for seed, (drop, rho, compared) in enumerate(keys):
         run = dict.fromkeys(point, 1) | {"drop": drop, "rho_after": rho, "compared": compared}
-        run |= {"xi_before": 0.5, "xi_after": 0.5, "theta_after": 1.0, "seed": seed}
+        # at rho' = 0.01 the shortfall is exactly the bar: within it
+        xi_after, xi_star = (0.02, 0.04) if rho == 0.01 else (0.5, 1.0)
+        run |= {"xi_before": 0.5, "xi_after": xi_after, "xi_star": xi_star, "theta_after": 1.0}
+        run |= {"seed": seed}
         run |= {"steps": 4000, "drop_step": 2000}
         rows += [run | {sweep.WINDOWS_COLUMN: None}, run | {sweep.WINDOWS_COLUMN: [0.5] * 40}]
     runs = pd.DataFrame(rows).sample(frac=1, random_state=1)
@@ -135,6 +138,20 @@ def test_the_tables_run_in_order_of_drop_density_and_strategy_whatever_the_store
     assert list(summary[["drop", "compared"]].itertuples(index=False, name=None)) == [
         (drop, name) for drop in ("loss", "widening") for name in strategies
     ]
+    assert (summary["within"] == 1).all()
+
+
+def test_a_fixed_k_run_is_compared_as_the_k_star_it_runs_and_a_missing_run_is_left_out():
+    planned = [r for r in paper.figure_runs(["drops"], steps=300) if not r.windows]
+    stored = [r for r in planned if r.params != planned[0].params]  # the first point's not run
+    table = pd.DataFrame([dataclasses.asdict(r.params) | {"seed": r.seed} for r in stored])
+    table[sweep.WINDOWS_COLUMN] = None
+    runs = drops.study_runs(table, steps=300)
+    assert set(runs["seed"]) == {r.seed for r in stored}
+    fixed = runs[runs["compared"].isin(drops.FIXED)]
+    before = fixed["compared"] == drops.FIXED[0]
+    assert before.any() and not before.all()
+    assert (fixed["k_run"] == fixed["k_before"].where(before, fixed["k_after"])).all()
 
 
 @pytest.fixture
