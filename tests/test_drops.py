@@ -4,6 +4,7 @@ import dataclasses
 import importlib.util
 import math
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -93,7 +94,12 @@ def test_a_series_at_its_level_from_the_drop_recovers_in_no_steps_even_at_the_la
     assert drops.recovery_of(ends, flat, 0) == (pytest.approx(0.6), 0, pytest.approx(0.0))
     # Five windows after the drop are one running Xi (over 5 windows): recovered at once.
     assert drops.recovery_of(ends, flat, 3500) == (pytest.approx(0.6), 0, pytest.approx(0.0))
-    assert drops.recovery_of(ends, flat, 3600)[1:] == (None, pytest.approx(math.nan, nan_ok=True))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # four are too few, and said so without a numpy warning
+        assert drops.recovery_of(ends, flat, 3600)[1:] == (
+            None,
+            pytest.approx(math.nan, nan_ok=True),
+        )
     # One window 0.11 off is 0.022 off over five: recovery waits for it to leave the running Xi.
     spike = flat.copy()
     spike[15] += 0.11
