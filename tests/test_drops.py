@@ -106,6 +106,9 @@ def test_a_series_at_its_level_from_the_drop_recovers_in_no_steps_even_at_the_la
     assert drops.recovery_of(ends, spike, 1000)[1] == 600
     spike[15] = 0.6 + 0.09  # 0.018 off over five: within the tolerance, no delay
     assert drops.recovery_of(ends, spike, 1000)[1] == 0
+    at_the_bar = np.zeros(40)
+    at_the_bar[15] = 0.1  # 0.02 off over five: exactly the tolerance, within it
+    assert drops.recovery_of(ends, at_the_bar, 1000)[1] == 0
 
 
 def test_the_noise_is_that_of_the_running_xi_over_the_last_half_after_the_drop():
@@ -154,6 +157,7 @@ def test_a_fixed_k_run_is_compared_as_the_k_star_it_runs_and_a_missing_run_is_le
     table[sweep.WINDOWS_COLUMN] = None
     runs = drops.study_runs(table, steps=300)
     assert set(runs["seed"]) == {r.seed for r in stored}
+    assert runs.index.equals(pd.RangeIndex(len(runs)))  # a row per run and way it is compared
     fixed = runs[runs["compared"].isin(drops.FIXED)]
     before = fixed["compared"] == drops.FIXED[0]
     assert before.any() and not before.all()
