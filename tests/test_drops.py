@@ -147,6 +147,10 @@ def test_the_tables_run_in_order_of_drop_density_and_strategy_whatever_the_store
     assert list(summary[["drop", "compared"]].itertuples(index=False, name=None)) == [
         (drop, name) for drop in ("loss", "widening") for name in strategies
     ]
+    assert list(summary.columns) == [
+        "drop", "compared", "densities", "xi_after", "xi_star", "shortfall", "worst",
+        "worst_at", "within",
+    ]  # fmt: skip
     assert (summary["within"] == 1).all()
 
 
