@@ -121,9 +121,10 @@ exclude-operators = [
 EOF
     (
         cd "$work"
-        if [ ! -f "$session" ] || [ ! -f "$map" ] || [ -n "$again" ]; then
+        if [ ! -f "$map" ] || [ -n "$again" ] ||
+            [ -n "$(find "swarm_abm/$m.py" tests -name '*.py' -newer "$map")" ]; then
             # Which tests run each line (coverage, if installed): a mutant's run puts them first
-            # (made again with --again, for the tests added to kill the survivors).
+            # (made again after a change and with --again, for the tests that kill survivors).
             eval "args=($pytest)"
             env ${ENV[$m]:-} PYTHONPATH="$work${PYTHONPATH:+:$PYTHONPATH}" nice -n 15 \
                 "$PY/python" scripts/mutant_tests.py map "$m" "$map" -- "${args[@]}"
