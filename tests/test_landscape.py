@@ -3,6 +3,7 @@
 import itertools
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -11,6 +12,8 @@ import pytest
 from swarm_abm import claims, figures, landscape, paper
 from swarm_abm.params import Params
 from swarm_abm.sweep import expand, make_runs, run_chunk
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def runs_table(rows):
@@ -119,6 +122,8 @@ def test_a_best_k_at_the_top_of_the_k_run_but_below_n_minus_1_is_an_edge():
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6))]
     assert landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (49, 0.6))]
+    assert not landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
+    rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((1, 0.6), (3, 0.2))]  # k = 1: no k below
     assert not landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
 
 
@@ -367,6 +372,11 @@ def test_the_free_law_finds_the_power_of_n():
     a, b, c, rms = landscape.free_law(_ridge_of(lambda rho, n: 0.02 * n**0.7 * rho**-0.4))
     assert (b, c, rms) == pytest.approx((-0.4, 0.7, 0.0), abs=1e-9)
     assert math.exp(a) == pytest.approx(0.02)
+    three = pd.DataFrame(
+        {"N": [20, 30, 30], "rho": [0.01, 0.01, 0.02], "k_star": [5, 6, 4], "edge": False}
+    ).assign(xi_star=0.5)
+    with pytest.raises(ValueError, match="need two N and four densities"):
+        landscape.free_law(three)
 
 
 # -- the law that predicts a held-out N ----------------------------------------------------------
@@ -470,7 +480,7 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
                 "rho": 0.048,
                 "k_star": 28,
                 "xi_star": 0.4,
-                "k_star_low": 12,
+                "k_star_low": 16,  # 13 k wide: more than N / 3, unplaced
                 "k_star_high": 29,
                 "k_band_low": 20,
                 "k_band_high": 29,
@@ -499,6 +509,12 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
     assert near[near["N"] == 30]["k"].tolist() == [27]  # 26..29 run but 27 (30 is N)
     seeds = gaps[gaps["why"] == "seeds"]
     assert seeds["k"].tolist() == [20, 26, 28, 29] and (seeds["runs"] == landscape.SEEDS).all()
+
+
+def test_a_map_runs_cpu_seconds_are_those_the_landscapes_page_measured():
+    page = (ROOT / "docs" / "landscape.md").read_text().replace("\n", " ")
+    runs, seconds = map(int, re.search(r"last resume ran (\d+) runs in (\d+) s", page).groups())
+    assert landscape.RUN_SECONDS == pytest.approx(seconds * 2 / runs)  # on 2 cores
 
 
 # -- the best k for any swarm ------------------------------------------------------------------
