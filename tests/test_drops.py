@@ -29,6 +29,7 @@ def test_the_shipped_maps_ridge_is_the_ridge_of_the_landscapes_report():
 def test_k_star_is_read_off_the_ridge_at_a_point_between_two_and_beyond_the_ends():
     ridge = pd.DataFrame({"N": [30] * 3, "rho": [0.01, 0.02, 0.04], "k_star": [20, 10, 4]})
     assert landscape.k_star_at(ridge, 30, 0.02) == (10, "map")
+    assert landscape.k_star_at(ridge, 30, 0.02 * (1 + 1e-12)) == (10, "map")  # to 1e-9
     # halfway in log rho between 0.01 and 0.02: (20 + 10) / 2
     assert landscape.k_star_at(ridge, 30, math.sqrt(0.01 * 0.02)) == (15, "interpolated")
     assert landscape.k_star_at(ridge, 30, 0.03)[1] == "interpolated"

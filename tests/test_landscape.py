@@ -1,5 +1,6 @@
 """The k-rho landscape: its grid, its analysis (on hand-made tables) and its drawing."""
 
+import dataclasses
 import itertools
 import math
 import re
@@ -509,6 +510,13 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
     assert near[near["N"] == 30]["k"].tolist() == [27]  # 26..29 run but 27 (30 is N)
     seeds = gaps[gaps["why"] == "seeds"]
     assert seeds["k"].tolist() == [20, 26, 28, 29] and (seeds["runs"] == landscape.SEEDS).all()
+
+
+def test_every_n_of_the_map_has_its_bar_and_an_analysis_is_never_changed():
+    assert set(landscape.BAR) == set(paper.LANDSCAPE_SIZES)
+    analysis = landscape.Analysis(*[None] * len(dataclasses.fields(landscape.Analysis)))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        analysis.law = None  # computed once, then only read
 
 
 def test_a_map_runs_cpu_seconds_are_those_the_landscapes_page_measured():
