@@ -562,6 +562,12 @@ def test_best_k_refuses_a_bad_swarm(call):
         call()
 
 
+@pytest.mark.parametrize("rho", [0.0, -0.5])
+def test_best_k_refuses_a_density_that_is_not_positive(rho):
+    with pytest.raises(ValueError, match=f"rho: got {rho}, expected a density > 0"):
+        landscape.best_k(30, rho=rho)
+
+
 def test_the_shipped_law_is_what_the_analysis_computes_from_the_shipped_ridge():
     from pathlib import Path
 
