@@ -4,6 +4,7 @@ import dataclasses
 import itertools
 import math
 import re
+import types
 from pathlib import Path
 
 import numpy as np
@@ -517,6 +518,18 @@ def test_every_n_of_the_map_has_its_bar_and_an_analysis_is_never_changed():
     analysis = landscape.Analysis(*[None] * len(dataclasses.fields(landscape.Analysis)))
     with pytest.raises(dataclasses.FrozenInstanceError):
         analysis.law = None  # computed once, then only read
+
+
+def test_a_residual_at_the_low_end_of_a_range_of_rho_n_is_in_that_range():
+    index = pd.MultiIndex.from_tuples([(20, 0.04), (20, 0.075), (20, 0.125)], names=["N", "rho"])
+    fit = types.SimpleNamespace(residuals=pd.Series([0.1, 0.2, 0.3], index=index))
+    judged = landscape.Judged(fit, None, None, None)  # rho N = 0.8, 1.5 and 2.5 exactly
+    assert judged.by_range() == {
+        "0..0.8": pytest.approx(math.nan, nan_ok=True),
+        "0.8..1.5": pytest.approx(0.1),
+        "1.5..2.5": pytest.approx(0.2),
+        ">= 2.5": pytest.approx(0.3),
+    }
 
 
 def test_a_map_runs_cpu_seconds_are_those_the_landscapes_page_measured():
