@@ -144,6 +144,9 @@ def test_the_best_single_fixed_k_and_what_it_loses_against_the_ridge():
     fixed = landscape.fixed_k_loss(landscape.points(table), landscape.ridge(table, 10))[50]
     assert fixed.k == 9 and fixed.mean_xi == pytest.approx(0.45)
     assert fixed.loss.to_dict() == pytest.approx({50 / 400: 0.0, 50 / 100: 0.1})
+    # N = 30 ran no k at both its transition densities: no fixed k, and N = 50 still has one
+    table = runs_table([*rows, (30, 10.0, 5, 0.5, 0.5), (30, 20.0, 9, 0.4, 0.5)])
+    assert set(landscape.fixed_k_loss(landscape.points(table), landscape.ridge(table, 10))) == {50}
 
 
 def _ridge_of(law, scatter=0.0):
@@ -518,6 +521,9 @@ def test_every_n_of_the_map_has_its_bar_and_an_analysis_is_never_changed():
     analysis = landscape.Analysis(*[None] * len(dataclasses.fields(landscape.Analysis)))
     with pytest.raises(dataclasses.FrozenInstanceError):
         analysis.law = None  # computed once, then only read
+    fit, _ = landscape.shipped_law()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fit.sizes = (50,)  # nor is a law fitted
 
 
 def test_a_residual_at_the_low_end_of_a_range_of_rho_n_is_in_that_range():
@@ -532,10 +538,12 @@ def test_a_residual_at_the_low_end_of_a_range_of_rho_n_is_in_that_range():
     }
 
 
-def test_a_map_runs_cpu_seconds_are_those_the_landscapes_page_measured():
+def test_a_map_runs_cpu_seconds_and_its_resamples_are_those_the_landscapes_pages_state():
     page = (ROOT / "docs" / "landscape.md").read_text().replace("\n", " ")
     runs, seconds = map(int, re.search(r"last resume ran (\d+) runs in (\d+) s", page).groups())
     assert landscape.RUN_SECONDS == pytest.approx(seconds * 2 / runs)  # on 2 cores
+    report = (ROOT / "docs" / "landscape" / "report.md").read_text()
+    assert f"({landscape.BOOTSTRAP} resamples of each point's seeds)" in report
 
 
 # -- the best k for any swarm ------------------------------------------------------------------
@@ -553,8 +561,9 @@ def test_best_k_is_the_shipped_law_s_prediction_rounded_and_its_interval_rounded
 def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n_minus_1():
     far = landscape.best_k(100, rho=0.045)
     assert not far.inside and 1 <= far.low <= far.k <= far.high <= 99
-    tiny = landscape.best_k(2, 1.0)  # k*/N about 0.76: k* must still be 1
-    assert (tiny.k, tiny.low, tiny.high) == (1, 1, 1) and not tiny.inside
+    for width in (1.0, 3.0):  # k* about 0.44 (below 1) and 1.52 (k*/N 0.76, above N - 1)
+        tiny = landscape.best_k(2, width)
+        assert (tiny.k, tiny.low, tiny.high) == (1, 1, 1) and not tiny.inside
     assert not landscape.best_k(30, rho=1.0).inside  # rho N = 30: the high phase
 
 
