@@ -120,6 +120,12 @@ def test_ridge_intervals_span_two_k_the_seeds_cannot_tell_apart():
     assert row["theta_star_low"] == pytest.approx(0.4) and row["theta_star_high"] == 0.5
 
 
+def test_one_replicate_has_no_standard_error_so_the_band_is_k_star_alone():
+    rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6), (7, 0.59))]
+    row = landscape.ridge(runs_table(rows), resamples=10).iloc[0]
+    assert (row["k_band_low"], row["k_band_high"], row["k_band_count"]) == (5, 5, 1)
+
+
 def test_a_best_k_at_the_top_of_the_k_run_but_below_n_minus_1_is_an_edge():
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6))]
     assert landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
@@ -373,6 +379,14 @@ def test_the_panel_axes_have_several_readable_rho_ticks_on_a_map_of_a_decade(shi
     assert labels[:3] == ["0.01", "0.02", "0.05"]
 
 
+def test_a_laws_offset_of_an_n_is_the_mean_residual_of_that_n():
+    # N = 20's k* all e^0.3 above the law that the others follow exactly
+    ridge = _ridge_of(lambda rho, n: 0.02 * n * rho**-0.5 * math.exp(0.3 * (n == 20)))
+    (law,) = [w for w in landscape.law_search(ridge) if (w.y, w.x) == ("k*/N", "rho")]
+    assert law.offsets[20] == pytest.approx(0.3 * 3 / 4)  # the fit takes up a quarter of it
+    assert [law.offsets[n] for n in (30, 40, 50)] == pytest.approx([-0.3 / 4] * 3)
+
+
 def test_the_free_law_finds_the_power_of_n():
     a, b, c, rms = landscape.free_law(_ridge_of(lambda rho, n: 0.02 * n**0.7 * rho**-0.4))
     assert (b, c, rms) == pytest.approx((-0.4, 0.7, 0.0), abs=1e-9)
@@ -504,13 +518,12 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
         ]
     )
     table = pd.DataFrame(
-        [(20, 20.0, k, 3) for k in (8, 9, 10, 12)]
-        + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)],
+        [(20, 20.0, k, 3) for k in (9, 10, 12)] + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)],
         columns=["N", "L", "k", "n"],
     )
     gaps = landscape.ridge_gaps(table, ridge)
     near = gaps[gaps["why"] == "near"]
-    assert near[near["N"] == 20]["k"].tolist() == [11]
+    assert near[near["N"] == 20]["k"].tolist() == [8, 11]  # within 2 of k* = 10
     assert near[near["N"] == 30]["k"].tolist() == [27]  # 26..29 run but 27 (30 is N)
     seeds = gaps[gaps["why"] == "seeds"]
     assert seeds["k"].tolist() == [20, 26, 28, 29] and (seeds["runs"] == landscape.SEEDS).all()
