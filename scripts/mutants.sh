@@ -15,9 +15,9 @@
 # VENV names the environment to use (default: the repository's .venv).
 set -euo pipefail
 
-# Every module and the test files that run its code: those that import it (and, for the scored
-# modules, every file that runs a line of it that the others do not, by coverage). The browser
-# tests, marked slow, are left out by `-m 'not slow'`.
+# Every module and the test files that run its code: those that import it (for drops, landscape
+# and claims, checked by coverage: no other file runs a line of it that these do not). The
+# browser tests, marked slow, are left out by `-m 'not slow'`.
 declare -A TESTS=(
     [__init__]="tests/test_params.py tests/test_structure.py"
     [__main__]="tests/test_cli.py"
