@@ -4,6 +4,7 @@ import dataclasses
 import importlib.util
 import math
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +29,7 @@ def test_the_shipped_maps_ridge_is_the_ridge_of_the_landscapes_report():
 def test_k_star_is_read_off_the_ridge_at_a_point_between_two_and_beyond_the_ends():
     ridge = pd.DataFrame({"N": [30] * 3, "rho": [0.01, 0.02, 0.04], "k_star": [20, 10, 4]})
     assert landscape.k_star_at(ridge, 30, 0.02) == (10, "map")
+    assert landscape.k_star_at(ridge, 30, 0.02 * (1 + 1e-12)) == (10, "map")  # to 1e-9
     # halfway in log rho between 0.01 and 0.02: (20 + 10) / 2
     assert landscape.k_star_at(ridge, 30, math.sqrt(0.01 * 0.02)) == (15, "interpolated")
     assert landscape.k_star_at(ridge, 30, 0.03)[1] == "interpolated"
@@ -85,6 +87,86 @@ def test_recovery_is_the_first_window_from_which_the_running_xi_stays_near_its_l
     # A series that swings by more than the tolerance to the end never settles.
     swinging = np.r_[np.full(10, 0.2), np.tile([0.0, 1.0], 15)]
     assert drops.recovery_of(ends, swinging, 1000)[1] is None
+
+
+def test_a_series_at_its_level_from_the_drop_recovers_in_no_steps_even_at_the_last_windows():
+    ends = np.arange(1, 41) * 100
+    flat = np.full(40, 0.6)
+    assert drops.recovery_of(ends, flat, 0) == (pytest.approx(0.6), 0, pytest.approx(0.0))
+    # Five windows after the drop are one running Xi (over 5 windows): recovered at once.
+    assert drops.recovery_of(ends, flat, 3500) == (pytest.approx(0.6), 0, pytest.approx(0.0))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # four are too few, and said so without a numpy warning
+        assert drops.recovery_of(ends, flat, 3600)[1:] == (
+            None,
+            pytest.approx(math.nan, nan_ok=True),
+        )
+    # One window 0.11 off is 0.022 off over five: recovery waits for it to leave the running Xi.
+    spike = flat.copy()
+    spike[15] += 0.11
+    assert drops.recovery_of(ends, spike, 1000)[1] == 600
+    spike[15] = 0.6 + 0.09  # 0.018 off over five: within the tolerance, no delay
+    assert drops.recovery_of(ends, spike, 1000)[1] == 0
+    at_the_bar = np.zeros(40)
+    at_the_bar[15] = 0.1  # 0.02 off over five: exactly the tolerance, within it
+    assert drops.recovery_of(ends, at_the_bar, 1000)[1] == 0
+
+
+def test_the_noise_is_that_of_the_running_xi_over_the_last_half_after_the_drop():
+    ends = np.arange(1, 41) * 100
+    # 30 windows after the drop: 26 running Xi, the last 13 all over windows of 0.6
+    xi = np.r_[np.full(10, 0.2), np.full(12, 0.4), np.full(18, 0.6)]
+    _, steps, noise = drops.recovery_of(ends, xi, 1000)
+    assert steps == 1200
+    assert noise == pytest.approx(0.0, abs=1e-12)
+
+
+def test_the_tables_run_in_order_of_drop_density_and_strategy_whatever_the_stores_order():
+    point = ["rho_before", "N_before", "L_before", "N_after", "L_after", "k_before"]
+    point += ["k_before_read", "k_after", "xi_star", "k_run"]
+    keys = [(d, r, c) for d in ("widening", "loss") for r in (0.02, 0.01) for c in drops.FIXED]
+    keys += [(d, 0.01, "adaptive_k") for d in ("widening", "loss")]
+    rows = []
+    for seed, (drop, rho, compared) in enumerate(keys):
+        run = dict.fromkeys(point, 1) | {"drop": drop, "rho_after": rho, "compared": compared}
+        # at rho' = 0.01 the shortfall is exactly the bar: within it
+        xi_after, xi_star = (0.02, 0.04) if rho == 0.01 else (0.5, 1.0)
+        run |= {"xi_before": 0.5, "xi_after": xi_after, "xi_star": xi_star, "theta_after": 1.0}
+        run |= {"seed": seed}
+        run |= {"steps": 4000, "drop_step": 2000}
+        rows += [run | {sweep.WINDOWS_COLUMN: None}, run | {sweep.WINDOWS_COLUMN: [0.5] * 40}]
+    runs = pd.DataFrame(rows).sample(frac=1, random_state=1)
+    compared = drops.against_ridge(runs)[["drop", "rho_after", "compared"]]
+    assert list(compared.itertuples(index=False, name=None)) == sorted(keys)
+    recovered = drops.recovery(runs)
+    assert [(r.drop, r.rho_after, r.compared) for r in recovered] == sorted(keys)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        recovered[0].steps = 0  # a recovery is read, never changed
+    # The summary: the drops in order, each drop's strategies in the order given.
+    strategies = ["k* before", "k* after", "adaptive_k"]
+    summary = drops.summary(drops.against_ridge(runs), strategies)
+    assert list(summary[["drop", "compared"]].itertuples(index=False, name=None)) == [
+        (drop, name) for drop in ("loss", "widening") for name in strategies
+    ]
+    assert list(summary.columns) == [
+        "drop", "compared", "densities", "xi_after", "xi_star", "shortfall", "worst",
+        "worst_at", "within",
+    ]  # fmt: skip
+    assert (summary["within"] == 1).all()
+
+
+def test_a_fixed_k_run_is_compared_as_the_k_star_it_runs_and_a_missing_run_is_left_out():
+    planned = [r for r in paper.figure_runs(["drops"], steps=300) if not r.windows]
+    stored = [r for r in planned if r.params != planned[0].params]  # the first point's not run
+    table = pd.DataFrame([dataclasses.asdict(r.params) | {"seed": r.seed} for r in stored])
+    table[sweep.WINDOWS_COLUMN] = None
+    runs = drops.study_runs(table, steps=300)
+    assert set(runs["seed"]) == {r.seed for r in stored}
+    assert runs.index.equals(pd.RangeIndex(len(runs)))  # a row per run and way it is compared
+    fixed = runs[runs["compared"].isin(drops.FIXED)]
+    before = fixed["compared"] == drops.FIXED[0]
+    assert before.any() and not before.all()
+    assert (fixed["k_run"] == fixed["k_before"].where(before, fixed["k_after"])).all()
 
 
 @pytest.fixture

@@ -1,8 +1,11 @@
 """The k-rho landscape: its grid, its analysis (on hand-made tables) and its drawing."""
 
+import dataclasses
 import itertools
 import math
 import re
+import types
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -11,6 +14,8 @@ import pytest
 from swarm_abm import analysis, claims, figures, landscape, paper, report
 from swarm_abm.params import Params
 from swarm_abm.sweep import expand, make_runs, run_chunk
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def runs_table(rows):
@@ -137,10 +142,18 @@ def test_ridge_intervals_span_two_k_the_seeds_cannot_tell_apart():
     assert row["theta_star_low"] == pytest.approx(0.4) and row["theta_star_high"] == 0.5
 
 
+def test_one_replicate_has_no_standard_error_so_the_band_is_k_star_alone():
+    rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6), (7, 0.59))]
+    row = landscape.ridge(runs_table(rows), resamples=10).iloc[0]
+    assert (row["k_band_low"], row["k_band_high"], row["k_band_count"]) == (5, 5, 1)
+
+
 def test_a_best_k_at_the_top_of_the_k_run_but_below_n_minus_1_is_an_edge():
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6))]
     assert landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (49, 0.6))]
+    assert not landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
+    rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((1, 0.6), (3, 0.2))]  # k = 1: no k below
     assert not landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
 
 
@@ -159,6 +172,9 @@ def test_the_best_single_fixed_k_and_what_it_loses_against_the_ridge():
     fixed = landscape.fixed_k_loss(landscape.points(table), landscape.ridge(table, 10))[50]
     assert fixed.k == 9 and fixed.mean_xi == pytest.approx(0.45)
     assert fixed.loss.to_dict() == pytest.approx({50 / 400: 0.0, 50 / 100: 0.1})
+    # N = 30 ran no k at both its transition densities: no fixed k, and N = 50 still has one
+    table = runs_table([*rows, (30, 10.0, 5, 0.5, 0.5), (30, 20.0, 9, 0.4, 0.5)])
+    assert set(landscape.fixed_k_loss(landscape.points(table), landscape.ridge(table, 10))) == {50}
 
 
 def _ridge_of(law, scatter=0.0):
@@ -388,10 +404,23 @@ def test_the_panel_axes_have_several_readable_rho_ticks_on_a_map_of_a_decade(shi
     assert labels[:3] == ["0.01", "0.02", "0.05"]
 
 
+def test_a_laws_offset_of_an_n_is_the_mean_residual_of_that_n():
+    # N = 20's k* all e^0.3 above the law that the others follow exactly
+    ridge = _ridge_of(lambda rho, n: 0.02 * n * rho**-0.5 * math.exp(0.3 * (n == 20)))
+    (law,) = [w for w in landscape.law_search(ridge) if (w.y, w.x) == ("k*/N", "rho")]
+    assert law.offsets[20] == pytest.approx(0.3 * 3 / 4)  # the fit takes up a quarter of it
+    assert [law.offsets[n] for n in (30, 40, 50)] == pytest.approx([-0.3 / 4] * 3)
+
+
 def test_the_free_law_finds_the_power_of_n():
     a, b, c, rms = landscape.free_law(_ridge_of(lambda rho, n: 0.02 * n**0.7 * rho**-0.4))
     assert (b, c, rms) == pytest.approx((-0.4, 0.7, 0.0), abs=1e-9)
     assert math.exp(a) == pytest.approx(0.02)
+    three = pd.DataFrame(
+        {"N": [20, 30, 30], "rho": [0.01, 0.01, 0.02], "k_star": [5, 6, 4], "edge": False}
+    ).assign(xi_star=0.5)
+    with pytest.raises(ValueError, match="need two N and four densities"):
+        landscape.free_law(three)
 
 
 # -- the law that predicts a held-out N ----------------------------------------------------------
@@ -495,7 +524,7 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
                 "rho": 0.048,
                 "k_star": 28,
                 "xi_star": 0.4,
-                "k_star_low": 12,
+                "k_star_low": 16,  # 13 k wide: more than N / 3, unplaced
                 "k_star_high": 29,
                 "k_band_low": 20,
                 "k_band_high": 29,
@@ -514,16 +543,45 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
         ]
     )
     table = pd.DataFrame(
-        [(20, 20.0, k, 3) for k in (8, 9, 10, 12)]
-        + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)],
+        [(20, 20.0, k, 3) for k in (9, 10, 12)] + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)],
         columns=["N", "L", "k", "n"],
     )
     gaps = landscape.ridge_gaps(table, ridge)
     near = gaps[gaps["why"] == "near"]
-    assert near[near["N"] == 20]["k"].tolist() == [11]
+    assert near[near["N"] == 20]["k"].tolist() == [8, 11]  # within 2 of k* = 10
     assert near[near["N"] == 30]["k"].tolist() == [27]  # 26..29 run but 27 (30 is N)
     seeds = gaps[gaps["why"] == "seeds"]
     assert seeds["k"].tolist() == [20, 26, 28, 29] and (seeds["runs"] == landscape.SEEDS).all()
+
+
+def test_every_n_of_the_map_has_its_bar_and_an_analysis_is_never_changed():
+    assert set(landscape.BAR) == set(paper.LANDSCAPE_SIZES)
+    analysis = landscape.Analysis(*[None] * len(dataclasses.fields(landscape.Analysis)))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        analysis.law = None  # computed once, then only read
+    fit, _ = landscape.shipped_law()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fit.sizes = (50,)  # nor is a law fitted
+
+
+def test_a_residual_at_the_low_end_of_a_range_of_rho_n_is_in_that_range():
+    index = pd.MultiIndex.from_tuples([(20, 0.04), (20, 0.075), (20, 0.125)], names=["N", "rho"])
+    fit = types.SimpleNamespace(residuals=pd.Series([0.1, 0.2, 0.3], index=index))
+    judged = landscape.Judged(fit, None, None, None)  # rho N = 0.8, 1.5 and 2.5 exactly
+    assert judged.by_range() == {
+        "0..0.8": pytest.approx(math.nan, nan_ok=True),
+        "0.8..1.5": pytest.approx(0.1),
+        "1.5..2.5": pytest.approx(0.2),
+        ">= 2.5": pytest.approx(0.3),
+    }
+
+
+def test_a_map_runs_cpu_seconds_and_its_resamples_are_those_the_landscapes_pages_state():
+    page = (ROOT / "docs" / "landscape.md").read_text().replace("\n", " ")
+    runs, seconds = map(int, re.search(r"last resume ran (\d+) runs in (\d+) s", page).groups())
+    assert landscape.RUN_SECONDS == pytest.approx(seconds * 2 / runs)  # on 2 cores
+    report = (ROOT / "docs" / "landscape" / "report.md").read_text()
+    assert f"({landscape.BOOTSTRAP} resamples of each point's seeds)" in report
 
 
 # -- the best k for any swarm ------------------------------------------------------------------
@@ -541,8 +599,9 @@ def test_best_k_is_the_shipped_law_s_prediction_rounded_and_its_interval_rounded
 def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n_minus_1():
     far = landscape.best_k(100, rho=0.045)
     assert not far.inside and 1 <= far.low <= far.k <= far.high <= 99
-    tiny = landscape.best_k(2, 1.0)  # k*/N about 0.76: k* must still be 1
-    assert (tiny.k, tiny.low, tiny.high) == (1, 1, 1) and not tiny.inside
+    for width in (1.0, 3.0):  # k* about 0.44 (below 1) and 1.52 (k*/N 0.76, above N - 1)
+        tiny = landscape.best_k(2, width)
+        assert (tiny.k, tiny.low, tiny.high) == (1, 1, 1) and not tiny.inside
     assert not landscape.best_k(30, rho=1.0).inside  # rho N = 30: the high phase
 
 
@@ -561,6 +620,12 @@ def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n
 def test_best_k_refuses_a_bad_swarm(call):
     with pytest.raises(ValueError):
         call()
+
+
+@pytest.mark.parametrize("rho", [0.0, -0.5])
+def test_best_k_refuses_a_density_that_is_not_positive(rho):
+    with pytest.raises(ValueError, match=f"rho: got {rho}, expected a density > 0"):
+        landscape.best_k(30, rho=rho)
 
 
 def test_the_shipped_law_is_what_the_analysis_computes_from_the_shipped_ridge():
