@@ -14,7 +14,8 @@ figure's preset) and on the authors' published files that the figure plots
 ([`swarm_abm.published.as_runs`][]). A claim whose curves are missing says so
 (``no data``): most published curves exist for N = 50 only. A bar that failed on the
 paper's own data was a wrong bar; each such change is said in the check's docstring and
-in its claim text ("bar changed: ..."). [`report_lines`][] makes the report's table.
+in its claim text ("bar changed: ..."). [`swarm_abm.report.claims_table`][] makes the
+report's table.
 """
 
 from __future__ import annotations
@@ -1493,38 +1494,6 @@ def check_all(
             )
         )
     return rows
-
-
-def report_lines(rows: Sequence[Row]) -> list[str]:
-    """The report's section: one row per claim with both verdicts, then their counts."""
-    lines = [
-        "## The paper's claims, checked on our runs and on the published data",
-        "",
-        "Computed by `swarm_abm.claims` each time the report is written, with the same code on "
-        "our runs (each figure's preset, at this sweep's scale) and on the authors' files that "
-        "the paper plots in the claim's figure (swarm_abm/data/published.csv). Each claim "
-        'states the bar that decides it; "no data" where the runs or the shipped files '
-        "cannot decide it (most published curves are of N = 50 only). A bar that failed on "
-        "the paper's own data was changed, and the claim says so. A claim of several cases "
-        "(curves, swarm sizes, panels) holds where every case meets its bars, and is partly "
-        "true where some case does or every case meets the bars for partly.",
-        "",
-        "| # | figure | claim | the paper | our runs | ours | published data | published |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for number, r in enumerate(rows, 1):
-        quote = r.quote.replace("|", "\\|")
-        lines.append(
-            f'| {number} | {r.figure} | {r.claim} | "{quote}" | {r.ours} | **{r.verdict}** '
-            f"| {r.published} | **{r.published_verdict}** |"
-        )
-    for who, verdicts in (
-        ("ours", [r.verdict for r in rows]),
-        ("published data", [r.published_verdict for r in rows]),
-    ):
-        counts = pd.Series(verdicts).value_counts()
-        lines.append(f"\nVerdicts, {who}: " + ", ".join(f"{v}: {n}" for v, n in counts.items()))
-    return [*lines, ""]
 
 
 # -- every published curve against ours ------------------------------------------------------

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import claims
+from swarm_abm import claims, report
 from swarm_abm.paper import PAPER_WIDTHS
 from swarm_abm.params import Params
 
@@ -479,7 +479,7 @@ def test_a_table_without_the_runs_gives_no_data_and_no_report_section():
     assert checked[0].claim == claims.three_phases.__doc__.splitlines()[0]
     assert checked[0].ours.startswith("runs missing: 0 of the 11 curves present (need 1)")
     assert checked[0].published == "-"
-    lines = claims.report_lines(checked[:2])
+    lines = report.claims_table(checked[:2])
     assert lines[0].startswith("## The paper's claims, checked")
     assert sum(line.startswith("| ") for line in lines) == 1 + 2  # the header, two rows
     assert lines[-2] == "\nVerdicts, published data: no data: 2"
@@ -494,7 +494,7 @@ def test_a_missing_curve_is_named_in_the_claim():
 
 def test_the_report_counts_each_verdict_and_escapes_bars_in_quotes():
     row = claims.Row("Fig. 1", "c", "a | b", "o", HOLDS, "p", PARTLY)
-    lines = claims.report_lines([row, row._replace(verdict=FAILS)])
+    lines = report.claims_table([row, row._replace(verdict=FAILS)])
     assert '| 1 | Fig. 1 | c | "a \\| b" | o | **holds** | p | **partly** |' in lines
     assert "Verdicts, ours: holds: 1, does not hold: 1" in lines[-3]
 
