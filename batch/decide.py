@@ -238,7 +238,11 @@ def report(
         f"{check.unbiased_bias:+.4f} +- {check.unbiased_bias_sem:.4f} from the true Xi at the "
         f"chosen k*, and its 95 % interval holds it in {check.coverage:.1%} of trials. "
         f"Choosing k* on noisy means costs {check.selection_loss:.4f} of true Xi on average "
-        "(the fresh estimate measures what the chosen k* gives, not the unknown best).",
+        "(the fresh estimate measures what the chosen k* gives, not the unknown best). "
+        "Without fresh runs, the map's own seeds held out one at a time "
+        f"(`landscape.held_out_best`, the maps' ridge tables) are {check.held_out_bias:+.4f} "
+        f"+- {check.held_out_bias_sem:.4f} from it, and their 95 % interval holds it in "
+        f"{check.held_out_coverage:.1%} of trials (3 folds: a rough interval).",
         "",
     ]
     measured = ridge_[ridge_["xi_star_unbiased_n"] > 0]

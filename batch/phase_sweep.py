@@ -211,8 +211,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
         parser.add_argument(
             "--ship-law",
             action="store_true",
-            help="With --figure landscape: also copy the adopted law and the map, with its "
-            "errors (OUT/landscape_law.json, OUT/landscape.csv), into the package "
+            help="With --figure landscape: also copy the adopted law, the map with its "
+            "errors and its ridge (OUT/landscape_law.json, OUT/landscape.csv, "
+            "OUT/landscape_ridge.csv) into the package "
             "(swarm_abm/data), where best_k, the drops and the dashboard read them.",
         )
         args = parser.parse_args(argv)

@@ -34,6 +34,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from . import landscape
 from .params import STRATEGY, Params
 from .sweep import Run, run_seed
 
@@ -264,6 +265,12 @@ class SyntheticCheck:
             choosing k* on noisy means costs, which the fresh estimate does not hide.
         coverage: how often the fresh estimate's [`LEVEL`][] interval holds the true Xi at
             the chosen k*.
+        held_out_bias: the mean of (the map's own held-out estimate,
+            [`swarm_abm.landscape.held_out_best`][]) - (the true Xi at the chosen k*): no
+            fresh run, the map's seeds only.
+        held_out_bias_sem: its standard error over the trials.
+        held_out_coverage: how often the held-out estimate's [`LEVEL`][] interval (Student's,
+            on its folds) holds the true Xi at the chosen k*.
     """
 
     trials: int
@@ -272,6 +279,9 @@ class SyntheticCheck:
     unbiased_bias_sem: float
     selection_loss: float
     coverage: float
+    held_out_bias: float
+    held_out_bias_sem: float
+    held_out_coverage: float
 
 
 def synthetic_check(
@@ -301,7 +311,8 @@ def synthetic_check(
     grid = np.linspace(-1, 1, ks)
     centre = rng.uniform(-0.8, 0.8, (trials, 1))
     truth = 0.3 - 0.05 * (grid - centre) ** 2  # (trials, ks)
-    means = truth + rng.normal(0, noise, (trials, map_seeds, ks)).mean(axis=1)
+    runs = truth[:, None, :] + rng.normal(0, noise, (trials, map_seeds, ks))
+    means = runs.mean(axis=1)
     chosen = np.argmax(means, axis=1)
     at_chosen = truth[np.arange(trials), chosen]
     fresh = at_chosen[:, None] + rng.normal(0, noise, (trials, fresh_seeds))
@@ -312,6 +323,8 @@ def synthetic_check(
     unbiased = estimate - at_chosen
     loss = truth.max(axis=1) - at_chosen
     covered = np.abs(unbiased) <= t * sem
+    held, held_sem, folds = landscape.held_out_best(runs)
+    held_t = stats.t.ppf(0.5 + LEVEL / 2, folds - 1)
     return SyntheticCheck(
         trials,
         float(np.mean(naive)),
@@ -319,6 +332,9 @@ def synthetic_check(
         _sem(unbiased),
         float(np.mean(loss)),
         float(np.mean(covered)),
+        float(np.mean(held - at_chosen)),
+        _sem(held - at_chosen),
+        float(np.mean(np.abs(held - at_chosen) <= held_t * held_sem)),
     )
 
 

@@ -112,7 +112,8 @@ def against_ridge(runs: pd.DataFrame) -> pd.DataFrame:
     Returns:
         One row per drop, ``rho_after`` and ``compared``: the point's columns, ``k_run``,
         the replicates' mean ``xi_before``, ``xi_after``, ``theta_after``, their count
-        ``n``, and ``shortfall`` = Xi* - xi_after (> 0: below the ridge).
+        ``n``, and ``shortfall`` = Xi* - xi_after (> 0: below the ridge); the ridge's Xi* on
+        held-out seeds, ``xi_star_unbiased`` and ``xi_star_unbiased_sem``, beside Xi*.
     """
     keys = ["drop", "rho_after", "compared"]
     point = [
@@ -125,10 +126,12 @@ def against_ridge(runs: pd.DataFrame) -> pd.DataFrame:
         "k_before_read",
         "k_after",
         "xi_star",
+        "xi_star_unbiased",
+        "xi_star_unbiased_sem",
         "k_run",
     ]
     groups = runs[runs[WINDOWS_COLUMN].isna()].groupby(keys, sort=True)
-    out = groups[point].first()
+    out = groups[[c for c in point if c in runs]].first()  # a ridge without Xi* held out
     out[["xi_before", "xi_after", "theta_after"]] = groups[
         ["xi_before", "xi_after", "theta_after"]
     ].mean()

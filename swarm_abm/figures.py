@@ -294,6 +294,15 @@ def _heatmaps(points: pd.DataFrame, ridge: pd.DataFrame, sizes, title: str, stem
     plt.close(fig)
 
 
+def _held_out_band(ax, rho: pd.Series, ridge: pd.DataFrame, colour, label=None) -> None:
+    """The ridge's Xi* on held-out seeds, dashed, +- its standard error, shaded (if it has it)."""
+    if "xi_star_unbiased" not in ridge or not ridge["xi_star_unbiased"].notna().any():
+        return
+    held, sem = ridge["xi_star_unbiased"], ridge["xi_star_unbiased_sem"]
+    ax.plot(rho, held, "--", lw=0.8, color=colour, label=label)
+    ax.fill_between(rho, held - sem, held + sem, color=colour, alpha=0.15, lw=0)
+
+
 def _ridge_panels(ridge: pd.DataFrame, sizes, colours, title: str, stem: Path) -> None:
     """k*, Xi* and Theta* against rho for each N, each with its bootstrap interval."""
     fig, axes = plt.subplots(1, 3, figsize=(13.8, 3.8))
@@ -321,6 +330,8 @@ def _ridge_panels(ridge: pd.DataFrame, sizes, colours, title: str, stem: Path) -
                     alpha=0.12,
                     lw=0,
                 )
+            if column == "xi_star":
+                _held_out_band(ax, part["rho"], part, colours[n])
         ax.set_xscale("log")
         ax.set_xlabel(LABELS["rho"])
         ax.set_ylabel(label)
@@ -328,6 +339,8 @@ def _ridge_panels(ridge: pd.DataFrame, sizes, colours, title: str, stem: Path) -
     axes[0].set_title(
         "best k per density (95% seed-bootstrap interval; shaded: k within a s.e.)", fontsize=9
     )
+    if "xi_star_unbiased" in ridge and ridge["xi_star_unbiased"].notna().any():
+        axes[1].set_title("dashed, shaded: Xi* on held-out seeds +- its s.e.", fontsize=9)
     fig.suptitle(textwrap.fill(title, 186), fontsize=9)
     _save(fig, stem)
 
@@ -408,6 +421,7 @@ def _adapting_panels(ridge: pd.DataFrame, compared, title: str, stem: Path) -> N
     for ax, n in zip(axes, sizes, strict=True):
         star = ridge[ridge["N"] == n]
         ax.plot(star["rho"], star["xi_star"], "k-", lw=1.4, label="ridge Xi* (every k)")
+        _held_out_band(ax, star["rho"], star, "k", "Xi* held out +- s.e.")
         mine = [c for c in compared if c.N == n]
         for c, colour in zip(
             mine, ("tab:red", "tab:blue", "tab:green", "tab:purple"), strict=False
@@ -455,6 +469,7 @@ def _(result: Drops, out: str | Path) -> list[Path]:
         part = compared[compared["drop"] == drop]
         star = part.drop_duplicates("rho_after").sort_values("rho_after")
         ax.plot(star["rho_after"], star["xi_star"], "-", color="0.6", lw=3, label="ridge Xi*")
+        _held_out_band(ax, star["rho_after"], star, "0.3", "Xi* held out +- s.e.")
         for strategy in result.strategies:
             curve = part[part["compared"] == strategy].sort_values("rho_after")
             if curve.empty:

@@ -8,7 +8,8 @@ report, the claims and the dashboard give about it):
 - [`points`][]: the map, one row per N, k and density (replicate means and standard
   errors), the columns of ``docs/landscape/landscape.csv``;
 - [`ridge`][]: per density, the best connectivity k* with Xi* and Theta* there (the
-  paper's Sect. 4.2), each with a seed-bootstrap interval;
+  paper's Sect. 4.2), each with a seed-bootstrap interval, and Xi* measured on seeds that did
+  not choose k* ([`held_out_best`][]);
 - [`fixed_k_loss`][]: what a swarm loses at each density by keeping the one k that is
   best on average over its transition, instead of following the ridge;
 - [`law_search`][]: does k* collapse for every N onto one power law of rho, rho N, or
@@ -32,6 +33,7 @@ import json
 import math
 import os
 import shutil
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -78,6 +80,58 @@ def _replicates(runs: pd.DataFrame) -> dict[tuple[int, float], list[tuple[int, n
     return out
 
 
+def _seeds(runs: pd.DataFrame) -> dict[tuple[int, float], np.ndarray]:
+    """Per (N, L): Xi of each run as (seeds, k), k in rising order as in [`_replicates`][].
+
+    Empty without the runs' ``replicate`` numbers (the seeds' axis).
+    """
+    if "replicate" not in runs.columns or runs["replicate"].isna().any():
+        return {}
+    out = {}
+    for (n, L), rows in runs.groupby(["N", "L"], sort=True):
+        xi = rows.pivot_table(index="replicate", columns="k", values="xi", aggfunc="mean")
+        out[n, L] = xi.sort_index(axis=1).to_numpy(float)
+    return out
+
+
+def held_out_best(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Xi* without the winner's curse: k* chosen on some seeds, its Xi read on another.
+
+    The largest of several noisy means is biased upwards (the winner's curse: on the map, by
+    up to about a point's standard error). Cross-fitting removes it with no new run: in fold
+    s, k* is the argmax of the means of every seed but s (a tie to the smallest k, as in
+    [`ridge`][]) and the fold's value is seed s's Xi at that k*. The estimate is the folds'
+    mean, its standard error their spread over the square root of their count. It estimates
+    the Xi of a k* chosen on one seed fewer than the map has: a little below the Xi of the
+    map's own k*, never above it on average (the bias and the interval's coverage are
+    measured on a known landscape: [`swarm_abm.decide.synthetic_check`][]).
+
+    Args:
+        xi: Xi of each run, shape ``(..., seeds, k)``; NaN where a k lacks that seed. The
+            leading axes are independent landscapes (one density of the map, or many trials).
+
+    Returns:
+        The estimate, its standard error (NaN from fewer than two folds) and the folds that
+        gave a value (a fold whose k* lacks seed s gives none), each of the leading shape.
+    """
+    xi = np.asarray(xi, float)
+    folds = []
+    for s in range(xi.shape[-2]):
+        others = np.delete(xi, s, axis=-2)
+        counts = np.sum(~np.isnan(others), axis=-2)
+        means = np.where(counts > 0, np.nansum(others, axis=-2) / np.maximum(counts, 1), -np.inf)
+        chosen = np.argmax(means, axis=-1)[..., None]
+        value = np.take_along_axis(xi[..., s, :], chosen, axis=-1)[..., 0]
+        folds.append(np.where(np.any(counts > 0, axis=-1), value, np.nan))  # no other seed
+    held = np.stack(folds, axis=-1)
+    n = np.sum(~np.isnan(held), axis=-1)
+    with warnings.catch_warnings():  # a landscape without a fold's value: NaN, said by n
+        warnings.simplefilter("ignore", RuntimeWarning)
+        mean = np.nanmean(held, axis=-1)
+        sem = np.asarray(stats.sem(held, axis=-1, nan_policy="omit"), float)
+    return mean, np.where(n > 1, sem, np.nan), n
+
+
 def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.DataFrame:
     """Per N and density, k* = argmax_k Xi, Xi* and Theta* there, with bootstrap intervals.
 
@@ -99,10 +153,13 @@ def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.D
         the replicates at k*); ``n_k`` (the k compared),
         ``k_min``, ``k_max`` (the lowest and highest k run there) and ``edge``: k* is the
         lowest or highest k run there but not 1 or N - 1, so the true optimum may lie
-        beyond the k that were run.
+        beyond the k that were run. ``xi_star_unbiased``, ``xi_star_unbiased_sem`` and
+        ``xi_star_unbiased_n``: Xi* on held-out seeds ([`held_out_best`][]), from the runs'
+        ``replicate`` numbers (NaN and 0 without them, as in a table of means).
     """
     rng = np.random.default_rng(seed)
     rows = []
+    seeds = _seeds(runs)
     for (n, L), by_k in _replicates(runs).items():
         ks = np.array([k for k, _ in by_k])
         means = np.array([values.mean(axis=0) for _, values in by_k])  # (k, 2)
@@ -135,6 +192,9 @@ def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.D
         row |= {"k_band_count": len(band)}
         row |= {"n_k": len(ks), "k_min": int(ks.min()), "k_max": int(ks.max())}
         row["edge"] = bool(k_star in (ks.min(), ks.max()) and k_star not in (1, n - 1))
+        unbiased = held_out_best(seeds[n, L]) if (n, L) in seeds else (np.nan, np.nan, 0)
+        row["xi_star_unbiased"], row["xi_star_unbiased_sem"] = map(float, unbiased[:2])
+        row["xi_star_unbiased_n"] = int(unbiased[2])
         rows.append(row)
     return pd.DataFrame(rows).sort_values(["N", "rho"], ignore_index=True)
 
@@ -263,7 +323,12 @@ SHIPPED_MAP = "landscape.csv"
 """The map shipped in ``swarm_abm/data``: docs/landscape's (``kfamily``, N = 20..50), as the
 ``landscape`` figure writes it ([`points`][]: per N, k and width the replicates' mean Xi and
 Theta, their standard errors and count)."""
-RIDGE_COLUMNS = ("N", "L", "rho", "k_star", "xi_star", "theta_star")
+SHIPPED_RIDGE = "landscape_ridge.csv"
+"""The ridge shipped in ``swarm_abm/data``: docs/landscape's ridge table as the figure writes it
+([`ridge`][] of its runs), for its Xi* held out, which the map's means cannot give."""
+HELD_OUT = ("xi_star_unbiased", "xi_star_unbiased_sem", "xi_star_unbiased_n")
+"""The ridge's columns of Xi* on held-out seeds ([`held_out_best`][])."""
+RIDGE_COLUMNS = ("N", "L", "rho", "k_star", "xi_star", "theta_star", *HELD_OUT)
 """The columns of [`shipped_ridge`][]."""
 
 
@@ -290,36 +355,47 @@ def shipped_ridge() -> pd.DataFrame:
 
     [`ridge`][] of [`shipped_map`][]. Its points are the replicate means of docs/landscape's
     runs, so k*, Xi* and Theta* are those of ``docs/landscape/landscape_ridge.csv``; the
-    intervals are not shipped (a point's replicates are not). Empty (with
-    [`RIDGE_COLUMNS`][]) if the package lacks the map.
+    intervals are not shipped (a point's replicates are not). Xi* held out ([`HELD_OUT`][])
+    is read from the shipped ridge ([`SHIPPED_RIDGE`][]) where it has the point (NaN and 0
+    elsewhere). Empty (with [`RIDGE_COLUMNS`][]) if the package lacks the map.
     """
     shipped = shipped_map()
     if shipped.empty:
         return pd.DataFrame(columns=list(RIDGE_COLUMNS))
-    return ridge(shipped, resamples=1)[list(RIDGE_COLUMNS)]
+    out = ridge(shipped, resamples=1).drop(columns=list(HELD_OUT))
+    try:
+        with (_data() / SHIPPED_RIDGE).open() as handle:
+            held = pd.read_csv(handle, usecols=["N", "L", *HELD_OUT])
+    except FileNotFoundError:
+        held = pd.DataFrame(columns=["N", "L", *HELD_OUT])
+    out = out.merge(held.astype({"N": int, "L": float}), on=["N", "L"], how="left")
+    out["xi_star_unbiased_n"] = out["xi_star_unbiased_n"].fillna(0).astype(int)
+    return out[list(RIDGE_COLUMNS)]
 
 
 def ship(folder: str | os.PathLike, into: str | os.PathLike | None = None) -> list[Path]:
-    """Copy the map and the law the ``landscape`` figure wrote into ``folder`` into the package.
+    """Copy the map, ridge and law the ``landscape`` figure wrote into ``folder`` into the package.
 
     Args:
         folder: where the figure was drawn (its ``landscape.csv``, the map with its standard
-            errors, and ``landscape_law.json``, the law adopted).
+            errors, ``landscape_ridge.csv``, its ridge, and ``landscape_law.json``, the law
+            adopted).
         into: where they go (default: the package's ``swarm_abm/data``).
 
     Returns:
         The files written.
 
     Raises:
-        FileNotFoundError: if the folder lacks either.
+        FileNotFoundError: if the folder lacks any of them (then none is copied).
     """
     into = Path(into) if into is not None else Path(str(_data()))
     written = []
-    for name in (SHIPPED_MAP, SHIPPED_LAW):
+    shipped = (SHIPPED_MAP, SHIPPED_RIDGE, SHIPPED_LAW)
+    for name in shipped:
         source = Path(folder) / name
         if not source.is_file():
             raise FileNotFoundError(f"{source}: not written (it needs --figure landscape)")
-    for name in (SHIPPED_MAP, SHIPPED_LAW):
+    for name in shipped:
         shutil.copyfile(Path(folder) / name, into / name)
         written.append(into / name)
     return written

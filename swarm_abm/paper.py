@@ -416,6 +416,9 @@ class DropPoint:
             ([`landscape.k_star_at`][swarm_abm.landscape.k_star_at]).
         k_after: the ridge's k* of N_after at rho_after (a point of the map).
         xi_star: the ridge's Xi* there (NaN if the ridge lacks the point).
+        xi_star_unbiased: the ridge's Xi* there on held-out seeds
+            ([`landscape.held_out_best`][swarm_abm.landscape.held_out_best]; NaN without).
+        xi_star_unbiased_sem: its standard error.
     """
 
     drop: str
@@ -428,6 +431,8 @@ class DropPoint:
     k_before_read: str
     k_after: int
     xi_star: float
+    xi_star_unbiased: float = math.nan
+    xi_star_unbiased_sem: float = math.nan
 
     @property
     def rho(self) -> float:
@@ -463,10 +468,12 @@ def drop_points(drop: str, ridge: Any = None) -> list[DropPoint]:
         k_before, read = landscape.k_star_at(ridge, n, n / before**2)
         k_after, _ = landscape.k_star_at(ridge, n_after, n_after / width**2)
         star = ridge[(ridge["N"] == n_after) & np.isclose(ridge["L"], width, rtol=1e-9, atol=0)]
-        xi_star = float(star["xi_star"].iloc[0]) if len(star) else math.nan
-        out.append(
-            DropPoint(drop, n, before, n_after, width, rho_after, k_before, read, k_after, xi_star)
-        )
+        stars = [
+            float(star[c].iloc[0]) if len(star) and c in star else math.nan
+            for c in ("xi_star", "xi_star_unbiased", "xi_star_unbiased_sem")
+        ]
+        point = (drop, n, before, n_after, width, rho_after, k_before, read, k_after)
+        out.append(DropPoint(*point, *stars))
     return out
 
 

@@ -250,6 +250,23 @@ def _(result: Landscape, out: str | Path) -> list[Path]:
     return written
 
 
+def _held_out_lines(ridge: pd.DataFrame) -> list[str]:
+    """How far the ridge's Xi* sits above Xi* held out, over the transition, per N."""
+    measured = ridge[ridge["xi_star_unbiased_n"] > 1]
+    if measured.empty:
+        return []
+    lift = measured["xi_star"] - measured["xi_star_unbiased"]
+    per_n = "; ".join(
+        f"N = {n}: {part.mean():+.4f}" for n, part in lift.groupby(measured["N"], sort=True)
+    )
+    return [
+        "",
+        f"Over the {len(measured)} transition densities, Xi* sits {lift.mean():+.4f} "
+        f"(standard error {lift.sem():.4f}) above Xi* held out on average ({per_n}); "
+        f"largest {lift.max():+.3f}.",
+    ]
+
+
 def _comparison_lines(compared: pd.DataFrame) -> list[str]:
     """The report's table of every published curve against ours (numbers from claims)."""
 
@@ -402,21 +419,29 @@ def _landscape_lines(name: str, found: landscape.Analysis) -> list[str]:
         "The ridge, per N and density of the transition: k*, Xi* and Theta* with their 95% "
         f"seed-bootstrap intervals ({landscape.BOOTSTRAP} resamples of each point's seeds). "
         "Xi* is the highest of several noisy means, so it is biased upwards by up to about a "
-        f"point's standard error (median over the map: {points['xi_sem'].median():.3f}).",
+        f"point's standard error (median over the map: {points['xi_sem'].median():.3f}). "
+        "Xi* held out removes that: in each fold k* is chosen on all seeds but one and read on "
+        "that one (swarm_abm.landscape.held_out_best), with the folds' standard error.",
+        *_held_out_lines(ridge[inside]),
         "",
         "The band of near-optimal k: every k run whose mean Xi is within one standard error "
         "(of the replicates at k*) of Xi*; where it holds more than one k, k* is a band rather "
         "than a point.",
         "",
-        "| N | rho | k* | near-optimal band (k run in it) | Xi* | Theta* |",
-        "|---|---|---|---|---|---|",
+        "| N | rho | k* | near-optimal band (k run in it) | Xi* | Xi* held out (s.e.) | Theta* |",
+        "|---|---|---|---|---|---|---|",
     ]
     for _, row in ridge[inside].iterrows():
         k = f"{row['k_star']} [{row['k_star_low']:.0f}, {row['k_star_high']:.0f}]"
         band = f"{row['k_band_low']}..{row['k_band_high']} ({row['k_band_count']})"
+        held = (
+            f"{row['xi_star_unbiased']:.3f} ({row['xi_star_unbiased_sem']:.3f})"
+            if row["xi_star_unbiased_n"] > 1
+            else "-"
+        )
         lines.append(
             f"| {row['N']} | {row['rho']:.4g} | {k}{' (edge)' if row['edge'] else ''} | {band} | "
-            f"{_interval(row, 'xi_star', 3)} | {_interval(row, 'theta_star', 3)} |"
+            f"{_interval(row, 'xi_star', 3)} | {held} | {_interval(row, 'theta_star', 3)} |"
         )
     lines += ["", *_band_lines(ridge[inside], found.gaps)]
     lines += ["", f"![loss]({name}_loss.png)", ""]

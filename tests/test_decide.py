@@ -136,6 +136,10 @@ def test_on_a_known_landscape_the_fresh_estimate_is_unbiased_and_the_maximum_is_
     assert abs(check.unbiased_bias) < max(3 * check.unbiased_bias_sem, 1e-3)
     assert 0.93 <= check.coverage <= 0.97  # 95 % nominal; binomial sd 0.0015
     assert check.selection_loss >= 0
+    # The map's seeds held out one at a time: k* chosen on one seed fewer reads a little low,
+    # never high; its 3-fold interval is rough (it covers less than 95 %).
+    assert -0.004 < check.held_out_bias < check.held_out_bias_sem
+    assert 0.8 <= check.held_out_coverage <= 0.95
 
 
 ADAPTIVE = decide.at_defaults(["adaptive_k"])

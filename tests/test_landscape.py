@@ -148,6 +148,36 @@ def test_one_replicate_has_no_standard_error_so_the_band_is_k_star_alone():
     assert (row["k_band_low"], row["k_band_high"], row["k_band_count"]) == (5, 5, 1)
 
 
+def test_held_out_xi_star_chooses_k_on_the_other_seeds_and_reads_the_held_out_one():
+    # seeds x k; seed 0 lacks k = 2, so its fold (k* = 2 on seeds 1 and 2) gives no value.
+    xi = np.array([[0.1, 0.3, np.nan], [0.2, 0.1, 0.5], [0.3, np.nan, 0.4]])
+    mean, sem, n = landscape.held_out_best(xi)
+    assert (float(mean), float(sem), int(n)) == pytest.approx((0.45, 0.05, 2))
+    # The best mean is k = 2's 0.4, but its 0.9 is one seed's luck: without seed 0, k* = 2
+    # reads 0.1; without seed 1, k* = 1 reads 0.1; without seed 2, k* = 2 reads 0.2.
+    xi = np.array([[0.2, 0.4, 0.1], [0.3, 0.1, 0.9], [0.3, 0.4, 0.2]])
+    mean, sem, n = landscape.held_out_best(np.stack([xi, xi[:, ::-1]]))  # two landscapes
+    assert mean.tolist() == pytest.approx([0.4 / 3, 0.4 / 3])
+    assert n.tolist() == [3, 3]
+    assert sem[0] == pytest.approx(np.std([0.1, 0.1, 0.2], ddof=1) / 3**0.5)
+    assert landscape.held_out_best(xi[:1]) == pytest.approx((np.nan, np.nan, 0), nan_ok=True)
+
+
+def test_the_ridge_carries_xi_star_on_held_out_seeds_from_the_replicate_numbers():
+    rows = [(50, 10.0, 5, xi, 0.5) for xi in (0.50, 0.60, 0.55)]
+    rows += [(50, 10.0, 6, xi, 0.4) for xi in (0.72, 0.40, 0.56)]
+    table = runs_table(rows).assign(replicate=[0, 1, 2, 0, 1, 2])
+    row = landscape.ridge(table, resamples=10).iloc[0]
+    assert row["xi_star"] == pytest.approx(0.56)  # k = 6's mean, above k = 5's 0.55
+    # Folds: without seed 0, k* = 5 (0.575 > 0.48) reads 0.50; without 1, k* = 6 (0.64)
+    # reads 0.40; without 2, k* = 6 (0.56 > 0.55) reads 0.56.
+    assert row["xi_star_unbiased"] == pytest.approx((0.50 + 0.40 + 0.56) / 3)
+    assert row["xi_star_unbiased_n"] == 3
+    assert row["xi_star_unbiased_sem"] == pytest.approx(np.std([0.5, 0.4, 0.56], ddof=1) / 3**0.5)
+    bare = landscape.ridge(runs_table(rows), resamples=10).iloc[0]  # no replicate numbers
+    assert math.isnan(bare["xi_star_unbiased"]) and bare["xi_star_unbiased_n"] == 0
+
+
 def test_a_best_k_at_the_top_of_the_k_run_but_below_n_minus_1_is_an_edge():
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6))]
     assert landscape.ridge(runs_table(rows), resamples=10).iloc[0]["edge"]
@@ -656,17 +686,22 @@ def test_the_shipped_map_is_the_one_the_landscape_figure_wrote_with_its_errors()
     pd.testing.assert_frame_equal(shipped, drawn)
 
 
-def test_shipping_copies_the_map_and_the_law_a_landscape_figure_wrote(tmp_path):
+def test_shipping_copies_the_map_ridge_and_law_a_landscape_figure_wrote(tmp_path):
     drawn, package = tmp_path / "drawn", tmp_path / "package"
     drawn.mkdir()
     package.mkdir()
     (drawn / landscape.SHIPPED_MAP).write_text("N,k\n20,1\n")
+    with pytest.raises(FileNotFoundError, match=r"landscape_ridge\.csv: not written"):
+        landscape.ship(drawn, package)
+    assert not any(package.iterdir())  # none is copied without the others
+    (drawn / landscape.SHIPPED_RIDGE).write_text("N,L\n20,5.0\n")
     with pytest.raises(FileNotFoundError, match=r"landscape_law\.json: not written"):
         landscape.ship(drawn, package)
-    assert not any(package.iterdir())  # neither is copied without the other
+    assert not any(package.iterdir())
     (drawn / landscape.SHIPPED_LAW).write_text("{}")
     written = landscape.ship(drawn, package)
-    assert sorted(p.name for p in written) == sorted([landscape.SHIPPED_MAP, landscape.SHIPPED_LAW])
+    names = [landscape.SHIPPED_MAP, landscape.SHIPPED_RIDGE, landscape.SHIPPED_LAW]
+    assert sorted(p.name for p in written) == sorted(names)
     assert (package / landscape.SHIPPED_MAP).read_text() == "N,k\n20,1\n"
 
 
