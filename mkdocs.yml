@@ -86,8 +86,9 @@ nav:
       - "Report: adaptive_k (first version)": adaptive_k/report.md
       - "Report: failures": failure/report.md
       - "Report: learning adaptive k": adaptive_k/search/report.md
-      - "Report: N = 100, never fitted on": landscape_unfitted/report.md
+      - "Report: N = 100 and 150, never fitted on": landscape_unfitted/report.md
       - "Report: N = 70, a fit size": landscape_fit/report.md
+      - "Report: the law on every size": law/report.md
       - "Report: both density drops": drops/report.md
       - "The rules on paired seeds": decide/index.md
       - "Report: the rules on paired seeds": decide/report.md

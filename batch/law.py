@@ -28,13 +28,14 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
+import math
 import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from swarm_abm import cli, decide, landscape, paper, sweep
+from swarm_abm import cli, decide, figures, landscape, paper, sweep
 from swarm_abm.params import MODEL_VERSION
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -115,23 +116,54 @@ def verdicts(table: pd.DataFrame) -> pd.DataFrame:
     return out.reset_index()
 
 
-def draw_collapse(banded: pd.DataFrame, path: Path) -> None:
-    """k*/N against rho N, one colour per size, with the near-optimal band as bars."""
+def draw_collapse(banded: pd.DataFrame, fit: landscape.LawFit, path: Path) -> None:
+    """The sizes' ridges in rho N, and in the adopted law's own variables, with its curve.
+
+    Left: k*/N against rho N, one colour per size, the near-optimal band as bars (one curve
+    if rho N collapsed the sizes). Right (a law with a break): k* N^-c against rho N^p, the
+    adopted law's power of N on its plateau and in its break, with the law's curve.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     data = landscape.law_points(banded)
-    fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
+    panels = 2 if fit.form.falls else 1
+    fig, axes = plt.subplots(1, panels, figsize=(6.2 * panels, 4.5), layout="constrained")
+    axes = np.atleast_1d(axes)
+    terms = dict(zip(fit.form.terms, fit.coefficients, strict=True))
+    c = terms.get("log N", 0.0) + (1.0 if fit.form.per_n else 0.0)  # k* ~ N^c on the plateau
     for n, part in data.groupby("N"):
-        x = part["rho"] * n
-        y = part["k_star"] / n
-        err = [y - part["near_low"] / n, part["near_high"] / n - y]
-        ax.errorbar(x, y, yerr=err, fmt="o", ms=4, capsize=2, label=f"N = {n}")
-    ax.set(xscale="log", yscale="log", xlabel="rho N", ylabel="k* / N")
-    ax.set_title("The ridge of every size mapped (bars: the near-optimal band)", fontsize=10)
-    ax.legend(fontsize=8)
+        rho, k, low, high = (
+            part[col].to_numpy(float) for col in ("rho", "k_star", "near_low", "near_high")
+        )
+        for ax, x, scale in (
+            (axes[0], rho * n, n),
+            *(((axes[1], rho * n**fit.form.break_power, n**c),) if panels == 2 else ()),
+        ):
+            y = k / scale
+            ax.errorbar(
+                x,
+                y,
+                yerr=[y - low / scale, high / scale - y],
+                fmt="o",
+                ms=4,
+                capsize=2,
+                label=f"N = {n}",
+            )
+    axes[0].set(xscale="log", yscale="log", xlabel="rho N", ylabel="k* / N")
+    axes[0].set_title("The ridge of every size mapped (bars: the near-optimal band)", fontsize=10)
+    axes[0].legend(fontsize=8)
+    if panels == 2:
+        p = f"{fit.form.break_power:.3g}"
+        x = np.geomspace(*axes[1].get_xlim(), 200)
+        curve = math.exp(terms["1"]) * np.maximum(1.0, x / math.exp(fit.log_x0)) ** terms["fall"]
+        axes[1].plot(x, curve, "k-", lw=1.2, label=fit.formula())
+        axes[1].set(xscale="log", yscale="log", xlabel=f"rho N^{p}", ylabel=f"k* / N^{c:.3g}")
+        axes[1].set_title("The same ridges in the adopted law's variables", fontsize=10)
+        axes[1].legend(fontsize=6.5)
+    figures.readable_log_axes(fig)
     fig.savefig(path, dpi=120)
     plt.close(fig)
 
@@ -228,8 +260,8 @@ def main(argv: list[str] | None = None) -> int:
     table = misses(judged, banded)
     args.out.mkdir(parents=True, exist_ok=True)
     table.to_csv(args.out / "misses.csv", index=False)
-    draw_collapse(banded, args.out / "collapse.png")
     fit = adopted.fit
+    draw_collapse(banded, fit, args.out / "collapse.png")
     provenance = {"command": "python batch/law.py " + " ".join(args.argv), "sizes": sizes}
     (args.out / "law.json").write_text(json.dumps(landscape.law_record(fit, provenance), indent=1))
     text = report(args, counts, judged, adopted, table, fit)

@@ -592,14 +592,17 @@ class Form:
         name: its short name.
         text: the form as a formula.
         terms: the columns of its design: ``1``, ``log rho N``, ``log rho``, ``log N`` and
-            ``fall`` (max(0, log(rho N / x0)): nothing below the break, a power above it).
+            ``fall`` (max(0, log(rho N^p / x0)): nothing below the break, a power above it).
         per_n: fitted as k*/N (log N is moved to the left side), else as k* itself.
+        break_power: p, the power of N in the break's variable rho N^p: 1 (the break at one
+            rho N for every N) unless the sizes say otherwise.
     """
 
     name: str
     text: str
     terms: tuple[str, ...]
     per_n: bool
+    break_power: float = 1.0
 
     @property
     def falls(self) -> bool:
@@ -611,6 +614,10 @@ class Form:
         """Its number of fitted constants (the break counts as one)."""
         return len(self.terms) + int(self.falls)
 
+    def log_break(self, rho: np.ndarray, n: np.ndarray) -> np.ndarray:
+        """log(rho N^p): the variable whose value x0 is the break."""
+        return np.log(rho) + self.break_power * np.log(n)
+
     def design(self, rho: np.ndarray, n: np.ndarray, log_x0: float = math.nan) -> np.ndarray:
         """Its design matrix at densities rho of swarm sizes n (one row each)."""
         log_x = np.log(rho * n)
@@ -619,7 +626,7 @@ class Form:
             "log rho N": log_x,
             "log rho": np.log(rho),
             "log N": np.log(n),
-            "fall": np.maximum(log_x - log_x0, 0.0),
+            "fall": np.maximum(self.log_break(rho, n) - log_x0, 0.0),
         }
         return np.column_stack([columns[term] for term in self.terms])
 
@@ -641,10 +648,20 @@ FORMS = (
         ("1", "log N", "fall"),
         False,
     ),
+    Form(
+        "late fall",
+        "k* = A N^c max(1, rho N^(1/3) / x0)^b",
+        ("1", "log N", "fall"),
+        False,
+        1 / 3,
+    ),
 )
 """The forms compared, simplest first: today's power law of k*/N in rho N (the map's first
 finding), the free power of rho and N, and the ridge's shape (k*/N flat, then falling past a
-rho N) with one or two slopes or its own power of N."""
+rho N) with one or two slopes or its own power of N; and that shape with its break at one
+rho N^(1/3) instead of one rho N ("late fall": a large swarm's k* stays on its plateau to
+a higher rho N, as the map of N = 150 shows; the power 1/3 is the one N = 20..150 fit best,
+0.31, rounded)."""
 
 
 @dataclass(frozen=True)
@@ -654,7 +671,7 @@ class LawFit:
     Attributes:
         form: the [`Form`][].
         coefficients: one per term of the form (natural logs).
-        log_x0: the break's log rho N (NaN for a form without one).
+        log_x0: the break's log rho N^p (NaN for a form without one).
         covariance: of (coefficients, log_x0): s^2 (J^T J)^-1, J the fit's Jacobian.
         s: the residual standard deviation (in log k*, on dof degrees of freedom).
         dof: the densities fitted minus the constants.
@@ -703,7 +720,7 @@ class LawFit:
         if not self.form.falls:
             return design
         slope = self.coefficients[self.form.terms.index("fall")]
-        past = (np.log(rho * n) > self.log_x0).astype(float)
+        past = (self.form.log_break(rho, n) > self.log_x0).astype(float)
         return np.column_stack([design, -slope * past])
 
     def formula(self) -> str:
@@ -718,7 +735,8 @@ class LawFit:
         if "log rho N" in c:
             parts.append(f"(rho N)^{c['log rho N']:+.3f}")
         if self.form.falls:
-            parts.append(f"max(1, rho N / {math.exp(self.log_x0):.3g})^{c['fall']:+.3f}")
+            x = "rho N" if self.form.break_power == 1 else f"rho N^{self.form.break_power:.3g}"
+            parts.append(f"max(1, {x} / {math.exp(self.log_x0):.3g})^{c['fall']:+.3f}")
         return f"{left} = " + " ".join(parts)
 
 
@@ -744,7 +762,8 @@ def fit_form(form: Form, data: pd.DataFrame) -> LawFit:
     log_x = np.log(data["rho"].to_numpy(float) * data["N"].to_numpy(float))
     log_x0 = math.nan
     if form.falls:
-        grid = np.linspace(*np.percentile(log_x, (5, 95)), FALL_GRID)
+        at = form.log_break(data["rho"].to_numpy(float), data["N"].to_numpy(float))
+        grid = np.linspace(*np.percentile(at, (5, 95)), FALL_GRID)
         log_x0 = float(min(grid, key=lambda x0: _least_squares(form, data, x0)[1]))
     coefficients, sse = _least_squares(form, data, log_x0)
     dof = len(data) - form.parameters

@@ -481,6 +481,28 @@ def test_a_plateau_and_fall_is_fitted_with_its_break_its_level_and_its_slope():
     assert fit.rms < 0.01 and fit.dof == 40 - 3
 
 
+def test_a_late_fall_breaks_at_one_rho_n_to_the_third_and_is_adopted_where_the_sizes_say_so():
+    # k* = 2 N^0.75 max(1, rho N^(1/3) / 0.07)^-0.9: the break moves to a higher rho N as N
+    # grows (rho N = 0.07 N^(2/3): 0.52 at N = 20, 1.97 at N = 150), which no form with its
+    # break at one rho N can follow.
+    rows = []
+    for n in (20, 30, 40, 50, 70, 100, 150):
+        for i, rho in enumerate(np.geomspace(0.2, 5.0, 10) * 0.07 / n ** (1 / 3)):
+            k_star = 2 * n**0.75 * max(1.0, rho * n ** (1 / 3) / 0.07) ** -0.9
+            k_star *= math.exp(0.05 * (-1) ** (i + n // 10))
+            rows.append({"N": n, "rho": rho, "k_star": k_star, "xi_star": 0.5, "edge": False})
+    data = pd.DataFrame(rows)
+    fit = landscape.fit_form(_form("late fall"), data)
+    level, power, slope = fit.coefficients
+    assert (math.exp(level), power, slope) == pytest.approx((2, 0.75, -0.9), rel=0.1)
+    assert math.exp(fit.log_x0) == pytest.approx(0.07, rel=0.1)
+    assert "rho N^0.333 / 0.07" in fit.formula()
+    judged = landscape.judge_forms(data)
+    assert landscape.adopt(judged).form.name == "late fall"
+    plateau = next(j for j in judged if j.form.name == "plateau and fall")
+    assert plateau.rms() > 2 * landscape.adopt(judged).rms()
+
+
 def test_held_out_errors_are_those_of_the_fit_on_the_other_sizes():
     data = _bent_ridge(scatter=0.1)
     judged = landscape.judge(_form("power"), data)
