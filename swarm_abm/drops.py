@@ -27,10 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from . import paper
+from . import paper, phases
 from .params import Params
 from .runs import window_ends
-from .sweep import FIELDS, WINDOWS_COLUMN
+from .sweep import WINDOWS_COLUMN
 
 TOLERANCE = 0.02
 """The bar: Xi after the drop within this of the ridge's Xi*, and the recovery's tolerance."""
@@ -38,10 +38,6 @@ SMOOTH = 5
 """The running Xi of the recovery is over this many windows (5,000 steps at T = 100,000)."""
 FIXED = ("k* before", "k* after")
 """How the two fixed-k runs of a density are compared (a run may be both, if the k agree)."""
-
-
-def _point(values) -> tuple:
-    return tuple(None if isinstance(v, float) and math.isnan(v) else v for v in values)
 
 
 def study_runs(
@@ -69,16 +65,14 @@ def study_runs(
     """
     figure = paper.FIGURES[name]
     base = base or Params.preset(figure.preset)
-    by_point = {
-        _point(key): rows for key, rows in table.groupby(list(FIELDS), sort=False, dropna=False)
-    }
+    by_point = phases.runs_by_point(table)
     out = []
     for panel in figure.panels:
         drop = "loss" if panel.fail_at is not None else "widening"
         points = {p.L: p for p in paper.drop_points(drop)}
         for _, curve in panel.curve_points(quick, base, steps):
             for params in curve:
-                rows = by_point.get(_point(dataclasses.asdict(params).values()))
+                rows = by_point.get(phases.point_key(params))
                 point = points.get(params.L)
                 if rows is None or point is None:
                     continue
@@ -148,6 +142,8 @@ class Recovery:
         drop, rho_after, compared: which runs.
         ends: the end step of each window of the runs.
         xi: Xi in each window, the replicates' mean.
+        running: the running Xi ([`running`][]), one value per window from the
+            [`SMOOTH`][]-th on (ending there).
         drop_step: the step after which the density drops.
         level: the final level: mean Xi over the last half of the steps after the drop.
         steps: steps after the drop from which the running Xi (over [`SMOOTH`][] windows
@@ -166,12 +162,23 @@ class Recovery:
     compared: str
     ends: np.ndarray
     xi: np.ndarray
+    running: np.ndarray
     drop_step: int
     level: float
     steps: int | None
     noise: float
     seeds: int
     same_as_stored: bool
+
+
+def running(xi: np.ndarray) -> np.ndarray:
+    """The running Xi of a windowed series: the mean of each [`SMOOTH`][] windows in a row.
+
+    Its value j is the mean of windows j .. j + SMOOTH - 1 (none for fewer windows).
+    """
+    if len(xi) < SMOOTH:
+        return np.empty(0)
+    return np.lib.stride_tricks.sliding_window_view(xi, SMOOTH).mean(axis=-1)
 
 
 def recovery_of(
@@ -181,21 +188,21 @@ def recovery_of(
 
     The windows from the first that starts at or after ``drop_step``; the level is their
     last half's mean; the running Xi at window j is the mean of windows j .. j + SMOOTH - 1;
-    recovery is the first such j from which every running Xi to the end is within
+    ([`running`][]); recovery is the first such j from which every running Xi to the end is within
     [`TOLERANCE`][] of the level, counted in steps from the drop to the start of window j.
     """
     starts = np.concatenate([[0], ends[:-1]])
     first = int(np.searchsorted(starts, drop_step))
     after, after_starts = xi[first:], starts[first:]
     level = float(after[len(after) // 2 :].mean())
-    count = len(after) - SMOOTH + 1
+    smooth = running(after)
+    count = len(smooth)
     if count < 1:
         return level, None, math.nan
-    running = np.array([after[j : j + SMOOTH].mean() for j in range(count)])
-    off = np.flatnonzero(np.abs(running - level) > TOLERANCE)
+    off = np.flatnonzero(np.abs(smooth - level) > TOLERANCE)
     j = 0 if off.size == 0 else int(off[-1]) + 1
     steps = int(after_starts[j] - drop_step) if j < count else None
-    return level, steps, float(running[count // 2 :].std())
+    return level, steps, float(smooth[count // 2 :].std())
 
 
 def recovery(runs: pd.DataFrame) -> list[Recovery]:
@@ -222,8 +229,8 @@ def recovery(runs: pd.DataFrame) -> list[Recovery]:
             for seed, mine in zip(part["seed"], part["xi_after"], strict=True)
         )
         out.append(
-            Recovery(drop, float(rho), compared, ends, xi, drop_step, level, steps, noise,
-                     len(part), same)
+            Recovery(drop, float(rho), compared, ends, xi, running(xi), drop_step, level,
+                     steps, noise, len(part), same)
         )  # fmt: skip
     return out
 
@@ -248,7 +255,7 @@ def summary(compared: pd.DataFrame, strategies: Sequence[str]) -> pd.DataFrame:
                 "shortfall": part["shortfall"].mean(),
                 "worst": worst["shortfall"],
                 "worst_at": worst["rho_after"],
-                "within": int((part["shortfall"] <= TOLERANCE).sum()),
+                "within": int(phases.within(part["shortfall"], TOLERANCE).sum()),
             }
         )
     order = {name: i for i, name in enumerate(strategies)}

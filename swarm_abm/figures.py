@@ -505,9 +505,8 @@ def _recovery_panels(recoveries, styles, title: str, stem: Path) -> None:
         for c, rho in enumerate(rho for d, rho in keys if d == drop):
             ax = axes[r, c]
             for rec in (x for x in recoveries if (x.drop, x.rho_after) == (drop, rho)):
-                smooth = np.convolve(rec.xi, np.ones(drops.SMOOTH) / drops.SMOOTH, "valid")
                 colour, line = styles.get(rec.compared, ("tab:blue", "-"))
-                ax.plot(rec.ends[drops.SMOOTH - 1 :], smooth, line, color=colour, lw=1.0,
+                ax.plot(rec.ends[drops.SMOOTH - 1 :], rec.running, line, color=colour, lw=1.0,
                         label=rec.compared)  # fmt: skip
                 if rec.steps is not None:
                     ax.plot(rec.drop_step + rec.steps, rec.level, "|", ms=12, color=colour)

@@ -23,20 +23,24 @@ once per panel, [`swarm_abm.figures`][] draws them and [`swarm_abm.report`][] wr
 
 One place each for the rules the rest reads: [`in_transition`][] (the transition phase),
 [`argmax_k`][] (k* = argmax_k Xi, a tie to the smallest k), [`within`][] (a shortfall
-within a bar) and [`cell_edges`][] (a map's cells along log rho).
+within a bar), [`cell_edges`][] (a map's cells along log rho) and [`runs_by_point`][] (a
+table's runs grouped by the point they ran).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from .metrics import RUN_METRICS
-from .params import STRATEGY
+from .params import STRATEGY, Params
+from .sweep import FIELDS
 
 XI_LOW = 0.1
 XI_HIGH = 0.95
@@ -115,6 +119,22 @@ def phase_boundaries(rho, xi) -> tuple[float, float]:
 
 
 # -- from a sweep's tidy table (one row per run) ---------------------------------------------
+
+
+def _point(values: Iterable[Any]) -> tuple:
+    # A missing value (no failure) is NaN in a table and None in Params: None in both keys.
+    return tuple(None if isinstance(v, float) and math.isnan(v) else v for v in values)
+
+
+def runs_by_point(table: pd.DataFrame) -> dict[tuple, pd.DataFrame]:
+    """A sweep's runs grouped by the point they ran, each under [`point_key`][] of its point."""
+    groups = table.groupby(list(FIELDS), sort=False, dropna=False)
+    return {_point(key): rows for key, rows in groups}
+
+
+def point_key(p: Params) -> tuple:
+    """The key of [`runs_by_point`][] under which the runs of ``p`` are."""
+    return _point(dataclasses.asdict(p).values())
 
 
 def point_means(runs: pd.DataFrame, by: Sequence[str]) -> pd.DataFrame:

@@ -112,6 +112,17 @@ def test_a_series_at_its_level_from_the_drop_recovers_in_no_steps_even_at_the_la
     assert drops.recovery_of(ends, at_the_bar, 1000)[1] == 0
 
 
+def test_the_running_xi_drawn_is_the_one_recovery_reads_and_is_none_for_too_few_windows():
+    xi = np.r_[np.full(10, 0.2), np.linspace(0.2, 0.6, 10), np.full(20, 0.6)]
+    means = [xi[j : j + drops.SMOOTH].mean() for j in range(len(xi) - drops.SMOOTH + 1)]
+    assert drops.running(xi) == pytest.approx(means)
+    assert drops.running(xi[: drops.SMOOTH - 1]).size == 0  # fewer windows than it averages
+    ends = np.arange(1, 41) * 100
+    level, steps, _ = drops.recovery_of(ends, xi, 1000)
+    settled = np.abs(drops.running(xi[10:]) - level) <= drops.TOLERANCE
+    assert steps == 100 * int(np.flatnonzero(~settled)[-1] + 1)
+
+
 def test_the_noise_is_that_of_the_running_xi_over_the_last_half_after_the_drop():
     ends = np.arange(1, 41) * 100
     # 30 windows after the drop: 26 running Xi, the last 13 all over windows of 0.6

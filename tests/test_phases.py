@@ -5,6 +5,7 @@ import pandas as pd
 import pytest
 
 from swarm_abm import phases
+from swarm_abm.params import Params
 
 
 def runs_table(points):
@@ -317,3 +318,18 @@ def test_point_means_come_sorted_by_the_point():
     table = runs_table([(50, 0.1, 5, 0.9, 0.1), (20, 0.01, 5, 0.2, 0.8), (50, 0.01, 5, 0.4, 0.6)])
     means = phases.point_means(table, ["N", "rho"])
     assert list(zip(means["N"], means["rho"], strict=True)) == [(20, 0.01), (50, 0.01), (50, 0.1)]
+
+
+def test_a_tables_runs_are_found_under_their_points_key_a_missing_value_as_none():
+    once, other = Params(N=10, k=3, L=5.0), Params(N=10, k=4, L=5.0)
+    rows = [
+        dataclasses.asdict(p) | {"xi": xi} for p, xi in ((once, 0.5), (other, 0.1), (once, 0.7))
+    ]
+    table = pd.DataFrame(rows)
+    # A store gives a parameter no run set (no failure) as NaN, where Params has None.
+    unset = [name for name in table if table[name].isna().all()]
+    table[unset] = table[unset].astype(float)
+    assert unset and table[unset].isna().all().all()
+    by_point = phases.runs_by_point(table)
+    assert by_point[phases.point_key(once)]["xi"].tolist() == [0.5, 0.7]
+    assert by_point[phases.point_key(other)]["xi"].tolist() == [0.1]
