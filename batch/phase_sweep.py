@@ -413,7 +413,7 @@ def main(argv: list[str]) -> int:
             "stopped part-way (the same command without --draw-only resumes it)"
         )
     # The report speaks of the figures run: the claims and series of the others are left out.
-    checked = claims.check_all(table, base_of(args), figures=names)
+    checked = claims.check_all(table, base_of(args), figures=names, results=results)
     comparisons = claims.curve_comparisons(table, figures=names)
     written = report.write(args.out, results, settings, args.compare, checked, comparisons)
     if args.ship_law:

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +24,6 @@ from . import claims, drops, landscape, phases, published
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .paper import FIGURES, LANDSCAPE_ADAPTING, LEGACY_PUBLISHED, Figure, Panel
 from .params import Params, preset_name
-from .sweep import FIELDS
 
 TOLERANCE = {"xi": 0.03, "theta": 0.04}
 """The bar for a reproduced curve: mean absolute difference at most this."""
@@ -199,16 +197,14 @@ class Landscape(Result):
 
     Attributes:
         runs: the map's runs (the preset's strategy; none: nothing to analyse).
-        found: [`swarm_abm.landscape.analyse`][] of them (None without runs).
-        against: each adapting strategy against the ridge
-            ([`swarm_abm.landscape.against_ridge`][]).
+        found: [`swarm_abm.landscape.analyse`][] of them and of the strategies that adapt
+            k (None without runs).
         fitted: the ridge's densities a law is fitted on
             ([`swarm_abm.landscape.law_points`][]).
     """
 
     runs: pd.DataFrame = dataclasses.field(default_factory=pd.DataFrame)
     found: landscape.Analysis | None = None
-    against: tuple[landscape.AgainstRidge, ...] = ()
     fitted: pd.DataFrame = dataclasses.field(default_factory=pd.DataFrame)
 
     @property
@@ -305,14 +301,13 @@ def panel_points(
     steps: int | None = None,
 ) -> pd.DataFrame:
     """The points a panel plots: one row per point of each curve that has runs."""
-    groups = table.groupby(list(FIELDS), sort=False, dropna=False)
-    by_point = {_point(key): rows for key, rows in groups}
+    by_point = phases.runs_by_point(table)
     rows = []
     metrics = [*RUN_METRICS, *(FAILURE_METRICS if panel.fail_at is not None else ())]
     for label, points in panel.curve_points(quick, base, steps):
-        curve = ", ".join(f"{k}={v}" for k, v in label.items())
+        curve = claims.curve_name(label)
         for p in points:
-            runs = by_point.get(_point(dataclasses.asdict(p).values()))
+            runs = by_point.get(phases.point_key(p))
             if runs is None:
                 continue
             means = runs[metrics].mean()
@@ -338,9 +333,33 @@ def panel_points(
     return pd.DataFrame(rows)
 
 
-def _point(values: Iterable[Any]) -> tuple:
-    """A point's parameter values as a dict key: a missing value (no failure) as None."""
-    return tuple(None if isinstance(v, float) and math.isnan(v) else v for v in values)
+def labelled_panel(name: str, index: int, runs: pd.DataFrame) -> CurvesPanel:
+    """A panel's curves read by label from any table of runs, with the figure's marks.
+
+    The published files are not on our grid of points: each curve of the panel is the one
+    [`swarm_abm.claims.curve`][] reads for its label (along k: at the density nearest the
+    label's, over the panel's k), and its marks are computed as the figure's are.
+
+    Args:
+        name: a key of [`swarm_abm.paper.FIGURES`][].
+        index: the panel's place in the figure.
+        runs: a table of runs (the published files as runs, [`swarm_abm.claims.published_runs`][]).
+    """
+    panel = FIGURES[name].panels[index]
+    frames = []
+    for label, (own, _) in zip(claims.grid(name, index), panel.curve_points(), strict=True):
+        try:
+            c = claims.curve(runs, **label)
+        except claims.MissingRuns:
+            continue
+        if "k" in panel.along:
+            c = c[c["k"].isin(panel.along["k"])]
+        c = c.assign(curve=claims.curve_name(own), **{f: v for f, v in label.items() if f not in c})
+        x = c["k"] / label["N"] if panel.x == "k_over_N" else c[panel.x]
+        frames.append(c.assign(x=x, y=c[panel.y]))
+    points = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    found = CurvesPanel(index, panel, points, {}, {})
+    return _marks(found) if frames else found
 
 
 def _compared_curve(
@@ -425,7 +444,8 @@ def _marks(found: CurvesPanel) -> CurvesPanel:
     if "optimum" in panel.marks:
         by = "N" if panel.x == "k" else "curve"
         numbers["optimum_by"] = by
-        numbers["optima"] = phases.optimal_k(points, [by])
+        # A published k sweep may lack Xi at some k (its Theta file has them).
+        numbers["optima"] = phases.optimal_k(points.dropna(subset=["xi"]), [by])
     if "envelope" in panel.marks:
         numbers["envelope"] = phases.adaptive_envelope(points)
     if "failure" in panel.marks:
@@ -457,11 +477,9 @@ def _landscape(name, figure, table, quick, base, steps) -> Landscape:
     runs = everything[everything["strategy"] == base.strategy]
     if runs.empty:
         return Landscape(name, figure, base, quick, steps, runs)
-    found = landscape.analyse(runs)
-    adapting = everything[landscape.adapts(everything)]
-    against = landscape.against_ridge(adapting, found.points, found.ridge)
+    found = landscape.analyse(runs, adapting=everything[phases.adapts_k(everything)])
     fitted = landscape.law_points(found.ridge)
-    return Landscape(name, figure, base, quick, steps, runs, found, tuple(against), fitted)
+    return Landscape(name, figure, base, quick, steps, runs, found, fitted)
 
 
 # -- the density drops ---------------------------------------------------------------------

@@ -281,9 +281,106 @@ def present(
     return out
 
 
-def _missing(labels: Sequence[dict[str, Any]], found: Sequence[tuple[dict, Any]]) -> str:
+def curve_name(label: Mapping[str, Any]) -> str:
+    """A curve's name in a figure's points: its label, e.g. ``N=20, k=10``."""
+    return ", ".join(f"{k}={v}" for k, v in label.items())
+
+
+@functools.cache
+def _curve_names(figure: str, panel: int) -> tuple[str, ...]:
+    # In the order of grid(): the names of curve_points' labels (without the panel's fixed).
+    return tuple(curve_name(label) for label, _ in FIGURES[figure].panels[panel].curve_points())
+
+
+@dataclasses.dataclass
+class Data:
+    """One data set the checks read: its runs, and what is computed from them, once.
+
+    A check asks for a panel's curves, their phase boundaries and optima, or the k-rho map's
+    analysis. Each is the figure's own result where the report has one (computed once, then
+    drawn, reported and judged); else it is computed from the runs by label with the same
+    code ([`swarm_abm.analysis.labelled_panel`][], [`swarm_abm.landscape.analyse`][]), once
+    for every check that reads it.
+
+    Attributes:
+        runs: the runs (ours under the check's preset, or the published files as runs).
+        results: figure name -> its analysis of these same runs
+            ([`swarm_abm.analysis.analyse`][]).
+    """
+
+    runs: pd.DataFrame
+    results: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    _made: dict[Any, Any] = dataclasses.field(default_factory=dict, repr=False)
+
+    @classmethod
+    def of(cls, source: pd.DataFrame | Data) -> Data:
+        """``source`` itself, or a table of runs as a data set without results."""
+        return source if isinstance(source, Data) else cls(source)
+
+    def panel(self, figure: str, index: int) -> Any:
+        """The figure's [`swarm_abm.analysis.CurvesPanel`][] of these runs."""
+        result = self.results.get(figure)
+        if result is not None:
+            return result.panels[index]
+        if (figure, index) not in self._made:
+            from . import analysis  # it reads this module's curves, so it is imported later
+
+            self._made[figure, index] = analysis.labelled_panel(figure, index, self.runs)
+        return self._made[figure, index]
+
+    def curves(
+        self, figure: str, index: int, at_least: int = 1
+    ) -> list[tuple[dict[str, Any], str, pd.DataFrame]]:
+        """The panel's curves present, each with its label and name, as [`present`][] reads.
+
+        Raises:
+            MissingRuns: if fewer than ``at_least`` of them are there.
+        """
+        points = self.panel(figure, index).points
+        have = set(points["curve"]) if not points.empty else set()
+        labels = grid(figure, index)
+        out = [
+            (
+                label,
+                name,
+                points[points["curve"] == name].sort_values(
+                    "k" if "rho" in label else "rho", ignore_index=True
+                ),
+            )
+            for label, name in zip(labels, _curve_names(figure, index), strict=True)
+            if name in have
+        ]
+        if len(out) < at_least:
+            count = f"{len(out)} of the {len(labels)} curves present (need {at_least})"
+            raise MissingRuns(count + _missing(labels, out))
+        return out
+
+    def landscape(self) -> landscape.Analysis:
+        """The k-rho map's analysis: a landscape figure's, else that of the runs' k sweeps.
+
+        Raises:
+            MissingRuns: if no density has a k sweep.
+        """
+        for result in self.results.values():
+            if getattr(result, "found", None) is not None:
+                return result.found
+        if "landscape" not in self._made:
+            sweeps = landscape.k_sweeps(self.runs[self.runs["strategy"] == "adaptive"])
+            if sweeps.empty:
+                raise MissingRuns("no density with a k sweep")
+            # Only k*, Xi* and Theta* are judged: their intervals are not needed.
+            self._made["landscape"] = landscape.analyse(sweeps, resamples=1)
+        return self._made["landscape"]
+
+
+def _bounds(data: Data, figure: str, panel: int, column: str) -> pd.Series:
+    """A panel's phase boundaries of one kind (``rho_transition``, ``rho_high``) by curve."""
+    return data.panel(figure, panel).boundaries.set_index("curve")[column]
+
+
+def _missing(labels: Sequence[dict[str, Any]], found: Sequence[tuple[dict, ...]]) -> str:
     """'; not in the data: ...' for the labels without runs, or ''."""
-    have = [label for label, _ in found]
+    have = [item[0] for item in found]
     gone = [label for label in labels if label not in have]
     if not gone:
         return ""
@@ -300,10 +397,6 @@ def _transition(points: pd.DataFrame) -> pd.DataFrame:
 
 def _g(value: float) -> str:
     return f"{value:.3g}"  # nan, inf and -inf as such
-
-
-def _rho_xi(points: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
-    return points["rho"].to_numpy(), points["xi"].to_numpy()
 
 
 def _spearman(x, y) -> float:
@@ -388,7 +481,7 @@ HIGH_PHASE = Bar(f"lowest Xi at rho >= {HIGH_PHASE_RHO:.2g}", ">=", phases.XI_HI
     "track the target. [...] At high density (${\\rho \\gtrsim 10^{-1}}$), the system is able "
     "to carry out near-perfect tracking of the target.",
 )
-def three_phases(runs: pd.DataFrame) -> Finding:
+def three_phases(runs: pd.DataFrame | Data) -> Finding:
     """Three phases at the paper's boundaries.
 
     Its bars: `LOW_PHASE` and `HIGH_PHASE`.
@@ -397,6 +490,7 @@ def three_phases(runs: pd.DataFrame) -> Finding:
     sigmoid passes; now a curve fails if it tracks in the paper's low phase or is short of
     full tracking half a decade above its high one.
     """
+    runs = Data.of(runs).runs
     labels = [label for panel in range(3) for label in grid("fig1", panel)]
     found = present(runs, labels)
     numbers = {
@@ -431,15 +525,16 @@ START_SPREAD = Bar("max/min of rho at Xi = 0.1 over N", "<=", 1.5, 2.0)
     quote="The density at which the transition phase starts appears to be independent of $N$ "
     "(Fig.~\\ref{fig:score-size}).",
 )
-def transition_start_vs_N(runs: pd.DataFrame) -> Finding:
+def transition_start_vs_N(runs: pd.DataFrame | Data) -> Finding:
     """The density where the transition starts hardly depends on N.
 
     Its bar: `START_SPREAD`, for each k.
     """
-    parts, numbers = [], {}
+    data, parts, numbers = Data.of(runs), [], {}
     for panel in range(3):
-        found = present(runs, grid("fig1", panel), at_least=2)
-        starts = {label["N"]: phases.crossing(*_rho_xi(c), phases.XI_LOW) for label, c in found}
+        found = data.curves("fig1", panel, at_least=2)
+        start = _bounds(data, "fig1", panel, "rho_transition")
+        starts = {label["N"]: start[name] for label, name, _ in found}
         k = found[0][0]["k"]
         spread = max(starts.values()) / min(starts.values())
         numbers[f"k={k}"] = {START_SPREAD.quantity: spread}
@@ -476,16 +571,17 @@ CLUSTER_BEFORE = Bar("clustering / transition", "<=", CLUSTER_FACTOR)
     "effectively cluster around a point of attraction [...] revealed by the increase in "
     "density difference, $\\Delta \\rho$, [...] versus $\\rho$ (Fig.~\\ref{fig:loc-dens_diff}).",
 )
-def clustering_onset(runs: pd.DataFrame) -> Finding:
+def clustering_onset(runs: pd.DataFrame | Data) -> Finding:
     """The start of the transition coincides with a rise of Delta rho.
 
     Its bars: `CLUSTER_AFTER` and `CLUSTER_BEFORE` (within `CLUSTER_FACTOR`), for each k.
     """
-    labels = grid("fig2", 1)
-    found = present(runs, labels)
+    data, labels = Data.of(runs), grid("fig2", 1)
+    found = data.curves("fig2", 1)
+    starts = _bounds(data, "fig2", 1, "rho_transition")
     parts, numbers = [], {}
-    for label, c in found:
-        start = phases.crossing(*_rho_xi(c), phases.XI_LOW)
+    for label, name, c in found:
+        start = starts[name]
         # Delta rho grows with rho even without clustering (rho_L ~ rho); its rise above that
         # is rho_L / rho leaving its low-density level (the mean of the 5 lowest densities,
         # which must lie below the transition: a curve that starts later cannot be judged).
@@ -526,7 +622,7 @@ THETA_FALLS = Bar("fall of Theta", ">=", THETA_DROP)
     quote="As $\\Xi$ goes up, more resources become allocated to exploitation, causing the "
     "exploration ratio, $\\Theta$, to go down in tandem.",
 )
-def theta_falls_as_xi_rises(runs: pd.DataFrame) -> Finding:
+def theta_falls_as_xi_rises(runs: pd.DataFrame | Data) -> Finding:
     """Within the transition Theta falls as Xi rises, and by enough.
 
     A rank correlation (`THETA_WITH_XI`) and a fall from the transition's first density to
@@ -535,6 +631,7 @@ def theta_falls_as_xi_rises(runs: pd.DataFrame) -> Finding:
     Bar changed: the rank correlation alone is -1 for any two monotone curves; a Theta that
     barely moves (or falls before the transition) now fails.
     """
+    runs = Data.of(runs).runs
     labels = grid("fig3")
     found = present(runs, labels)
     parts, numbers = [], {}
@@ -571,13 +668,14 @@ LATER_FULL = Bar("Spearman(k, rho at Xi = 0.95)", ">", RANK)
     "with a higher level of connectivity. However, as the density is gradually increased, "
     "the converse becomes true.",
 )
-def curves_cross(runs: pd.DataFrame) -> Finding:
+def curves_cross(runs: pd.DataFrame | Data) -> Finding:
     """Higher k starts the transition earlier; lower k reaches full tracking earlier."""
-    labels = grid("fig4")
-    found = present(runs, labels, at_least=3)
-    ks = [label["k"] for label, _ in found]
-    bounds = [phases.phase_boundaries(*_rho_xi(c)) for _, c in found]
-    starts, fulls = zip(*bounds, strict=True)
+    data, labels = Data.of(runs), grid("fig4")
+    found = data.curves("fig4", 0, at_least=3)
+    ks = [label["k"] for label, *_ in found]
+    bounds = data.panel("fig4", 0).boundaries.set_index("curve")
+    starts = [bounds.loc[name, "rho_transition"] for _, name, _ in found]
+    fulls = [bounds.loc[name, "rho_high"] for _, name, _ in found]
     r_start, r_full = _spearman(ks, starts), _spearman(ks, fulls)
     return Finding(
         "Higher k starts the transition at a lower density, lower k reaches full tracking "
@@ -616,13 +714,14 @@ KEEPS_EXPLORING = Bar(f"lowest Theta where Xi >= {TRACKS_WELL}", ">=", EXPLORES)
     "end of the transition phase, high $\\Xi$ values are achieved while still maintaining a "
     "relatively high level of exploration",
 )
-def theta_extremes(runs: pd.DataFrame) -> Finding:
+def theta_extremes(runs: pd.DataFrame | Data) -> Finding:
     """At k = 35 Theta nears 0 across the transition; at k = 5 it stays high as Xi does.
 
     Bar changed: k = 35's Theta had to fall below 0.1; the paper's own curve
     (``50agents_ne_k35_v15_engagement.csv``) bottoms at 0.197, so "almost no exploration" is
     read as `THETA_NEAR_ZERO` (a quarter of its low-density level of 1).
     """
+    runs = Data.of(runs).runs
     high_k, low_k = max(values("fig3", "k")), min(values("fig3", "k"))
     (high_label,), (low_label,) = labelled("fig3", k=high_k), labelled("fig3", k=low_k)
     t_high = _transition(curve(runs, **high_label))
@@ -657,11 +756,12 @@ LOW_K_EXPLORES = Bar(f"share of densities with Spearman(k, Theta) < {-RANK}", ">
     quote="Low degrees of connectivity, $k$, are associated with higher levels of exploration "
     "across the density spectrum (Fig.~\\ref{fig:explore-dens}).",
 )
-def low_k_explores_more(runs: pd.DataFrame) -> Finding:
+def low_k_explores_more(runs: pd.DataFrame | Data) -> Finding:
     """Theta falls with k at every density where some k tracks.
 
     Its bar: `LOW_K_EXPLORES`.
     """
+    runs = Data.of(runs).runs
     labels = grid("fig4", 1)
     found = present(runs, labels, at_least=3)
     ks = [label["k"] for label, _ in found]
@@ -694,7 +794,7 @@ CROSSING_PAIRS = 0.5
     quote="[Fig. 4a] reveals the existence of a crossover in performance within the "
     "transition region.",
 )
-def crossover_in_transition(runs: pd.DataFrame) -> Finding:
+def crossover_in_transition(runs: pd.DataFrame | Data) -> Finding:
     """For each pair of k, the lower k overtakes the higher one inside the transition.
 
     Bar changed: a pair that never crosses clearly (k = 5 and 10 on the paper's own e10
@@ -703,6 +803,7 @@ def crossover_in_transition(runs: pd.DataFrame) -> Finding:
     higher k leads by more than `LEAD` and the first above it where the lower k does both
     have max(Xi) of the pair in the transition.
     """
+    runs = Data.of(runs).runs
     labels = grid("fig4")
     found = present(runs, labels, at_least=2)
     xi = pd.DataFrame({label["k"]: c.set_index("rho")["xi"] for label, c in found}).dropna()
@@ -737,15 +838,16 @@ def crossover_in_transition(runs: pd.DataFrame) -> Finding:
     )
 
 
-def _fig4c_optima(runs: pd.DataFrame) -> tuple[list[dict], str]:
-    labels = grid("fig4", 2)
-    found = present(runs, labels, at_least=2)
-    ks = set(FIGURES["fig4"].panels[2].along["k"])
-    optima = []
-    for label, c in found:
-        k_star, xi_star, theta_star = pub.optimum(c[c["k"].isin(ks)])
-        optima.append({"rho": label["rho"], "k": k_star, "xi": xi_star, "theta": theta_star})
-    return optima, _missing(labels, found)
+def _fig4c_optima(data: Data) -> tuple[list[dict], str]:
+    """Fig. 4c's optimum at each of its densities (the figure's), and what is missing."""
+    found = data.curves("fig4", 2, at_least=2)
+    best = data.panel("fig4", 2).optima.set_index("curve")
+    optima = [
+        {"rho": label["rho"], "k": int(best.loc[name, "k_star"])}
+        | {"xi": float(best.loc[name, "xi_star"]), "theta": float(best.loc[name, "theta_star"])}
+        for label, name, _ in found
+    ]
+    return optima, _missing(grid("fig4", 2), found)
 
 
 THETA_STAR_QUOTE = (
@@ -765,14 +867,14 @@ THETA_STAR_RANGE = Bar("range of Theta*", "<=", *THETA_STAR_SPREAD)
     panel="c",
     quote=THETA_STAR_QUOTE,
 )
-def theta_star_constant(runs: pd.DataFrame) -> Finding:
+def theta_star_constant(runs: pd.DataFrame | Data) -> Finding:
     """Theta* at the three densities of Fig. 4c stays about constant.
 
     Its bar: `THETA_STAR_RANGE`.
 
     Bar changed: 0.1 failed on the paper's own k_nm files (range 0.129).
     """
-    optima, missing = _fig4c_optima(runs)
+    optima, missing = _fig4c_optima(Data.of(runs))
     thetas = [o["theta"] for o in optima]
     spread = max(thetas) - min(thetas)
     return Finding(
@@ -801,13 +903,13 @@ K_STAR_NEVER_RISES = Bar("steps of k* that rise", "<=", 0, math.inf)
     quote="[Theta*] appears to remain constant even as $\\rho$ changes, which is connected to "
     "the changes in $k^*$ from one swarm density to the next.",
 )
-def k_star_falls_with_rho(runs: pd.DataFrame) -> Finding:
+def k_star_falls_with_rho(runs: pd.DataFrame | Data) -> Finding:
     """k* at the densities of Fig. 4c falls as rho rises: never rises and falls overall.
 
     Bar changed: a strict fall at each step failed on the paper's own files (20, 10, 10);
     partly: it falls somewhere but also rises.
     """
-    optima, missing = _fig4c_optima(runs)
+    optima, missing = _fig4c_optima(Data.of(runs))
     ks = [o["k"] for o in sorted(optima, key=lambda o: o["rho"])]
     steps = np.diff(ks)
     return Finding(
@@ -835,12 +937,13 @@ EXPLORES_WITH_N = Bar("mean Spearman(N, Theta)", ">", MEAN_RANK, 0)
     "connectivity, the figure shows that large systems tend to maintain higher exploration "
     "ratios compared to small systems.",
 )
-def larger_swarms_explore_more(runs: pd.DataFrame) -> Finding:
+def larger_swarms_explore_more(runs: pd.DataFrame | Data) -> Finding:
     """Larger swarms explore more.
 
     Where the mean Xi over N is in the transition or above, Theta rises with N at the highest
     k of Fig. 5 (a mean rank correlation on a shared grid of log rho, `EXPLORES_WITH_N`).
     """
+    runs = Data.of(runs).runs
     found = present(runs, labelled("fig5", k=max(values("fig5", "k"))), at_least=2)
     curves = {label["N"]: c for label, c in found}
     xi, theta = _on_log_grid(curves, "xi"), _on_log_grid(curves, "theta")
@@ -874,12 +977,13 @@ CLOSER_ON_K_OVER_N = Bar("spread against k/N minus against k", "<", 0)
     quote="the level of exploration carried out by the swarm varies according to $k/N$, the "
     "number of neighbors an agent has as a ratio to the total size of the swarm",
 )
-def theta_scales_with_k_over_N(runs: pd.DataFrame) -> Finding:
+def theta_scales_with_k_over_N(runs: pd.DataFrame | Data) -> Finding:
     """Theta of every N falls on one curve of k/N.
 
     Across N it differs little on average over the k/N they share (`THETA_ON_K_OVER_N`),
     and by less than against k.
     """
+    runs = Data.of(runs).runs
     sweeps = _k_sweeps(runs, "fig6")
     spread = _spreads_along_k({n: (c["k"], c["theta"]) for n, c in sweeps.items()})
     return Finding(
@@ -896,10 +1000,15 @@ def theta_scales_with_k_over_N(runs: pd.DataFrame) -> Finding:
     )
 
 
-def _optima(runs: pd.DataFrame, figure: str) -> dict[int, dict[str, Any]]:
+def _optima(data: Data, figure: str) -> dict[int, dict[str, Any]]:
+    """Per N, the optimum of the figure's k sweep (the figure's) and the sweep ``c``."""
+    found = data.curves(figure, 0, at_least=2)
+    best = data.panel(figure, 0).optima.set_index("N")
     return {
-        n: dict(zip(("k_star", "xi_star", "theta_star"), pub.optimum(c), strict=True)) | {"c": c}
-        for n, c in _k_sweeps(runs, figure).items()
+        label["N"]: {"k_star": int(best.loc[label["N"], "k_star"])}
+        | {name: float(best.loc[label["N"], name]) for name in ("xi_star", "theta_star")}
+        | {"c": c}
+        for label, _, c in found
     }
 
 
@@ -914,9 +1023,9 @@ K_STAR_RISES = Bar("smallest rise of k* from one N to the next", ">=", 0)
     quote="small swarms display lower maximum tracking performances, as well as a lower "
     "$k^*$, when compared to a large swarm.",
 )
-def optimum_per_size(runs: pd.DataFrame) -> Finding:
+def optimum_per_size(runs: pd.DataFrame | Data) -> Finding:
     """At Fig. 7's density each N has a k*; smaller swarms: lower best Xi and lower k*."""
-    optima = _optima(runs, "fig7")
+    optima = _optima(Data.of(runs), "fig7")
     ns = sorted(optima)
     # An optimum: the best k is inside the range and Xi at k = N - 1 is clearly lower.
     numbers = {
@@ -956,7 +1065,7 @@ LOSS_ON_K_OVER_N = Bar("mean spread of the loss across N against k/N", "<=", LOS
     quote="all systems experience similar losses in performance that are proportional to "
     "$k/N$, regardless of system size.",
 )
-def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Finding:
+def losses_scale_with_k_over_N(runs: pd.DataFrame | Data) -> Finding:
     """Beyond k*, the loss Xi* - Xi of every N falls on one curve of k/N.
 
     Bar changed: the mean spread across N had to be at most 0.05; on the paper's own k
@@ -964,7 +1073,7 @@ def losses_scale_with_k_over_N(runs: pd.DataFrame) -> Finding:
     curves share a range of k beyond k* (on the paper's k sweeps they do not: N = 20 stops
     at k = 19 where N = 50's optimum is, so only k/N can compare them).
     """
-    optima = _optima(runs, "fig7")
+    optima = _optima(Data.of(runs), "fig7")
     beyond = {n: o["c"][o["c"]["k"] >= o["k_star"]] for n, o in optima.items()}
     spread = _spreads_along_k(
         {n: (c["k"], optima[n]["xi_star"] - c["xi"]) for n, c in beyond.items()}
@@ -995,13 +1104,13 @@ CLOSER_ON_K = Bar("spread against k minus against k/N", "<", 0)
     "performances are proportional to $k$, the absolute number of neighbors, regardless of "
     "the system size.",
 )
-def below_k_star_scales_with_k(runs: pd.DataFrame) -> Finding:
+def below_k_star_scales_with_k(runs: pd.DataFrame | Data) -> Finding:
     """Below the smallest k*, Xi depends on k, not k/N.
 
     Xi rises with k for every N (`RISES_WITH_K`) and the curves of different N differ less
     against k than against k/N.
     """
-    optima = _optima(runs, "fig7")
+    optima = _optima(Data.of(runs), "fig7")
     k_max = min(o["k_star"] for o in optima.values())
     below = {n: o["c"][o["c"]["k"] <= k_max] for n, o in optima.items()}
     r = {n: _spearman(c["k"], c["xi"]) for n, c in below.items()}
@@ -1033,9 +1142,9 @@ XI_RISES_WITH_K = Bar("Spearman(k, Xi)", ">", RANK)
     quote="for the swarms comprised of 30 and 20 agents, tracking performance continues to "
     "rise when $k$ is increased and does not peak.",
 )
-def no_optimum_at_low_density(runs: pd.DataFrame) -> Finding:
+def no_optimum_at_low_density(runs: pd.DataFrame | Data) -> Finding:
     """At Fig. 8's density, Xi of the smaller swarms keeps rising with k: no optimum."""
-    optima = _optima(runs, "fig8")
+    optima = _optima(Data.of(runs), "fig8")
     parts, numbers = [], {}
     for n in NO_OPTIMUM_SIZES:
         if n not in optima:
@@ -1063,11 +1172,12 @@ def no_optimum_at_low_density(runs: pd.DataFrame) -> Finding:
     quote="Here, it can be observed that the tracking performance still increases "
     "proportionally with $k$",
 )
-def xi_rises_with_k_at_low_density(runs: pd.DataFrame) -> Finding:
+def xi_rises_with_k_at_low_density(runs: pd.DataFrame | Data) -> Finding:
     """At Fig. 8's density, Xi rises with k for every N.
 
     Its bar: `XI_RISES_WITH_K`, for each N.
     """
+    runs = Data.of(runs).runs
     sweeps = _k_sweeps(runs, "fig8")
     r = {n: _spearman(c["k"], c["xi"]) for n, c in sweeps.items()}
     return Finding(
@@ -1080,10 +1190,17 @@ def xi_rises_with_k_at_low_density(runs: pd.DataFrame) -> Finding:
     )
 
 
-def _baseline_and_adaptive(runs: pd.DataFrame) -> tuple[int, dict[str, pd.DataFrame]]:
-    """Fig. 9's k and its two curves, by strategy."""
+def _baseline_and_adaptive(data: Data) -> tuple[int, dict[str, pd.DataFrame], pd.Series]:
+    """Fig. 9's k, its two curves by strategy and where each reaches full tracking."""
     labels = grid("fig9")
-    return labels[0]["k"], {label["strategy"]: curve(runs, **label) for label in labels}
+    found = data.curves("fig9", 0, at_least=len(labels))
+    full = _bounds(data, "fig9", 0, "rho_high")
+    by = {label["strategy"]: (c, full[name]) for label, name, c in found}
+    return (
+        labels[0]["k"],
+        {s: c for s, (c, _) in by.items()},
+        pd.Series({s: f for s, (_, f) in by.items()}),
+    )
 
 
 BASELINE_FACTOR = Bar("factor in rho of full tracking, baseline / adaptive", ">=", 5, 2)
@@ -1099,15 +1216,11 @@ POOR_AT_LOW_DENSITY = {
     quote="the red tracking performance [...] peaks at one for a density almost ten times "
     "lower than the blue curve.",
 )
-def baseline_vs_adaptive(runs: pd.DataFrame) -> Finding:
+def baseline_vs_adaptive(runs: pd.DataFrame | Data) -> Finding:
     """The baseline is as poor at low density; adaptive tracks fully ~10x lower in rho."""
-    k, curves = _baseline_and_adaptive(runs)
-    adaptive, baseline = curves["adaptive"], curves["baseline"]
+    k, curves, full_at = _baseline_and_adaptive(Data.of(runs))
     low = {s: Number.mean(c["xi"].iloc[:LOW_LEVEL]) for s, c in curves.items()}
-    full = (
-        phases.crossing(*_rho_xi(adaptive), phases.XI_HIGH),
-        phases.crossing(*_rho_xi(baseline), phases.XI_HIGH),
-    )
+    full = (full_at["adaptive"], full_at["baseline"])
     ratio = full[1] / full[0] if math.isfinite(full[1]) else math.inf
     numbers = {POOR_AT_LOW_DENSITY[s].quantity: low[s] for s in POOR_AT_LOW_DENSITY}
     return Finding(
@@ -1134,12 +1247,12 @@ AHEAD = Bar("highest lead of adaptive over baseline", ">", OUTSTRIPS)
     quote="As the swarm density increases, the red tracking performance starts outstripping "
     "the blue one, then rapidly increases",
 )
-def adaptive_outstrips_baseline(runs: pd.DataFrame) -> Finding:
+def adaptive_outstrips_baseline(runs: pd.DataFrame | Data) -> Finding:
     """The adaptive strategy outstrips the baseline.
 
     Its bars: `NEVER_BEHIND` and `AHEAD`.
     """
-    k, curves = _baseline_and_adaptive(runs)
+    k, curves, _ = _baseline_and_adaptive(Data.of(runs))
     adaptive, baseline = (curves[s].set_index("rho")["xi"] for s in ("adaptive", "baseline"))
     lead = (adaptive - baseline).dropna()
     worst, best = lead.min(), lead.max()
@@ -1162,12 +1275,13 @@ DIVERGES = Bar("Spearman(n_local, mean log10(rho_L / rho))", "<", -RANK, 0)
     quote="if less agents are used in this calculation, the initial divergence between the "
     "local agent density and the global average swarm density is accentuated.",
 )
-def fewer_neighbours_diverge_more(runs: pd.DataFrame) -> Finding:
+def fewer_neighbours_diverge_more(runs: pd.DataFrame | Data) -> Finding:
     """Fewer neighbours in rho_L: a larger divergence from rho at low density.
 
     In the low phase, rho_L / rho is larger the fewer neighbours rho_L counts: the mean log
     ratio falls with n_local (`DIVERGES`).
     """
+    runs = Data.of(runs).runs
     labels = grid("figA1")
     found = present(runs, labels, at_least=3)
     ratio = {}
@@ -1198,8 +1312,9 @@ TRACKS_WITH_N = Bar("mean Spearman(N, Xi)", ">", MEAN_RANK)
     quote="when approaching the high density phase, large swarms (i.e., high values of $N$) "
     "outperform smaller ones",
 )
-def larger_swarms_near_high_phase(runs: pd.DataFrame) -> Finding:
+def larger_swarms_near_high_phase(runs: pd.DataFrame | Data) -> Finding:
     """Near the high-density phase, larger swarms track better than smaller ones."""
+    runs = Data.of(runs).runs
     parts, numbers = [], {}
     for panel in range(3):
         found = present(runs, grid("fig1", panel), at_least=2)
@@ -1265,13 +1380,10 @@ def theta_star_plateau(ridge: pd.DataFrame) -> tuple[float, float, float]:
     )
 
 
-def _map_ridge(runs: pd.DataFrame, at_least: int = 3) -> dict[int, pd.DataFrame]:
+def _map_ridge(data: Data, at_least: int = 3) -> dict[int, pd.DataFrame]:
     """Per N, the ridge at the transition densities with a k sweep (N with >= at_least)."""
-    sweeps = landscape.k_sweeps(runs[runs["strategy"] == "adaptive"])
-    if sweeps.empty:
-        raise MissingRuns("no density with a k sweep")
-    ridge = landscape.ridge(sweeps, resamples=1)
-    ridge = ridge[landscape.in_transition(ridge)]
+    ridge = data.landscape().ridge
+    ridge = ridge[(ridge["n_k"] >= landscape.K_SWEEP) & landscape.in_transition(ridge)]
     out = {int(n): part for n, part in ridge.groupby("N") if len(part) >= at_least}
     if not out:
         raise MissingRuns(f"no N with {at_least} transition densities that have a k sweep")
@@ -1288,9 +1400,9 @@ THETA_STAR_PERCENTILES = Bar("10-90% range of Theta*", "<=", *THETA_STAR_SPREAD)
     "fig7",
     quote=THETA_STAR_QUOTE,
 )
-def theta_star_constant_across_the_map(runs: pd.DataFrame) -> Finding:
+def theta_star_constant_across_the_map(runs: pd.DataFrame | Data) -> Finding:
     """Theta* is about constant at every transition density of each N (the map)."""
-    ridges = _map_ridge(runs)
+    ridges = _map_ridge(Data.of(runs))
     parts, numbers = [], {}
     for n, part in ridges.items():
         low, high = np.percentile(part["theta_star"], (10, 90))
@@ -1321,9 +1433,9 @@ THETA_STAR_UPPER = Bar(f"range of Theta* at Xi* >= {THETA_STAR_FROM}", "<=", THE
     "fig7",
     quote=THETA_STAR_QUOTE,
 )
-def theta_star_constant_where_it_can_hold(runs: pd.DataFrame) -> Finding:
+def theta_star_constant_where_it_can_hold(runs: pd.DataFrame | Data) -> Finding:
     """Theta* is constant over the transition's upper part, for each N."""
-    ridges = _map_ridge(runs)
+    ridges = _map_ridge(Data.of(runs))
     parts, numbers = [], {}
     for n, part in ridges.items():
         start, upper, lower = theta_star_plateau(part)
@@ -1357,9 +1469,9 @@ K_STAR_WITH_RHO = Bar("Spearman(rho, k*)", "<", -RANK, 0)
     quote="[Theta*] appears to remain constant even as $\\rho$ changes, which is connected to "
     "the changes in $k^*$ from one swarm density to the next.",
 )
-def k_star_falls_across_the_map(runs: pd.DataFrame) -> Finding:
+def k_star_falls_across_the_map(runs: pd.DataFrame | Data) -> Finding:
     """k* falls as rho rises across the transition, for each N (the map)."""
-    ridges = _map_ridge(runs)
+    ridges = _map_ridge(Data.of(runs))
     r = {n: _spearman(part["rho"], part["k_star"]) for n, part in ridges.items()}
     parts = [
         f"N={n}: Spearman(rho, k*) {_g(r[n])}, k* {ridges[n]['k_star'].iloc[0]} at rho "
@@ -1384,27 +1496,25 @@ def k_star_falls_across_the_map(runs: pd.DataFrame) -> Finding:
     "fig7",
     quote="This value of $k^*$ changes depending on the conditions the MRS is operating in.",
 )
-def k_star_law(runs: pd.DataFrame) -> Finding:
+def k_star_law(runs: pd.DataFrame | Data) -> Finding:
     """k* of every N follows one law that predicts a swarm size it was not fitted on.
 
     The law is the form [`swarm_abm.landscape.adopt`][] takes (leave one N out: the simplest
     form within a standard error of the best held-out error), refitted on these data.
     """
-    ridges = _map_ridge(runs, at_least=1)
-    data = landscape.law_points(pd.concat(ridges.values()))
-    data = data[data.groupby("N")["N"].transform("size") >= 3]
-    try:
-        judged = landscape.judge_forms(data)
-    except ValueError as error:
-        raise MissingRuns(str(error)) from None
-    law = landscape.adopt(judged)
+    data = Data.of(runs)
+    _map_ridge(data, at_least=1)  # no data without a transition density
+    found = data.landscape()
+    if found.law is None:
+        raise MissingRuns(found.no_law)
+    judged, law = found.judged, found.law
     bar = max(landscape.COLLAPSE * law.rms_own, LAW_FLOOR)
     # The error's bar is of these data (the scatter of the form fitted on each N alone).
     bars = (
         Bar("held-out RMS error in log k*", "<=", bar, 2 * bar),
         Bar("share of k* in the interval", ">=", LAW_COVERAGE, 0.0),
     )
-    sizes = sorted(int(n) for n in data["N"].unique())
+    sizes = sorted(int(n) for n in law.held_out.index.get_level_values("N").unique())
     power = next(j for j in judged if j.form.name == "power")
     per_n = "; ".join(
         f"N={n}: RMS {law.rms(n):.3f}, {law.coverage(n):.0%} in the interval" for n in sizes
@@ -1420,7 +1530,7 @@ def k_star_law(runs: pd.DataFrame) -> Finding:
         f"adopted {law.fit.formula()} ({law.form.name}; RMS {law.fit.rms:.3f} fitted on every "
         f"N, {law.rms_own:.3f} on each N alone: bar {bar:.3f}); held out: {per_n}; the power "
         f"law k*/N = a (rho N)^b held out: RMS {power.rms():.3f} against {law.rms():.3f}; "
-        f"{len(data)} densities.",
+        f"{len(law.fit.residuals)} densities.",
         {
             f"N={n}": {bars[0].quantity: law.rms(n), bars[1].quantity: law.coverage(n)}
             for n in sizes
@@ -1440,8 +1550,8 @@ def published_runs(figures: Sequence[str], base: Params | None = None) -> pd.Dat
     return pub.as_runs(files, base)
 
 
-def evaluate(check_: Callable[[pd.DataFrame], Finding], runs: pd.DataFrame) -> Finding:
-    """A check's finding on ``runs``, or a ``no data`` one naming what is missing."""
+def evaluate(check_: Callable[[pd.DataFrame], Finding], runs: pd.DataFrame | Data) -> Finding:
+    """A check's finding on ``runs`` (a table or a [`Data`][]), or a ``no data`` one."""
     try:
         return check_(runs)
     except MissingRuns as missing:
@@ -1462,6 +1572,7 @@ def check_all(
     base: Params | None = None,
     published: bool = True,
     figures: Iterable[str] | None = None,
+    results: Mapping[str, Any] | None = None,
 ) -> list[Row]:
     """Every claim of [`CHECKS`][] on our runs and on the published data, side by side.
 
@@ -1471,16 +1582,25 @@ def check_all(
         published: also evaluate each claim on the published files its figures plot.
         figures: only the claims that read these figures' curves ([`checks_of`][]; None:
             every claim).
+        results: figure name -> its result of ``table`` ([`swarm_abm.analysis.analyse`][]):
+            a check of our runs reads the optima, boundaries and map its figures computed.
     """
-    rows = []
+    rows, sets = [], {}
     for check_ in checks_of(figures):
-        preset = Params.preset(FIGURES[check_.figures[0]].preset)
-        ours = evaluate(check_, runs_of(table, base or preset))
-        theirs = (
-            evaluate(check_, published_runs(check_.figures))
-            if published
-            else Finding(ours.claim, "-")
-        )
+        ours_base = base or Params.preset(FIGURES[check_.figures[0]].preset)
+        # One data set per preset and figures read, so what a check computes is computed once.
+        key = (ours_base, check_.figures)
+        if key not in sets:
+            own = {
+                name: result
+                for name, result in (results or {}).items()
+                if name in check_.figures and result.base == ours_base
+            }
+            sets[key] = Data(runs_of(table, ours_base), own)
+        if published and check_.figures not in sets:
+            sets[check_.figures] = Data(published_runs(check_.figures))
+        ours = evaluate(check_, sets[key])
+        theirs = evaluate(check_, sets[check_.figures]) if published else Finding(ours.claim, "-")
         claim = ours.claim if ours.verdict != NO_DATA else theirs.claim
         rows.append(
             Row(

@@ -220,9 +220,9 @@ def _(result: Landscape, out: str | Path) -> list[Path]:
     if found.judged:
         stems.append(out / f"{name}_law")
         _law_panel(result, colours, title, stems[-1])
-    if result.against:
+    if found.against:
         stems.append(out / f"{name}_adaptive")
-        _adapting_panels(result.ridge_in_transition, result.against, title, stems[-1])
+        _adapting_panels(result.ridge_in_transition, found.against, title, stems[-1])
     return [stem.with_suffix(f".{suffix}") for stem in stems for suffix in ("png", "svg")]
 
 

@@ -42,8 +42,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from .params import STRATEGY
-from .phases import XI_HIGH, XI_LOW
+from . import phases
 
 COLUMNS = ("N", "k", "L", "rho", "xi", "theta", "n", "xi_sem", "theta_sem")
 """The columns of the map's table (``docs/landscape/landscape.csv``)."""
@@ -120,7 +119,7 @@ def held_out_best(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         others = np.delete(xi, s, axis=-2)
         counts = np.sum(~np.isnan(others), axis=-2)
         means = np.where(counts > 0, np.nansum(others, axis=-2) / np.maximum(counts, 1), -np.inf)
-        chosen = np.argmax(means, axis=-1)[..., None]
+        chosen = phases.argmax_k(means)[..., None]
         value = np.take_along_axis(xi[..., s, :], chosen, axis=-1)[..., 0]
         folds.append(np.where(np.any(counts > 0, axis=-1), value, np.nan))  # no other seed
     held = np.stack(folds, axis=-1)
@@ -163,13 +162,13 @@ def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.D
     for (n, L), by_k in _replicates(runs).items():
         ks = np.array([k for k, _ in by_k])
         means = np.array([values.mean(axis=0) for _, values in by_k])  # (k, 2)
-        best = int(np.argmax(means[:, 0]))
+        best = int(phases.argmax_k(means[:, 0]))
         # Each round: every k's replicates drawn again, their means, the argmax over k.
         draws = np.empty((resamples, len(ks), 2))
         for j, (_, values) in enumerate(by_k):
             picks = rng.integers(0, len(values), size=(resamples, len(values)))
             draws[:, j, :] = values[picks].mean(axis=1)
-        winners = np.argmax(draws[:, :, 0], axis=1)
+        winners = phases.argmax_k(draws[:, :, 0])
         k_draws = ks[winners]
         xi_draws = draws[np.arange(resamples), winners, 0]
         theta_draws = draws[np.arange(resamples), winners, 1]
@@ -200,8 +199,8 @@ def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.D
 
 
 def in_transition(ridge_: pd.DataFrame) -> pd.Series:
-    """Which densities of the ridge are in the transition (XI_LOW <= Xi* < XI_HIGH)."""
-    return (ridge_["xi_star"] >= XI_LOW) & (ridge_["xi_star"] < XI_HIGH)
+    """Which densities of the ridge are in the transition ([`swarm_abm.phases.in_transition`][])."""
+    return phases.in_transition(ridge_["xi_star"])
 
 
 @dataclass(frozen=True)
@@ -240,16 +239,11 @@ def fixed_k_loss(table: pd.DataFrame, ridge_: pd.DataFrame) -> dict[int, FixedK]
         xi = on.pivot_table(index="L", columns="k", values="xi").dropna(axis=1)
         if xi.empty:
             continue
-        k = int(xi.mean().idxmax())
+        k = int(xi.columns[phases.argmax_k(xi.mean().to_numpy())])
         star = part.set_index("L")["xi_star"].reindex(xi.index)
         loss = pd.Series((star - xi[k]).to_numpy(), index=n / xi.index.to_numpy() ** 2)
         out[int(n)] = FixedK(int(n), k, loss.sort_index(), float(xi[k].mean()), float(star.mean()))
     return out
-
-
-def adapts(runs: pd.DataFrame) -> pd.Series:
-    """Which runs are of a strategy that adapts k (its record's ``adapts_k``)."""
-    return runs["strategy"].map(lambda name: STRATEGY[name].adapts_k).astype(bool)
 
 
 BAR = {50: 0.02, 40: 0.03, 30: 0.03, 20: 0.03}
@@ -280,7 +274,7 @@ class AgainstRidge:
     @property
     def within_bar(self) -> bool:
         """Whether it is within [`BAR`][] of the ridge at every density."""
-        return bool((self.shortfall <= BAR.get(self.N, 0.03)).all())
+        return bool(phases.within(self.shortfall, BAR.get(self.N, 0.03)).all())
 
 
 def against_ridge(
@@ -482,12 +476,13 @@ class Law:
         return f"{self.y} = {math.exp(self.a):.3g} ({self.x})^{self.b:+.3f}"
 
 
-def k_sweeps(runs: pd.DataFrame, at_least: int = 8) -> pd.DataFrame:
-    """The runs at the (N, L) where at least ``at_least`` k were run.
+K_SWEEP = 8
+"""The fewest k run at a density that make it a k sweep, whose best k can be read (a density
+curve's handful of k cannot place it)."""
 
-    These are the densities whose best k can be read; a density curve's handful of k
-    cannot place it.
-    """
+
+def k_sweeps(runs: pd.DataFrame, at_least: int = K_SWEEP) -> pd.DataFrame:
+    """The runs at the (N, L) where at least ``at_least`` k were run (the ridge's ``n_k``)."""
     counts = runs.groupby(["N", "L"])["k"].transform("nunique")
     return runs[counts >= at_least]
 
@@ -516,10 +511,9 @@ def law_search(ridge_: pd.DataFrame) -> list[Law]:
         ValueError: if fewer than two N have three such densities (the published k sweeps
             of Fig. 7 have one density per N: they cannot tell one law from one per N).
     """
+    fitted = law_sizes(ridge_)
     data = law_points(ridge_)
-    fitted = [n for n, part in data.groupby("N") if len(part) >= 3]
     data = data[data["N"].isin(fitted)]
-    sizes = fitted
     if len(fitted) < 2:
         raise ValueError(f"law_search: {len(fitted)} swarm sizes with 3 densities, need 2")
     laws = []
@@ -529,7 +523,7 @@ def law_search(ridge_: pd.DataFrame) -> list[Law]:
         a, b, residual = _fit(x, y)
         of_n = data["N"].to_numpy()
         per_n = np.concatenate([_fit(x[of_n == n], y[of_n == n])[2] for n in fitted])
-        offsets = {int(n): float(residual[of_n == n].mean()) for n in sizes}
+        offsets = {int(n): float(residual[of_n == n].mean()) for n in fitted}
         laws.append(
             Law(
                 y_name,
@@ -960,19 +954,23 @@ def ridge_gaps(points_: pd.DataFrame, ridge_: pd.DataFrame) -> pd.DataFrame:
 
 @dataclass(frozen=True)
 class Analysis:
-    """Every number of the landscape, computed once: what the figures and the report read.
+    """Every number of the landscape, computed once: what the figures, report and claims read.
 
     Attributes:
         points: the map ([`points`][swarm_abm.landscape.points]).
         ridge: its ridge ([`ridge`][swarm_abm.landscape.ridge]).
         losses: the best single fixed k per N
             ([`fixed_k_loss`][swarm_abm.landscape.fixed_k_loss]).
+        against: each strategy that adapts k against the ridge
+            ([`against_ridge`][swarm_abm.landscape.against_ridge]; empty without their runs).
         laws: the power-law candidates ([`law_search`][swarm_abm.landscape.law_search];
-            empty with too few N).
-        free: the free law ([`free_law`][swarm_abm.landscape.free_law]), or None.
+            empty with fewer than 2 of [`law_sizes`][]).
+        free: the free law ([`free_law`][swarm_abm.landscape.free_law]), or None (as ``laws``).
         judged: every form of [`FORMS`][swarm_abm.landscape.FORMS] judged by leave one N
-            out (empty with fewer than 3 N).
+            out on [`law_sizes`][] (empty with fewer than 3 of them).
         law: the form adopted ([`adopt`][swarm_abm.landscape.adopt]), or None.
+        no_law: why there is no law (e.g. ``no law: 2 N with 3 densities where k* is placed,
+            fewer than 3``), or "" where there is one.
         gaps: the runs that would place the ridge
             ([`ridge_gaps`][swarm_abm.landscape.ridge_gaps]).
     """
@@ -980,34 +978,56 @@ class Analysis:
     points: pd.DataFrame
     ridge: pd.DataFrame
     losses: dict[int, FixedK]
+    against: list[AgainstRidge]
     laws: list[Law]
     free: tuple[float, float, float, float] | None
     judged: list[Judged]
     law: Judged | None
+    no_law: str
     gaps: pd.DataFrame
 
 
-def analyse(runs: pd.DataFrame, resamples: int = BOOTSTRAP) -> Analysis:
-    """The whole analysis of the map's runs (one strategy and preset), once."""
+LAW_DENSITIES = 3
+"""The fewest densities where k* is placed that let an N into a law's fit."""
+
+
+def law_sizes(ridge_: pd.DataFrame) -> list[int]:
+    """The N a law is fitted on: those with [`LAW_DENSITIES`][] of [`law_points`][]."""
+    counts = law_points(ridge_).groupby("N").size()
+    return [int(n) for n, count in counts.items() if count >= LAW_DENSITIES]
+
+
+def analyse(
+    runs: pd.DataFrame, resamples: int = BOOTSTRAP, adapting: pd.DataFrame | None = None
+) -> Analysis:
+    """The whole analysis of the map's runs (one strategy and preset), once.
+
+    Args:
+        runs: the map's runs.
+        resamples: bootstrap rounds of the ridge's intervals.
+        adapting: runs of strategies that adapt k, compared with the ridge (none: no
+            comparison).
+    """
     table = points(runs)
     ridge_ = ridge(runs, resamples)
-    try:
-        laws = law_search(ridge_)
-        free = free_law(ridge_)
-    except ValueError:
-        laws, free = [], None
-    try:
-        judged = judge_forms(ridge_)
-    except ValueError:
-        judged = []
+    sizes = law_sizes(ridge_)
+    # A law search compares one fit with one per N (2 N); a form is judged on a held-out N
+    # fitted on the others (3 N).
+    searched = len(sizes) >= 2
+    fitted = ridge_[ridge_["N"].isin(sizes)]
+    judged = judge_forms(fitted) if len(sizes) >= 3 else []
+    placed = f"{len(sizes)} N with {LAW_DENSITIES} densities where k* is placed"
+    no_law = "" if judged else f"no law: {placed}, fewer than 3"
     return Analysis(
         table,
         ridge_,
         fixed_k_loss(table, ridge_),
-        laws,
-        free,
+        against_ridge(adapting, table, ridge_) if adapting is not None else [],
+        law_search(ridge_) if searched else [],
+        free_law(ridge_) if searched else None,
         judged,
         adopt(judged) if judged else None,
+        no_law,
         ridge_gaps(table, ridge_),
     )
 

@@ -189,7 +189,7 @@ def _(result: Landscape) -> list[str]:
         return ["No runs of the landscape are stored.", ""]
     return [
         *_landscape_lines(result.name, result.found),
-        *_adapting_lines(result.name, result.against),
+        *_adapting_lines(result.name, result.found.against),
     ]
 
 
@@ -506,7 +506,7 @@ def _landscape_lines(name: str, found: landscape.Analysis) -> list[str]:
 def _judged_lines(found: landscape.Analysis) -> list[str]:
     """The report's table of the law's forms, each judged on the N it was not fitted on."""
     if not found.judged:
-        return ["The law's forms: fewer than three N, none can be judged on a held-out N.", ""]
+        return [f"The law's forms: {found.no_law}; none can be judged on a held-out N.", ""]
     sizes = sorted(found.judged[0].held_out.index.get_level_values("N").unique())
     ranges = list(found.judged[0].by_range())
     adopted = found.law

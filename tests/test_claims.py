@@ -12,8 +12,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import claims, report
-from swarm_abm.paper import PAPER_WIDTHS
+from swarm_abm import analysis, claims, report
+from swarm_abm.paper import FIGURES, PAPER_WIDTHS
 from swarm_abm.params import Params
 
 WIDTHS = PAPER_WIDTHS[::4]
@@ -942,3 +942,29 @@ def test_theta_star_plateau_states_from_which_xi_star_it_stays_within_the_bar():
     steep = 1.2 - 1.2 * xi  # any three densities span more than 0.1
     falling = claims.theta_star_plateau(pd.DataFrame({"xi_star": xi, "theta_star": steep}))
     assert math.isnan(falling[0]) and falling[1] > claims.THETA_STAR_WITHIN
+
+
+def test_a_check_judges_the_optima_its_figure_computed_the_same_as_from_its_runs():
+    best = {20: 8, 30: 10, 40: 12, 50: 14}
+
+    def xi(p):  # peaked at k* = best[N], Xi* rising with N
+        k_star = best[p.N]
+        return (0.5 + p.N / 200) * min(p.k / k_star, 1.0) - 0.01 * max(p.k - k_star, 0)
+
+    sweeps = FIGURES["fig7"].panels[0].curve_points(False, Params())
+    world = table([p for _, points in sweeps for p in points], xi)  # the figure's own grid
+    drawn = analysis.analyse("fig7", world, base=Params())
+    alone = claims.optimum_per_size(world)
+    read = claims.optimum_per_size(claims.Data(world, {"fig7": drawn}))
+    assert read.verdict == alone.verdict == HOLDS
+    for case, quantities in alone.numbers.items():
+        assert {q: n.value for q, n in read.numbers[case].items()} == pytest.approx(
+            {q: n.value for q, n in quantities.items()}
+        )
+    # The figure's optima moved to k = N - 1: the check judges them, it does not find its own.
+    panel = drawn.panels[0]
+    moved = dataclasses.replace(panel, optima=panel.optima.assign(k_star=panel.optima["N"] - 1))
+    edited = dataclasses.replace(drawn, panels=(moved, *drawn.panels[1:]))
+    finding = claims.optimum_per_size(claims.Data(world, {"fig7": edited}))
+    assert [finding.value(f"N={n}", claims.INSIDE.quantity) for n in best] == [0] * 4
+    assert finding.verdict == PARTLY  # no N has an optimum inside; k* still rises with N

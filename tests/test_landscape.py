@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import analysis, claims, figures, landscape, paper, report
+from swarm_abm import analysis, claims, figures, landscape, paper, phases, report
 from swarm_abm.params import Params
 from swarm_abm.sweep import expand, make_runs, run_chunk
 
@@ -368,13 +368,37 @@ def test_an_adapting_strategy_against_the_ridge_and_the_best_single_fixed_k():
     table["strategy"] = "adaptive"
     adapting = runs_table([(50, 10.0, 10, 0.49, 0.5), (50, 20.0, 10, 0.45, 0.5)])
     adapting["strategy"] = "adaptive_k"
-    assert landscape.adapts(adapting).all() and not landscape.adapts(table).any()
+    assert phases.adapts_k(adapting).all() and not phases.adapts_k(table).any()
     ridge = landscape.ridge(table, 10)
     (c,) = landscape.against_ridge(adapting, landscape.points(table), ridge)
     assert (c.N, c.strategy, c.fixed.k) == (50, "adaptive_k", 9)
     assert c.shortfall.to_dict() == pytest.approx({50 / 400: 0.05, 50 / 100: 0.01})
     assert not c.within_bar  # 0.05 short at rho = 0.125: more than N = 50's 0.02
     assert c.fixed_xi.mean() == pytest.approx(0.45) and c.xi.mean() == pytest.approx(0.47)
+
+
+def test_the_analysis_holds_the_adapting_strategies_against_its_own_ridge():
+    table = _map_runs(lambda rho, n: 8)
+    adapting = table[table["k"] == 8].assign(strategy="adaptive_k", xi=0.3)
+    found = landscape.analyse(table, resamples=10, adapting=adapting)
+    alone = landscape.against_ridge(adapting, found.points, found.ridge)
+    assert [(c.N, c.strategy) for c in found.against] == [(c.N, c.strategy) for c in alone]
+    for c, d in zip(found.against, alone, strict=True):
+        pd.testing.assert_series_equal(c.shortfall, d.shortfall)
+    assert landscape.analyse(table, resamples=10).against == []
+
+
+def test_a_map_too_small_for_a_law_says_so_and_a_check_of_the_law_reads_it():
+    two = _map_runs(lambda rho, n: round(0.02 * n / rho**0.5))
+    two = two[two["N"] < 40]  # 2 N: a law search, but no held-out N to judge a form on
+    found = landscape.analyse(two, resamples=10)
+    assert found.judged == [] and found.law is None and found.laws
+    assert found.no_law == "no law: 2 N with 3 densities where k* is placed, fewer than 3"
+    drawn = {"landscape": types.SimpleNamespace(found=found)}  # the figure's result
+    missing = claims.evaluate(claims.k_star_law, claims.Data(two, drawn))
+    assert missing.verdict == claims.NO_DATA and found.no_law in missing.ours
+    three = landscape.analyse(_map_runs(lambda rho, n: round(0.02 * n / rho**0.5)), 10)
+    assert three.no_law == "" and three.law is not None
 
 
 # -- the dashboard's panel ---------------------------------------------------------------------
