@@ -1,13 +1,15 @@
 """The paper's findings, each checked on our runs and on the published data, side by side.
 
 Each check reads the curves of one of the paper's figures (its grid of N, k and densities
-from [`swarm_abm.paper.FIGURES`][], each curve asked for by its label) from a table of runs
-and returns a [`Finding`][]: what the paper says (in our words), the ``numbers`` it judged
-and the ``bars`` that judge them. The verdict (``holds``, ``partly`` or ``does not hold``)
-is made from those two alone, by [`judge`][], the one way verdicts are combined; the
-claim's sentence is written from the same bars, so a reader can disagree with a bar and
-still use the numbers. [`check`][] registers a check with its figure (the report's label,
-e.g. "Fig. 4a", comes from it) and the paper's words.
+from [`swarm_abm.paper.FIGURES`][], each curve asked for by its label) from a table of runs,
+or from a [`Data`][]: the phase boundaries, optima and k-rho map that the figure's result
+already holds are read from it, not computed again. It returns a [`Finding`][]: what the
+paper says (in our words), the ``numbers`` it judged and the ``bars`` that judge them. The
+verdict (``holds``, ``partly`` or ``does not hold``) is made from those two alone, by
+[`judge`][], the one way verdicts are combined; the claim's sentence is written from the
+same bars, so a reader can disagree with a bar and still use the numbers. [`check`][]
+registers a check with its figure (the report's label, e.g. "Fig. 4a", comes from it) and
+the paper's words.
 
 [`check_all`][] runs every check twice with the same code: on our runs (those of each
 figure's preset) and on the authors' published files that the figure plots
@@ -331,7 +333,9 @@ class Data:
     def curves(
         self, figure: str, index: int, at_least: int = 1
     ) -> list[tuple[dict[str, Any], str, pd.DataFrame]]:
-        """The panel's curves present, each with its label and name, as [`present`][] reads.
+        """The panel's curves present, each with its label and name.
+
+        As [`present`][swarm_abm.claims.present] gives them, from the figure's points.
 
         Raises:
             MissingRuns: if fewer than ``at_least`` of them are there.

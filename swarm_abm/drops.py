@@ -142,8 +142,8 @@ class Recovery:
         drop, rho_after, compared: which runs.
         ends: the end step of each window of the runs.
         xi: Xi in each window, the replicates' mean.
-        running: the running Xi ([`running`][]), one value per window from the
-            [`SMOOTH`][]-th on (ending there).
+        running: the running Xi ([`running`][swarm_abm.drops.running]), one value per
+            window from the ``SMOOTH``-th on (ending there).
         drop_step: the step after which the density drops.
         level: the final level: mean Xi over the last half of the steps after the drop.
         steps: steps after the drop from which the running Xi (over [`SMOOTH`][] windows

@@ -964,10 +964,10 @@ class Analysis:
         against: each strategy that adapts k against the ridge
             ([`against_ridge`][swarm_abm.landscape.against_ridge]; empty without their runs).
         laws: the power-law candidates ([`law_search`][swarm_abm.landscape.law_search];
-            empty with fewer than 2 of [`law_sizes`][]).
+            empty with fewer than 2 of [`law_sizes`][swarm_abm.landscape.law_sizes]).
         free: the free law ([`free_law`][swarm_abm.landscape.free_law]), or None (as ``laws``).
         judged: every form of [`FORMS`][swarm_abm.landscape.FORMS] judged by leave one N
-            out on [`law_sizes`][] (empty with fewer than 3 of them).
+            out on [`law_sizes`][swarm_abm.landscape.law_sizes] (empty with fewer than 3).
         law: the form adopted ([`adopt`][swarm_abm.landscape.adopt]), or None.
         no_law: why there is no law (e.g. ``no law: 2 N with 3 densities where k* is placed,
             fewer than 3``), or "" where there is one.
