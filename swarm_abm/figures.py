@@ -220,9 +220,9 @@ def _(result: Landscape, out: str | Path) -> list[Path]:
     if found.judged:
         stems.append(out / f"{name}_law")
         _law_panel(result, colours, title, stems[-1])
-    if result.against:
+    if found.against:
         stems.append(out / f"{name}_adaptive")
-        _adapting_panels(result.ridge_in_transition, result.against, title, stems[-1])
+        _adapting_panels(result.ridge_in_transition, found.against, title, stems[-1])
     return [stem.with_suffix(f".{suffix}") for stem in stems for suffix in ("png", "svg")]
 
 
@@ -505,9 +505,8 @@ def _recovery_panels(recoveries, styles, title: str, stem: Path) -> None:
         for c, rho in enumerate(rho for d, rho in keys if d == drop):
             ax = axes[r, c]
             for rec in (x for x in recoveries if (x.drop, x.rho_after) == (drop, rho)):
-                smooth = np.convolve(rec.xi, np.ones(drops.SMOOTH) / drops.SMOOTH, "valid")
                 colour, line = styles.get(rec.compared, ("tab:blue", "-"))
-                ax.plot(rec.ends[drops.SMOOTH - 1 :], smooth, line, color=colour, lw=1.0,
+                ax.plot(rec.ends[drops.SMOOTH - 1 :], rec.running, line, color=colour, lw=1.0,
                         label=rec.compared)  # fmt: skip
                 if rec.steps is not None:
                     ax.plot(rec.drop_step + rec.steps, rec.level, "|", ms=12, color=colour)
