@@ -398,7 +398,7 @@ def _landscape_lines(name: str, found: landscape.Analysis) -> list[str]:
     inside = landscape.in_transition(ridge)
     lines = [
         f"Figures: [{name}_ridge.png]({name}_ridge.png), [{name}_loss.png]({name}_loss.png)"
-        + (f", [{name}_law.png]({name}_law.png)" if laws else "")
+        + (f", [{name}_law.png]({name}_law.png)" if found.judged else "")  # as it is drawn
         + f"; the ridge's table: [{name}_ridge.csv]({name}_ridge.csv).",
         "",
         f"![ridge]({name}_ridge.png)",
@@ -463,8 +463,7 @@ def _landscape_lines(name: str, found: landscape.Analysis) -> list[str]:
         return [*lines, "The law: too few densities with a placed k* to fit one.", ""]
     best = laws[0]
     lines += [
-        f"![law]({name}_law.png)",
-        "",
+        *([f"![law]({name}_law.png)", ""] if found.judged else []),  # drawn with forms judged
         "The law: each candidate log y = a + b log x fitted on the transition densities of "
         "every N at once, where k* is placed (not at an edge of the k run, below N - 1), "
         f"against one fit per N. A candidate collapses the N if the one fit's RMS residual is "
