@@ -250,6 +250,11 @@ def _(result: Landscape, out: str | Path) -> list[Path]:
     return written
 
 
+def _hours(seconds: float) -> str:
+    """A duration as it reads: minutes below an hour, hours above."""
+    return f"{seconds / 60:.0f} min" if seconds < 3600 else f"{seconds / 3600:.1f} h"
+
+
 def _held_out_lines(ridge: pd.DataFrame) -> list[str]:
     """How far the ridge's Xi* sits above Xi* held out, over the transition, per N."""
     measured = ridge[ridge["xi_star_unbiased_n"] > 1]
@@ -601,9 +606,9 @@ def _band_lines(ridge: pd.DataFrame, gaps: pd.DataFrame) -> list[str]:
         f"{int(near['runs'].sum())} runs), and {landscape.SEEDS} more seeds of each k of the "
         f"band where the bootstrap interval of k* is wider than a third of N "
         f"({len(seeds)} points, {int(seeds['runs'].sum())} runs): {total} runs, about "
-        f"{total * landscape.RUN_SECONDS / 3600:.1f} h of CPU ({landscape.RUN_SECONDS:.2f} s a "
-        "run at T = 100,000, measured on the map's last resume) or "
-        f"{total * landscape.RUN_SECONDS / 3600 / 2:.1f} h on 2 cores. Per N and density:",
+        f"{_hours(total * landscape.RUN_SECONDS)} of CPU ({landscape.RUN_SECONDS:.2f} s a "
+        "run at T = 100,000, measured on N = 20..50's map; a larger N costs more) or "
+        f"{_hours(total * landscape.RUN_SECONDS / 2)} on 2 cores. Per N and density:",
         "",
         "| N | rho | k within 2 of k* not run | k given more seeds |",
         "|---|---|---|---|",
