@@ -20,7 +20,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from . import claims, drops, landscape, phases, published
+from . import drops, landscape, phases, published
+from . import table as tables
 from .metrics import FAILURE_METRICS, RUN_METRICS
 from .paper import FIGURES, LANDSCAPE_ADAPTING, LEGACY_PUBLISHED, Figure, Panel
 from .params import Params, preset_name
@@ -305,7 +306,7 @@ def panel_points(
     rows = []
     metrics = [*RUN_METRICS, *(FAILURE_METRICS if panel.fail_at is not None else ())]
     for label, points in panel.curve_points(quick, base, steps):
-        curve = claims.curve_name(label)
+        curve = tables.curve_name(label)
         for p in points:
             runs = by_point.get(phases.point_key(p))
             if runs is None:
@@ -337,24 +338,24 @@ def labelled_panel(name: str, index: int, runs: pd.DataFrame) -> CurvesPanel:
     """A panel's curves read by label from any table of runs, with the figure's marks.
 
     The published files are not on our grid of points: each curve of the panel is the one
-    [`swarm_abm.claims.curve`][] reads for its label (along k: at the density nearest the
+    [`swarm_abm.table.curve`][] reads for its label (along k: at the density nearest the
     label's, over the panel's k), and its marks are computed as the figure's are.
 
     Args:
         name: a key of [`swarm_abm.paper.FIGURES`][].
         index: the panel's place in the figure.
-        runs: a table of runs (the published files as runs, [`swarm_abm.claims.published_runs`][]).
+        runs: a table of runs (the published files as runs, [`swarm_abm.table.published_runs`][]).
     """
     panel = FIGURES[name].panels[index]
     frames = []
-    for label, (own, _) in zip(claims.grid(name, index), panel.curve_points(), strict=True):
+    for label, (own, _) in zip(tables.grid(name, index), panel.curve_points(), strict=True):
         try:
-            c = claims.curve(runs, **label)
-        except claims.MissingRuns:
+            c = tables.curve(runs, **label)
+        except tables.MissingRuns:
             continue
         if "k" in panel.along:
             c = c[c["k"].isin(panel.along["k"])]
-        c = c.assign(curve=claims.curve_name(own), **{f: v for f, v in label.items() if f not in c})
+        c = c.assign(curve=tables.curve_name(own), **{f: v for f, v in label.items() if f not in c})
         x = c["k"] / label["N"] if panel.x == "k_over_N" else c[panel.x]
         frames.append(c.assign(x=x, y=c[panel.y]))
     points = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
@@ -386,8 +387,8 @@ def _published_curve(panel: Panel, curve: pd.DataFrame, theirs: pd.DataFrame):
     which = {"N": int(first["N"]), "strategy": first["strategy"], "n_local": int(first["n_local"])}
     which |= {"k": int(first["k"])} if panel.x in ("rho", "rho_after") else {"rho": first["rho"]}
     try:
-        ref = claims.curve(theirs, **which).dropna(subset=[panel.y])
-    except claims.MissingRuns:  # the authors published no curve of this N, k: none drawn
+        ref = tables.curve(theirs, **which).dropna(subset=[panel.y])
+    except tables.MissingRuns:  # the authors published no curve of this N, k: none drawn
         return None
     x = ref["k"] / which["N"] if panel.x == "k_over_N" else ref.get(panel.x)
     if x is None or ref.empty:
@@ -396,7 +397,7 @@ def _published_curve(panel: Panel, curve: pd.DataFrame, theirs: pd.DataFrame):
 
 
 def _curves(name, figure, table, compared, quick, base, steps) -> Curves:
-    theirs = claims.published_runs([name])
+    theirs = tables.published_runs([name])
     if figure.published and compared is not None and compared.attrs.get("shipped"):
         compared = None  # the figure's own files are drawn instead
     panels, rows = [], []
@@ -466,7 +467,7 @@ def landscape_runs(
         for _, curve in panel.curve_points(quick, base, steps)
         for p in curve
     }
-    runs = claims.runs_of(table, base)
+    runs = tables.runs_of(table, base)
     keys = zip(runs["N"], runs["k"], runs["L"], runs["strategy"], strict=True)
     # A mask, not a list: an empty list would select no column.
     return runs[np.array([key in wanted for key in keys], dtype=bool)]

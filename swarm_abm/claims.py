@@ -23,7 +23,6 @@ report's table.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import itertools
 import math
 import operator
@@ -36,10 +35,20 @@ from scipy import stats
 
 from . import landscape, phases
 from . import published as pub
-from .metrics import RUN_METRICS
 from .paper import FIGURES
 from .params import Params
-from .sweep import FIELDS
+from .table import (  # the table read by label, as the figures' analysis reads it
+    MissingRuns,
+    _curve_names,
+    curve,
+    grid,
+    labelled,
+    listed,
+    present,
+    published_runs,
+    runs_of,
+    values,
+)
 
 HOLDS, PARTLY, FAILS, NO_DATA = "holds", "partly", "does not hold", "no data"
 GRADES = (FAILS, PARTLY, HOLDS)
@@ -47,9 +56,6 @@ GRADES = (FAILS, PARTLY, HOLDS)
 LOW_PHASE_RHO, HIGH_PHASE_RHO = 1e-3, 10**-0.5
 """The paper's low phase: rho <~ 1e-3; its high phase: rho >~ 1e-1, read as from half a
 decade above it (Sect. 4.1)."""
-RHO_RTOL = 0.03
-"""A curve at a density rho is the one nearest rho within 3% (the published k sweeps are
-at L = 21.2, 26, 30, 33.5: rho = 0.0444 .. 0.0446)."""
 RANK = 0.8
 """A trend: a rank correlation (Spearman) beyond 0.8 in size."""
 MEAN_RANK = 0.5
@@ -175,125 +181,6 @@ class Row(NamedTuple):
     published_verdict: str
 
 
-class MissingRuns(LookupError):
-    """The table lacks the runs a check needs."""
-
-
-# -- reading the table -----------------------------------------------------------------------
-
-_CURVE_FIELDS = ("N", "k", "L", "strategy", "n_local")
-
-
-def runs_of(table: pd.DataFrame, base: Params) -> pd.DataFrame:
-    """The runs whose parameters are ``base`` but for N, k, L, strategy and n_local."""
-    keep = pd.Series(True, index=table.index)
-    for name in FIELDS:
-        if name not in _CURVE_FIELDS:
-            value = getattr(base, name)
-            keep &= table[name].isna() if value is None else table[name] == value
-    return table[keep]
-
-
-def curve(
-    runs: pd.DataFrame, N: int, k: int | None = None, strategy: str = "adaptive", **fixed
-) -> pd.DataFrame:
-    """Replicate means along density (``k`` given) or along k (``rho`` given), sorted.
-
-    Along k, the runs are those at the density nearest ``rho`` (within [`RHO_RTOL`][]).
-
-    Raises:
-        MissingRuns: if there are no such runs.
-    """
-    rows = runs[(runs["N"] == N) & (runs["strategy"] == strategy)]
-    if k is not None:
-        rows = rows[rows["k"] == k]
-    n_local = fixed.pop("n_local", Params().n_local)
-    rows = rows[rows["n_local"] == n_local]
-    if "rho" in fixed:
-        rho = fixed.pop("rho")
-        near = rows[np.isclose(rows["rho"], rho, rtol=RHO_RTOL)]
-        if not near.empty:
-            nearest = near["rho"].iloc[int(np.argmin(np.abs(near["rho"] - rho)))]
-            near = near[np.isclose(near["rho"], nearest, rtol=1e-9)]
-        rows = near
-    if rows.empty:
-        raise MissingRuns(f"N={N}, k={k}, {strategy}")
-    by = "L" if k is not None else "k"
-    means = rows.groupby(by)[[*RUN_METRICS, "rho"]].mean().reset_index()
-    return means.sort_values("rho" if by == "L" else "k", ignore_index=True)
-
-
-def grid(figure: str, panel: int = 0) -> list[dict[str, Any]]:
-    """The curves of a catalogued panel, as their parameters (fixed ones first).
-
-    Those of [`curve_points`][swarm_abm.paper.Panel.curve_points] (so none with k > N - 1), in the
-    catalogue's order.
-    """
-    return [dict(label) for label in _grid(figure, panel)]
-
-
-@functools.cache
-def _grid(figure: str, panel: int) -> tuple[dict[str, Any], ...]:
-    # Cached: building a panel's Params takes a tenth of a second, and each claim asks.
-    p = FIGURES[figure].panels[panel]
-    return tuple({**p.fixed, **label} for label, _ in p.curve_points())
-
-
-def values(figure: str, name: str, panel: int | None = None) -> list[Any]:
-    """The values a parameter takes over a panel's curves (every panel's: ``panel`` None)."""
-    panels = range(len(FIGURES[figure].panels)) if panel is None else (panel,)
-    labels = [label for i in panels for label in grid(figure, i)]
-    return list(dict.fromkeys(label[name] for label in labels if name in label))
-
-
-def labelled(figure: str, **where: Any) -> list[dict[str, Any]]:
-    """The curves of a figure's panels whose labels have the values ``where``, each once."""
-    out: list[dict[str, Any]] = []
-    for panel in range(len(FIGURES[figure].panels)):
-        for label in grid(figure, panel):
-            if label not in out and all(label.get(k) == v for k, v in where.items()):
-                out.append(label)
-    return out
-
-
-def listed(figure: str, name: str, panel: int | None = None) -> str:
-    """A parameter's values in a claim's words: "20..50" for the sizes, else "5, 15, 20"."""
-    found = values(figure, name, panel)
-    if name == "N" and len(found) > 2:
-        return f"{min(found)}..{max(found)}"
-    return ", ".join(f"{v:g}" for v in (sorted(found) if name == "rho" else found))
-
-
-def present(
-    runs: pd.DataFrame, labels: Sequence[dict[str, Any]], at_least: int = 1
-) -> list[tuple[dict[str, Any], pd.DataFrame]]:
-    """The curves of ``labels`` that ``runs`` has, each with its label.
-
-    Raises:
-        MissingRuns: if fewer than ``at_least`` of them are there.
-    """
-    out = []
-    for label in labels:
-        try:
-            out.append((label, curve(runs, **label)))
-        except MissingRuns:
-            continue
-    if len(out) < at_least:
-        raise MissingRuns(f"{len(out)} of the {len(labels)} curves present (need {at_least})")
-    return out
-
-
-def curve_name(label: Mapping[str, Any]) -> str:
-    """A curve's name in a figure's points: its label, e.g. ``N=20, k=10``."""
-    return ", ".join(f"{k}={v}" for k, v in label.items())
-
-
-@functools.cache
-def _curve_names(figure: str, panel: int) -> tuple[str, ...]:
-    # In the order of grid(): the names of curve_points' labels (without the panel's fixed).
-    return tuple(curve_name(label) for label, _ in FIGURES[figure].panels[panel].curve_points())
-
-
 @dataclasses.dataclass
 class Data:
     """One data set the checks read: its runs, and what is computed from them, once.
@@ -335,7 +222,7 @@ class Data:
     ) -> list[tuple[dict[str, Any], str, pd.DataFrame]]:
         """The panel's curves present, each with its label and name.
 
-        As [`present`][swarm_abm.claims.present] gives them, from the figure's points.
+        As [`present`][swarm_abm.table.present] gives them, from the figure's points.
 
         Raises:
             MissingRuns: if fewer than ``at_least`` of them are there.
@@ -1544,14 +1431,6 @@ def k_star_law(runs: pd.DataFrame | Data) -> Finding:
 
 
 # -- both data sets --------------------------------------------------------------------------
-
-
-def published_runs(figures: Sequence[str], base: Params | None = None) -> pd.DataFrame:
-    """The published files the figures plot (the catalogue's ``published``), as runs."""
-    files = [f for name in figures for f in FIGURES[name].published]
-    if not files:
-        return pd.DataFrame(columns=[*FIELDS, *RUN_METRICS, "rho"])
-    return pub.as_runs(files, base)
 
 
 def evaluate(check_: Callable[[pd.DataFrame], Finding], runs: pd.DataFrame | Data) -> Finding:

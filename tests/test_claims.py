@@ -13,6 +13,7 @@ import pandas as pd
 import pytest
 
 from swarm_abm import analysis, claims, report
+from swarm_abm import table as tables
 from swarm_abm.paper import FIGURES, PAPER_WIDTHS
 from swarm_abm.params import Params
 
@@ -504,26 +505,26 @@ def test_runs_with_other_settings_are_left_out():
     other = [dataclasses.replace(p, memory=5) for p in points[:10]]
     other += [dataclasses.replace(p, failure_step=100) for p in points[:10]]
     runs = table(points + other, xi_of)
-    kept = claims.runs_of(runs, Params())
+    kept = tables.runs_of(runs, Params())
     assert len(kept) == len(points)
     assert (kept["memory"] == Params().memory).all()
 
 
 def test_a_curve_along_k_takes_the_runs_nearest_its_density():
     runs = table(along_k(0.0444, ns=(50,)) + along_k(0.0450, ns=(50,)), lambda p: p.rho)
-    curve = claims.curve(runs, 50, rho=0.0445)
+    curve = tables.curve(runs, 50, rho=0.0445)
     assert np.allclose(curve["xi"], 50 / round(math.sqrt(50 / 0.0444), 12) ** 2)
     assert list(curve["k"]) == list(range(1, 50))
-    higher = claims.curve(runs, 50, rho=0.0449)  # the nearest is the higher density now
+    higher = tables.curve(runs, 50, rho=0.0449)  # the nearest is the higher density now
     assert np.allclose(higher["xi"], 50 / math.sqrt(50 / 0.0450) ** 2)
-    with pytest.raises(claims.MissingRuns):
-        claims.curve(runs, 50, rho=0.05)
+    with pytest.raises(tables.MissingRuns):
+        tables.curve(runs, 50, rho=0.05)
 
 
 def test_a_curve_is_the_mean_of_its_replicates_sorted_by_density():
     points = density(ns=(50,), ks=(10,))
     runs = pd.concat([table(points, lambda p: 0.2), table(points[::-1], lambda p: 0.6)])
-    curve = claims.curve(runs, 50, 10)
+    curve = tables.curve(runs, 50, 10)
     assert np.allclose(curve["xi"], 0.4)
     assert curve["rho"].is_monotonic_increasing
 
@@ -544,10 +545,10 @@ def test_every_claim_is_evaluated_on_the_shipped_published_files():
 
 
 def test_claims_read_their_grid_from_the_figure_catalogue():
-    assert claims.values("fig3", "k") == [5, 15, 20, 35]
-    assert claims.values("fig7", "N") == [20, 30, 40, 50]
-    assert [c["rho"] for c in claims.grid("fig4", 2)] == [0.080, 0.056, 0.041]
-    assert claims.grid("fig1", 2) == [{"k": 25, "N": n} for n in (30, 40, 50)]
+    assert tables.values("fig3", "k") == [5, 15, 20, 35]
+    assert tables.values("fig7", "N") == [20, 30, 40, 50]
+    assert [c["rho"] for c in tables.grid("fig4", 2)] == [0.080, 0.056, 0.041]
+    assert tables.grid("fig1", 2) == [{"k": 25, "N": n} for n in (30, 40, 50)]
 
 
 def test_each_claim_is_labelled_with_its_figure_and_panel():
@@ -770,7 +771,7 @@ def test_two_swarm_sizes_are_enough_for_the_start_of_the_transition():
 
 def test_theta_star_needs_two_densities():
     world = _fig4c(lambda rho: 10, lambda rho: 0.6)
-    with pytest.raises(claims.MissingRuns):
+    with pytest.raises(tables.MissingRuns):
         claims.theta_star_constant(world[np.isclose(world["rho"], 0.08)])
 
 
