@@ -160,8 +160,10 @@ def test_a_best_k_at_the_top_of_the_k_run_but_below_n_minus_1_is_an_edge():
 def test_the_best_single_fixed_k_and_what_it_loses_against_the_ridge():
     # Two transition densities: k = 5 best at the first, k = 9 at the second; k = 9 is the
     # better single k on average (0.45 against 0.4); a third density is in the high phase.
+    # k = 7 is run at the first only: no candidate, and the second density still counts.
     rows = [
         (50, 10.0, 5, 0.5, 0.5),
+        (50, 10.0, 7, 0.45, 0.5),
         (50, 10.0, 9, 0.4, 0.5),
         (50, 20.0, 5, 0.3, 0.5),
         (50, 20.0, 9, 0.5, 0.5),
@@ -216,6 +218,21 @@ def test_no_law_collapses_swarm_sizes_that_lie_off_each_other_in_every_form():
     scale = {20: 3.0, 30: 1.0, 40: 4.0, 50: 1.5}
     laws = landscape.law_search(_ridge_of(lambda rho, n: scale[n] * rho**-0.5))
     assert not any(law.collapses for law in laws)
+
+
+def test_a_k_sweep_is_a_density_with_at_least_8_k_run():
+    rows = [(50, 10.0, k, 0.5, 0.5) for k in range(1, 9)]  # 8 k: a sweep
+    rows += [(50, 20.0, k, 0.5, 0.5) for k in range(1, 8)]  # 7 k: a density curve's
+    sweeps = landscape.k_sweeps(runs_table(rows))
+    assert sweeps["L"].unique().tolist() == [10.0] and len(sweeps) == 8
+
+
+def test_law_search_fits_every_n_with_three_placed_densities_and_no_n_with_two():
+    ridge = _ridge_of(lambda rho, n: 0.02 * n * rho**-0.5)
+    ridge = ridge.groupby("N").head(3)
+    ridge = ridge[~((ridge["N"] == 20) & (ridge["rho"] == ridge["rho"].max()))]  # two of N = 20
+    laws = landscape.law_search(ridge)
+    assert {law.count for law in laws} == {9} and set(laws[0].offsets) == {30, 40, 50}
 
 
 def test_law_search_leaves_out_densities_where_k_star_is_not_placed():
@@ -347,6 +364,16 @@ def test_an_adapting_strategy_against_the_ridge_and_the_best_single_fixed_k():
     assert c.fixed_xi.mean() == pytest.approx(0.45) and c.xi.mean() == pytest.approx(0.47)
 
 
+def test_an_adapting_strategy_may_fall_short_by_0_02_at_n_50_and_0_03_at_the_others():
+    def within(n, short):
+        at = pd.Series([short], index=[0.05])
+        return landscape.AgainstRidge(n, "adaptive_k", at, at, None, at).within_bar
+
+    assert all(within(n, 0.015) for n in landscape.BAR)
+    assert [n for n in landscape.BAR if within(n, 0.025)] == [40, 30, 20]
+    assert not any(within(n, 0.035) for n in landscape.BAR)
+
+
 # -- the dashboard's panel ---------------------------------------------------------------------
 
 
@@ -473,6 +500,26 @@ def test_the_ridge_that_bends_adopts_the_plateau_and_one_that_does_not_the_power
     assert landscape.adopt(straight).form.name == "power"  # the simplest predicts as well
 
 
+def test_of_the_simplest_forms_near_the_best_adopt_takes_the_lower_held_out_error():
+    def judged(name, squares):
+        fit = types.SimpleNamespace(form=_form(name))
+        return landscape.Judged(fit, pd.Series(np.sqrt(squares)), None, None)
+
+    # Both of 3 constants; free power: error 0.01 +- 0.01; plateau and fall: 0.012 +- 0.
+    free, plateau = judged("free power", [0.0, 0.02]), judged("plateau and fall", [0.012] * 2)
+    assert free.mse == pytest.approx((0.01, 0.01)) and plateau.mse[1] == pytest.approx(0.0)
+    assert landscape.adopt([free, plateau]) is free
+    assert landscape.adopt([plateau, free]) is free
+
+
+def test_a_law_s_formula_gives_k_star_over_n_or_k_star_as_its_form_is_fitted():
+    ridge = _ridge_of(lambda rho, n: 0.02 * n**0.7 * rho**-0.4)
+    power = landscape.fit_form(_form("power"), ridge).formula()
+    free = landscape.fit_form(_form("free power"), ridge).formula()
+    assert power.startswith("k*/N = ") and "(rho N)^" in power
+    assert free.startswith("k* = ") and "rho^-0.400 N^+0.700" in free
+
+
 def test_the_prediction_interval_holds_the_scatter_and_the_fit_s_uncertainty():
     fit = landscape.fit_form(_form("plateau and fall"), _bent_ridge(scatter=0.1))
     assert fit.s == pytest.approx(0.1, rel=0.15)
@@ -543,12 +590,15 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
         ]
     )
     table = pd.DataFrame(
-        [(20, 20.0, k, 3) for k in (9, 10, 12)] + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)],
+        [(20, 20.0, k, 3) for k in (9, 10, 12)]
+        + [(20, 20.0, 11, 2)]  # one seed short of SEEDS = 3
+        + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)],
         columns=["N", "L", "k", "n"],
     )
     gaps = landscape.ridge_gaps(table, ridge)
     near = gaps[gaps["why"] == "near"]
     assert near[near["N"] == 20]["k"].tolist() == [8, 11]  # within 2 of k* = 10
+    assert near[near["N"] == 20]["runs"].tolist() == [3, 1]  # 11 needs one seed more
     assert near[near["N"] == 30]["k"].tolist() == [27]  # 26..29 run but 27 (30 is N)
     seeds = gaps[gaps["why"] == "seeds"]
     assert seeds["k"].tolist() == [20, 26, 28, 29] and (seeds["runs"] == landscape.SEEDS).all()
@@ -603,6 +653,9 @@ def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n
         tiny = landscape.best_k(2, width)
         assert (tiny.k, tiny.low, tiny.high) == (1, 1, 1) and not tiny.inside
     assert not landscape.best_k(30, rho=1.0).inside  # rho N = 30: the high phase
+    fit, _ = landscape.shipped_law()
+    for n in (fit.sizes[0], fit.sizes[-1]):  # the fitted sizes' ends are inside
+        assert landscape.best_k(n, rho=1.0 / n).inside
 
 
 @pytest.mark.parametrize(
