@@ -142,6 +142,17 @@ def test_ridge_intervals_span_two_k_the_seeds_cannot_tell_apart():
     assert row["theta_star_low"] == pytest.approx(0.4) and row["theta_star_high"] == 0.5
 
 
+def test_the_bootstrap_draws_every_replicate_alike_an_outlier_first_or_last():
+    # One k, ten seeds, one of them 1 and the others 0: a round's mean is Binomial(10, 0.1)
+    # / 10, whose 95 % interval is 0..0.3 wherever the outlier is in the table.
+    def interval(xis):
+        row = landscape.ridge(runs_table([(50, 10.0, 5, xi, 0.5) for xi in xis])).iloc[0]
+        return row["xi_star_low"], row["xi_star_high"]
+
+    first, last = interval([1.0] + [0.0] * 9), interval([0.0] * 9 + [1.0])
+    assert first == pytest.approx((0.0, 0.3)) and last == pytest.approx((0.0, 0.3))
+
+
 def test_one_replicate_has_no_standard_error_so_the_band_is_k_star_alone():
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6), (7, 0.59))]
     row = landscape.ridge(runs_table(rows), resamples=10).iloc[0]
@@ -467,6 +478,13 @@ def _bent_ridge(scatter=0.0, slope=-0.8, x0=1.0, level=0.7):
 
 def _form(name):
     return next(form for form in landscape.FORMS if form.name == name)
+
+
+def test_a_form_is_not_fitted_on_no_more_densities_than_its_constants():
+    two = _bent_ridge().iloc[:2]
+    with pytest.raises(ValueError, match="fit_form: 2 densities for 2 constants"):
+        landscape.fit_form(_form("power"), two)
+    assert landscape.fit_form(_form("power"), _bent_ridge().iloc[:3]).dof == 1
 
 
 def test_a_plateau_and_fall_is_fitted_with_its_break_its_level_and_its_slope():
