@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import claims, report
+from swarm_abm import claims, landscape, report
 from swarm_abm.paper import PAPER_WIDTHS
 from swarm_abm.params import Params
 
@@ -942,3 +942,53 @@ def test_theta_star_plateau_states_from_which_xi_star_it_stays_within_the_bar():
     steep = 1.2 - 1.2 * xi  # any three densities span more than 0.1
     falling = claims.theta_star_plateau(pd.DataFrame({"xi_star": xi, "theta_star": steep}))
     assert math.isnan(falling[0]) and falling[1] > claims.THETA_STAR_WITHIN
+
+
+# -- the details of the claims' words and numbers --------------------------------------------
+
+
+def test_a_mean_leaves_out_nan_unless_told_not_to():
+    assert claims.Number.mean([1.0, math.nan, 3.0]) == (2.0, pytest.approx(1.0))
+    assert math.isnan(claims.Number.mean([1.0, math.nan, 3.0], skip_nan=False).value)
+
+
+def test_a_claim_lists_densities_ascending_and_the_map_s_claims_name_the_map_first():
+    assert claims.values("fig4", "rho", 2) == [0.08, 0.056, 0.041]  # the curves' order
+    assert claims.listed("fig4", "rho", 2) == "0.041, 0.056, 0.08"
+    labels = {check.__name__: check.label for check in claims.CHECKS}
+    assert labels["k_star_law"] == "Figs. landscape, 4, 7"  # not landscape_unfitted
+
+
+def test_low_k_explores_more_states_its_bar_as_a_negative_rank_correlation():
+    claim = claims.low_k_explores_more(WORLDS["low_k_explores_more"][HOLDS]())
+    assert f"below {-claims.RANK} at " in claim.claim and claims.RANK > 0
+
+
+def test_a_k_star_that_stays_level_for_one_step_never_rises():
+    claim = claims.k_star_falls_with_rho(
+        _fig4c(lambda rho: {0.08: 10, 0.056: 10, 0.041: 20}[rho], lambda rho: 0.6)
+    )
+    assert claim.value("densities", claims.K_STAR_NEVER_RISES.quantity) == 0
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_k_star_that_falls_only_weakly_across_the_map_is_partly_falling():
+    assert claims.K_STAR_WITH_RHO.grade(-0.5) == PARTLY
+    assert claims.K_STAR_WITH_RHO.grade(0.1) == FAILS
+
+
+def test_a_k_star_at_n_minus_1_is_not_inside_and_one_size_has_no_optimum_to_compare():
+    claim = claims.optimum_per_size(WORLDS["optimum_per_size"][PARTLY]())
+    assert {claim.value(f"N={n}", claims.INSIDE.quantity) for n in (20, 30, 40, 50)} == {0}
+    one = table(along_k(0.0444, ns=(50,)), lambda p: p.k / p.N)
+    with pytest.raises(claims.MissingRuns):
+        claims.optimum_per_size(one)
+
+
+def test_the_law_s_text_gives_the_power_law_s_held_out_error():
+    world = WORLDS["k_star_law"][HOLDS]()
+    claim = claims.k_star_law(world)
+    data = landscape.law_points(pd.concat(claims._map_ridge(world, at_least=1).values()))
+    power = next(f for f in landscape.FORMS if f.name == "power")
+    rms = landscape.judge(power, data).rms()
+    assert f"the power law k*/N = a (rho N)^b held out: RMS {rms:.3f} against" in claim.ours
