@@ -992,3 +992,15 @@ def test_the_law_s_text_gives_the_power_law_s_held_out_error():
     power = next(f for f in landscape.FORMS if f.name == "power")
     rms = landscape.judge(power, data).rms()
     assert f"the power law k*/N = a (rho N)^b held out: RMS {rms:.3f} against" in claim.ours
+
+
+def test_a_rank_correlation_needs_three_points_and_the_transition_ends_below_0_95():
+    assert math.isnan(claims._spearman([1.0, 2.0], [1.0, 2.0]))  # two points always rank +-1
+    assert claims._spearman([1.0, 2.0, 3.0], [3.0, 2.0, 1.0]) == pytest.approx(-1.0)
+    points = pd.DataFrame({"xi": [0.05, 0.1, 0.5, 0.95]})
+    assert claims._transition(points)["xi"].tolist() == [0.1, 0.5]  # as phases.in_transition
+
+
+def test_the_high_phase_is_judged_half_a_decade_above_the_paper_s_boundary():
+    assert math.log10(claims.HIGH_PHASE_RHO) == pytest.approx(-1 + 0.5)  # the paper's 10^-1
+    assert math.log10(claims.LOW_PHASE_RHO) == pytest.approx(-3)
