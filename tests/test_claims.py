@@ -1004,3 +1004,13 @@ def test_a_rank_correlation_needs_three_points_and_the_transition_ends_below_0_9
 def test_the_high_phase_is_judged_half_a_decade_above_the_paper_s_boundary():
     assert math.log10(claims.HIGH_PHASE_RHO) == pytest.approx(-1 + 0.5)  # the paper's 10^-1
     assert math.log10(claims.LOW_PHASE_RHO) == pytest.approx(-3)
+
+
+def test_a_crossover_is_read_above_the_higher_k_s_last_lead_not_before_it():
+    # k = 5 ahead at 1e-3, k = 20 at 1e-2 and 3e-2, k = 5 again at 0.1: the crossover is
+    # 0.03..0.1, not back to 1e-3.
+    twice = curves_table(
+        {5: [0.05, 0.02, 0.2, 0.4, 0.9, 1.0], 20: [0.0, 0.02, 0.3, 0.5, 0.85, 1.0]}
+    )
+    claim = claims.crossover_in_transition(twice)
+    assert "5/20: rho 0.03..0.1)" in claim.ours, claim.ours
