@@ -969,6 +969,7 @@ def test_a_k_star_that_stays_level_for_one_step_never_rises():
         _fig4c(lambda rho: {0.08: 10, 0.056: 10, 0.041: 20}[rho], lambda rho: 0.6)
     )
     assert claim.value("densities", claims.K_STAR_NEVER_RISES.quantity) == 0
+    assert claim.value("densities", claims.K_STAR_FALLS.quantity) == 1  # nor a fall
     assert claim.verdict == HOLDS, claim.ours
 
 
@@ -1014,3 +1015,9 @@ def test_a_crossover_is_read_above_the_higher_k_s_last_lead_not_before_it():
     )
     claim = claims.crossover_in_transition(twice)
     assert "5/20: rho 0.03..0.1)" in claim.ours, claim.ours
+
+
+def test_three_densities_that_every_k_ran_are_enough_to_look_for_a_crossover():
+    three = curves_table({5: [0.02, 0.3, 0.9], 20: [0.1, 0.2, 0.8]}, rhos=(3e-3, 1e-2, 3e-2))
+    claim = claims.crossover_in_transition(three)
+    assert claim.value("pairs", "pairs that cross") == 1, claim.ours
