@@ -1021,3 +1021,19 @@ def test_three_densities_that_every_k_ran_are_enough_to_look_for_a_crossover():
     three = curves_table({5: [0.02, 0.3, 0.9], 20: [0.1, 0.2, 0.8]}, rhos=(3e-3, 1e-2, 3e-2))
     claim = claims.crossover_in_transition(three)
     assert claim.value("pairs", "pairs that cross") == 1, claim.ours
+
+
+def test_theta_s_fall_is_from_the_transition_s_first_density_to_its_last():
+    runs = WORLDS["theta_falls_as_xi_rises"][HOLDS]()
+    claim = claims.theta_falls_as_xi_rises(runs)
+    for label in claims.grid("fig3"):
+        t = claims._transition(claims.curve(runs, **label))
+        drop = claim.value(f"k={label['k']}", claims.THETA_FALLS.quantity)
+        assert len(t) > 2 and drop == pytest.approx(t["theta"].iloc[0] - t["theta"].iloc[-1])
+
+
+def test_the_claims_texts_name_the_ends_they_read():
+    extremes = claims.theta_extremes(WORLDS["theta_extremes"][HOLDS]())
+    assert f"for {claims.HIGH_END[0]} <= " in extremes.claim
+    falls = claims.k_star_falls_across_the_map(WORLDS["k_star_falls_across_the_map"][HOLDS]())
+    assert "at rho 0.01 to " in falls.ours, falls.ours  # the map's lowest density first
