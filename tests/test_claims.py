@@ -1037,3 +1037,22 @@ def test_the_claims_texts_name_the_ends_they_read():
     assert f"for {claims.HIGH_END[0]} <= " in extremes.claim
     falls = claims.k_star_falls_across_the_map(WORLDS["k_star_falls_across_the_map"][HOLDS]())
     assert "at rho 0.01 to " in falls.ours, falls.ours  # the map's lowest density first
+
+
+def test_the_bars_of_clustering_and_of_a_best_k_at_the_end_are_the_claims_numbers():
+    # clustering within a factor 2 of the transition's start, either way
+    assert claims.CLUSTER_AFTER.grade(0.5) == HOLDS and claims.CLUSTER_AFTER.grade(0.4) == FAILS
+    assert claims.CLUSTER_BEFORE.grade(2.0) == HOLDS and claims.CLUSTER_BEFORE.grade(2.1) == FAILS
+    # a best k within 2 of N - 1 is at the end
+    assert claims.BEST_AT_THE_END.grade(2) == HOLDS and claims.BEST_AT_THE_END.grade(3) == FAILS
+
+
+def test_the_map_s_claims_need_an_n_with_three_transition_densities_and_two_k():
+    runs = _map(_falling)
+    lowest = np.sort(runs["rho"].round(9).unique())
+    assert set(claims._map_ridge(runs[runs["rho"].round(9).isin(lowest[:3])])) == {20, 30, 40}
+    with pytest.raises(claims.MissingRuns):
+        claims._map_ridge(runs[runs["rho"].round(9).isin(lowest[:2])])
+    one_k = curves_table({5: [0.02, 0.3, 0.6, 0.9, 1.0, 1.0]})
+    with pytest.raises(claims.MissingRuns):
+        claims.crossover_in_transition(one_k)
