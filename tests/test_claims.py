@@ -1056,3 +1056,21 @@ def test_the_map_s_claims_need_an_n_with_three_transition_densities_and_two_k():
     one_k = curves_table({5: [0.02, 0.3, 0.6, 0.9, 1.0, 1.0]})
     with pytest.raises(claims.MissingRuns):
         claims.crossover_in_transition(one_k)
+
+
+def test_theta_star_s_ranges_split_at_xi_star_0_5_and_need_two_densities_each():
+    ridge = pd.DataFrame({"xi_star": [0.2, 0.3, 0.5, 0.6, 0.8], "theta_star": [0.6] * 5})
+    ridge.loc[2, "theta_star"] = 0.9  # Xi* = 0.5 exactly: of the upper range
+    _, upper, lower = claims.theta_star_plateau(ridge)
+    assert upper == pytest.approx(0.3) and lower == pytest.approx(0.0)
+    one = pd.DataFrame({"xi_star": [0.2, 0.3, 0.6], "theta_star": [0.6, 0.7, 0.6]})
+    assert math.isnan(claims.theta_star_plateau(one)[1])  # one density above: no range
+
+
+def test_two_densities_of_fig_4c_are_enough_and_two_k_of_fig_4a_are_not():
+    world = WORLDS["theta_star_constant"][HOLDS]()
+    two = world[~np.isclose(world["rho"], 0.041)]
+    assert claims.theta_star_constant(two).verdict == HOLDS
+    with pytest.raises(claims.MissingRuns):  # curves_cross ranks k: it needs three
+        claims.curves_cross(curves_table({5: [0.0, 0.1, 0.5, 0.9, 1.0, 1.0]} | {10: [0.0] * 6}))
+    assert claims.LOW_K_EXPLORES.quantity.endswith(f"< {-claims.RANK}")
