@@ -1037,6 +1037,7 @@ def test_the_claims_texts_name_the_ends_they_read():
     assert f"for {claims.HIGH_END[0]} <= " in extremes.claim
     falls = claims.k_star_falls_across_the_map(WORLDS["k_star_falls_across_the_map"][HOLDS]())
     assert "at rho 0.01 to " in falls.ours, falls.ours  # the map's lowest density first
+    assert " at 0.06;" in falls.ours, falls.ours  # to its highest
 
 
 def test_the_bars_of_clustering_and_of_a_best_k_at_the_end_are_the_claims_numbers():
@@ -1074,3 +1075,9 @@ def test_two_densities_of_fig_4c_are_enough_and_two_k_of_fig_4a_are_not():
     with pytest.raises(claims.MissingRuns):  # curves_cross ranks k: it needs three
         claims.curves_cross(curves_table({5: [0.0, 0.1, 0.5, 0.9, 1.0, 1.0]} | {10: [0.0] * 6}))
     assert claims.LOW_K_EXPLORES.quantity.endswith(f"< {-claims.RANK}")
+
+
+def test_a_finding_is_never_changed_once_made():
+    finding = claims.Finding("a claim", "our numbers")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        finding.ours = "other numbers"
