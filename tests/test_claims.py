@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import analysis, claims, report
+from swarm_abm import analysis, claims, landscape, report
 from swarm_abm import table as tables
 from swarm_abm.paper import FIGURES, PAPER_WIDTHS
 from swarm_abm.params import Params
@@ -969,3 +969,148 @@ def test_a_check_judges_the_optima_its_figure_computed_the_same_as_from_its_runs
     finding = claims.optimum_per_size(claims.Data(world, {"fig7": edited}))
     assert [finding.value(f"N={n}", claims.INSIDE.quantity) for n in best] == [0] * 4
     assert finding.verdict == PARTLY  # no N has an optimum inside; k* still rises with N
+
+
+# -- the details of the claims' words and numbers --------------------------------------------
+
+
+def test_a_mean_leaves_out_nan_unless_told_not_to():
+    assert claims.Number.mean([1.0, math.nan, 3.0]) == (2.0, pytest.approx(1.0))
+    assert math.isnan(claims.Number.mean([1.0, math.nan, 3.0], skip_nan=False).value)
+
+
+def test_a_claim_lists_densities_ascending_and_the_map_s_claims_name_the_map_first():
+    assert claims.values("fig4", "rho", 2) == [0.08, 0.056, 0.041]  # the curves' order
+    assert claims.listed("fig4", "rho", 2) == "0.041, 0.056, 0.08"
+    labels = {check.__name__: check.label for check in claims.CHECKS}
+    assert labels["k_star_law"] == "Figs. landscape, 4, 7"  # not landscape_unfitted
+
+
+def test_low_k_explores_more_states_its_bar_as_a_negative_rank_correlation():
+    claim = claims.low_k_explores_more(WORLDS["low_k_explores_more"][HOLDS]())
+    assert f"below {-claims.RANK} at " in claim.claim and claims.RANK > 0
+
+
+def test_a_k_star_that_stays_level_for_one_step_never_rises():
+    claim = claims.k_star_falls_with_rho(
+        _fig4c(lambda rho: {0.08: 10, 0.056: 10, 0.041: 20}[rho], lambda rho: 0.6)
+    )
+    assert claim.value("densities", claims.K_STAR_NEVER_RISES.quantity) == 0
+    assert claim.value("densities", claims.K_STAR_FALLS.quantity) == 1  # nor a fall
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_k_star_that_falls_only_weakly_across_the_map_is_partly_falling():
+    assert claims.K_STAR_WITH_RHO.grade(-0.5) == PARTLY
+    assert claims.K_STAR_WITH_RHO.grade(0.1) == FAILS
+
+
+def test_a_k_star_at_n_minus_1_is_not_inside_and_one_size_has_no_optimum_to_compare():
+    claim = claims.optimum_per_size(WORLDS["optimum_per_size"][PARTLY]())
+    assert {claim.value(f"N={n}", claims.INSIDE.quantity) for n in (20, 30, 40, 50)} == {0}
+    one = table(along_k(0.0444, ns=(50,)), lambda p: p.k / p.N)
+    with pytest.raises(claims.MissingRuns):
+        claims.optimum_per_size(one)
+
+
+def test_the_law_s_text_gives_the_power_law_s_held_out_error():
+    world = WORLDS["k_star_law"][HOLDS]()
+    claim = claims.k_star_law(world)
+    data = landscape.law_points(
+        pd.concat(claims._map_ridge(claims.Data.of(world), at_least=1).values())
+    )
+    power = next(f for f in landscape.FORMS if f.name == "power")
+    rms = landscape.judge(power, data).rms()
+    assert f"the power law k*/N = a (rho N)^b held out: RMS {rms:.3f} against" in claim.ours
+
+
+def test_a_rank_correlation_needs_three_points_and_the_transition_ends_below_0_95():
+    assert math.isnan(claims._spearman([1.0, 2.0], [1.0, 2.0]))  # two points always rank +-1
+    assert claims._spearman([1.0, 2.0, 3.0], [3.0, 2.0, 1.0]) == pytest.approx(-1.0)
+    points = pd.DataFrame({"xi": [0.05, 0.1, 0.5, 0.95]})
+    assert claims._transition(points)["xi"].tolist() == [0.1, 0.5]  # as phases.in_transition
+
+
+def test_the_high_phase_is_judged_half_a_decade_above_the_paper_s_boundary():
+    assert math.log10(claims.HIGH_PHASE_RHO) == pytest.approx(-1 + 0.5)  # the paper's 10^-1
+    assert math.log10(claims.LOW_PHASE_RHO) == pytest.approx(-3)
+
+
+def test_a_crossover_is_read_above_the_higher_k_s_last_lead_not_before_it():
+    # k = 5 ahead at 1e-3, k = 20 at 1e-2 and 3e-2, k = 5 again at 0.1: the crossover is
+    # 0.03..0.1, not back to 1e-3.
+    twice = curves_table(
+        {5: [0.05, 0.02, 0.2, 0.4, 0.9, 1.0], 20: [0.0, 0.02, 0.3, 0.5, 0.85, 1.0]}
+    )
+    claim = claims.crossover_in_transition(twice)
+    assert "5/20: rho 0.03..0.1)" in claim.ours, claim.ours
+
+
+def test_three_densities_that_every_k_ran_are_enough_to_look_for_a_crossover():
+    three = curves_table({5: [0.02, 0.3, 0.9], 20: [0.1, 0.2, 0.8]}, rhos=(3e-3, 1e-2, 3e-2))
+    claim = claims.crossover_in_transition(three)
+    assert claim.value("pairs", "pairs that cross") == 1, claim.ours
+
+
+def test_theta_s_fall_is_from_the_transition_s_first_density_to_its_last():
+    runs = WORLDS["theta_falls_as_xi_rises"][HOLDS]()
+    claim = claims.theta_falls_as_xi_rises(runs)
+    for label in claims.grid("fig3"):
+        t = claims._transition(claims.curve(runs, **label))
+        drop = claim.value(f"k={label['k']}", claims.THETA_FALLS.quantity)
+        assert len(t) > 2 and drop == pytest.approx(t["theta"].iloc[0] - t["theta"].iloc[-1])
+
+
+def test_the_claims_texts_name_the_ends_they_read():
+    extremes = claims.theta_extremes(WORLDS["theta_extremes"][HOLDS]())
+    assert f"for {claims.HIGH_END[0]} <= " in extremes.claim
+    falls = claims.k_star_falls_across_the_map(WORLDS["k_star_falls_across_the_map"][HOLDS]())
+    assert "at rho 0.01 to " in falls.ours, falls.ours  # the map's lowest density first
+    assert " at 0.06;" in falls.ours, falls.ours  # to its highest
+
+
+def test_the_bars_of_clustering_and_of_a_best_k_at_the_end_are_the_claims_numbers():
+    # clustering within a factor 2 of the transition's start, either way
+    assert claims.CLUSTER_AFTER.grade(0.5) == HOLDS and claims.CLUSTER_AFTER.grade(0.4) == FAILS
+    assert claims.CLUSTER_BEFORE.grade(2.0) == HOLDS and claims.CLUSTER_BEFORE.grade(2.1) == FAILS
+    # a best k within 2 of N - 1 is at the end
+    assert claims.BEST_AT_THE_END.grade(2) == HOLDS and claims.BEST_AT_THE_END.grade(3) == FAILS
+
+
+def test_the_map_s_claims_need_an_n_with_three_transition_densities_and_two_k():
+    runs = _map(_falling)
+    lowest = np.sort(runs["rho"].round(9).unique())
+    assert set(claims._map_ridge(claims.Data.of(runs[runs["rho"].round(9).isin(lowest[:3])]))) == {
+        20,
+        30,
+        40,
+    }
+    with pytest.raises(claims.MissingRuns):
+        claims._map_ridge(claims.Data.of(runs[runs["rho"].round(9).isin(lowest[:2])]))
+    one_k = curves_table({5: [0.02, 0.3, 0.6, 0.9, 1.0, 1.0]})
+    with pytest.raises(claims.MissingRuns):
+        claims.crossover_in_transition(one_k)
+
+
+def test_theta_star_s_ranges_split_at_xi_star_0_5_and_need_two_densities_each():
+    ridge = pd.DataFrame({"xi_star": [0.2, 0.3, 0.5, 0.6, 0.8], "theta_star": [0.6] * 5})
+    ridge.loc[2, "theta_star"] = 0.9  # Xi* = 0.5 exactly: of the upper range
+    _, upper, lower = claims.theta_star_plateau(ridge)
+    assert upper == pytest.approx(0.3) and lower == pytest.approx(0.0)
+    one = pd.DataFrame({"xi_star": [0.2, 0.3, 0.6], "theta_star": [0.6, 0.7, 0.6]})
+    assert math.isnan(claims.theta_star_plateau(one)[1])  # one density above: no range
+
+
+def test_two_densities_of_fig_4c_are_enough_and_two_k_of_fig_4a_are_not():
+    world = WORLDS["theta_star_constant"][HOLDS]()
+    two = world[~np.isclose(world["rho"], 0.041)]
+    assert claims.theta_star_constant(two).verdict == HOLDS
+    with pytest.raises(claims.MissingRuns):  # curves_cross ranks k: it needs three
+        claims.curves_cross(curves_table({5: [0.0, 0.1, 0.5, 0.9, 1.0, 1.0]} | {10: [0.0] * 6}))
+    assert claims.LOW_K_EXPLORES.quantity.endswith(f"< {-claims.RANK}")
+
+
+def test_a_finding_is_never_changed_once_made():
+    finding = claims.Finding("a claim", "our numbers")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        finding.ours = "other numbers"
