@@ -523,18 +523,19 @@ def _size_maps(sizes: tuple[int, ...]) -> tuple[Panel, ...]:
         )
         for n in sizes
     )
-    adapting = tuple(
-        Panel(
-            "rho",
-            "xi",
-            {"N": n, "k": ADAPTING_START_K},
-            {"strategy": LANDSCAPE_ADAPTING},
-            {"rho": size_densities(n)},
-            ("landscape",),
-        )
-        for n in sizes
+    return maps + tuple(_adapting(n, size_densities(n)) for n in sizes)
+
+
+def _adapting(n: int, densities) -> Panel:
+    """The strategies that adapt k at N = n's map densities, run after it, against its ridge."""
+    return Panel(
+        "rho",
+        "xi",
+        {"N": n, "k": ADAPTING_START_K},
+        {"strategy": LANDSCAPE_ADAPTING},
+        {"rho": densities},
+        ("landscape",),
     )
-    return maps + adapting
 
 
 def _density(y: str, fixed: dict, curves: dict, marks: tuple[str, ...] = ()) -> Panel:
@@ -698,17 +699,7 @@ _FIGURES: dict[str, Figure | Callable[[], Figure]] = {
         (
             *(_landscape(n) for n in LANDSCAPE_SIZES),
             # Run after the map: the strategies that adapt k, against its ridge.
-            *(
-                Panel(
-                    "rho",
-                    "xi",
-                    {"N": n, "k": ADAPTING_START_K},
-                    {"strategy": LANDSCAPE_ADAPTING},
-                    {"rho": landscape_transition(n)},
-                    ("landscape",),
-                )
-                for n in LANDSCAPE_SIZES
-            ),
+            *(_adapting(n, landscape_transition(n)) for n in LANDSCAPE_SIZES),
         ),
         KFAMILY_PRESET,
     ),
