@@ -283,7 +283,7 @@ def _name(label: dict[str, Any]) -> str:
 
 
 def _transition(points: pd.DataFrame) -> pd.DataFrame:
-    return points[(points["xi"] >= phases.XI_LOW) & (points["xi"] < phases.XI_HIGH)]
+    return points[phases.in_transition(points["xi"])]
 
 
 def _g(value: float) -> str:

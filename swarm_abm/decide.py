@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from . import landscape
+from . import landscape, phases
 from .params import STRATEGY, Params
 from .sweep import Run, run_seed
 
@@ -313,7 +313,7 @@ def synthetic_check(
     truth = 0.3 - 0.05 * (grid - centre) ** 2  # (trials, ks)
     runs = truth[:, None, :] + rng.normal(0, noise, (trials, map_seeds, ks))
     means = runs.mean(axis=1)
-    chosen = np.argmax(means, axis=1)
+    chosen = phases.argmax_k(means, axis=1)
     at_chosen = truth[np.arange(trials), chosen]
     fresh = at_chosen[:, None] + rng.normal(0, noise, (trials, fresh_seeds))
     estimate = fresh.mean(axis=1)

@@ -61,7 +61,9 @@ def write(
     """
     # A report of one figure carries its title; of several, the paper's reproduction.
     names = list(results)
-    title = results[names[0]].figure.title if len(names) == 1 else "Phase diagrams: reproduction"
+    title = "The paper's phase diagrams, reproduced"
+    if len(names) == 1:
+        title = results[names[0]].figure.title
     lines = [f"# {title}: report", ""]
     lines += [f"- {key}: {value}" for key, value in settings.items()]
     lines.append("")
