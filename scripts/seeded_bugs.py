@@ -1,9 +1,10 @@
-"""Ten seeded bugs, each alone in a scratch copy: the tests that cover its module must fail.
+"""Nine seeded bugs, each alone in a scratch copy: the tests that cover its module must fail.
 
 `.venv/bin/python scripts/seeded_bugs.py` (a few minutes) prints, for each bug, whether the
 tests caught it and the first test that failed; it exits 1 if any got through. The bugs are
-those a review once found the suite let through (seven of ten, then); the compiled modules
-run as plain Python, as under `make mutants`.
+those a review once found the suite let through (seven of ten, then; the code of one, the
+failure figure's recovery, is gone); the compiled modules run as plain Python, as under
+`make mutants`.
 """
 
 import os
@@ -69,14 +70,6 @@ BUGS = [  # name, file, the code, the bug, the covering tests, plain Python
         "CLUSTER_AFTER.quantity: rise / start,",
         "CLUSTER_AFTER.quantity: 1.0,",
         "tests/test_claims.py",
-        False,
-    ),
-    (
-        "phases.Recovery.recovers mean -> max",
-        "swarm_abm/phases.py",
-        "return bool(self.gap_after.mean() <= self.RECOVERED)",
-        "return bool(self.gap_after.max() <= self.RECOVERED)",
-        "tests/test_phases.py",
         False,
     ),
     (

@@ -2,7 +2,7 @@
 
 [`analyse`][] turns a figure of [`swarm_abm.paper.FIGURES`][] and the sweep's tidy table into
 one result: [`Curves`][] for a figure of curves (its points, each panel's phase boundaries,
-crossover, optima, envelope or failure, the published curves drawn beside ours),
+crossover and optima, the published curves drawn beside ours),
 [`Landscape`][] for a k-rho map ([`swarm_abm.landscape.analyse`][] and the adapting
 strategies against its ridge), [`Drops`][] for the density drops
 ([`swarm_abm.drops`][]). [`swarm_abm.figures`][] draws a result and
@@ -22,7 +22,7 @@ import pandas as pd
 
 from . import drops, landscape, phases, published
 from . import table as tables
-from .metrics import FAILURE_METRICS, RUN_METRICS
+from .metrics import RUN_METRICS
 from .paper import FIGURES, LANDSCAPE_ADAPTING, LEGACY_PUBLISHED, Figure, Panel
 from .params import Params, preset_name
 
@@ -37,8 +37,6 @@ LABELS = {
     "rho_local": r"local density $\rho_L$",
     "k": "connectivity $k$",
     "k_over_N": "$k/N$",
-    "rho_after": r"density after the failure $\rho'$",
-    "xi_after": r"tracking performance after the failure $\Xi'$",
 }
 """What a panel plots along each axis: its name, then its symbol (matplotlib's mathtext)."""
 
@@ -132,8 +130,6 @@ class CurvesPanel:
         k_star: k* along the densities ([`swarm_abm.phases.k_star_segments`][]).
         optimum_by: what the optima are per (``N`` along k, else ``curve``).
         optima: k*, Xi*, Theta* per ``optimum_by`` ([`swarm_abm.phases.optimal_k`][]).
-        envelope: adaptive_k against the best fixed k ([`swarm_abm.phases.adaptive_envelope`][]).
-        recovery: adaptive_k after a failure ([`swarm_abm.phases.failure_recovery`][]).
     """
 
     index: int
@@ -146,8 +142,6 @@ class CurvesPanel:
     k_star: pd.DataFrame | None = None
     optimum_by: str = "curve"
     optima: pd.DataFrame | None = None
-    envelope: phases.Envelope | None = None
-    recovery: phases.Recovery | None = None
 
     @property
     def letter(self) -> str:
@@ -304,7 +298,7 @@ def panel_points(
     """The points a panel plots: one row per point of each curve that has runs."""
     by_point = phases.runs_by_point(table)
     rows = []
-    metrics = [*RUN_METRICS, *(FAILURE_METRICS if panel.fail_at is not None else ())]
+    metrics = list(RUN_METRICS)
     for label, points in panel.curve_points(quick, base, steps):
         curve = tables.curve_name(label)
         for p in points:
@@ -312,8 +306,7 @@ def panel_points(
             if runs is None:
                 continue
             means = runs[metrics].mean()
-            x = {"rho": p.rho, "k": p.k, "k_over_N": p.k / p.N, "rho_after": p.rho_after}
-            x = x.get(panel.x)
+            x = {"rho": p.rho, "k": p.k, "k_over_N": p.k / p.N}.get(panel.x)
             rows.append(
                 {
                     "figure": name,
@@ -385,7 +378,7 @@ def _published_curve(panel: Panel, curve: pd.DataFrame, theirs: pd.DataFrame):
         return None
     first = curve.iloc[0]
     which = {"N": int(first["N"]), "strategy": first["strategy"], "n_local": int(first["n_local"])}
-    which |= {"k": int(first["k"])} if panel.x in ("rho", "rho_after") else {"rho": first["rho"]}
+    which |= {"k": int(first["k"])} if panel.x == "rho" else {"rho": first["rho"]}
     try:
         ref = tables.curve(theirs, **which).dropna(subset=[panel.y])
     except tables.MissingRuns:  # the authors published no curve of this N, k: none drawn
@@ -433,7 +426,7 @@ def _curves(name, figure, table, compared, quick, base, steps) -> Curves:
 
 
 def _marks(found: CurvesPanel) -> CurvesPanel:
-    """The numbers of a panel's marks: phases, crossover, optimum, envelope, failure."""
+    """The numbers of a panel's marks: phases, crossover, optimum."""
     panel, points = found.panel, found.points
     numbers: dict[str, Any] = {}
     if panel.x == "rho":
@@ -447,10 +440,6 @@ def _marks(found: CurvesPanel) -> CurvesPanel:
         numbers["optimum_by"] = by
         # A published k sweep may lack Xi at some k (its Theta file has them).
         numbers["optima"] = phases.optimal_k(points.dropna(subset=["xi"]), [by])
-    if "envelope" in panel.marks:
-        numbers["envelope"] = phases.adaptive_envelope(points)
-    if "failure" in panel.marks:
-        numbers["recovery"] = phases.failure_recovery(points)
     return dataclasses.replace(found, **numbers)
 
 

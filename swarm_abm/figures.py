@@ -113,15 +113,8 @@ def _(result: Curves, out: str | Path) -> list[Path]:
 
 def _draw_panel(ax, found: CurvesPanel) -> None:
     """One panel: its curves with their standard errors, the dashed curves beside, its marks."""
-    panel, points = found.panel, found.points
-    curves = found.curves
+    panel, curves = found.panel, found.curves
     colours = list(plt.cm.viridis(np.linspace(0.0, 0.85, len(curves))))
-    if {"envelope", "failure"} & set(panel.marks):  # the strategy under test stands out
-        adapting = set(points.loc[phases.adapts_k(points), "curve"])
-        colours = [
-            "tab:red" if name in adapting else colour
-            for colour, name in zip(colours, curves, strict=True)
-        ]
     labelled_published = False
     for colour, curve_name in zip(colours, curves, strict=True):
         curve = found.curve(curve_name)
@@ -151,7 +144,7 @@ def _draw_panel(ax, found: CurvesPanel) -> None:
             )
             labelled_published = True
     _draw_marks(ax, found)
-    if panel.x in ("rho", "rho_after"):
+    if panel.x == "rho":
         ax.set_xscale("log")
     if panel.y == "rho_local":
         ax.set_yscale("log")
@@ -162,7 +155,7 @@ def _draw_panel(ax, found: CurvesPanel) -> None:
 
 
 def _draw_marks(ax, found: CurvesPanel) -> None:
-    """A panel's marks: the phases, the crossover, the optima, the diagonal, the best fixed k."""
+    """A panel's marks: the phases, the crossover, the optima, the diagonal."""
     panel, points = found.panel, found.points
     if "phases" in panel.marks and found.boundaries is not None:
         low = found.boundaries["rho_transition"].min()
@@ -186,13 +179,6 @@ def _draw_marks(ax, found: CurvesPanel) -> None:
     if "diagonal" in panel.marks:
         rho = np.sort(points["rho"].unique())
         ax.plot(rho, rho, "k--", lw=0.8, label=r"$\rho$")
-    if found.envelope is not None:
-        envelope = found.envelope.envelope
-        ax.plot(envelope.index, envelope.to_numpy(), "k:", lw=1.6, label="best fixed k")
-    if found.recovery is not None:
-        before, after = found.recovery.before, found.recovery.after
-        ax.plot(before.index, before["y"], "k--", lw=1.2, label="k best before the failure")
-        ax.plot(after.index, after["y"], "k:", lw=1.6, label="k best after it")
 
 
 @draw.register

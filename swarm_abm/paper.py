@@ -1,10 +1,9 @@
 """The paper's constants and its figures, as data: what ``phase_sweep.py`` runs and draws.
 
-T, the arena widths of the density sweeps, the fixed connectivities adaptive_k is compared
-with, the figure catalogue (each figure a list of panels, each panel curves of one metric
-against density or k), and the quick and full scales. [`figure_runs`][] turns figures into
-the runs of a sweep ([`swarm_abm.sweep`][] executes and stores them; [`swarm_abm.figures`][]
-draws them).
+T, the arena widths of the density sweeps, the figure catalogue (each figure a list of
+panels, each panel curves of one metric against density or k), and the quick and full
+scales. [`figure_runs`][] turns figures into the runs of a sweep ([`swarm_abm.sweep`][]
+executes and stores them; [`swarm_abm.figures`][] draws them).
 """
 
 from __future__ import annotations
@@ -48,8 +47,6 @@ PANEL_MARKS = (
     "crossover",
     "optimum",
     "diagonal",
-    "envelope",
-    "failure",
     "landscape",
     "drops",
 )
@@ -62,8 +59,8 @@ class Panel:
 
     Args:
         x: ``rho``, ``k``, ``k_over_N``, ``theta`` (then each point is one run's mean
-            Theta and Xi: paper Fig. 4c) or ``rho_after`` (the density after a failure).
-        y: a metric: ``xi``, ``theta``, ``delta_rho``, ``rho_local`` or one of a failure's.
+            Theta and Xi: paper Fig. 4c) or ``rho_after`` (the density after a drop).
+        y: a metric: ``xi``, ``theta``, ``delta_rho``, ``rho_local`` or one of a drop's.
         fixed: parameters fixed in the panel (``rho`` fixes L = sqrt(N / rho)).
         curves: parameter -> values; each combination is one curve. A tuple of such
             mappings gives the union of their curves; an element of the tuple may itself
@@ -72,11 +69,8 @@ class Panel:
         along: parameter -> values along each curve.
         marks: any of ``phases`` (the three density phases shaded), ``crossover`` (the
             densities where the best k changes, shaded), ``optimum`` (k* or Theta* marked),
-            ``diagonal`` (the line y = rho), ``envelope`` (the best fixed-k curve at each
-            density, and how the ``adaptive_k`` curve compares with it), ``failure``
-            (the fixed k best before a failure and the one best after it, against
-            ``adaptive_k``), ``landscape`` (the panel is part of the k-rho map: the figure
-            is analysed as one, [`Landscape`][swarm_abm.analysis.Landscape]),
+            ``diagonal`` (the line y = rho), ``landscape`` (the panel is part of the k-rho
+            map: the figure is analysed as one, [`Landscape`][swarm_abm.analysis.Landscape]),
             ``drops`` (the panel is one density drop of the ``drops`` study:
             [`Drops`][swarm_abm.analysis.Drops]).
         fail_at: if set, ``failure_fraction`` of the trackers fail after this fraction of
@@ -241,11 +235,6 @@ def curve_runs(params: Params, densities: int, steps: int, engine: str = "fast")
     return make_runs(points, seeds=1, steps=steps, engine=engine, base_seed=0)
 
 
-FIXED_K = (5, 10, 15, 20, 25, 30, 35, 40)
-"""The fixed connectivities adaptive_k is compared with (those above N - 1 are left out)."""
-FAILURE_WIDTHS = tuple(w for w in PAPER_WIDTHS if 7 <= w <= 80)[::4]
-"""The widths of the failure figure: every fourth of the paper's where the 25 trackers that
-remain of 50 are in or near their transition (rho after the failure about 0.004 .. 0.5)."""
 _K1 = range(1, 50)  # k = 1..N-1: expand drops k > N - 1 for the smaller swarms
 _NS = (20, 30, 40, 50)
 
@@ -664,36 +653,6 @@ _FIGURES: dict[str, Figure | Callable[[], Figure]] = {
         _files("50agents_ne_k20_v15_{1}_e10_r{0}.csv", 3, 4, 6, 10, 16, metrics=("density",)),
         "the density_e10_localnN files (rho_L from N neighbours)",
     ),
-    "adaptive_k": Figure(
-        "adaptive_k (each tracker adapts its k) against fixed k and their envelope",
-        tuple(
-            _density(
-                "xi",
-                {"N": n},
-                ({"k": FIXED_K}, {"strategy": ("adaptive_k",), "k": (10,)}),
-                ("envelope",),
-            )
-            for n in (50, 30, 20)
-        ),
-        # adaptive_k's constants were fitted on this preset (batch/fit_adaptive_k.py); under
-        # kfamily they are not yet refitted (docs/beyond.md).
-        REFERENCE_PRESET,
-    ),
-    "failure": Figure(
-        "N = 50 loses half its trackers at T / 2: Xi after the failure",
-        (
-            Panel(
-                "rho_after",
-                "xi_after",
-                {"N": 50, "failure_fraction": 0.5},
-                ({"k": FIXED_K}, {"strategy": ("adaptive_k",), "k": (10,)}),
-                {"L": FAILURE_WIDTHS},
-                ("failure",),
-                fail_at=0.5,
-            ),
-        ),
-        REFERENCE_PRESET,  # adaptive_k's constants were fitted on this preset
-    ),
     "landscape": Figure(
         "The k-rho landscape: Xi over density and connectivity, N = 20..50, and its ridge k*",
         (
@@ -729,10 +688,11 @@ _FIGURES: dict[str, Figure | Callable[[], Figure]] = {
     ),
 }
 FIGURES = Catalogue(_FIGURES)
-"""Every figure of the paper; ``adaptive_k``, ``failure``, ``landscape`` and ``drops``
-(beyond the paper); and ``published``: the four N = 50 curves first compared with
-(swarm_abm/data/published.csv), whose runs the paper's figures share.
-``python batch/phase_sweep.py`` draws all of them but the landscape ([`DEFAULT_FIGURES`][])."""
+"""Every figure of the paper; the k-rho maps (``landscape``, ``landscape_unfitted``,
+``landscape_fit``) and ``drops`` (beyond the paper); and ``published``: the four N = 50
+curves first compared with (swarm_abm/data/published.csv), whose runs the paper's figures
+share. ``python batch/phase_sweep.py`` draws the paper's and ``published``
+([`DEFAULT_FIGURES`][])."""
 
 DEFAULT_FIGURES = tuple(
     name for name in FIGURES if not name.startswith("landscape") and name != "drops"

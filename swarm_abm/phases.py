@@ -16,15 +16,10 @@ From a sweep's tidy table, [`curve_boundaries`][] gives the boundaries of every 
 [`crossover_region`][] the densities where k* swings from the largest k to the smallest,
 [`k_star_segments`][] the runs of equal k* along the densities.
 
-From a figure's points (one row per point of a curve), [`adaptive_envelope`][] compares a
-strategy that adapts k with the best fixed k at each density, and [`failure_recovery`][]
-with the fixed k best before and after a failure. [`swarm_abm.analysis`][] computes them
-once per panel, [`swarm_abm.figures`][] draws them and [`swarm_abm.report`][] writes them.
-
 One place each for the rules the rest reads: [`in_transition`][] (the transition phase),
 [`argmax_k`][] (k* = argmax_k Xi, a tie to the smallest k), [`within`][] (a shortfall
-within a bar), [`cell_edges`][] (a map's cells along log rho) and [`runs_by_point`][] (a
-table's runs grouped by the point they ran).
+within a bar), [`cell_edges`][] (a map's cells along log rho), [`runs_by_point`][] (a
+table's runs grouped by the point they ran) and [`adapts_k`][] (which runs adapt k).
 """
 
 from __future__ import annotations
@@ -32,7 +27,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -254,143 +248,9 @@ def k_star_segments(optima: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["rho_from", "rho_to", "k_star", "xi_star", "theta_star"])
 
 
-# -- a strategy that adapts k against the fixed k (from a figure's points) --------------------
+# -- which runs adapt k -----------------------------------------------------------------------
 
 
 def adapts_k(points: pd.DataFrame) -> pd.Series:
     """Which rows are of a strategy that adapts k (its record's ``adapts_k``)."""
     return points["strategy"].map(lambda name: STRATEGY[name].adapts_k).astype(bool)
-
-
-@dataclass(frozen=True)
-class Envelope:
-    """A strategy that adapts k against the best fixed k, density by density.
-
-    Attributes:
-        by_k: Xi of each fixed k (index rho, one column per k).
-        envelope: the best fixed k's Xi at each density (max over ``by_k``'s columns).
-        adaptive: the adapting strategy's Xi at each density (mean over its curves).
-        sem: the standard error of its points (mean over its curves).
-        transition: the densities where the envelope is in the transition phase and the
-            adapting strategy has a point: where they are compared (may be empty).
-        shortfall: envelope - adaptive at those densities (> 0: the adapting one is lower).
-        fixed_means: the mean Xi of each fixed k over those densities.
-    """
-
-    by_k: pd.DataFrame
-    envelope: pd.Series
-    adaptive: pd.Series
-    sem: pd.Series
-    transition: pd.Index
-    shortfall: pd.Series
-    fixed_means: pd.Series
-
-    @property
-    def compared(self) -> bool:
-        """Whether there is any density to compare at."""
-        return not (self.transition.empty or self.adaptive.empty)
-
-    @property
-    def adaptive_mean(self) -> float:
-        """The adapting strategy's mean Xi over the transition."""
-        return float(self.adaptive[self.transition].mean())
-
-    def lower_by_more_than(self, margin: float) -> int:
-        """At how many densities of the transition the adapting one is lower by > margin."""
-        return int((self.shortfall > margin).sum())
-
-    @property
-    def median_sem(self) -> float:
-        """The median standard error of the adapting strategy's points over the transition."""
-        return float(self.sem[self.transition].median())
-
-    @property
-    def beats_every_fixed_k(self) -> bool:
-        """Whether its mean Xi over the transition is above that of every single fixed k."""
-        return bool(self.adaptive_mean > self.fixed_means.max())
-
-
-def adaptive_envelope(points: pd.DataFrame) -> Envelope:
-    """Compare the curves of a strategy that adapts k with the best fixed k at each density.
-
-    Args:
-        points: one row per point: ``strategy``, ``k``, ``rho``, ``y`` (Xi) and ``y_sem``,
-            the fixed-k curves and the adapting one(s) at the same densities.
-    """
-    adapting = adapts_k(points)
-    fixed = points[~adapting]
-    by_rho = points[adapting].groupby("rho")
-    adaptive, sem = by_rho["y"].mean(), by_rho["y_sem"].mean()
-    by_k = fixed.pivot_table(index="rho", columns="k", values="y")
-    envelope = by_k.max(axis=1)
-    transition = envelope[in_transition(envelope)].index.intersection(adaptive.index)
-    return Envelope(
-        by_k=by_k,
-        envelope=envelope,
-        adaptive=adaptive,
-        sem=sem,
-        transition=transition,
-        shortfall=envelope[transition] - adaptive[transition],
-        fixed_means=by_k.loc[transition].mean(),
-    )
-
-
-@dataclass(frozen=True)
-class Recovery:
-    """A strategy that adapts k against the fixed k best before and after a failure.
-
-    At each density (x: the density after the failure), the k best before is the fixed k
-    with the highest Xi over the steps before the failure (what a swarm tuned for its old
-    density would keep); the k best after, the one with the highest Xi over the steps after
-    it (what a swarm told the new density would pick).
-
-    Attributes:
-        before: per density (index x), the k best before (``k``) and its Xi after (``y``).
-        after: per density, the k best after and its Xi after.
-        adaptive: the adapting strategy's Xi after, per density.
-        inside: the densities where the k best after is in its transition phase and the
-            adapting strategy has a point: where they are compared (may be empty).
-        gap_after: after - adaptive at those densities (> 0: the adapting one is lower).
-        gap_before: before - adaptive at those densities.
-    """
-
-    before: pd.DataFrame
-    after: pd.DataFrame
-    adaptive: pd.Series
-    inside: pd.Index
-    gap_after: pd.Series
-    gap_before: pd.Series
-
-    RECOVERED = 0.02
-    """The most mean shortfall from the k best after that still counts as recovering."""
-
-    @property
-    def recovers(self) -> bool:
-        """Whether it recovers the best fixed k's Xi at the new density without being told it.
-
-        That is, its mean shortfall from the k best after is at most ``RECOVERED``.
-        """
-        return bool(within(self.gap_after.mean(), self.RECOVERED))
-
-
-def failure_recovery(points: pd.DataFrame) -> Recovery:
-    """Compare a strategy that adapts k with the fixed k best before and after a failure.
-
-    Args:
-        points: one row per point: ``strategy``, ``k``, ``x`` (the density after the
-            failure), ``y`` (Xi after it) and ``xi_before`` (Xi before it).
-    """
-    adapting = adapts_k(points)
-    fixed = points[~adapting]
-    adaptive = points[adapting].groupby("x")["y"].mean()
-    before = best_k_rows(fixed, ["x"], "xi_before").set_index("x")
-    after = best_k_rows(fixed, ["x"], "y").set_index("x")
-    inside = after.index[in_transition(after["y"])].intersection(adaptive.index)
-    return Recovery(
-        before=before,
-        after=after,
-        adaptive=adaptive,
-        inside=inside,
-        gap_after=after.loc[inside, "y"] - adaptive[inside],
-        gap_before=before.loc[inside, "y"] - adaptive[inside],
-    )

@@ -147,8 +147,8 @@ def _(result: Curves) -> list[str]:
 
 
 def _marks(found: CurvesPanel) -> list[str]:
-    """Markdown lines on a panel's marks: phase boundaries, crossover, optima, adaptive_k."""
-    panel, tag, n = found.panel, found.tag, found.points["N"].iloc[0]
+    """Markdown lines on a panel's marks: phase boundaries, crossover, optima."""
+    panel, tag = found.panel, found.tag
     lines = []
     if panel.x == "rho" and panel.y == "xi":
         lines += [
@@ -178,10 +178,6 @@ def _marks(found: CurvesPanel) -> list[str]:
                 f"| {getattr(row, by)} | {row.k_star} | {row.xi_star:.3f} | {row.theta_star:.3f} |"
             )
         lines.append("")
-    if found.envelope is not None:
-        lines += _envelope_lines(found.envelope, n, tag)
-    if found.recovery is not None:
-        lines += _failure_lines(found.recovery, n, tag)
     return lines
 
 
@@ -315,72 +311,6 @@ def _comparison_lines(compared: pd.DataFrame) -> list[str]:
             f"{counts} | {' | '.join(star)} |"
         )
     return [*lines, ""]
-
-
-def _failure_lines(recovery: phases.Recovery, n: int, tag: str) -> list[str]:
-    """Markdown lines on a recovery from a failure."""
-    before, after, adaptive, inside = (
-        recovery.before,
-        recovery.after,
-        recovery.adaptive,
-        recovery.inside,
-    )
-    if inside.empty:
-        return [f"Failure, {tag}, N = {n}: no transition-phase densities after the failure.", ""]
-    gap_after, gap_before = recovery.gap_after, recovery.gap_before
-    lines = [
-        f"Failure, {tag}: N = {n} loses half its trackers at T / 2; Xi over the second half, at "
-        f"the {len(inside)} densities after the failure where the best fixed k is in its "
-        f"transition phase (Xi {phases.XI_LOW}..{phases.XI_HIGH}), rho' = "
-        f"{inside.min():.4g}..{inside.max():.4g}.",
-        "",
-        "A fixed k above the N' - 1 trackers that remain runs as N' - 1 after the failure.",
-        "",
-        "| rho' after | k best before | its Xi' | k best after | its Xi' | adaptive_k Xi' |",
-        "|---|---|---|---|---|---|",
-    ]
-    for x in inside:
-        lines.append(
-            f"| {x:.4g} | {int(before.loc[x, 'k'])} | {before.loc[x, 'y']:.3f} | "
-            f"{int(after.loc[x, 'k'])} | {after.loc[x, 'y']:.3f} | {adaptive[x]:.3f} |"
-        )
-    lines += [
-        "",
-        f"- mean Xi' over these densities: adaptive_k {adaptive[inside].mean():.3f}, the k best "
-        f"before {before.loc[inside, 'y'].mean():.3f}, the k best after "
-        f"{after.loc[inside, 'y'].mean():.3f}",
-        f"- adaptive_k's shortfall from the k best after: mean {gap_after.mean():+.3f}, worst "
-        f"{gap_after.max():+.3f} (at rho' = {gap_after.idxmax():.4g}); from the k best before: "
-        f"mean {gap_before.mean():+.3f} (> 0: adaptive_k is lower)",
-        f"- adaptive_k recovers the best fixed k's performance at the new density without being "
-        f"told it (mean shortfall at most {recovery.RECOVERED}): "
-        f"{'yes' if recovery.recovers else 'no'}",
-        "",
-    ]
-    return lines
-
-
-def _envelope_lines(envelope: phases.Envelope, n: int, tag: str) -> list[str]:
-    """Markdown lines comparing adaptive_k with the best fixed k."""
-    if not envelope.compared:
-        return [f"adaptive_k, {tag}, N = {n}: no transition-phase densities with both curves.", ""]
-    transition, shortfall = envelope.transition, envelope.shortfall
-    span = f"rho = {transition.min():.4g}..{transition.max():.4g}"
-    return [
-        f"adaptive_k against fixed k, {tag}, N = {n}: transition phase of the envelope "
-        f"(Xi {phases.XI_LOW}..{phases.XI_HIGH}), {span} ({len(transition)} densities).",
-        "",
-        f"- shortfall from the best fixed k: mean {shortfall.mean():+.3f}, worst "
-        f"{shortfall.max():+.3f} (at rho = {shortfall.idxmax():.4g}); > 0: adaptive_k is lower",
-        f"- densities where it is lower by more than 0.02: {envelope.lower_by_more_than(0.02)}, "
-        f"by more than 0.04: {envelope.lower_by_more_than(0.04)} (of {len(transition)}); the "
-        f"standard error of a point (median over these densities): adaptive_k "
-        f"{envelope.median_sem:.3f}",
-        f"- mean Xi over the transition: adaptive_k {envelope.adaptive_mean:.3f}; fixed "
-        + ", ".join(f"k={k}: {v:.3f}" for k, v in envelope.fixed_means.items()),
-        f"- adaptive_k beats every single fixed k on average: {envelope.beats_every_fixed_k}",
-        "",
-    ]
 
 
 def _k_star_lines(segments: pd.DataFrame) -> list[str]:

@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from swarm_abm import Params, SwarmModel, paper, sweep, trajectory
+from swarm_abm import Params, SwarmModel, sweep, trajectory
 from swarm_abm.metrics import FAILURE_METRICS
 
 FAILING = {
@@ -116,15 +116,6 @@ def test_metrics_before_and_after_the_failure_split_the_run(engine):
     assert s["rho_after"] == pytest.approx(15 / 15.0**2)
     frame = model.datacollector.get_model_vars_dataframe()
     assert set(FAILURE_METRICS) <= set(frame.columns)
-
-
-def test_the_failure_figure_fails_half_of_50_trackers_at_half_of_t():
-    for quick, steps in ((True, paper.QUICK["steps"]), (False, paper.PAPER_STEPS)):
-        runs = paper.figure_runs(["failure"], quick=quick)
-        assert {r.params.failure_step for r in runs} == {steps // 2}
-        assert {r.params.N for r in runs} == {50}
-        assert {r.params.n_failed for r in runs} == {25}
-        assert {r.params.strategy for r in runs} == {"adaptive", "adaptive_k"}
 
 
 def test_after_remove_trackers_the_model_describes_the_swarm_as_it_is_now(engine):

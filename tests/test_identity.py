@@ -107,7 +107,7 @@ def test_a_row_stored_before_a_field_existed_reads_as_what_it_ran():
     assert fields["model_version"] == 1
 
 
-@pytest.mark.parametrize("store", ["docs/failure/runs.sqlite"])
+@pytest.mark.parametrize("store", ["docs/paper/runs.sqlite"])
 def test_every_stored_run_of_the_docs_has_the_key_its_row_gives(store):
     db = sqlite3.connect(ROOT / store)
     rows = [(key, json.loads(row)) for key, row in db.execute("SELECT key, row FROM runs")]

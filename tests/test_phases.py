@@ -118,107 +118,6 @@ def test_adapts_k_reads_the_strategy_table():
     assert phases.adapts_k(points).tolist() == [False, False, True]
 
 
-def figure_points(curves, rho, **columns):
-    """A figure's points from {(strategy, k): [y at each rho]}, with more columns per point."""
-    return pd.DataFrame(
-        [
-            {"N": 50, "strategy": s, "k": k, "rho": r, "x": r, "y": y, "y_sem": 0.01}
-            | {name: values[(s, k)][i] for name, values in columns.items()}
-            for (s, k), ys in curves.items()
-            for i, (r, y) in enumerate(zip(rho, ys, strict=True))
-        ]
-    )
-
-
-RHO = [0.01, 0.02, 0.03, 0.04]
-
-
-def test_the_envelope_compares_adaptive_k_with_the_best_fixed_k_in_the_transition():
-    curves = {
-        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
-        ("baseline", 10): [0.08, 0.40, 0.50, 0.90],
-        ("adaptive_k", 10): [0.07, 0.39, 0.55, 0.96],
-    }
-    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
-    assert envelope.envelope.tolist() == pytest.approx([0.08, 0.40, 0.60, 0.97])
-    # the transition (0.1 <= Xi < 0.95) of the envelope is rho = 0.02, 0.03
-    assert envelope.compared and envelope.transition.tolist() == [0.02, 0.03]
-    assert envelope.shortfall.tolist() == pytest.approx([0.01, 0.05])
-    assert envelope.shortfall.idxmax() == 0.03
-    assert (envelope.lower_by_more_than(0.02), envelope.lower_by_more_than(0.04)) == (1, 1)
-    assert envelope.median_sem == pytest.approx(0.01)
-    assert envelope.adaptive_mean == pytest.approx(0.47)
-    assert envelope.fixed_means.to_dict() == pytest.approx({5: 0.45, 10: 0.45})
-    assert envelope.beats_every_fixed_k
-
-
-def test_the_envelope_says_so_when_adaptive_k_is_lower_or_not_comparable():
-    curves = {
-        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
-        ("adaptive", 10): [0.08, 0.40, 0.50, 0.90],
-        ("adaptive_k", 10): [0.02, 0.20, 0.35, 0.80],
-    }
-    lower = phases.adaptive_envelope(figure_points(curves, RHO))
-    assert lower.shortfall.tolist() == pytest.approx([0.20, 0.25])
-    assert lower.lower_by_more_than(0.04) == 2
-    assert not lower.beats_every_fixed_k
-    # no fixed curve in its transition phase, or no adaptive_k curve: nothing to compare
-    flat = {("adaptive", 5): [0.0] * 4, ("adaptive_k", 10): [0.5] * 4}
-    assert not phases.adaptive_envelope(figure_points(flat, RHO)).compared
-    alone = {key: ys for key, ys in curves.items() if key[0] == "adaptive"}
-    none = phases.adaptive_envelope(figure_points(alone, RHO))
-    assert not none.compared and none.adaptive.empty
-    assert none.envelope.tolist() == pytest.approx([0.08, 0.40, 0.60, 0.97])
-
-
-def failure_points(adaptive):
-    """Two fixed k and adaptive_k after a failure: k = 5 best before at 0.01, k = 10 at 0.02;
-    the reverse after; at 0.03 the best after is in its high phase."""
-    curves = {
-        ("adaptive", 5): [0.30, 0.50, 0.97],
-        ("adaptive", 10): [0.60, 0.40, 0.90],
-        ("adaptive_k", 10): adaptive,
-    }
-    before = {("adaptive", 5): [0.9, 0.2, 0.5], ("adaptive", 10): [0.5, 0.8, 0.6]}
-    before[("adaptive_k", 10)] = [0.0, 0.0, 0.0]
-    return figure_points(curves, RHO[:3], xi_before=before)
-
-
-def test_failure_recovery_finds_the_k_best_before_and_after_and_the_gaps():
-    recovery = phases.failure_recovery(failure_points([0.59, 0.45, 0.99]))
-    assert recovery.before["k"].tolist() == [5, 10, 10]
-    assert recovery.after["k"].tolist() == [10, 5, 5]
-    assert recovery.inside.tolist() == [0.01, 0.02]  # 0.03: the best after is in its high phase
-    assert recovery.gap_after.tolist() == pytest.approx([0.01, 0.05])
-    assert recovery.gap_before.tolist() == pytest.approx([-0.29, -0.05])
-    assert not recovery.recovers  # mean shortfall 0.03 > 0.02
-
-
-def test_failure_recovery_recovers_when_adaptive_k_matches_the_k_best_after():
-    recovery = phases.failure_recovery(failure_points([0.62, 0.50, 0.80]))
-    assert recovery.gap_after.tolist() == pytest.approx([-0.02, 0.0])
-    assert recovery.recovers
-    flat = failure_points([0.5, 0.5, 0.5]).assign(y=0.0)
-    assert phases.failure_recovery(flat).inside.empty
-
-
-def test_the_report_lines_format_the_envelope():
-    from swarm_abm import report
-
-    curves = {
-        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
-        ("adaptive", 10): [0.08, 0.40, 0.50, 0.90],
-        ("adaptive_k", 10): [0.07, 0.39, 0.55, 0.96],
-    }
-    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
-    text = "\n".join(report._envelope_lines(envelope, 50, "(a)"))
-    assert "(2 densities)" in text
-    assert "mean +0.030, worst +0.050 (at rho = 0.03)" in text
-    assert "more than 0.02: 1, by more than 0.04: 1 (of 2)" in text
-    assert "adaptive_k 0.470; fixed k=5: 0.450, k=10: 0.450" in text
-    assert "beats every single fixed k on average: True" in text
-
-
 def test_crossing_counts_a_point_exactly_at_the_level_as_reached():
     rho = [0.001, 0.01, 0.1, 1.0]
     # Xi touches 0.1 at rho = 0.01 and stays there: the level is reached at 0.01, not 0.1.
@@ -234,17 +133,6 @@ def test_point_means_are_means_of_the_replicates_not_medians():
     assert means["xi"].tolist() == pytest.approx([0.4])
     assert means["theta"].tolist() == pytest.approx([0.6])
     assert means["n"].tolist() == [3]
-
-
-def recovery(gaps):
-    empty = pd.Series(dtype=float)
-    return phases.Recovery(empty, empty, empty, pd.Index([]), pd.Series(gaps), empty)
-
-
-def test_recovery_is_judged_on_the_mean_gap_not_the_largest():
-    assert recovery([0.0, 0.03, 0.0]).recovers  # mean 0.01
-    assert recovery([0.02, 0.02]).recovers  # exactly RECOVERED
-    assert not recovery([0.05, 0.0]).recovers  # mean 0.025
 
 
 def test_a_best_xi_of_exactly_xi_high_is_past_the_crossover():
@@ -263,38 +151,6 @@ def test_optimal_k_gives_exactly_its_documented_columns():
     optima = phases.optimal_k(table)
     assert list(optima.columns) == ["N", "rho", "k_star", "xi_star", "theta_star", "n_k"]
     assert optima.index.tolist() == [0]
-
-
-def test_lower_by_more_than_is_strict_and_the_comparisons_are_frozen():
-    curves = {
-        ("adaptive", 5): [0.05, 0.30, 0.60, 0.97],
-        ("adaptive_k", 10): [0.05, 0.28, 0.6, 0.97],
-    }
-    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
-    assert envelope.shortfall.tolist() == pytest.approx([0.02, 0.0])
-    margin = float(envelope.shortfall.iloc[0])
-    assert envelope.lower_by_more_than(margin) == 0
-    assert envelope.lower_by_more_than(margin - 1e-9) == 1
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        envelope.shortfall = None
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        recovery([0.0]).gap_after = None
-
-
-def test_the_transition_of_the_envelope_includes_xi_low_and_excludes_xi_high():
-    curves = {
-        ("adaptive", 5): [0.05, phases.XI_LOW, 0.60, phases.XI_HIGH],
-        ("adaptive_k", 10): [0.05, 0.10, 0.60, 0.95],
-    }
-    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
-    assert envelope.transition.tolist() == [0.02, 0.03]
-
-
-def test_adaptive_k_that_only_equals_the_best_fixed_k_does_not_beat_it():
-    curves = {("adaptive", 5): [0.05, 0.30, 0.60, 0.97], ("adaptive_k", 10): [0.05, 0.3, 0.6, 0.97]}
-    envelope = phases.adaptive_envelope(figure_points(curves, RHO))
-    assert envelope.adaptive_mean == envelope.fixed_means.max()
-    assert not envelope.beats_every_fixed_k
 
 
 def test_a_best_xi_of_exactly_xi_low_is_in_the_transition():

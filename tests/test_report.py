@@ -79,7 +79,7 @@ def test_a_result_is_drawn_and_reported_from_the_same_numbers(toy, tmp_path):
     table = pd.DataFrame(sweep.run_chunk(runs))
     result = analysis.analyse(toy, table, steps=200)
     (found,) = result.panels
-    assert found.optima is None and found.envelope is None  # only its own marks
+    assert found.optima is None and found.crossover is None  # only its own marks
     assert len(found.boundaries) == 1
     assert figures.draw(result, tmp_path) == [tmp_path / "toy.png", tmp_path / "toy.svg"]
     assert report.write_tables(result, tmp_path) == [tmp_path / "toy.csv"]

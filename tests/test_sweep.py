@@ -195,8 +195,6 @@ def test_every_figure_of_the_paper_is_defined():
     papers = {f"fig{i}" for i in range(1, 10)} | {"figA1"}
     beyond = {
         "published",
-        "adaptive_k",
-        "failure",
         "landscape",
         "landscape_unfitted",
         "landscape_fit",
