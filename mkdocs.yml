@@ -83,8 +83,6 @@ nav:
       - beyond.md
       - "The k-rho landscape": landscape.md
       - "Report: the landscape": landscape/report.md
-      - "Report: adaptive_k (first version)": adaptive_k/report.md
-      - "Report: failures": failure/report.md
       - "Report: learning adaptive k": adaptive_k/search/report.md
       - "Report: N = 100 and 150, never fitted on": landscape_unfitted/report.md
       - "Report: N = 70, a fit size": landscape_fit/report.md
