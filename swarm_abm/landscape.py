@@ -74,8 +74,11 @@ def points(runs: pd.DataFrame) -> pd.DataFrame:
 def _replicates(runs: pd.DataFrame) -> dict[tuple[int, float], list[tuple[int, np.ndarray]]]:
     """Per (N, L): each k's replicate values of (Xi, Theta), an array of shape (n, 2)."""
     out: dict[tuple[int, float], list[tuple[int, np.ndarray]]] = {}
-    for (n, L, k), rows in runs.groupby(["N", "L", "k"], sort=True):
-        out.setdefault((n, L), []).append((k, rows[["xi", "theta"]].to_numpy(float)))
+    values = runs[["xi", "theta"]].to_numpy(float)
+    # One grouping pass, its row positions: slicing an array is far cheaper than a group's frame.
+    groups = runs.groupby(["N", "L", "k"], sort=True).indices
+    for (n, L, k), rows in sorted(groups.items()):
+        out.setdefault((n, L), []).append((k, values[rows]))
     return out
 
 
@@ -86,11 +89,13 @@ def _seeds(runs: pd.DataFrame) -> dict[tuple[int, float], np.ndarray]:
     """
     if "replicate" not in runs.columns or runs["replicate"].isna().any():
         return {}
-    out = {}
-    for (n, L), rows in runs.groupby(["N", "L"], sort=True):
-        xi = rows.pivot_table(index="replicate", columns="k", values="xi", aggfunc="mean")
-        out[n, L] = xi.sort_index(axis=1).to_numpy(float)
-    return out
+    # One pivot of every point; each point keeps the k it ran (the others are all NaN there).
+    xi = runs.pivot_table(index=["N", "L", "replicate"], columns="k", values="xi", aggfunc="mean")
+    xi = xi.sort_index(axis=1)
+    return {
+        (n, L): part.dropna(axis=1, how="all").to_numpy(float)
+        for (n, L), part in xi.groupby(level=["N", "L"], sort=True)
+    }
 
 
 def held_out_best(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -734,10 +739,11 @@ class LawFit:
         return f"{left} = " + " ".join(parts)
 
 
-def _least_squares(form: Form, data: pd.DataFrame, log_x0: float) -> tuple[np.ndarray, float]:
-    rho, n = data["rho"].to_numpy(float), data["N"].to_numpy(float)
+def _least_squares(
+    form: Form, rho: np.ndarray, n: np.ndarray, k_star: np.ndarray, log_x0: float
+) -> tuple[np.ndarray, float]:
     design = form.design(rho, n, log_x0)
-    y = np.log(data["k_star"].to_numpy(float)) - form.offset(n)
+    y = np.log(k_star) - form.offset(n)
     coefficients, *_ = np.linalg.lstsq(design, y, rcond=None)
     return coefficients, float(np.sum((y - design @ coefficients) ** 2))
 
@@ -753,13 +759,15 @@ def fit_form(form: Form, data: pd.DataFrame) -> LawFit:
     """
     if len(data) <= form.parameters:
         raise ValueError(f"fit_form: {len(data)} densities for {form.parameters} constants")
-    log_x = np.log(data["rho"].to_numpy(float) * data["N"].to_numpy(float))
+    rho, n = data["rho"].to_numpy(float), data["N"].to_numpy(float)
+    k_star = data["k_star"].to_numpy(float)
+    log_x = np.log(rho * n)
     log_x0 = math.nan
     if form.falls:
-        at = form.log_break(data["rho"].to_numpy(float), data["N"].to_numpy(float))
+        at = form.log_break(rho, n)
         grid = np.linspace(*np.percentile(at, (5, 95)), FALL_GRID)
-        log_x0 = float(min(grid, key=lambda x0: _least_squares(form, data, x0)[1]))
-    coefficients, sse = _least_squares(form, data, log_x0)
+        log_x0 = float(min(grid, key=lambda x0: _least_squares(form, rho, n, k_star, x0)[1]))
+    coefficients, sse = _least_squares(form, rho, n, k_star, log_x0)
     dof = len(data) - form.parameters
     s = math.sqrt(sse / dof)
     draft = LawFit(
@@ -773,12 +781,11 @@ def fit_form(form: Form, data: pd.DataFrame) -> LawFit:
         (0, 0),
         pd.Series(dtype=float),
     )
-    rho, n = data["rho"].to_numpy(float), data["N"].to_numpy(float)
     jacobian = draft._jacobian(rho, n)
     covariance = s**2 * np.linalg.pinv(jacobian.T @ jacobian)
     fitted = form.design(rho, n, log_x0) @ coefficients + form.offset(n)
     residuals = pd.Series(
-        np.log(data["k_star"].to_numpy(float)) - fitted,
+        np.log(k_star) - fitted,
         index=pd.MultiIndex.from_arrays([data["N"].to_numpy(int), rho], names=["N", "rho"]),
     )
     return dataclasses.replace(
