@@ -763,10 +763,12 @@ def test_adaptive_ahead_by_exactly_0_2_is_not_ahead_by_more():
     assert claim.verdict == PARTLY, claim.ours
 
 
-def test_two_swarm_sizes_are_enough_for_the_start_of_the_transition():
+def test_two_swarm_sizes_are_enough_for_the_start_of_the_transition_and_one_is_not():
     points = [p for p in density() if not (p.k == 25 and p.N == 30)]
     claim = claims.transition_start_vs_N(table(points, xi_of))
     assert claim.verdict == HOLDS, claim.ours
+    one = claims.evaluate(claims.transition_start_vs_N, table(density(ns=(50,)), xi_of))
+    assert one.verdict == claims.NO_DATA and "(need 2)" in one.ours, one.ours
 
 
 def test_theta_star_needs_two_densities():
@@ -793,6 +795,57 @@ def test_a_transition_start_within_a_factor_2_but_not_1_5_is_partly():
     for k in (10, 15, 25):
         spread = claim.value(f"k={k}", claims.START_SPREAD.quantity)
         assert spread == pytest.approx(1.8 if k != 25 else 1.8 ** (2 / 3), rel=0.02)
+
+
+def _starts_apart(factor):
+    """Fig. 1's curves, each panel's transition starting ``factor`` higher at N = 50 than at
+    its smallest N (Fig. 1c has no N = 20), in log rho linear in N."""
+
+    def shift(p):
+        smallest = 30 if p.k == 25 else 20
+        return math.log10(factor) * (p.N - smallest) / (50 - smallest)
+
+    return _transition_start(shift)
+
+
+def test_transition_starts_a_factor_1_9_apart_are_partly_and_2_1_apart_fail():
+    inside = claims.transition_start_vs_N(_starts_apart(1.9))
+    assert inside.verdict == PARTLY, inside.ours
+    spreads = [case[claims.START_SPREAD.quantity].value for case in inside.numbers.values()]
+    assert all(1.5 < spread < 2 for spread in spreads), spreads
+    outside = claims.transition_start_vs_N(_starts_apart(2.1))
+    assert outside.verdict == FAILS, outside.ours
+
+
+def test_a_factor_just_above_5_holds_and_just_below_is_partly():
+    above, below = (claims.baseline_vs_adaptive(_baseline(math.log10(f))) for f in (5.5, 4.5))
+    assert above.verdict == HOLDS, above.ours
+    assert 4 < below.value("strategies", claims.BASELINE_FACTOR.quantity) < 5
+    assert below.verdict == PARTLY, below.ours
+
+
+def test_a_law_within_its_error_with_under_90_percent_of_an_n_s_k_star_covered_is_partly():
+    # k*/N = 0.34 (rho N)^-0.5 rounded to integers: every held-out N is predicted within the
+    # error's bar, but some of N = 20's six k* lie just outside their intervals.
+    claim = claims.k_star_law(_map(lambda rho, n: round(0.34 * n / (rho * n) ** 0.5)))
+    error, share = claim.bars
+    assert all(error.grade(case[error.quantity].value) == HOLDS for case in claim.numbers.values())
+    assert claim.value("N=20", share.quantity) < 0.9
+    assert claim.verdict == PARTLY, claim.ours
+    assert "at least 90% of that N's k* inside their 95% prediction intervals" in claim.claim
+
+
+def test_an_optimum_is_judged_against_xi_at_the_last_k_n_minus_1():
+    # Beyond k* Xi stays within 0.01 of Xi* up to k = N - 2 and is 0.1 lower at N - 1 only.
+    def xi(p):
+        best, top = int(0.3 * p.N), 0.5 + p.N / 200
+        if p.k <= best:
+            return top * p.k / best
+        return top - (0.01 if p.k < p.N - 1 else 0.1)
+
+    claim = claims.optimum_per_size(table(along_k(0.0444), xi))
+    assert claim.value("N=50", claims.PEAKED.quantity) == pytest.approx(0.1)
+    assert claim.verdict == HOLDS, claim.ours
 
 
 def test_the_fifth_lowest_density_counts_at_low_density():
@@ -920,6 +973,19 @@ def test_curves_that_share_no_density_are_no_data_for_the_claims_across_k(name, 
     assert claims.evaluate(CHECKS[name], runs).verdict == claims.NO_DATA
 
 
+def test_theta_against_k_over_n_needs_two_swarm_sizes():
+    one = table(along_k(0.0444, ns=(50,)), lambda p: 0.5, lambda p: 1 - p.k / p.N)
+    claim = claims.evaluate(claims.theta_scales_with_k_over_N, one)
+    assert claim.verdict == claims.NO_DATA and "(need 2)" in claim.ours, claim.ours
+
+
+def test_no_loss_beyond_a_k_star_at_n_minus_1_does_not_hold():
+    # Xi rises up to k = N - 1 for every N: k* is N - 1, no k beyond it to lose Xi by.
+    claim = claims.losses_scale_with_k_over_N(WORLDS["optimum_per_size"][PARTLY]())
+    assert claim.verdict == FAILS, claim.ours
+    assert "against k/N nan" in claim.ours
+
+
 def test_clustering_curves_that_start_inside_the_transition_are_not_judged_no_data():
     runs = WORLDS["clustering_onset"][HOLDS]()
     inside = runs[runs["xi"] >= 0.1]  # no density below the transition: no low-density level
@@ -943,6 +1009,14 @@ def test_theta_star_plateau_states_from_which_xi_star_it_stays_within_the_bar():
     steep = 1.2 - 1.2 * xi  # any three densities span more than 0.1
     falling = claims.theta_star_plateau(pd.DataFrame({"xi_star": xi, "theta_star": steep}))
     assert math.isnan(falling[0]) and falling[1] > claims.THETA_STAR_WITHIN
+
+
+def test_theta_star_s_plateau_may_be_its_last_three_densities_not_its_last_two():
+    xi = [0.2, 0.3, 0.4, 0.6, 0.8, 0.9]
+    last_three = pd.DataFrame({"xi_star": xi, "theta_star": [0.95, 0.85, 0.75, 0.6, 0.62, 0.6]})
+    assert claims.theta_star_plateau(last_three)[0] == pytest.approx(0.6)
+    last_two = pd.DataFrame({"xi_star": xi, "theta_star": [1.2, 1.05, 0.9, 0.75, 0.6, 0.6]})
+    assert math.isnan(claims.theta_star_plateau(last_two)[0])
 
 
 def test_a_check_judges_the_optima_its_figure_computed_the_same_as_from_its_runs():
@@ -1052,6 +1126,24 @@ def test_three_densities_that_every_k_ran_are_enough_to_look_for_a_crossover():
     assert claim.value("pairs", "pairs that cross") == 1, claim.ours
 
 
+def test_xi_spanning_exactly_0_to_1_along_k_still_rises_with_k():
+    world = table(along_k(0.02), lambda p: (p.k - 1) / (p.N - 2))  # 0 at k = 1, 1 at N - 1
+    claim = claims.xi_rises_with_k_at_low_density(world)
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_theta_s_fall_is_measured_across_a_transition_of_two_densities():
+    # Every k in the transition at rho = 1e-2 and 3e-2 only, Theta 0.8 and then 0.3 there.
+    theta = {0.01: 0.8, 0.03: 0.3}
+    two = curves_table(
+        {k: [0.0, 0.02, 0.3, 0.6, 0.95, 1.0] for k in (5, 15, 20, 35)},
+        theta=lambda p: theta.get(round(p.rho, 6), 0.5),
+    )
+    claim = claims.theta_falls_as_xi_rises(two)
+    assert claim.value("k=5", claims.THETA_FALLS.quantity) == pytest.approx(0.5)
+    assert "k=5: nan, fall 0.5 (2 densities)" in claim.ours  # two points: no rank correlation
+
+
 def test_theta_s_fall_is_from_the_transition_s_first_density_to_its_last():
     runs = WORLDS["theta_falls_as_xi_rises"][HOLDS]()
     claim = claims.theta_falls_as_xi_rises(runs)
@@ -1064,9 +1156,11 @@ def test_theta_s_fall_is_from_the_transition_s_first_density_to_its_last():
 def test_the_claims_texts_name_the_ends_they_read():
     extremes = claims.theta_extremes(WORLDS["theta_extremes"][HOLDS]())
     assert f"for {claims.HIGH_END[0]} <= " in extremes.claim
+    assert "k=5, 0.08 <= rho <= 1: " in extremes.ours, extremes.ours
     falls = claims.k_star_falls_across_the_map(WORLDS["k_star_falls_across_the_map"][HOLDS]())
-    assert "at rho 0.01 to " in falls.ours, falls.ours  # the map's lowest density first
-    assert " at 0.06;" in falls.ours, falls.ours  # to its highest
+    # k* at the map's lowest density first, to k* at its highest
+    first, last = _falling(0.01, 20), _falling(0.06, 20)
+    assert f"N=20: Spearman(rho, k*) -1, k* {first} at rho 0.01 to {last} at 0.06;" in falls.ours
 
 
 def test_the_bars_of_clustering_and_of_a_best_k_at_the_end_are_the_claims_numbers():
@@ -1092,6 +1186,15 @@ def test_the_map_s_claims_need_an_n_with_three_transition_densities_and_two_k():
         claims.crossover_in_transition(one_k)
 
 
+def test_a_density_with_as_many_k_as_a_k_sweep_needs_is_on_the_map():
+    runs = _map(_falling)
+    eight = runs[runs["k"].isin(range(2, 2 * landscape.K_SWEEP + 1, 2))]  # k = 2, 4, .., 16
+    assert (eight.groupby(["N", "L"])["k"].nunique() == landscape.K_SWEEP).all()
+    assert set(claims._map_ridge(claims.Data.of(eight))) == {20, 30, 40}
+    with pytest.raises(claims.MissingRuns):
+        claims._map_ridge(claims.Data.of(eight[eight["k"] != 16]))
+
+
 def test_theta_star_s_ranges_split_at_xi_star_0_5_and_need_two_densities_each():
     ridge = pd.DataFrame({"xi_star": [0.2, 0.3, 0.5, 0.6, 0.8], "theta_star": [0.6] * 5})
     ridge.loc[2, "theta_star"] = 0.9  # Xi* = 0.5 exactly: of the upper range
@@ -1099,6 +1202,8 @@ def test_theta_star_s_ranges_split_at_xi_star_0_5_and_need_two_densities_each():
     assert upper == pytest.approx(0.3) and lower == pytest.approx(0.0)
     one = pd.DataFrame({"xi_star": [0.2, 0.3, 0.6], "theta_star": [0.6, 0.7, 0.6]})
     assert math.isnan(claims.theta_star_plateau(one)[1])  # one density above: no range
+    two = pd.DataFrame({"xi_star": [0.2, 0.3, 0.6, 0.8], "theta_star": [0.6, 0.7, 0.6, 0.7]})
+    assert claims.theta_star_plateau(two)[1] == pytest.approx(0.1)
 
 
 def test_two_densities_of_fig_4c_are_enough_and_two_k_of_fig_4a_are_not():
