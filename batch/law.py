@@ -79,11 +79,21 @@ def bands(points: pd.DataFrame, ridge: pd.DataFrame) -> pd.DataFrame:
     return ridge.assign(near_low=list(low), near_high=list(high))
 
 
-def misses(judged: list[landscape.Judged], banded: pd.DataFrame) -> pd.DataFrame:
+def misses(
+    judged: list[landscape.Judged], banded: pd.DataFrame, points: pd.DataFrame | None = None
+) -> pd.DataFrame:
     """Per form, left-out size and density: the law's k and both misses.
 
     The law's k is that of the form fitted on the other sizes, read off its held-out errors
     (``landscape.Judged.held_out``: log k* minus that prediction).
+
+    Args:
+        judged: the forms, each judged by leaving one size out.
+        banded: the ridge with its near-optimal band ([`bands`][]).
+        points: the maps' mean Xi per N, L and k (``landscape.points``). Given, the table
+            adds ``xi_at_law_k``, the mean Xi at the law's k rounded (linear in k between
+            the k run on either side), and ``xi_lost``, Xi* held out minus it: what
+            following the law costs there, without the winner's curse of the map's own Xi*.
     """
     data = landscape.law_points(banded).set_index(["N", "rho"])
     rows = []
@@ -91,19 +101,23 @@ def misses(judged: list[landscape.Judged], banded: pd.DataFrame) -> pd.DataFrame
         for (n, rho), error in j.held_out.items():
             r = data.loc[(n, rho)]
             law_k = float(r["k_star"] * np.exp(-error))  # error = log k* - the prediction
-            rows.append(
-                {
-                    "form": j.form.name,
-                    "N": n,
-                    "rho": rho,
-                    "k_star": int(r["k_star"]),
-                    "near_low": int(r["near_low"]),
-                    "near_high": int(r["near_high"]),
-                    "law_k": law_k,
-                    "band_miss": not (r["near_low"] <= round(law_k) <= r["near_high"]),
-                    "interval_miss": not bool(j.covered[(n, rho)]),
-                }
-            )
+            row = {
+                "form": j.form.name,
+                "N": n,
+                "rho": rho,
+                "k_star": int(r["k_star"]),
+                "near_low": int(r["near_low"]),
+                "near_high": int(r["near_high"]),
+                "law_k": law_k,
+                "band_miss": not (r["near_low"] <= round(law_k) <= r["near_high"]),
+                "interval_miss": not bool(j.covered[(n, rho)]),
+            }
+            if points is not None:
+                on = points[(points["N"] == n) & np.isclose(points["L"], r["L"], rtol=1e-12)]
+                on = on.sort_values("k")
+                row["xi_at_law_k"] = float(np.interp(round(law_k), on["k"], on["xi"]))
+                row["xi_lost"] = float(r["xi_star_unbiased"]) - row["xi_at_law_k"]
+            rows.append(row)
     return pd.DataFrame(rows)
 
 
@@ -211,6 +225,27 @@ def report(args, counts, judged, adopted, table, fit) -> str:
             + " | ".join(cells)
             + f" | {every} |"
         )
+    if "xi_lost" in table:
+        lines += [
+            "",
+            "## What following the law costs",
+            "",
+            "Xi lost at a left-out size's transition densities: Xi* held out (k* chosen on two "
+            "of a point's three seeds, Xi read on the third) minus the map's mean Xi at the "
+            "law's k (rounded; linear in k between the k run): mean / largest (< 0: the law's "
+            "k did better than the held-out k*, within the noise of 3 seeds).",
+            "",
+            "| form | " + " | ".join(f"N = {n}" for n in used) + " |",
+            "|---|" + "---|" * len(used),
+        ]
+        for j in judged:
+            lost = table[table["form"] == j.form.name].groupby("N")["xi_lost"]
+            mean, worst = lost.mean(), lost.max()
+            lines.append(
+                f"| {j.form.text} | "
+                + " | ".join(f"{mean[n]:+.3f} / {worst[n]:+.3f}" for n in used)
+                + " |"
+            )
     lines += [
         "",
         f"Adopted (the one-standard-error rule on the held-out mean squared error): "
@@ -253,11 +288,11 @@ def main(argv: list[str] | None = None) -> int:
     if len(sizes) < 3:
         cli.fail("law", f"{len(sizes)} sizes with a map, need 3 to leave one out")
     maps = decide.map_runs(MAPS, tuple(sizes))
-    ridge = landscape.ridge(maps)
-    banded = bands(landscape.points(maps), ridge)
+    ridge, points = landscape.ridge(maps), landscape.points(maps)
+    banded = bands(points, ridge)
     judged = landscape.judge_forms(ridge)
     adopted = landscape.adopt(judged)
-    table = misses(judged, banded)
+    table = misses(judged, banded, points)
     args.out.mkdir(parents=True, exist_ok=True)
     table.to_csv(args.out / "misses.csv", index=False)
     fit = adopted.fit

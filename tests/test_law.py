@@ -84,3 +84,38 @@ def test_on_three_mapped_sizes_it_writes_the_law_in_the_shipped_format(tmp_path,
     assert len(set(table["form"])) == len(landscape.FORMS)
     report = (tmp_path / "report.md").read_text()
     assert "N = 20: 756 of 756" in report and (tmp_path / "collapse.png").stat().st_size > 0
+
+
+def test_the_xi_lost_at_the_law_s_k_is_read_between_the_k_run_against_xi_star_held_out():
+    law = _script()
+    index = pd.MultiIndex.from_tuples([(50, 0.02)], names=["N", "rho"])
+    banded = pd.DataFrame(
+        {
+            "N": [50],
+            "L": [50**0.5 / 0.02**0.5],
+            "rho": [0.02],
+            "k_star": [20],
+            "near_low": [18],
+            "near_high": [22],
+            "xi_star": [0.52],
+            "xi_star_unbiased": [0.50],
+            "edge": [False],
+        }
+    )
+    # k run 10, 20, 30 at that width, and 20 at another width that must not be read
+    L = banded["L"].iloc[0]
+    points = pd.DataFrame(
+        {"N": 50, "L": [L, L, L, 30.0], "k": [30, 10, 20, 20], "xi": [0.30, 0.40, 0.52, 0.9]}
+    )
+
+    class Fake:
+        form = landscape.FORMS[0]
+
+    judged = Fake()
+    # the law says 25.2: rounded to 25, halfway between k = 20 (0.52) and k = 30 (0.30)
+    judged.held_out = pd.Series(np.log([20 / 25.2]), index=index)
+    judged.covered = pd.Series([True], index=index)
+    (row,) = law.misses([judged], banded, points).itertuples()
+    assert row.xi_at_law_k == pytest.approx(0.41)
+    assert row.xi_lost == pytest.approx(0.50 - 0.41)  # against Xi* held out, not the map's 0.52
+    assert "xi_lost" not in law.misses([judged], banded).columns
