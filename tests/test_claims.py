@@ -1215,6 +1215,33 @@ def test_two_densities_of_fig_4c_are_enough_and_two_k_of_fig_4a_are_not():
     assert claims.LOW_K_EXPLORES.quantity.endswith(f"< {-claims.RANK}")
 
 
+def test_a_rank_correlation_of_theta_with_k_needs_three_k_of_fig_4b():
+    world = WORLDS["low_k_explores_more"][HOLDS]()
+    two = claims.evaluate(claims.low_k_explores_more, world[world["k"].isin((5, 10))])
+    assert two.verdict == claims.NO_DATA and "(need 3)" in two.ours, two.ours
+
+
+def test_a_k_star_that_rises_by_one_k_rises():
+    # From the lowest density up: k* 20, 10, 11, a fall and then a rise by one.
+    claim = claims.k_star_falls_with_rho(
+        _fig4c(lambda rho: {0.08: 11, 0.056: 10, 0.041: 20}[rho], lambda rho: 0.6)
+    )
+    assert claim.value("densities", claims.K_STAR_NEVER_RISES.quantity) == 1
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_the_10_90_percent_range_of_theta_star_takes_half_of_one_outlying_density():
+    # N = 20 alone, its Theta* 0.29 lower at the lowest of its six densities, level at the
+    # others: the 10th percentile lies halfway between the two lowest, a range of 0.145 (<= 0.15).
+    def theta_star(rho, n):
+        return 0.6 - 0.29 * (n == 20 and rho < 0.011)
+
+    runs = _map(_falling, theta_star)
+    claim = claims.theta_star_constant_across_the_map(runs[runs["N"] == 20])
+    assert claim.value("N=20", claims.THETA_STAR_PERCENTILES.quantity) == pytest.approx(0.145)
+    assert claim.verdict == HOLDS, claim.ours
+
+
 def test_a_finding_is_never_changed_once_made():
     finding = claims.Finding("a claim", "our numbers")
     with pytest.raises(dataclasses.FrozenInstanceError):
