@@ -730,7 +730,7 @@ def test_the_baseline_is_named_for_its_own_low_density_xi():
     assert _low_xi(claim) == pytest.approx({"adaptive": 0.0, "baseline": 0.05}, abs=5e-4)
 
 
-def test_three_neighbour_counts_are_enough_for_fig_a1():
+def test_three_neighbour_counts_are_enough_for_fig_a1_and_two_are_not():
     world = table(
         density(ns=(50,), ks=(20,), n_locals=(3, 6, 16)),
         xi_of,
@@ -743,6 +743,8 @@ def test_three_neighbour_counts_are_enough_for_fig_a1():
         "n_local=6",
         "n_local=16",
     }
+    two = claims.evaluate(claims.fewer_neighbours_diverge_more, world[world["n_local"] != 6])
+    assert two.verdict == claims.NO_DATA and "(need 3)" in two.ours, two.ours
 
 
 def test_larger_swarms_near_the_high_phase_reads_all_three_panels():
@@ -1202,6 +1204,8 @@ def test_theta_star_s_ranges_split_at_xi_star_0_5_and_need_two_densities_each():
     assert upper == pytest.approx(0.3) and lower == pytest.approx(0.0)
     one = pd.DataFrame({"xi_star": [0.2, 0.3, 0.6], "theta_star": [0.6, 0.7, 0.6]})
     assert math.isnan(claims.theta_star_plateau(one)[1])  # one density above: no range
+    one = pd.DataFrame({"xi_star": [0.3, 0.6, 0.8], "theta_star": [0.6, 0.7, 0.6]})
+    assert math.isnan(claims.theta_star_plateau(one)[2])  # one density below: no range
     two = pd.DataFrame({"xi_star": [0.2, 0.3, 0.6, 0.8], "theta_star": [0.6, 0.7, 0.6, 0.7]})
     assert claims.theta_star_plateau(two)[1] == pytest.approx(0.1)
 
@@ -1217,6 +1221,8 @@ def test_two_densities_of_fig_4c_are_enough_and_two_k_of_fig_4a_are_not():
 
 def test_a_rank_correlation_of_theta_with_k_needs_three_k_of_fig_4b():
     world = WORLDS["low_k_explores_more"][HOLDS]()
+    three = claims.low_k_explores_more(world[world["k"].isin((5, 10, 20))])
+    assert three.verdict == HOLDS, three.ours
     two = claims.evaluate(claims.low_k_explores_more, world[world["k"].isin((5, 10))])
     assert two.verdict == claims.NO_DATA and "(need 3)" in two.ours, two.ours
 
