@@ -7,6 +7,7 @@ a check added without its three tables fails :func:`test_every_claim_has_a_table
 
 import dataclasses
 import math
+import re
 
 import numpy as np
 import pandas as pd
@@ -728,6 +729,11 @@ def test_the_baseline_is_named_for_its_own_low_density_xi():
     claim = claims.baseline_vs_adaptive(_baseline(1.0, baseline_floor=0.05))
     assert claim.verdict == HOLDS, claim.ours
     assert _low_xi(claim) == pytest.approx({"adaptive": 0.0, "baseline": 0.05}, abs=5e-4)
+    # Each strategy named with its own density of full tracking: the baseline's a decade up.
+    full = re.search(r"at rho = (\S+) \(adaptive\), (\S+) \(baseline\)", claim.ours)
+    adaptive, baseline = map(float, full.groups())
+    factor = claim.value("strategies", claims.BASELINE_FACTOR.quantity)
+    assert adaptive < baseline and baseline / adaptive == pytest.approx(factor, rel=0.01)
 
 
 def test_three_neighbour_counts_are_enough_for_fig_a1_and_two_are_not():
@@ -894,6 +900,7 @@ def test_a_crossover_at_xi_0_95_is_past_the_transition():
 def test_no_optimum_names_the_best_k_of_n_minus_1():
     claim = claims.no_optimum_at_low_density(WORLDS["no_optimum_at_low_density"][HOLDS]())
     assert claim.value("N=20", "N - 1 - best k") == claim.value("N=30", "N - 1 - best k") == 0
+    assert "N=20: best k = 19 of 19, " in claim.ours, claim.ours
 
 
 def test_low_k_keeps_exploring_only_where_it_tracks_well():
@@ -1048,6 +1055,24 @@ def test_a_check_judges_the_optima_its_figure_computed_the_same_as_from_its_runs
 
 
 # -- the details of the claims' words and numbers --------------------------------------------
+
+
+def test_a_check_reads_a_figure_s_curves_along_their_axis_whatever_their_order():
+    sweeps = FIGURES["fig7"].panels[0].curve_points(False, Params())
+    world = table(  # the figure's own grid, Xi peaked at k* = 0.3 N and lower at k = N - 1
+        [p for _, points in sweeps for p in points],
+        lambda p: 0.5 + p.N / 200 - abs(p.k - 0.3 * p.N) / 100,
+    )
+    drawn = analysis.analyse("fig7", world, base=Params())
+    panel = drawn.panels[0]
+    shuffled = dataclasses.replace(panel, points=panel.points.sample(frac=1, random_state=0))
+    mixed = dataclasses.replace(drawn, panels=(shuffled, *drawn.panels[1:]))
+    read = claims.optimum_per_size(claims.Data(world, {"fig7": mixed}))
+    alone = claims.optimum_per_size(world)  # Xi at k = N - 1 is the last k's, in any order
+    for case, quantities in alone.numbers.items():
+        assert {q: n.value for q, n in read.numbers[case].items()} == pytest.approx(
+            {q: n.value for q, n in quantities.items()}
+        )
 
 
 def test_a_mean_leaves_out_nan_unless_told_not_to():
