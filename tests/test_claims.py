@@ -8,6 +8,7 @@ a check added without its three tables fails :func:`test_every_claim_has_a_table
 import dataclasses
 import math
 import re
+import types
 
 import numpy as np
 import pandas as pd
@@ -1075,6 +1076,16 @@ def test_a_check_reads_a_figure_s_curves_along_their_axis_whatever_their_order()
         )
 
 
+def test_the_map_s_claims_judge_the_k_star_the_map_found_not_their_own():
+    runs = _map(_falling)
+    found = landscape.analyse(landscape.k_sweeps(runs), resamples=1)
+    assert claims.k_star_falls_across_the_map(runs).verdict == HOLDS
+    rising = dataclasses.replace(found, ridge=found.ridge.assign(k_star=found.ridge["rho"] * 100))
+    figure = types.SimpleNamespace(found=rising)  # a landscape figure's result, as analyse's
+    claim = claims.k_star_falls_across_the_map(claims.Data(runs, {"landscape": figure}))
+    assert claim.verdict == FAILS, claim.ours
+
+
 def test_a_mean_leaves_out_nan_unless_told_not_to():
     assert claims.Number.mean([1.0, math.nan, 3.0]) == (2.0, pytest.approx(1.0))
     assert math.isnan(claims.Number.mean([1.0, math.nan, 3.0], skip_nan=False).value)
@@ -1259,6 +1270,7 @@ def test_a_k_star_that_rises_by_one_k_rises():
     )
     assert claim.value("densities", claims.K_STAR_NEVER_RISES.quantity) == 1
     assert claim.verdict == PARTLY, claim.ours
+    assert "as rho rises through 0.041, 0.056, 0.08 it never rises" in claim.claim
 
 
 def test_the_10_90_percent_range_of_theta_star_takes_half_of_one_outlying_density():
