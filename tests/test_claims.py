@@ -1276,13 +1276,12 @@ def test_a_k_star_that_rises_by_one_k_rises():
 def test_the_10_90_percent_range_of_theta_star_takes_half_of_one_outlying_density():
     # N = 20 alone, its Theta* 0.29 lower at the lowest of its six densities, level at the
     # others: the 10th percentile lies halfway between the two lowest, a range of 0.145 (<= 0.15).
-    def theta_star(rho, n):
-        return 0.6 - 0.29 * (n == 20 and rho < 0.011)
-
-    runs = _map(_falling, theta_star)
-    claim = claims.theta_star_constant_across_the_map(runs[runs["N"] == 20])
-    assert claim.value("N=20", claims.THETA_STAR_PERCENTILES.quantity) == pytest.approx(0.145)
-    assert claim.verdict == HOLDS, claim.ours
+    # Likewise the 90th, halfway between the two highest, with Theta* 0.29 higher at the last.
+    for outlier in (lambda rho: -0.29 * (rho < 0.011), lambda rho: 0.29 * (rho > 0.059)):
+        runs = _map(_falling, lambda rho, n, outlier=outlier: 0.6 + outlier(rho))
+        claim = claims.theta_star_constant_across_the_map(runs[runs["N"] == 20])
+        range_ = claim.value("N=20", claims.THETA_STAR_PERCENTILES.quantity)
+        assert range_ == pytest.approx(0.145) and claim.verdict == HOLDS, claim.ours
 
 
 def test_a_finding_is_never_changed_once_made():
