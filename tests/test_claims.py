@@ -7,6 +7,8 @@ a check added without its three tables fails :func:`test_every_claim_has_a_table
 
 import dataclasses
 import math
+import re
+import types
 
 import numpy as np
 import pandas as pd
@@ -728,9 +730,14 @@ def test_the_baseline_is_named_for_its_own_low_density_xi():
     claim = claims.baseline_vs_adaptive(_baseline(1.0, baseline_floor=0.05))
     assert claim.verdict == HOLDS, claim.ours
     assert _low_xi(claim) == pytest.approx({"adaptive": 0.0, "baseline": 0.05}, abs=5e-4)
+    # Each strategy named with its own density of full tracking: the baseline's a decade up.
+    full = re.search(r"at rho = (\S+) \(adaptive\), (\S+) \(baseline\)", claim.ours)
+    adaptive, baseline = map(float, full.groups())
+    factor = claim.value("strategies", claims.BASELINE_FACTOR.quantity)
+    assert adaptive < baseline and baseline / adaptive == pytest.approx(factor, rel=0.01)
 
 
-def test_three_neighbour_counts_are_enough_for_fig_a1():
+def test_three_neighbour_counts_are_enough_for_fig_a1_and_two_are_not():
     world = table(
         density(ns=(50,), ks=(20,), n_locals=(3, 6, 16)),
         xi_of,
@@ -743,6 +750,8 @@ def test_three_neighbour_counts_are_enough_for_fig_a1():
         "n_local=6",
         "n_local=16",
     }
+    two = claims.evaluate(claims.fewer_neighbours_diverge_more, world[world["n_local"] != 6])
+    assert two.verdict == claims.NO_DATA and "(need 3)" in two.ours, two.ours
 
 
 def test_larger_swarms_near_the_high_phase_reads_all_three_panels():
@@ -892,6 +901,7 @@ def test_a_crossover_at_xi_0_95_is_past_the_transition():
 def test_no_optimum_names_the_best_k_of_n_minus_1():
     claim = claims.no_optimum_at_low_density(WORLDS["no_optimum_at_low_density"][HOLDS]())
     assert claim.value("N=20", "N - 1 - best k") == claim.value("N=30", "N - 1 - best k") == 0
+    assert "N=20: best k = 19 of 19, " in claim.ours, claim.ours
 
 
 def test_low_k_keeps_exploring_only_where_it_tracks_well():
@@ -1048,6 +1058,34 @@ def test_a_check_judges_the_optima_its_figure_computed_the_same_as_from_its_runs
 # -- the details of the claims' words and numbers --------------------------------------------
 
 
+def test_a_check_reads_a_figure_s_curves_along_their_axis_whatever_their_order():
+    sweeps = FIGURES["fig7"].panels[0].curve_points(False, Params())
+    world = table(  # the figure's own grid, Xi peaked at k* = 0.3 N and lower at k = N - 1
+        [p for _, points in sweeps for p in points],
+        lambda p: 0.5 + p.N / 200 - abs(p.k - 0.3 * p.N) / 100,
+    )
+    drawn = analysis.analyse("fig7", world, base=Params())
+    panel = drawn.panels[0]
+    shuffled = dataclasses.replace(panel, points=panel.points.sample(frac=1, random_state=0))
+    mixed = dataclasses.replace(drawn, panels=(shuffled, *drawn.panels[1:]))
+    read = claims.optimum_per_size(claims.Data(world, {"fig7": mixed}))
+    alone = claims.optimum_per_size(world)  # Xi at k = N - 1 is the last k's, in any order
+    for case, quantities in alone.numbers.items():
+        assert {q: n.value for q, n in read.numbers[case].items()} == pytest.approx(
+            {q: n.value for q, n in quantities.items()}
+        )
+
+
+def test_the_map_s_claims_judge_the_k_star_the_map_found_not_their_own():
+    runs = _map(_falling)
+    found = landscape.analyse(landscape.k_sweeps(runs), resamples=1)
+    assert claims.k_star_falls_across_the_map(runs).verdict == HOLDS
+    rising = dataclasses.replace(found, ridge=found.ridge.assign(k_star=found.ridge["rho"] * 100))
+    figure = types.SimpleNamespace(found=rising)  # a landscape figure's result, as analyse's
+    claim = claims.k_star_falls_across_the_map(claims.Data(runs, {"landscape": figure}))
+    assert claim.verdict == FAILS, claim.ours
+
+
 def test_a_mean_leaves_out_nan_unless_told_not_to():
     assert claims.Number.mean([1.0, math.nan, 3.0]) == (2.0, pytest.approx(1.0))
     assert math.isnan(claims.Number.mean([1.0, math.nan, 3.0], skip_nan=False).value)
@@ -1202,6 +1240,8 @@ def test_theta_star_s_ranges_split_at_xi_star_0_5_and_need_two_densities_each():
     assert upper == pytest.approx(0.3) and lower == pytest.approx(0.0)
     one = pd.DataFrame({"xi_star": [0.2, 0.3, 0.6], "theta_star": [0.6, 0.7, 0.6]})
     assert math.isnan(claims.theta_star_plateau(one)[1])  # one density above: no range
+    one = pd.DataFrame({"xi_star": [0.3, 0.6, 0.8], "theta_star": [0.6, 0.7, 0.6]})
+    assert math.isnan(claims.theta_star_plateau(one)[2])  # one density below: no range
     two = pd.DataFrame({"xi_star": [0.2, 0.3, 0.6, 0.8], "theta_star": [0.6, 0.7, 0.6, 0.7]})
     assert claims.theta_star_plateau(two)[1] == pytest.approx(0.1)
 
@@ -1213,6 +1253,35 @@ def test_two_densities_of_fig_4c_are_enough_and_two_k_of_fig_4a_are_not():
     with pytest.raises(claims.MissingRuns):  # curves_cross ranks k: it needs three
         claims.curves_cross(curves_table({5: [0.0, 0.1, 0.5, 0.9, 1.0, 1.0]} | {10: [0.0] * 6}))
     assert claims.LOW_K_EXPLORES.quantity.endswith(f"< {-claims.RANK}")
+
+
+def test_a_rank_correlation_of_theta_with_k_needs_three_k_of_fig_4b():
+    world = WORLDS["low_k_explores_more"][HOLDS]()
+    three = claims.low_k_explores_more(world[world["k"].isin((5, 10, 20))])
+    assert three.verdict == HOLDS, three.ours
+    two = claims.evaluate(claims.low_k_explores_more, world[world["k"].isin((5, 10))])
+    assert two.verdict == claims.NO_DATA and "(need 3)" in two.ours, two.ours
+
+
+def test_a_k_star_that_rises_by_one_k_rises():
+    # From the lowest density up: k* 20, 10, 11, a fall and then a rise by one.
+    claim = claims.k_star_falls_with_rho(
+        _fig4c(lambda rho: {0.08: 11, 0.056: 10, 0.041: 20}[rho], lambda rho: 0.6)
+    )
+    assert claim.value("densities", claims.K_STAR_NEVER_RISES.quantity) == 1
+    assert claim.verdict == PARTLY, claim.ours
+    assert "as rho rises through 0.041, 0.056, 0.08 it never rises" in claim.claim
+
+
+def test_the_10_90_percent_range_of_theta_star_takes_half_of_one_outlying_density():
+    # N = 20 alone, its Theta* 0.29 lower at the lowest of its six densities, level at the
+    # others: the 10th percentile lies halfway between the two lowest, a range of 0.145 (<= 0.15).
+    # Likewise the 90th, halfway between the two highest, with Theta* 0.29 higher at the last.
+    for outlier in (lambda rho: -0.29 * (rho < 0.011), lambda rho: 0.29 * (rho > 0.059)):
+        runs = _map(_falling, lambda rho, n, outlier=outlier: 0.6 + outlier(rho))
+        claim = claims.theta_star_constant_across_the_map(runs[runs["N"] == 20])
+        range_ = claim.value("N=20", claims.THETA_STAR_PERCENTILES.quantity)
+        assert range_ == pytest.approx(0.145) and claim.verdict == HOLDS, claim.ours
 
 
 def test_a_finding_is_never_changed_once_made():
