@@ -72,7 +72,7 @@ def bands(points: pd.DataFrame, ridge: pd.DataFrame) -> pd.DataFrame:
     """
     rows = []
     for r in ridge.itertuples():
-        on = points[(points["N"] == r.N) & np.isclose(points["L"], r.L, rtol=1e-12)]
+        on = landscape.at_point(points, r.N, r.L)
         near = on.loc[on["xi"] >= r.xi_star - NEAR_XI, "k"]
         rows.append((min(near.min(), r.k_band_low), max(near.max(), r.k_band_high)))
     low, high = zip(*rows, strict=True) if rows else ((), ())
@@ -96,6 +96,12 @@ def misses(
             following the law costs there, without the winner's curse of the map's own Xi*.
     """
     data = landscape.law_points(banded).set_index(["N", "rho"])
+    # Each density's row of the map, read once for every form judged there.
+    curves = (
+        {}
+        if points is None
+        else {key: landscape.at_point(points, key[0], r["L"]) for key, r in data.iterrows()}
+    )
     rows = []
     for j in judged:
         for (n, rho), error in j.held_out.items():
@@ -113,8 +119,7 @@ def misses(
                 "interval_miss": not bool(j.covered[(n, rho)]),
             }
             if points is not None:
-                on = points[(points["N"] == n) & np.isclose(points["L"], r["L"], rtol=1e-12)]
-                on = on.sort_values("k")
+                on = curves[(n, rho)]
                 row["xi_at_law_k"] = float(np.interp(round(law_k), on["k"], on["xi"]))
                 row["xi_lost"] = float(r["xi_star_unbiased"]) - row["xi_at_law_k"]
             rows.append(row)

@@ -929,6 +929,12 @@ RUN_SECONDS = 613 * 2 / 717
 runs in 613 s of wall time on 2 cores (docs/landscape.md, 2026-12-17)."""
 
 
+def at_point(points_: pd.DataFrame, n: int, width: float) -> pd.DataFrame:
+    """The map's rows of one point (N, L), k in rising order (L matched to 12 digits)."""
+    on = points_[(points_["N"] == n) & np.isclose(points_["L"], width, rtol=1e-12)]
+    return on.sort_values("k")
+
+
 def ridge_gaps(points_: pd.DataFrame, ridge_: pd.DataFrame) -> pd.DataFrame:
     """The runs that would place the ridge at every transition density.
 
@@ -943,7 +949,7 @@ def ridge_gaps(points_: pd.DataFrame, ridge_: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for _, r in ridge_[in_transition(ridge_)].iterrows():
         n, width = int(r["N"]), r["L"]
-        on = points_[(points_["N"] == n) & np.isclose(points_["L"], width, rtol=1e-12)]
+        on = at_point(points_, n, width)
         have = dict(zip(on["k"].astype(int), on["n"].astype(int), strict=True))
         near = range(max(1, int(r["k_star"]) - NEAR), min(n - 1, int(r["k_star"]) + NEAR) + 1)
         for k in near:
