@@ -10,8 +10,9 @@ predicts the one left out (``swarm_abm.landscape.judge``). At a left-out size, a
 its transition where k* is placed (``landscape.law_points``) is missed twice over:
 
 - **band**: the law's k lies outside the near-optimal band: the k run whose mean Xi is
-  within [`NEAR_XI`][] of Xi*, or within one standard error of it (the ridge's band),
-  whichever reaches further;
+  within 0.01 of Xi* (``landscape.NEAR_XI``), widened to the band's 95 % bootstrap interval
+  (``landscape.near_band``: each point's seeds resampled) and to the ridge's own band
+  (within one standard error of Xi*), whichever reaches further;
 - **interval**: the law's 95 % prediction interval does not hold the ridge's k*.
 
 The bar: at most one of each per left-out size. The adopted form is the one-standard-error
@@ -42,8 +43,6 @@ ROOT = Path(__file__).resolve().parent.parent
 MAPS = ROOT / "docs"
 SIZES = tuple(sorted(n for sizes in paper.MAPS.values() for n in sizes))
 OUT = Path("runs") / "law"
-NEAR_XI = 0.01
-"""A k whose mean Xi is within this of Xi* is near-optimal."""
 MOST_MISSES = 1
 """Misses of each kind a left-out size may have (the bar)."""
 
@@ -64,19 +63,22 @@ def complete_sizes(sizes: tuple[int, ...]) -> dict[int, tuple[int, int]]:
     return out
 
 
-def bands(points: pd.DataFrame, ridge: pd.DataFrame) -> pd.DataFrame:
+def bands(runs: pd.DataFrame, ridge: pd.DataFrame) -> pd.DataFrame:
     """The ridge with ``near_low`` and ``near_high``: the near-optimal band of k.
 
-    The k run whose mean Xi is within [`NEAR_XI`][] of Xi*, widened to the ridge's own band
-    (within one standard error) where that reaches further.
+    The k run whose mean Xi is within ``landscape.NEAR_XI`` of Xi*, widened to that band's
+    95 % interval (``landscape.near_band``) and to the ridge's own band (within one
+    standard error), whichever reaches further.
+
+    Args:
+        runs: the maps' runs, with their replicates (the interval resamples them).
+        ridge: their ridge (``landscape.ridge``).
     """
-    rows = []
-    for r in ridge.itertuples():
-        on = landscape.at_point(points, r.N, r.L)
-        near = on.loc[on["xi"] >= r.xi_star - NEAR_XI, "k"]
-        rows.append((min(near.min(), r.k_band_low), max(near.max(), r.k_band_high)))
-    low, high = zip(*rows, strict=True) if rows else ((), ())
-    return ridge.assign(near_low=list(low), near_high=list(high))
+    near = landscape.near_band(runs).set_index(["N", "L"])
+    at = near.loc[list(zip(ridge["N"], ridge["L"], strict=True))]
+    low = np.min([at["near_low"], at["near_low_low"], ridge["k_band_low"]], axis=0)
+    high = np.max([at["near_high"], at["near_high_high"], ridge["k_band_high"]], axis=0)
+    return ridge.assign(near_low=low, near_high=high)
 
 
 def misses(
@@ -200,8 +202,10 @@ def report(args, counts, judged, adopted, table, fit) -> str:
         "- maps (runs stored of planned): "
         + ", ".join(f"N = {n}: {s:,} of {p:,}" for n, (s, p) in sorted(counts.items())),
         f"- sizes fitted: {', '.join(map(str, used))}",
-        f"- near-optimal band: every k run with mean Xi within {NEAR_XI} of Xi*, or within "
-        "one standard error (the ridge's band), whichever reaches further",
+        f"- near-optimal band: every k run with mean Xi within {landscape.NEAR_XI} of Xi*, "
+        f"widened to the band's 95 % interval ({landscape.BOOTSTRAP} resamples of each "
+        "point's seeds) and to the ridge's own band (within one standard error of Xi*), "
+        "whichever reaches further",
         f"- the bar: at most {MOST_MISSES} density a left-out size with the law's k outside "
         f"the band, and at most {MOST_MISSES} with k* outside its 95 % interval",
         "",
@@ -294,7 +298,7 @@ def main(argv: list[str] | None = None) -> int:
         cli.fail("law", f"{len(sizes)} sizes with a map, need 3 to leave one out")
     maps = decide.map_runs(MAPS, tuple(sizes))
     ridge, points = landscape.ridge(maps), landscape.points(maps)
-    banded = bands(points, ridge)
+    banded = bands(maps, ridge)
     judged = landscape.judge_forms(ridge)
     adopted = landscape.adopt(judged)
     table = misses(judged, banded, points)

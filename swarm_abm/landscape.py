@@ -50,6 +50,8 @@ BOOTSTRAP = 1000
 """Bootstrap resamples of the seeds behind each interval."""
 INTERVAL = (2.5, 97.5)
 """The percentiles of an interval: a 95% interval."""
+NEAR_XI = 0.01
+"""A k whose mean Xi is within this of Xi* is near-optimal ([`near_band`][])."""
 
 
 def points(runs: pd.DataFrame) -> pd.DataFrame:
@@ -200,6 +202,56 @@ def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.D
         row["xi_star_unbiased"], row["xi_star_unbiased_sem"] = map(float, unbiased[:2])
         row["xi_star_unbiased_n"] = int(unbiased[2])
         rows.append(row)
+    return pd.DataFrame(rows).sort_values(["N", "rho"], ignore_index=True)
+
+
+def near_band(
+    runs: pd.DataFrame, near: float = NEAR_XI, resamples: int = BOOTSTRAP, seed: int = 0
+) -> pd.DataFrame:
+    """Per N and density, the band of near-optimal k and its bootstrap interval.
+
+    The band is every k run whose mean Xi is within ``near`` of the best mean there (Xi*).
+    Its interval resamples the seeds as [`ridge`][] does: in each of ``resamples`` rounds
+    every point's replicates are drawn again with replacement and the band taken anew; the
+    interval runs from the [`INTERVAL`][] low percentile of the rounds' lowest k to the high
+    percentile of their highest (each a k that was run). With 3 seeds a point, the means'
+    own band is as noisy as the k* it surrounds: the interval is how far it may reach.
+
+    Args:
+        runs: a sweep's tidy table of the landscape's runs.
+        near: how close to Xi* a mean must be.
+        resamples: bootstrap rounds.
+        seed: the bootstrap's random seed (the same table gives the same interval).
+
+    Returns:
+        One row per N and density, sorted: ``N``, ``L``, ``rho``, ``near_low`` and
+        ``near_high`` (the band of the means), ``near_low_low`` and ``near_high_high`` (its
+        interval's ends).
+    """
+    rng = np.random.default_rng(seed)
+    rows = []
+    for (n, L), by_k in _replicates(runs).items():
+        ks = np.array([k for k, _ in by_k])  # rising
+        means = np.array([values[:, 0].mean() for _, values in by_k])
+        draws = np.empty((resamples, len(ks)))
+        for j, (_, values) in enumerate(by_k):
+            picks = rng.integers(0, len(values), size=(resamples, len(values)))
+            draws[:, j] = values[picks, 0].mean(axis=1)
+        inside = draws >= draws.max(axis=1, keepdims=True) - near
+        lowest = ks[np.argmax(inside, axis=1)]
+        highest = ks[len(ks) - 1 - np.argmax(inside[:, ::-1], axis=1)]
+        band = ks[means >= means.max() - near]
+        rows.append(
+            {
+                "N": n,
+                "L": L,
+                "rho": n / L**2,
+                "near_low": int(band.min()),
+                "near_high": int(band.max()),
+                "near_low_low": int(np.percentile(lowest, INTERVAL[0], method="lower")),
+                "near_high_high": int(np.percentile(highest, INTERVAL[1], method="higher")),
+            }
+        )
     return pd.DataFrame(rows).sort_values(["N", "rho"], ignore_index=True)
 
 

@@ -645,6 +645,23 @@ def test_the_band_of_near_optimal_k_holds_every_k_within_a_standard_error_of_xi_
     assert (row["k_band_low"], row["k_band_high"], row["k_band_count"]) == (5, 7, 2)
 
 
+def test_the_near_band_is_every_k_within_0_01_and_its_interval_what_the_seeds_allow():
+    # k = 5 and 7 are equal on every seed: both in the band, and in every round. k = 9 is
+    # 0.015 below on average but one of its seeds is 0.61: rounds that draw that seed twice
+    # or more put 9 in the band, so the interval reaches it. k = 3 is far below on every seed.
+    rows = [(50, 10.0, k, xi, 0.5) for k in (5, 7) for xi in (0.59, 0.60, 0.61)]
+    rows += [(50, 10.0, 9, xi, 0.5) for xi in (0.57, 0.575, 0.61)]
+    rows += [(50, 10.0, 3, 0.3, 0.5)] * 3
+    row = landscape.near_band(runs_table(rows), resamples=2000).iloc[0]
+    assert (row["near_low"], row["near_high"]) == (5, 7)
+    assert (row["near_low_low"], row["near_high_high"]) == (5, 9)
+    assert row["rho"] == pytest.approx(0.5)
+    # With every seed of k = 9 at least 0.02 below the others', no round lets it in.
+    steady = [r for r in rows if r[2] != 9] + [(50, 10.0, 9, xi, 0.5) for xi in (0.55, 0.56, 0.57)]
+    row = landscape.near_band(runs_table(steady), resamples=2000).iloc[0]
+    assert (row["near_low_low"], row["near_high_high"]) == (5, 7)
+
+
 def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is_unplaced():
     ridge = pd.DataFrame(
         [

@@ -20,17 +20,23 @@ def _script():
     return module
 
 
-def test_the_near_optimal_band_is_every_k_within_0_01_or_the_ridges_band():
+def test_the_near_optimal_band_is_every_k_within_0_01_its_interval_or_the_ridges_band():
     law = _script()
-    points = pd.DataFrame(
-        {"N": 50, "L": 40.0, "k": [5, 10, 15, 20, 25], "xi": [0.40, 0.495, 0.50, 0.489, 0.3]}
-    )
-    ridge = pd.DataFrame(
-        {"N": [50], "L": [40.0], "xi_star": [0.50], "k_band_low": [15], "k_band_high": [15]}
-    )
-    assert law.bands(points, ridge)[["near_low", "near_high"]].values.tolist() == [[10, 15]]
+
+    def runs(xi_of_k):
+        rows = [(k, xi) for k, xis in xi_of_k.items() for xi in xis]
+        return pd.DataFrame(
+            {"N": 50, "L": 40.0, "k": [k for k, _ in rows], "xi": [x for _, x in rows]}
+        ).assign(theta=0.5)
+
+    steady = runs({5: [0.40] * 3, 10: [0.495] * 3, 15: [0.50] * 3, 20: [0.489] * 3, 25: [0.3] * 3})
+    ridge = pd.DataFrame({"N": [50], "L": [40.0], "k_band_low": [15], "k_band_high": [15]})
+    assert law.bands(steady, ridge)[["near_low", "near_high"]].values.tolist() == [[10, 15]]
     wide = ridge.assign(k_band_low=5, k_band_high=25)  # the standard error reaches further
-    assert law.bands(points, wide)[["near_low", "near_high"]].values.tolist() == [[5, 25]]
+    assert law.bands(steady, wide)[["near_low", "near_high"]].values.tolist() == [[5, 25]]
+    # k = 20's seeds scatter: rounds that draw its 0.53 twice put it in the band.
+    noisy = runs({5: [0.40] * 3, 10: [0.495] * 3, 15: [0.50] * 3, 20: [0.46, 0.47, 0.53]})
+    assert law.bands(noisy, ridge)[["near_low", "near_high"]].values.tolist() == [[10, 20]]
 
 
 def test_a_miss_is_read_off_the_held_out_error_and_the_bar_allows_one_of_each():
