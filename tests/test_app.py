@@ -304,14 +304,18 @@ def test_a_bad_value_is_shown_beside_its_field_and_the_swarm_plays_on(page, name
     page.get_by_role("button", name="Pause", exact=True).click()
 
 
-def test_teaching_preset_sets_the_controls(page):
+def test_a_teaching_button_sets_the_defaults_and_its_own_controls(page):
+    active = re.compile(r"\bv-item--active\b")
+    page.get_by_role("button", name="reference", exact=True).click()
+    expect(page.get_by_label(LABELS["memory"])).to_have_value("20")
     page.get_by_role("button", name="Baseline (L = 20)").click()
     wait_arena(page, "l", "20")
     # expect() retries: the controls may be redrawn after the arena
     expect(page.get_by_label("L, arena width")).to_have_value("20.0")
-    expect(page.get_by_role("button", name="baseline", exact=True)).to_have_class(
-        re.compile(r"\bv-item--active\b")
-    )
+    expect(page.get_by_role("button", name="baseline", exact=True)).to_have_class(active)
+    # back on the defaults (the kfamily preset: memory 0), whatever preset was chosen before
+    expect(page.get_by_role("button", name="kfamily", exact=True)).to_have_class(active)
+    expect(page.get_by_label(LABELS["memory"])).to_have_value("0")
     page.wait_for_selector("svg#phase-diagram", state="attached")
 
 

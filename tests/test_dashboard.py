@@ -32,6 +32,7 @@ from swarm_abm.dashboard.player import History, LiveWidget
 from swarm_abm.dashboard.settings import (
     DEFAULTS,
     INPUT,
+    TEACHING_PRESETS,
     build,
     changed,
     clamp_k,
@@ -153,6 +154,15 @@ def test_a_valid_change_is_applied_and_a_new_n_takes_k_down_with_it():
     assert changed(DEFAULTS, "N", 5) == settings(N=5, k=4)
     assert changed(settings(N=5, k=4), "N", 50) == settings(N=50, k=4)  # k stays where it was
     assert changed(DEFAULTS, "preset", "paper") == with_preset(DEFAULTS, "paper")
+
+
+def test_a_teaching_button_sets_the_defaults_with_its_own_n_l_and_strategy():
+    for name, chosen in TEACHING_PRESETS.items():
+        params = params_of(chosen)
+        own = {field: chosen[field] for field in ("N", "L", "strategy")}
+        assert (params.memory, params.R_max) == (Params().memory, Params().R_max), name
+        assert params == Params(**own), name
+        assert build(chosen).seed == 1
 
 
 @pytest.mark.parametrize(

@@ -34,7 +34,6 @@ from .settings import (
     INPUT,
     INPUTS,
     STEPS_PER_FRAME,
-    TEACHING_PRESET,
     TEACHING_PRESETS,
     Input,
     build,
@@ -43,7 +42,6 @@ from .settings import (
     slider_position,
     slider_value,
     typed,
-    with_preset,
 )
 
 TITLE = "swarm_abm: search and track"
@@ -506,7 +504,7 @@ def Page():
     built = solara.use_memo(lambda: build(settings), [tuple(settings.items()), resets])
 
     def teach(name: str) -> None:
-        set_settings(with_preset({**DEFAULTS, **TEACHING_PRESETS[name]}, TEACHING_PRESET))
+        set_settings(TEACHING_PRESETS[name])
         set_resets(lambda r: r + 1)
 
     solara.Title(TITLE)

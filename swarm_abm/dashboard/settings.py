@@ -88,21 +88,22 @@ N_MAX = INPUT["N"].high
 STEPS_PER_FRAME = (1, 2, 5, 10, 20, 50, 100, 200)
 DEFAULT_STEPS_PER_FRAME = 10
 
-TEACHING_PRESET = "reference"
-"""The preset of the teaching buttons: the paper's strategy with its memory (20 steps), which
-the teaching guide (docs/teaching.md) contrasts with the memoryless baseline."""
 TEACHING_PRESETS: dict[str, dict[str, Any]] = {
-    "Low density": {"N": 50, "L": 100.0, "strategy": "adaptive"},
-    "Transition": {"N": 50, "L": 40.0, "strategy": "adaptive"},
-    "High density": {"N": 50, "L": 15.0, "strategy": "adaptive"},
-    "Adaptive (L = 20)": {"N": 50, "L": 20.0, "strategy": "adaptive"},
-    "Baseline (L = 20)": {"N": 50, "L": 20.0, "strategy": "baseline"},
+    name: {**DEFAULTS, **own}
+    for name, own in {
+        "Low density": {"N": 50, "L": 100.0, "strategy": "adaptive"},
+        "Transition": {"N": 50, "L": 40.0, "strategy": "adaptive"},
+        "High density": {"N": 50, "L": 15.0, "strategy": "adaptive"},
+        "Adaptive (L = 20)": {"N": 50, "L": 20.0, "strategy": "adaptive"},
+        "Baseline (L = 20)": {"N": 50, "L": 20.0, "strategy": "baseline"},
+    }.items()
 }
-"""What each teaching button sets (on top of ``DEFAULTS`` with [`TEACHING_PRESET`][], k = 10,
-seed 1). On that preset (20,000 steps, one run each with a sweep's seed, base 0 and
-replicate 0, as the dashboard's curves run) Xi is about 0.02 at L = 100, 0.44 at L = 40 and
-1.0 at L = 15; at L = 20 the adaptive strategy tracks almost always (Xi ~ 1.0) and the
-baseline about a third of the time (Xi ~ 0.35)."""
+"""The settings each teaching button sets: the defaults (``DEFAULTS``: the ``kfamily``
+preset, k = 10, seed 1) with its own N, L and strategy. On them (20,000 steps, one run each
+with a sweep's seed, replicate 0 of base seeds 0, 1 and 2, as the dashboard's curves run) Xi
+is 0.01 to 0.02 at L = 100, 0.33 to 0.36 at L = 40 and 1.0 at L = 15; at L = 20 the adaptive
+strategy tracks all the time (Xi 1.0) and the baseline about a third of it (Xi 0.33 to
+0.35)."""
 
 
 def slider_position(spec: Input, value: float) -> float:
