@@ -248,12 +248,15 @@ def study_of(name: str, rule: Rule, args: argparse.Namespace) -> optuna.Study:
     return study
 
 
-def stages(study, batch, rule, fitting, store, args) -> None:
+def stages(study, batch, rule, fitting, store, args, reported=None) -> None:
     """Score a batch of asked trials stage by stage; tell each when pruned or complete.
 
     At each stage the trials still in run their seeds together (one pool), report their
     score at that many seeds, and successive halving drops the worse half ([`kept`][]).
+    ``reported``: per trial number, the stages it reported before a stop (resumed, it
+    scores them again from the same stored runs, the same score, and reports only the rest).
     """
+    reported = reported or {}
     alive = list(batch)
     last: dict[int, float] = {}
     spent: dict[int, float] = dict.fromkeys((t.number for t, _ in batch), 0.0)
@@ -268,7 +271,8 @@ def stages(study, batch, rule, fitting, store, args) -> None:
         table = store.table(run.key for run in every)
         for (trial, _), runs in zip(alive, per, strict=True):
             result = score(table[table["key"].isin({r.key for r in runs})], fitting)
-            trial.report(result["score"], seeds)
+            if seeds not in reported.get(trial.number, ()):
+                trial.report(result["score"], seeds)
             last[trial.number] = result["score"]
             spent[trial.number] += share
             for name, value in {**result, "cpu_seconds": spent[trial.number]}.items():
@@ -309,7 +313,8 @@ def search(name: str, fitting: pd.DataFrame, store: sweep.Store, args) -> optuna
     stale = [t for t in study.trials if t.state == optuna.trial.TrialState.RUNNING]
     if stale:
         batch = [(optuna.Trial(study, t._trial_id), t.params) for t in stale]
-        stages(study, batch, rule, fitting, store, args)
+        done = {t.number: set(t.intermediate_values) for t in stale}
+        stages(study, batch, rule, fitting, store, args, done)
     while (done := _told(study)) < args.trials:
         asked = [study.ask() for _ in range(min(args.batch, args.trials - done))]
         batch = [(t, {n: r.suggest(t, n) for n, r in rule.space.items()}) for t in asked]

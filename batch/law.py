@@ -1,6 +1,7 @@
 """The law of k* refitted on every size mapped, each form judged on the sizes it left out.
 
     python batch/law.py [--sizes 20 30 40 50 70 100 150] [--out runs/law] [--partial]
+        [--paired] [--most-seeds 32] [--processes P] [--no-progress]
 
 Reads every k-rho map under docs/ (``swarm_abm.paper.MAPS``: the landscape's N = 20..50,
 N = 70's and the unfitted sizes'); a size whose map is not complete (fewer of its runs
@@ -15,7 +16,12 @@ its transition where k* is placed (``landscape.law_points``) is missed twice ove
   (within one standard error of Xi*), whichever reaches further;
 - **interval**: the law's 95 % prediction interval does not hold the ridge's k*.
 
-The bar: at most one of each per left-out size. The adopted form is the one-standard-error
+The bar: at most one of each per left-out size. With ``--paired``, every band miss of the
+adopted form is decided beyond the map's noise: the law's k and the ridge's k* run on the
+same seeds (``swarm_abm.decide.paired_seed``, those of ``batch/decide.py``, whose runs at k*
+in docs/decide/runs.sqlite are reused), their difference judged against 0.01 with its 95 %
+interval, more seeds (8, 16, 32) where it straddles 0.01 (``paired.csv``; the law's runs in
+``--out``'s ``runs.sqlite``, resumable). The adopted form is the one-standard-error
 rule's (``landscape.adopt``), and the report says which forms clear the bar at every size.
 It also shows the collapse (k*/N against rho N for every size: the sizes on one curve if rho
 N is the variable). Written to ``--out``: ``report.md``, ``misses.csv`` (one row per form,
@@ -27,6 +33,7 @@ ship it). Bad input: one line on stderr, exit status 2.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import datetime
 import json
 import math
@@ -37,7 +44,7 @@ import numpy as np
 import pandas as pd
 
 from swarm_abm import cli, decide, figures, landscape, paper, sweep
-from swarm_abm.params import MODEL_VERSION
+from swarm_abm.params import MODEL_VERSION, Params
 
 ROOT = Path(__file__).resolve().parent.parent
 MAPS = ROOT / "docs"
@@ -45,6 +52,10 @@ SIZES = tuple(sorted(n for sizes in paper.MAPS.values() for n in sizes))
 OUT = Path("runs") / "law"
 MOST_MISSES = 1
 """Misses of each kind a left-out size may have (the bar)."""
+STEPS = paper.PAPER_STEPS
+DECIDED = MAPS / "decide" / "runs.sqlite"
+"""The paired-seed study's store (batch/decide.py): its runs at k* are the law's pairs."""
+LAW_K = "the law's k"
 
 
 def complete_sizes(sizes: tuple[int, ...]) -> dict[int, tuple[int, int]]:
@@ -128,6 +139,118 @@ def misses(
     return pd.DataFrame(rows)
 
 
+def environments(maps: pd.DataFrame, table: pd.DataFrame) -> list[tuple[decide.Environment, int]]:
+    """The band misses of the adopted form, each as a paired-seed environment and the law's k.
+
+    Args:
+        maps: the maps' runs (``decide.map_runs``).
+        table: the adopted form's rows of [`misses`][].
+    """
+    missed = table[table["band_miss"]]
+    envs = {
+        (e.N, round(e.rho, 12)): e for e in decide.environments(maps, tuple(missed["N"].unique()))
+    }
+    out = []
+    for r in missed.itertuples():
+        env = envs[(r.N, round(r.rho, 12))]
+        out.append((dataclasses.replace(env, bar=landscape.NEAR_XI), round(r.law_k)))
+    return out
+
+
+def contenders(env: decide.Environment, law_k: int) -> dict[str, Params]:
+    """The ridge's k* and the law's k at ``env``, the first as ``batch/decide.py`` runs it."""
+    ridge = env.contenders({})[decide.RIDGE]
+    return {decide.RIDGE: ridge, LAW_K: ridge.replace(k=law_k)}
+
+
+def paired(
+    table: pd.DataFrame, env: decide.Environment, law_k: int, stages: tuple[int, ...]
+) -> dict:
+    """The law's k against k* at ``env`` on the paired seeds in ``table``.
+
+    Returns:
+        ``shortfall`` (Xi(k*) - Xi(the law's k), a ``decide.Difference``, NaN before any
+        run), ``verdict`` (``within`` 0.01, ``misses`` or ``undecided``), ``reason`` (why it
+        has the seeds it has) and ``wanted`` (the seeds it asks for).
+    """
+    both = contenders(env, law_k)
+    seeds = [decide.paired_seed(both[decide.RIDGE], r) for r in range(stages[-1])]
+    xi = {name: decide.paired(table, p, seeds, STEPS) for name, p in both.items()}
+    common = xi[decide.RIDGE].index.intersection(xi[LAW_K].index)
+    if common.size == 0:
+        empty = decide.Difference(math.nan, math.nan, 0, -math.inf, math.inf)
+        return {
+            "shortfall": empty,
+            "verdict": "undecided",
+            "reason": "running",
+            "wanted": stages[0],
+        }
+    shortfall = decide.Difference.of(xi[decide.RIDGE][common], xi[LAW_K][common])
+    side = shortfall.verdict(env.bar)
+    return {
+        "shortfall": shortfall,
+        "verdict": {"below": "within", "above": "misses"}.get(side, "undecided"),
+        "reason": decide.stop_reason(shortfall, env.bar, stages),
+        "wanted": decide.seeds_wanted(shortfall, env.bar, stages),
+    }
+
+
+def decide_paired(maps, table, args) -> pd.DataFrame:
+    """Run the law's k and k* on paired seeds at every band miss, stage by stage; the verdicts.
+
+    Runs already stored in the paired-seed study's store ([`DECIDED`][]) or in ``--out``'s
+    are not run again; new ones go to ``--out``'s ``runs.sqlite``.
+    """
+    envs = environments(maps, table)
+    store = sweep.Store(args.out / "runs.sqlite")
+    shared = sweep.Store(DECIDED).table() if DECIDED.exists() else None
+
+    def stored() -> pd.DataFrame:
+        return pd.concat([t for t in (shared, store.table()) if t is not None], ignore_index=True)
+
+    while True:
+        have = stored()
+        judged = [paired(have, env, k, args.stages) for env, k in envs]
+        keys = set(have["key"])
+        todo = [
+            decide.paired_run(p, r, STEPS)
+            for (env, k), j in zip(envs, judged, strict=True)
+            for p in contenders(env, k).values()
+            for r in range(j["wanted"])
+        ]
+        todo = [run for run in todo if run.key not in keys]
+        if not todo:
+            break
+        print(f"law: {len(todo)} paired runs for up to {max(j['wanted'] for j in judged)} seeds")
+        sweep.execute(todo, store, args.processes, progress=not args.no_progress)
+    rows = []
+    for (env, k), j in zip(envs, judged, strict=True):
+        d = j["shortfall"]
+        rows.append(
+            {
+                "N": env.N,
+                "rho": env.rho,
+                "k_star": env.k_star,
+                "law_k": k,
+                "seeds": d.n,
+                "shortfall": d.mean,
+                "shortfall_sem": d.sem,
+                "shortfall_low": d.low,
+                "shortfall_high": d.high,
+                "verdict": j["verdict"],
+                "stopped": j["reason"],
+            }
+        )
+    return pd.DataFrame(rows, columns=PAIRED_COLUMNS)
+
+
+PAIRED_COLUMNS = (
+    "N", "rho", "k_star", "law_k", "seeds", "shortfall", "shortfall_sem", "shortfall_low",
+    "shortfall_high", "verdict", "stopped",
+)  # fmt: skip
+"""The columns of ``paired.csv``: one row per band miss of the adopted form."""
+
+
 def verdicts(table: pd.DataFrame) -> pd.DataFrame:
     """Per form and left-out size: the densities judged, both misses, and the bar."""
     out = table.groupby(["form", "N"], sort=False).agg(
@@ -189,8 +312,8 @@ def draw_collapse(banded: pd.DataFrame, fit: landscape.LawFit, path: Path) -> No
     plt.close(fig)
 
 
-def report(args, counts, judged, adopted, table, fit) -> str:
-    """The report (Markdown)."""
+def report(args, counts, judged, adopted, table, fit, decided=None) -> str:
+    """The report (Markdown); ``decided``: the band misses on paired seeds, if run."""
     now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     used = sorted(table["N"].unique())
     lines = [
@@ -261,7 +384,44 @@ def report(args, counts, judged, adopted, table, fit) -> str:
         f"**{adopted.form.text}**, fitted on every size: `{fit.formula()}` (residual s = "
         f"{fit.s:.3f} in log k*, {fit.dof} degrees of freedom). Written to law.json.",
     ]
+    if decided is not None:
+        lines += _paired_lines(decided, args)
     return "\n".join(lines) + "\n"
+
+
+def _paired_lines(decided: pd.DataFrame, args) -> list[str]:
+    """The report's section on the adopted form's band misses, decided on paired seeds."""
+    counts = decided.groupby("N")["verdict"].value_counts().unstack(fill_value=0)
+    lines = [
+        "",
+        "## The adopted form's band misses on paired seeds",
+        "",
+        f"Each band miss of the adopted form: Xi(k*) - Xi(the law's k) on the same seeds (those "
+        f"of batch/decide.py), with its 95 % interval, judged against {landscape.NEAR_XI}: "
+        "**within** (the interval below it: the law's k is near-optimal after all), "
+        "**misses** (above it) or undecided; seeds "
+        f"{', '.join(map(str, args.stages))} where the interval straddles it, to a standard "
+        f"error of {decide.SEM_CAP} (the cap) at most. In paired.csv.",
+        "",
+        "| N | within / misses / undecided |",
+        "|---|---|",
+    ]
+    for n, row in counts.iterrows():
+        lines.append(
+            f"| {n} | {row.get('within', 0)} / {row.get('misses', 0)} / {row.get('undecided', 0)} |"
+        )
+    lines += [
+        "",
+        "| N | rho | k* | the law's k | Xi(k*) - Xi(law's k) (95 %) | seeds | verdict | stopped |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in decided.itertuples():
+        interval = f"{r.shortfall:+.3f} ({r.shortfall_low:+.3f}..{r.shortfall_high:+.3f})"
+        lines.append(
+            f"| {r.N} | {r.rho:.4g} | {r.k_star} | {r.law_k} | {interval} | {r.seeds} | "
+            f"{r.verdict} | {r.stopped} |"
+        )
+    return lines
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -275,7 +435,20 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument(
         "--partial", action="store_true", help="Fit on sizes whose map is not complete too."
     )
+    parser.add_argument(
+        "--paired", action="store_true", help="Decide the band misses on paired seeds."
+    )
+    parser.add_argument(
+        "--most-seeds", type=int, default=32, help="The paired seeds' ceiling. Default: 32."
+    )
+    parser.add_argument("--processes", type=int, help="Worker processes. Default: one per core.")
+    parser.add_argument("--no-progress", action="store_true", help="Show no progress bar.")
     args = parser.parse_args(argv)
+    if args.processes is not None and args.processes < 1:
+        cli.fail("law", f"--processes: got {args.processes}, expected an integer >= 1")
+    if args.most_seeds < decide.STAGES[0]:
+        cli.fail("law", f"--most-seeds: got {args.most_seeds}, expected >= {decide.STAGES[0]}")
+    args.stages = (*(n for n in decide.STAGES if n < args.most_seeds), args.most_seeds)
     unknown = sorted(set(args.sizes) - set(SIZES))
     if unknown:
         cli.fail("law", f"--sizes: no map of N = {unknown[0]} (mapped: {SIZES})")
@@ -304,11 +477,15 @@ def main(argv: list[str] | None = None) -> int:
     table = misses(judged, banded, points)
     args.out.mkdir(parents=True, exist_ok=True)
     table.to_csv(args.out / "misses.csv", index=False)
+    decided = None
+    if args.paired:
+        decided = decide_paired(maps, table[table["form"] == adopted.form.name], args)
+        decided.to_csv(args.out / "paired.csv", index=False)
     fit = adopted.fit
     draw_collapse(banded, fit, args.out / "collapse.png")
     provenance = {"command": "python batch/law.py " + " ".join(args.argv), "sizes": sizes}
     (args.out / "law.json").write_text(json.dumps(landscape.law_record(fit, provenance), indent=1))
-    text = report(args, counts, judged, adopted, table, fit)
+    text = report(args, counts, judged, adopted, table, fit, decided)
     (args.out / "report.md").write_text(text)
     print(text)
     return 0

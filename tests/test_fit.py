@@ -3,6 +3,7 @@
 import sqlite3
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -123,6 +124,28 @@ def test_a_search_prunes_by_stages_and_started_again_reruns_no_stored_run(tmp_pa
     finals_again = pd.read_csv(tmp_path / "finalists.csv")
     added += densities * 2 * len(set(finals_again["trial"]) - set(finals["trial"]))
     assert _runs(tmp_path) == before + added  # the new candidate's runs and new finalists' only
+
+
+@pytest.mark.slow
+def test_a_candidate_asked_before_a_stop_is_told_on_resuming_and_reports_no_stage_twice(
+    tmp_path, monkeypatch
+):
+    _search(tmp_path, 2, monkeypatch)
+    storage = f"sqlite:///{tmp_path / 'study.sqlite'}"
+    study = optuna.load_study(study_name="law_k", storage=storage)
+    first = study.trials[0]  # the defaults: every run of their first stage is stored
+    study.enqueue_trial(first.params)
+    stale = study.ask()
+    for name, space in fit_adaptive_k.RULES["law_k"].space.items():
+        space.suggest(stale, name)
+    stale.report(first.intermediate_values[1], 1)  # then the stop, before it was told
+    with warnings.catch_warnings():
+        # Optuna warns (and ignores the value) when a stage is reported a second time.
+        warnings.filterwarnings("error", message="The reported value is ignored")
+        _search(tmp_path, 2, monkeypatch)
+    again = optuna.load_study(study_name="law_k", storage=storage).trials[stale.number]
+    assert again.state in (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED)
+    assert again.intermediate_values[1] == first.intermediate_values[1]
 
 
 @pytest.mark.parametrize(

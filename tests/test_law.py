@@ -1,5 +1,6 @@
 """batch/law.py: the law refitted on every size mapped, judged on the sizes it left out."""
 
+import dataclasses
 import importlib.util
 import json
 from pathlib import Path
@@ -8,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import landscape
+from swarm_abm import decide, landscape, sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -125,3 +126,89 @@ def test_the_xi_lost_at_the_law_s_k_is_read_between_the_k_run_against_xi_star_he
     assert row.xi_at_law_k == pytest.approx(0.41)
     assert row.xi_lost == pytest.approx(0.50 - 0.41)  # against Xi* held out, not the map's 0.52
     assert "xi_lost" not in law.misses([judged], banded).columns
+
+
+def _paired_table(law, env, law_k, loss, scatter, seeds=8):
+    """Stored runs of k* and the law's k on ``seeds`` paired seeds: the law's Xi ``loss`` lower,
+    each seed's pair apart by a scatter of ``scatter`` (common to a seed: the pairing)."""
+    both = law.contenders(env, law_k)
+    rng = np.random.default_rng(1)
+    shared, own = rng.normal(0.4, 0.05, seeds), rng.normal(0, scatter, seeds)
+    rows = [
+        (decide.paired_run(both[decide.RIDGE], r, law.STEPS).key, shared[r]) for r in range(seeds)
+    ]
+    rows += [
+        (decide.paired_run(both[law.LAW_K], r, law.STEPS).key, shared[r] - loss + own[r])
+        for r in range(seeds)
+    ]
+    return pd.DataFrame(rows, columns=["key", "xi"])
+
+
+ENV = decide.Environment(N=50, L=40.0, rho=50 / 1600, k_star=20, fixed_k=15, bar=0.01)
+
+
+def test_the_law_s_k_meets_k_star_on_its_seeds_and_a_miss_is_decided_against_0_01():
+    law = _script()
+    both = law.contenders(ENV, 30)
+    assert (both[decide.RIDGE].k, both[law.LAW_K].k) == (20, 30)
+    assert both[decide.RIDGE] == ENV.contenders({})[decide.RIDGE]  # batch/decide.py's run
+    same = [decide.paired_seed(p, r) for p in both.values() for r in range(3)]
+    assert same[:3] == same[3:]
+    stages = (8, 16, 32)
+    far = law.paired(_paired_table(law, ENV, 30, 0.05, 0.005), ENV, 30, stages)
+    assert (far["verdict"], far["reason"], far["shortfall"].n) == ("misses", "decided", 8)
+    assert far["shortfall"].mean == pytest.approx(0.05, abs=0.01)
+    near = law.paired(_paired_table(law, ENV, 30, 0.0, 0.002), ENV, 30, stages)
+    assert near["verdict"] == "within"
+    straddles = law.paired(_paired_table(law, ENV, 30, 0.01, 0.02), ENV, 30, stages)
+    assert (straddles["verdict"], straddles["wanted"]) == ("undecided", 16)
+    none = law.paired(pd.DataFrame(columns=["key", "xi"]), ENV, 30, stages)
+    assert (none["reason"], none["wanted"]) == ("running", 8)
+
+
+def test_the_paired_stage_runs_the_seeds_wanted_once_and_started_again_runs_nothing(
+    tmp_path, monkeypatch
+):
+    law = _script()
+    small = decide.Environment(N=12, L=12.0, rho=12 / 144, k_star=5, fixed_k=4, bar=0.01)
+    monkeypatch.setattr(law, "STEPS", 200)  # the mechanics, not the science
+    monkeypatch.setattr(law, "DECIDED", tmp_path / "none.sqlite")
+    monkeypatch.setattr(law, "environments", lambda maps, table: [(small, 7)])
+    args = law.parse(["--paired", "--most-seeds", "8", "--out", str(tmp_path), "--no-progress"])
+    args.processes = 1
+    decided = law.decide_paired(None, None, args)
+    assert tuple(decided.columns) == law.PAIRED_COLUMNS
+    assert decided[["N", "k_star", "law_k", "seeds"]].values.tolist() == [[12, 5, 7, 8]]
+    stored = sweep.Store(tmp_path / "runs.sqlite").table()
+    assert sorted(stored["k"].value_counts().items()) == [(5, 8), (7, 8)]
+    again = law.decide_paired(None, None, args)
+    assert len(sweep.Store(tmp_path / "runs.sqlite").table()) == 16
+    pd.testing.assert_frame_equal(decided, again)
+
+
+def test_a_bad_paired_option_is_one_line_and_status_2(capsys):
+    for argv, message in (
+        (["--most-seeds", "4"], "--most-seeds: got 4, expected >= 8"),
+        (["--processes", "0"], "--processes: got 0, expected an integer >= 1"),
+    ):
+        with pytest.raises(SystemExit) as stop:
+            _script().parse(argv)
+        assert stop.value.code == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and message in err
+
+
+def test_only_band_misses_are_decided_each_against_0_01_at_the_law_s_rounded_k(monkeypatch):
+    law = _script()
+    other = decide.Environment(N=50, L=30.0, rho=50 / 900, k_star=12, fixed_k=15, bar=0.02)
+    at_bar = dataclasses.replace(ENV, bar=0.02)  # batch/decide.py's bar for N = 50
+    monkeypatch.setattr(law.decide, "environments", lambda maps, sizes: [at_bar, other])
+    table = pd.DataFrame(
+        {
+            "N": [50, 50],
+            "rho": [50 / 1600, 50 / 900],
+            "law_k": [26.6, 14.2],
+            "band_miss": [True, False],
+        }
+    )
+    assert law.environments(None, table) == [(dataclasses.replace(ENV, bar=0.01), 27)]
