@@ -1288,3 +1288,130 @@ def test_a_finding_is_never_changed_once_made():
     finding = claims.Finding("a claim", "our numbers")
     with pytest.raises(dataclasses.FrozenInstanceError):
         finding.ours = "other numbers"
+
+
+def test_k_5_at_xi_0_8_exactly_tracks_well():
+    # k = 5's Xi capped at 0.8: 0.8 exactly throughout the band 0.08..1, Theta 0.5 there.
+    def xi(p):
+        return min(xi_of(p), claims.TRACKS_WELL) if p.k == 5 else xi_of(p)
+
+    world = table(density(**N50_K4), xi, lambda p: 1 - xi_of(p) if p.k == 35 else 0.5)
+    claim = claims.theta_extremes(world)
+    assert claim.verdict == HOLDS, claim.ours
+    assert "9 of 9 densities with Xi >= 0.8, Theta there 0.5..0.5" in claim.ours, claim.ours
+
+
+def test_losses_that_share_one_k_beyond_k_star_have_no_range_to_compare():
+    # N = 20's k* is N - 1 = 19 (no loss beyond it), where the other sizes' losses have begun:
+    # the curves share k = 19 (k/N = 0.95) alone, a point, not a range.
+    world = _peaked(lambda n: 19 if n == 20 else int(0.3 * n), lambda n, k: (k / n - 0.3) ** 2)
+    claim = claims.losses_scale_with_k_over_N(world)
+    assert "against k/N nan, against k nan" in claim.ours, claim.ours
+    assert set(claim.numbers) == {"against k/N"} and claim.verdict == FAILS
+
+
+def test_half_the_pairs_of_k_must_cross_and_one_crossing_inside_is_partly():
+    # k = 5 and 20 cross inside the transition (at Xi 0.1 .. 0.3), as in the test above.
+    low, high = [0.0, 0.02, 0.3, 0.6, 0.9, 1.0], [0.0, 0.1, 0.2, 0.5, 0.8, 1.0]
+    # k = 10 ahead of k = 5 only at 3e-3 (Xi 0.06: below the transition), never behind 20.
+    two = claims.crossover_in_transition(
+        curves_table({5: low, 10: [0.0, 0.06, 0.2, 0.5, 0.8, 1.0], 20: high})
+    )
+    assert two.value("pairs", "pairs that cross") == 2
+    assert two.value("pairs", "crossings inside the transition") == 1
+    assert two.verdict == PARTLY, two.ours  # 2 of 3 pairs cross, 1 of the 2 inside
+    # k = 10 ahead of both everywhere: it crosses neither, one pair of three crosses.
+    one = claims.crossover_in_transition(
+        curves_table({5: low, 10: [0.0, 0.2, 0.35, 0.65, 0.95, 1.0], 20: high})
+    )
+    assert one.value("pairs", "pairs that cross") == 1
+    assert one.value("pairs", "crossings inside the transition") == 1
+    assert one.verdict == FAILS, one.ours
+
+
+def test_theta_star_within_exactly_0_1_is_a_plateau():
+    # From Xi* = 0.3 on Theta* spans 0.2 - 0.1, which is 0.1 exactly.
+    ridge = pd.DataFrame(
+        {"xi_star": [0.2, 0.3, 0.4, 0.6, 0.8], "theta_star": [0.5, 0.2, 0.1, 0.2, 0.1]}
+    )
+    assert claims.theta_star_plateau(ridge)[0] == pytest.approx(0.3)
+
+
+def test_a_density_where_the_best_k_has_xi_0_1_exactly_tracks():
+    # Every k at Xi 0.1 at rho = 3e-3, where Theta rises with k; it falls with k elsewhere.
+    def theta(p):
+        return p.k / 50 if round(p.rho, 6) == 3e-3 else 1 - p.k / 50
+
+    ks = (5, 10, 20, 30, 40)
+    world = curves_table({k: [0.0, 0.1, 0.5, 0.9, 1.0, 1.0] for k in ks}, theta=theta)
+    claim = claims.low_k_explores_more(world)
+    assert "below -0.8 at 4 of 5 densities" in claim.ours, claim.ours
+    assert claim.verdict == PARTLY  # 80 %: short of 90 %
+
+
+def test_a_transition_of_one_density_has_no_fall_of_theta():
+    one = curves_table({k: [0.0, 0.02, 0.5, 0.96, 1.0, 1.0] for k in (5, 15, 20, 35)})
+    claim = claims.theta_falls_as_xi_rises(one)
+    assert math.isnan(claim.value("k=5", claims.THETA_FALLS.quantity))
+    assert "k=5: nan, fall nan (1 densities)" in claim.ours, claim.ours
+
+
+def test_a_density_near_the_high_phase_where_every_n_tracks_alike_is_not_left_out():
+    # Every N at the same densities, Xi rising with N, but at k = 10 all at 0.8 exactly for
+    # rho 0.035 .. 0.071: there Spearman(N, Xi) is undefined, and so is k = 10's mean.
+    rhos = np.geomspace(1e-3, 1, 31)
+    points = [
+        Params(N=n, k=k, L=math.sqrt(n / rho))
+        for n in (20, 30, 40, 50)
+        for k in claims.values("fig1", "k")
+        if k <= n - 1
+        for rho in rhos
+    ]
+
+    def xi(p):
+        if p.k == 10 and 10**-1.45 < p.rho < 10**-1.15:
+            return 0.8
+        return logistic(p.rho, -1.5) + (p.N - 20) / 1000
+
+    claim = claims.larger_swarms_near_high_phase(table(points, xi))
+    assert math.isnan(claim.value("k=10", claims.TRACKS_WITH_N.quantity)), claim.ours
+    assert claim.value("k=15", claims.TRACKS_WITH_N.quantity) == pytest.approx(1.0)
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_a_rank_correlation_of_values_spanning_exactly_1_is_defined():
+    assert claims._spearman([0.0, 0.5, 1.0], [0.1, 0.2, 0.3]) == pytest.approx(1.0)
+
+
+def test_one_curve_of_fig_2_is_enough_to_judge_clustering():
+    world = WORLDS["clustering_onset"][HOLDS]()
+    claim = claims.evaluate(claims.clustering_onset, world[world["k"] == 5])
+    assert claim.verdict == HOLDS, claim.ours
+    assert claim.ours.endswith("; not in the data: N=50 k=15, N=50 k=20, N=50 k=35."), claim.ours
+
+
+def test_a_map_without_transition_densities_says_so_for_the_law():
+    below = _map(_falling, xi_star=lambda rho: 0.05)  # Xi* below the transition everywhere
+    claim = claims.evaluate(claims.k_star_law, below)
+    assert claim.verdict == claims.NO_DATA
+    assert claim.ours == "runs missing: no N with 1 transition densities that have a k sweep"
+
+
+def test_a_weak_trend_of_the_transition_s_start_with_k_is_none():
+    # In log10 rho: starts ranked 3, 5, 4, 1, 2 by k (Spearman -0.6), full tracking later
+    # with every k (+1).
+    start = {5: -2.2, 10: -2.0, 20: -2.1, 30: -2.4, 40: -2.3}
+    full = {5: -1.5, 10: -1.4, 20: -1.3, 30: -1.2, 40: -1.1}
+
+    def xi(p):  # a sigmoid at 0.1 at rho = 10^start and 0.95 at 10^full
+        width = (full[p.k] - start[p.k]) / math.log(9 * 19)
+        return logistic(p.rho, start[p.k] + width * math.log(9), width=width)
+
+    claim = claims.curves_cross(table(density(**N50_K5), xi))
+    assert claim.value("start", claims.EARLIER_START.quantity) == pytest.approx(-0.6)
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_fig_4c_with_all_its_densities_names_none_missing():
+    claim = claims.theta_star_constant(WORLDS["theta_star_constant"][HOLDS]())
+    assert claim.ours.endswith("; range 0.000."), claim.ours
