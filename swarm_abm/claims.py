@@ -835,7 +835,8 @@ def larger_swarms_explore_more(runs: pd.DataFrame | Data) -> Finding:
     k of Fig. 5 (a mean rank correlation on a shared grid of log rho, `EXPLORES_WITH_N`).
     """
     runs = Data.of(runs).runs
-    found = present(runs, labelled("fig5", k=max(values("fig5", "k"))), at_least=2)
+    # A rank correlation with N needs three sizes (two always rank +-1: `_spearman` is NaN).
+    found = present(runs, labelled("fig5", k=max(values("fig5", "k"))), at_least=3)
     curves = {label["N"]: c for label, c in found}
     xi, theta = _on_log_grid(curves, "xi"), _on_log_grid(curves, "theta")
     theta = theta[xi.mean(axis=1) >= phases.XI_LOW]

@@ -1415,3 +1415,10 @@ def test_a_weak_trend_of_the_transition_s_start_with_k_is_none():
 def test_fig_4c_with_all_its_densities_names_none_missing():
     claim = claims.theta_star_constant(WORLDS["theta_star_constant"][HOLDS]())
     assert claim.ours.endswith("; range 0.000."), claim.ours
+
+
+def test_larger_swarms_explore_more_needs_three_sizes_of_fig_5():
+    # Two sizes always rank +-1: no rank correlation, so no data rather than "does not hold".
+    world = _explore_by_N({30: 0.5, 40: 0.6, 50: 0.7})
+    claim = claims.evaluate(claims.larger_swarms_explore_more, world[world["N"] != 30])
+    assert claim.verdict == claims.NO_DATA and "(need 3)" in claim.ours, claim.ours
