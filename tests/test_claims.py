@@ -1422,3 +1422,47 @@ def test_larger_swarms_explore_more_needs_three_sizes_of_fig_5():
     world = _explore_by_N({30: 0.5, 40: 0.6, 50: 0.7})
     claim = claims.evaluate(claims.larger_swarms_explore_more, world[world["N"] != 30])
     assert claim.verdict == claims.NO_DATA and "(need 3)" in claim.ours, claim.ours
+
+
+def test_a_mean_xi_over_n_of_exactly_0_7_is_near_the_high_phase():
+    # Every N at the same densities; at k = 10 every N flat from rho 0.32 on, at 0.7 - 1/8,
+    # 0.7, 0.7 and 0.7 + 1/8 (their mean 0.7 exactly), at 0 below; the other k hold.
+    rhos = np.geomspace(1e-3, 1, 31)
+    points = [
+        Params(N=n, k=k, L=math.sqrt(n / rho))
+        for n in (20, 30, 40, 50)
+        for k in claims.values("fig1", "k")
+        if k <= n - 1
+        for rho in rhos
+    ]
+    edge = {20: -0.125, 30: 0.0, 40: 0.0, 50: 0.125}
+
+    def xi(p):
+        if p.k == 10:
+            return claims.UPPER_TRANSITION + edge[p.N] if p.rho > 0.3 else 0.0
+        return logistic(p.rho, -1.5) + (p.N - 20) / 1000
+
+    claim = claims.larger_swarms_near_high_phase(table(points, xi))
+    assert claim.value("k=10", claims.TRACKS_WITH_N.quantity) > claims.TRACKS_WITH_N.holds
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_check_all_reads_a_figure_s_result_only_of_the_same_settings():
+    sweeps = FIGURES["fig7"].panels[0].curve_points(False, Params())
+    world = table(  # the figure's own grid, Xi peaked at k* = 0.3 N and lower at k = N - 1
+        [p for _, points in sweeps for p in points],
+        lambda p: 0.5 + p.N / 200 - abs(p.k - 0.3 * p.N) / 100,
+    )
+    drawn = analysis.analyse("fig7", world, base=Params())
+    panel = drawn.panels[0]  # its optima moved to k = N - 1: no optimum inside
+    moved = dataclasses.replace(panel, optima=panel.optima.assign(k_star=panel.optima["N"] - 1))
+    edited = dataclasses.replace(drawn, panels=(moved, *drawn.panels[1:]))
+    other = dataclasses.replace(edited, base=Params.preset("reference"))
+
+    def optimum_row(result):
+        rows = claims.check_all(world, published=False, figures=["fig7"], results={"fig7": result})
+        return next(row for row in rows if row.quote == claims.optimum_per_size.quote)
+
+    assert Params.preset(FIGURES["fig7"].preset) == Params()  # the runs' settings
+    assert optimum_row(edited).verdict == PARTLY  # the figure's optima, read
+    assert optimum_row(other).verdict == HOLDS  # another preset's: the check's own
