@@ -1311,7 +1311,7 @@ def test_losses_that_share_one_k_beyond_k_star_have_no_range_to_compare():
 
 
 def test_half_the_pairs_of_k_must_cross_and_one_crossing_inside_is_partly():
-    # k = 5 and 20 cross inside the transition (at Xi 0.1 .. 0.3), as in the test above.
+    # k = 5 and 20 cross inside the transition: k = 20 ahead at 3e-3 (Xi 0.1), k = 5 from 1e-2.
     low, high = [0.0, 0.02, 0.3, 0.6, 0.9, 1.0], [0.0, 0.1, 0.2, 0.5, 0.8, 1.0]
     # k = 10 ahead of k = 5 only at 3e-3 (Xi 0.06: below the transition), never behind 20.
     two = claims.crossover_in_transition(
@@ -1320,7 +1320,7 @@ def test_half_the_pairs_of_k_must_cross_and_one_crossing_inside_is_partly():
     assert two.value("pairs", "pairs that cross") == 2
     assert two.value("pairs", "crossings inside the transition") == 1
     assert two.verdict == PARTLY, two.ours  # 2 of 3 pairs cross, 1 of the 2 inside
-    # k = 10 ahead of both everywhere: it crosses neither, one pair of three crosses.
+    # k = 10 never behind either (ahead from 3e-3 to 0.1): one pair of three crosses.
     one = claims.crossover_in_transition(
         curves_table({5: low, 10: [0.0, 0.2, 0.35, 0.65, 0.95, 1.0], 20: high})
     )
