@@ -1003,6 +1003,14 @@ def test_clustering_curves_that_start_inside_the_transition_are_not_judged_no_da
     assert claim.verdict == claims.NO_DATA and "not judged" in claim.ours
 
 
+def test_a_clustering_curve_not_judged_leaves_the_others_judged():
+    runs = WORLDS["clustering_onset"][HOLDS]()
+    first = runs[(runs["k"] != 5) | (runs["xi"] >= 0.1)]  # k = 5 (the first) starts inside
+    claim = claims.clustering_onset(first)
+    assert set(claim.numbers) == {"k=15", "k=20", "k=35"} and "k=5: not judged" in claim.ours
+    assert claim.verdict == HOLDS, claim.ours
+
+
 # -- where Theta* is constant ----------------------------------------------------------------
 
 
@@ -1194,6 +1202,7 @@ def test_theta_s_fall_is_from_the_transition_s_first_density_to_its_last():
 def test_the_claims_texts_name_the_ends_they_read():
     extremes = claims.theta_extremes(WORLDS["theta_extremes"][HOLDS]())
     assert f"for {claims.HIGH_END[0]} <= " in extremes.claim
+    assert "Xi >= 0.8 for 0.08 <= rho <= 1 (N = 50)" in extremes.claim, extremes.claim
     assert "k=5, 0.08 <= rho <= 1: " in extremes.ours, extremes.ours
     falls = claims.k_star_falls_across_the_map(WORLDS["k_star_falls_across_the_map"][HOLDS]())
     # k* at the map's lowest density first, to k* at its highest
@@ -1282,6 +1291,7 @@ def test_the_10_90_percent_range_of_theta_star_takes_half_of_one_outlying_densit
         claim = claims.theta_star_constant_across_the_map(runs[runs["N"] == 20])
         range_ = claim.value("N=20", claims.THETA_STAR_PERCENTILES.quantity)
         assert range_ == pytest.approx(0.145) and claim.verdict == HOLDS, claim.ours
+        assert "6 densities, Theta* " in claim.ours and ", 10-90% range 0.145." in claim.ours
 
 
 def test_a_finding_is_never_changed_once_made():
