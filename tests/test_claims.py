@@ -724,6 +724,7 @@ def test_a_weak_fall_of_theta_with_k_is_not_enough():
     claim = claims.low_k_explores_more(table(density(**N50_K5), xi_of, lambda p: weak[p.k]))
     assert claim.verdict == FAILS, claim.ours
     assert claim.value("densities", "median Spearman(k, Theta)") == pytest.approx(-0.5)
+    assert ": below -0.8 at 0 of " in claim.ours, claim.ours
 
 
 def test_the_baseline_is_named_for_its_own_low_density_xi():
@@ -1366,9 +1367,9 @@ def test_a_transition_of_one_density_has_no_fall_of_theta():
     assert "k=5: nan, fall nan (1 densities)" in claim.ours, claim.ours
 
 
-def test_a_density_near_the_high_phase_where_every_n_tracks_alike_is_not_left_out():
-    # Every N at the same densities, Xi rising with N, but at k = 10 all at 0.8 exactly for
-    # rho 0.035 .. 0.071: there Spearman(N, Xi) is undefined, and so is k = 10's mean.
+def _fig1_on_one_grid(xi):
+    """Fig. 1's curves, every N at the same 31 densities (1e-3 to 1), Xi ``xi(p)``: on the
+    claims' shared grid of log rho, a row then lies between the same two densities of each N."""
     rhos = np.geomspace(1e-3, 1, 31)
     points = [
         Params(N=n, k=k, L=math.sqrt(n / rho))
@@ -1377,13 +1378,19 @@ def test_a_density_near_the_high_phase_where_every_n_tracks_alike_is_not_left_ou
         if k <= n - 1
         for rho in rhos
     ]
+    return table(points, xi)
+
+
+def test_a_density_near_the_high_phase_where_every_n_tracks_alike_is_not_left_out():
+    # Every N at the same densities, Xi rising with N, but at k = 10 all at 0.8 exactly for
+    # rho 0.035 .. 0.071: there Spearman(N, Xi) is undefined, and so is k = 10's mean.
 
     def xi(p):
         if p.k == 10 and 10**-1.45 < p.rho < 10**-1.15:
             return 0.8
         return logistic(p.rho, -1.5) + (p.N - 20) / 1000
 
-    claim = claims.larger_swarms_near_high_phase(table(points, xi))
+    claim = claims.larger_swarms_near_high_phase(_fig1_on_one_grid(xi))
     assert math.isnan(claim.value("k=10", claims.TRACKS_WITH_N.quantity)), claim.ours
     assert claim.value("k=15", claims.TRACKS_WITH_N.quantity) == pytest.approx(1.0)
     assert claim.verdict == PARTLY, claim.ours
@@ -1437,14 +1444,6 @@ def test_larger_swarms_explore_more_needs_three_sizes_of_fig_5():
 def test_a_mean_xi_over_n_of_exactly_0_7_is_near_the_high_phase():
     # Every N at the same densities; at k = 10 every N flat from rho 0.32 on, at 0.7 - 1/8,
     # 0.7, 0.7 and 0.7 + 1/8 (their mean 0.7 exactly), at 0 below; the other k hold.
-    rhos = np.geomspace(1e-3, 1, 31)
-    points = [
-        Params(N=n, k=k, L=math.sqrt(n / rho))
-        for n in (20, 30, 40, 50)
-        for k in claims.values("fig1", "k")
-        if k <= n - 1
-        for rho in rhos
-    ]
     edge = {20: -0.125, 30: 0.0, 40: 0.0, 50: 0.125}
 
     def xi(p):
@@ -1452,7 +1451,7 @@ def test_a_mean_xi_over_n_of_exactly_0_7_is_near_the_high_phase():
             return claims.UPPER_TRANSITION + edge[p.N] if p.rho > 0.3 else 0.0
         return logistic(p.rho, -1.5) + (p.N - 20) / 1000
 
-    claim = claims.larger_swarms_near_high_phase(table(points, xi))
+    claim = claims.larger_swarms_near_high_phase(_fig1_on_one_grid(xi))
     assert claim.value("k=10", claims.TRACKS_WITH_N.quantity) > claims.TRACKS_WITH_N.holds
     assert claim.verdict == HOLDS, claim.ours
 
@@ -1476,3 +1475,38 @@ def test_check_all_reads_a_figure_s_result_only_of_the_same_settings():
     assert Params.preset(FIGURES["fig7"].preset) == Params()  # the runs' settings
     assert optimum_row(edited).verdict == PARTLY  # the figure's optima, read
     assert optimum_row(other).verdict == HOLDS  # another preset's: the check's own
+
+
+def test_xi_below_0_7_is_not_near_the_high_phase():
+    # Every N at the same densities: larger N track better where Xi >= 0.55, worse below.
+    def xi(p):
+        base = logistic(p.rho, -1.5)
+        sign = 1 if base >= 0.55 else -1
+        return base + sign * base * (1 - base) * (p.N - 20) / 100
+
+    claim = claims.larger_swarms_near_high_phase(_fig1_on_one_grid(xi))
+    assert claim.verdict == HOLDS, claim.ours
+    assert "(densities where the mean Xi over N is 0.7..0.95)" in claim.claim
+
+
+def test_a_curve_of_fig_2_with_no_density_beyond_its_lowest_5_is_not_judged():
+    # The figure's panel, k = 5 cut to its 5 lowest densities, with its start above them all.
+    runs = WORLDS["clustering_onset"][HOLDS]()
+    panel = claims.Data.of(runs).panel("fig2", 1)
+    points, bounds = panel.points, panel.boundaries
+    lowest = points[points["curve"] == "k=5"].nsmallest(claims.LOW_LEVEL, "rho")
+    cut = pd.concat([points[points["curve"] != "k=5"], lowest], ignore_index=True)
+    above = bounds.assign(
+        rho_transition=np.where(bounds["curve"] == "k=5", 1.0, bounds["rho_transition"])
+    )
+    edited = dataclasses.replace(panel, points=cut, boundaries=above)
+    figure = types.SimpleNamespace(panels=(edited, edited))  # a figure's result, as analyse's
+    claim = claims.clustering_onset(claims.Data(runs, {"fig2": figure}))
+    assert set(claim.numbers) == {"k=15", "k=20", "k=35"} and "k=5: not judged" in claim.ours
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_no_optimum_at_low_density_needs_only_the_two_sizes_it_names():
+    world = WORLDS["no_optimum_at_low_density"][HOLDS]()
+    claim = claims.no_optimum_at_low_density(world[world["N"].isin(claims.NO_OPTIMUM_SIZES)])
+    assert set(claim.numbers) == {"N=20", "N=30"} and claim.verdict == HOLDS, claim.ours
