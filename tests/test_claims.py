@@ -1510,3 +1510,50 @@ def test_no_optimum_at_low_density_needs_only_the_two_sizes_it_names():
     world = WORLDS["no_optimum_at_low_density"][HOLDS]()
     claim = claims.no_optimum_at_low_density(world[world["N"].isin(claims.NO_OPTIMUM_SIZES)])
     assert set(claim.numbers) == {"N=20", "N=30"} and claim.verdict == HOLDS, claim.ours
+
+
+def test_a_k_star_that_falls_by_one_k_falls():
+    # From the lowest density up: k* 11, 10, 10, a fall by one and then level.
+    claim = claims.k_star_falls_with_rho(
+        _fig4c(lambda rho: {0.08: 10, 0.056: 10, 0.041: 11}[rho], lambda rho: 0.6)
+    )
+    assert claim.value("densities", claims.K_STAR_FALLS.quantity) == 1
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_lower_k_ahead_by_exactly_0_02_has_not_overtaken():
+    # k = 20 ahead by 0.03 at 1e-3, then behind k = 5 by 0.04 - 0.02, which is 0.02 exactly.
+    level = [0.3, 0.6, 0.9, 1.0]
+    claim = claims.crossover_in_transition(
+        curves_table({5: [0.0, 0.04, *level], 20: [0.03, 0.02, *level]})
+    )
+    assert claim.value("pairs", "pairs that cross") == 0
+    assert "(5/20: no crossing)" in claim.ours, claim.ours
+
+
+def test_a_held_out_error_beyond_twice_the_bar_is_not_even_partly():
+    # k*/N = c_N (rho N)^-0.5 (times the scatter) with c_N = 0.25, 0.36, 0.25: N = 30's
+    # held-out error is between twice and three times the bar, the others within twice.
+    c = {20: 0.25, 30: 0.36, 40: 0.25}
+    claim = claims.k_star_law(
+        _map(lambda rho, n: round(_scatter(rho) * c[n] * n / (rho * n) ** 0.5))
+    )
+    error = claim.bars[0]
+    assert 2 * error.holds < claim.value("N=30", error.quantity) <= 3 * error.holds
+    assert claim.value("N=20", error.quantity) <= 2 * error.holds
+    assert claim.verdict == FAILS, claim.ours
+
+
+def test_the_optimum_s_text_counts_the_sizes_with_an_interior_optimum():
+    holds = claims.optimum_per_size(WORLDS["optimum_per_size"][HOLDS]())
+    assert holds.ours.endswith("; interior optimum for 4 of 4."), holds.ours
+    at_the_end = claims.optimum_per_size(WORLDS["optimum_per_size"][PARTLY]())  # k* = N - 1
+    assert at_the_end.ours.endswith("; interior optimum for 0 of 4."), at_the_end.ours
+
+
+def test_a_k_star_lower_by_one_at_a_larger_size_is_not_ordered():
+    best = {20: 6, 30: 9, 40: 8, 50: 15}
+    world = _peaked(lambda n: best[n], lambda n, k: (k - best[n]) / 100)
+    claim = claims.optimum_per_size(world)
+    assert claim.value("k_star", claims.K_STAR_RISES.quantity) == -1
+    assert claim.verdict == PARTLY, claim.ours
