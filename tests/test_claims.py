@@ -688,7 +688,8 @@ def test_a_bar_is_stated_once_and_the_sentence_and_the_verdict_follow_it(monkeyp
     world = WORLDS["adaptive_outstrips_baseline"][HOLDS]()
     monkeypatch.setattr(claims, "AHEAD", claims.AHEAD._replace(holds=2.0))
     finding = claims.adaptive_outstrips_baseline(world)
-    assert "above it by more than 2.0 somewhere" in finding.claim and finding.verdict == PARTLY
+    stated = "never below it by more than 0.02, above it by more than 2.0 somewhere"
+    assert stated in finding.claim and finding.verdict == PARTLY, finding.claim
 
 
 def test_a_factor_between_2_and_5_is_partly():
@@ -1429,8 +1430,9 @@ def test_a_weak_trend_of_the_transition_s_start_with_k_is_none():
     assert claim.verdict == PARTLY, claim.ours
 
 
-def test_fig_4c_with_all_its_densities_names_none_missing():
+def test_fig_4c_with_all_its_densities_names_them_and_none_missing():
     claim = claims.theta_star_constant(WORLDS["theta_star_constant"][HOLDS]())
+    assert "across rho = 0.041, 0.056, 0.08 (N = 50)" in claim.claim, claim.claim
     assert claim.ours.endswith("; range 0.000."), claim.ours
 
 
@@ -1557,3 +1559,53 @@ def test_a_k_star_lower_by_one_at_a_larger_size_is_not_ordered():
     claim = claims.optimum_per_size(world)
     assert claim.value("k_star", claims.K_STAR_RISES.quantity) == -1
     assert claim.verdict == PARTLY, claim.ours
+
+
+def test_a_curve_tracking_at_rho_1e_3_exactly_is_not_in_the_low_phase():
+    # N = 40's curves also run at L = 200, a density of 40 / 200^2 = 1e-3 exactly, at Xi 0.5.
+    at = [Params(N=40, k=k, L=200.0) for k in (10, 15, 25)]
+    assert {p.rho for p in at} == {claims.LOW_PHASE_RHO}
+    world = table(density() + at, lambda p: 0.5 if p.L == 200.0 else logistic(p.rho, -1.5))
+    claim = claims.three_phases(world)
+    assert claim.value("k=10, N=40", claims.LOW_PHASE.quantity) == 0.5
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_rho_l_rising_to_twice_its_level_clusters_and_to_1_4_times_does_not():
+    # rho_L / rho = 1 + 4 Xi (as in the worlds above), capped at ``top`` times its level.
+    def capped(top):
+        return table(
+            density(**N50_K4), xi_of, rho_local=lambda p: p.rho * min(1 + 4 * xi_of(p), top)
+        )
+
+    assert claims.clustering_onset(capped(2.0)).verdict == HOLDS
+    assert claims.clustering_onset(capped(1.4)).verdict == FAILS
+
+
+def test_xi_rising_with_k_at_a_rank_correlation_of_0_8_is_not_counted_as_rising():
+    # Below k* = 19 of every N: N = 20's Xi in an order of rank correlation 0.8 with k (19
+    # points), the others' rising; beyond 19 Xi falls.
+    order = [1, 2, 3, 4, 5, 6, 7, 8, 14, 18, 16, 12, 13, 9, 15, 11, 17, 10, 19]
+
+    def xi(p):
+        if p.k > 19:
+            return 0.19 - (p.k - 19) / 200
+        return order[p.k - 1] / 100 if p.N == 20 else p.k / 100
+
+    claim = claims.below_k_star_scales_with_k(table(along_k(0.0444), xi))
+    assert claim.value("rises", claims.RISES_WITH_K.quantity) == pytest.approx(0.8)
+    assert "k <= 19: Xi rises with k for 3 of 4;" in claim.ours, claim.ours
+
+
+def test_the_band_s_lowest_density_0_08_is_in_it():
+    # k = 5 tracks well at rho = 0.08 (L = 25) and 0.3, but explores little at 0.08; k = 35
+    # explores little (0.2) everywhere.
+    xi = {5: [0.0, 0.2, 0.5, 0.8, 0.95], 35: [0.0, 0.3, 0.6, 0.9, 1.0]}
+    world = curves_table(
+        xi | {15: xi[35], 20: xi[35]},
+        rhos=(1e-3, 1e-2, 3e-2, 0.08, 0.3),
+        theta=lambda p: 0.2 if p.k != 5 else 0.1 if p.L == 25.0 else 0.5,
+    )
+    claim = claims.theta_extremes(world)
+    assert "2 of 2 densities with Xi >= 0.8, Theta there 0.1..0.5" in claim.ours, claim.ours
+    assert claim.verdict == PARTLY
