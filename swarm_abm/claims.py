@@ -1209,7 +1209,8 @@ def larger_swarms_near_high_phase(runs: pd.DataFrame | Data) -> Finding:
     runs = Data.of(runs).runs
     parts, numbers = [], {}
     for panel in range(3):
-        found = present(runs, grid("fig1", panel), at_least=2)
+        # A rank correlation with N needs three sizes (two always rank +-1: `_spearman` is NaN).
+        found = present(runs, grid("fig1", panel), at_least=3)
         k = found[0][0]["k"]
         xi = _on_log_grid({label["N"]: c for label, c in found}, "xi")
         xi = xi[(xi.mean(axis=1) >= UPPER_TRANSITION) & (xi.mean(axis=1) < phases.XI_HIGH)]

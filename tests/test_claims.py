@@ -1609,3 +1609,11 @@ def test_the_band_s_lowest_density_0_08_is_in_it():
     claim = claims.theta_extremes(world)
     assert "2 of 2 densities with Xi >= 0.8, Theta there 0.1..0.5" in claim.ours, claim.ours
     assert claim.verdict == PARTLY
+
+
+def test_larger_swarms_near_the_high_phase_needs_three_sizes_in_each_panel():
+    # Fig. 1c (k = 25) with N = 40 and 50 only: two sizes always rank +-1, no rank correlation.
+    world = _larger_near_high(lambda k: 1)
+    two = world[(world["k"] != 25) | (world["N"] != 30)]
+    claim = claims.evaluate(claims.larger_swarms_near_high_phase, two)
+    assert claim.verdict == claims.NO_DATA and "(need 3)" in claim.ours, claim.ours
