@@ -1523,14 +1523,16 @@ def test_a_k_star_that_falls_by_one_k_falls():
     assert claim.verdict == HOLDS, claim.ours
 
 
-def test_a_lower_k_ahead_by_exactly_0_02_has_not_overtaken():
+def test_a_lead_of_exactly_0_02_either_way_is_none():
     # k = 20 ahead by 0.03 at 1e-3, then behind k = 5 by 0.04 - 0.02, which is 0.02 exactly.
     level = [0.3, 0.6, 0.9, 1.0]
-    claim = claims.crossover_in_transition(
-        curves_table({5: [0.0, 0.04, *level], 20: [0.03, 0.02, *level]})
-    )
-    assert claim.value("pairs", "pairs that cross") == 0
-    assert "(5/20: no crossing)" in claim.ours, claim.ours
+    behind = curves_table({5: [0.0, 0.04, *level], 20: [0.03, 0.02, *level]})
+    # k = 20 ahead by 0.04 - 0.02 at 1e-3, then behind k = 5 by 0.2.
+    ahead = curves_table({5: [0.02, 0.3, *level], 20: [0.04, 0.1, *level]})
+    for world in (behind, ahead):
+        claim = claims.crossover_in_transition(world)
+        assert claim.value("pairs", "pairs that cross") == 0
+        assert "(5/20: no crossing)" in claim.ours, claim.ours
 
 
 def test_a_held_out_error_beyond_twice_the_bar_is_not_even_partly():
@@ -1617,3 +1619,57 @@ def test_larger_swarms_near_the_high_phase_needs_three_sizes_in_each_panel():
     two = world[(world["k"] != 25) | (world["N"] != 30)]
     claim = claims.evaluate(claims.larger_swarms_near_high_phase, two)
     assert claim.verdict == claims.NO_DATA and "(need 3)" in claim.ours, claim.ours
+
+
+def test_a_k_star_at_n_minus_2_is_inside():
+    world = _peaked(lambda n: n - 2, lambda n, k: (k - n + 2) / 10)  # Xi at N - 1 lower by 0.1
+    claim = claims.optimum_per_size(world)
+    assert claim.value("N=20", claims.INSIDE.quantity) == 1
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_three_k_of_fig_4a_are_enough_to_rank():
+    world = WORLDS["curves_cross"][HOLDS]()
+    claim = claims.curves_cross(world[world["k"].isin((5, 10, 20))])
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_curve_short_of_full_tracking_at_rho_10_to_the_minus_0_5_exactly_fails_there():
+    # N = 30's curves also run at a width where 30 / L^2 is 10^-0.5 exactly, at Xi 0.9.
+    at = [Params(N=30, k=k, L=9.740037464252968) for k in (10, 15, 25)]
+    assert {p.rho for p in at} == {claims.HIGH_PHASE_RHO}
+    world = table(density() + at, lambda p: 0.9 if p in at else logistic(p.rho, -1.5))
+    claim = claims.three_phases(world)
+    assert claim.value("k=10, N=30", claims.HIGH_PHASE.quantity) == 0.9
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_the_law_with_one_transition_density_per_n_is_tried():
+    # Xi* in the transition (0.5) at the lowest density of the map only: too few to fit.
+    one = _map(_falling, xi_star=lambda rho: 0.5 if rho < 0.011 else 0.05)
+    assert {len(part) for part in claims._map_ridge(claims.Data.of(one), at_least=1).values()} == {
+        1
+    }
+    claim = claims.evaluate(claims.k_star_law, one)
+    assert claim.ours.startswith("runs missing: no law: "), claim.ours  # the law's own reason
+
+
+def test_theta_star_s_text_says_from_which_xi_star_it_stays_within_the_bar():
+    claim = claims.theta_star_constant_where_it_can_hold(
+        WORLDS["theta_star_constant_where_it_can_hold"][HOLDS]()
+    )
+    assert re.search(
+        r"N=20: range 0\.000 at Xi\* >= 0\.5, .+ below; within 0\.1 from Xi\* = 0\.\d\d on",
+        claim.ours,
+    ), claim.ours
+
+
+def test_a_density_of_exactly_1e_3_is_in_the_low_phase_of_fig_a1():
+    # Fig. A1's curves above 1e-3 only, and at a width where 50 / L^2 is 1e-3 exactly.
+    at = [Params(N=50, k=20, L=223.60679774997897, n_local=m) for m in (3, 4, 6, 10, 16)]
+    assert {p.rho for p in at} == {claims.LOW_PHASE_RHO}
+    excess = {3: 3.0, 4: 2.5, 6: 2.0, 10: 1.5, 16: 1.2}
+    above = [p for p in density(ns=(50,), ks=(20,), n_locals=tuple(excess)) if p.rho > 1e-3]
+    world = table(above + at, xi_of, rho_local=lambda p: p.rho * (1 + excess[p.n_local]))
+    claim = claims.fewer_neighbours_diverge_more(world)
+    assert claim.verdict == HOLDS, claim.ours
