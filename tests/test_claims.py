@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import analysis, claims, landscape, report
+from swarm_abm import analysis, claims, landscape, phases, report
 from swarm_abm import table as tables
 from swarm_abm.paper import FIGURES, PAPER_WIDTHS
 from swarm_abm.params import Params
@@ -1172,6 +1172,9 @@ def test_three_densities_that_every_k_ran_are_enough_to_look_for_a_crossover():
     three = curves_table({5: [0.02, 0.3, 0.9], 20: [0.1, 0.2, 0.8]}, rhos=(3e-3, 1e-2, 3e-2))
     claim = claims.crossover_in_transition(three)
     assert claim.value("pairs", "pairs that cross") == 1, claim.ours
+    two = curves_table({5: [0.02, 0.3], 20: [0.1, 0.2]}, rhos=(3e-3, 1e-2))
+    with pytest.raises(claims.MissingRuns, match=r"\(need 3\)"):
+        claims.crossover_in_transition(two)
 
 
 def test_xi_spanning_exactly_0_to_1_along_k_still_rises_with_k():
@@ -1673,3 +1676,28 @@ def test_a_density_of_exactly_1e_3_is_in_the_low_phase_of_fig_a1():
     world = table(above + at, xi_of, rho_local=lambda p: p.rho * (1 + excess[p.n_local]))
     claim = claims.fewer_neighbours_diverge_more(world)
     assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_mean_xi_over_n_of_exactly_0_95_is_past_the_high_phase_s_approach():
+    # Every N at the same densities, Xi rising with N below 0.95; at k = 10 every N flat from
+    # rho 0.32 on, at 0.95 + 1/32, 0.95, 0.95 and 0.95 - 1/32 (their mean 0.95 exactly),
+    # falling with N there.
+    edge = {20: 1 / 32, 30: 0.0, 40: 0.0, 50: -1 / 32}
+
+    def xi(p):
+        if p.k == 10 and p.rho > 0.3:
+            return phases.XI_HIGH + edge[p.N]
+        return logistic(p.rho, -1.5) + (p.N - 20) / 1000
+
+    claim = claims.larger_swarms_near_high_phase(_fig1_on_one_grid(xi))
+    assert claim.value("k=10", claims.TRACKS_WITH_N.quantity) == pytest.approx(1.0)
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_an_n_with_one_density_in_the_upper_transition_leaves_the_others_judged():
+    runs = WORLDS["theta_star_constant_where_it_can_hold"][HOLDS]()
+    top = np.sort(runs["rho"].round(9).unique())[-2:]  # N = 20 without its two highest
+    cut = runs[(runs["N"] != 20) | ~runs["rho"].round(9).isin(top)]
+    claim = claims.theta_star_constant_where_it_can_hold(cut)
+    assert "N=20: fewer than 2 densities with Xi* >= 0.5" in claim.ours, claim.ours
+    assert set(claim.numbers) == {"N=30", "N=40"} and claim.verdict == HOLDS
