@@ -835,7 +835,8 @@ def larger_swarms_explore_more(runs: pd.DataFrame | Data) -> Finding:
     k of Fig. 5 (a mean rank correlation on a shared grid of log rho, `EXPLORES_WITH_N`).
     """
     runs = Data.of(runs).runs
-    found = present(runs, labelled("fig5", k=max(values("fig5", "k"))), at_least=2)
+    # A rank correlation with N needs three sizes (two always rank +-1: `_spearman` is NaN).
+    found = present(runs, labelled("fig5", k=max(values("fig5", "k"))), at_least=3)
     curves = {label["N"]: c for label, c in found}
     xi, theta = _on_log_grid(curves, "xi"), _on_log_grid(curves, "theta")
     theta = theta[xi.mean(axis=1) >= phases.XI_LOW]
@@ -1208,7 +1209,8 @@ def larger_swarms_near_high_phase(runs: pd.DataFrame | Data) -> Finding:
     runs = Data.of(runs).runs
     parts, numbers = [], {}
     for panel in range(3):
-        found = present(runs, grid("fig1", panel), at_least=2)
+        # A rank correlation with N needs three sizes (two always rank +-1: `_spearman` is NaN).
+        found = present(runs, grid("fig1", panel), at_least=3)
         k = found[0][0]["k"]
         xi = _on_log_grid({label["N"]: c for label, c in found}, "xi")
         xi = xi[(xi.mean(axis=1) >= UPPER_TRANSITION) & (xi.mean(axis=1) < phases.XI_HIGH)]

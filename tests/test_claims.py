@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from swarm_abm import analysis, claims, landscape, report
+from swarm_abm import analysis, claims, landscape, phases, report
 from swarm_abm import table as tables
 from swarm_abm.paper import FIGURES, PAPER_WIDTHS
 from swarm_abm.params import Params
@@ -688,7 +688,8 @@ def test_a_bar_is_stated_once_and_the_sentence_and_the_verdict_follow_it(monkeyp
     world = WORLDS["adaptive_outstrips_baseline"][HOLDS]()
     monkeypatch.setattr(claims, "AHEAD", claims.AHEAD._replace(holds=2.0))
     finding = claims.adaptive_outstrips_baseline(world)
-    assert "above it by more than 2.0 somewhere" in finding.claim and finding.verdict == PARTLY
+    stated = "never below it by more than 0.02, above it by more than 2.0 somewhere"
+    assert stated in finding.claim and finding.verdict == PARTLY, finding.claim
 
 
 def test_a_factor_between_2_and_5_is_partly():
@@ -724,6 +725,7 @@ def test_a_weak_fall_of_theta_with_k_is_not_enough():
     claim = claims.low_k_explores_more(table(density(**N50_K5), xi_of, lambda p: weak[p.k]))
     assert claim.verdict == FAILS, claim.ours
     assert claim.value("densities", "median Spearman(k, Theta)") == pytest.approx(-0.5)
+    assert ": below -0.8 at 0 of " in claim.ours, claim.ours
 
 
 def test_the_baseline_is_named_for_its_own_low_density_xi():
@@ -1003,6 +1005,14 @@ def test_clustering_curves_that_start_inside_the_transition_are_not_judged_no_da
     assert claim.verdict == claims.NO_DATA and "not judged" in claim.ours
 
 
+def test_a_clustering_curve_not_judged_leaves_the_others_judged():
+    runs = WORLDS["clustering_onset"][HOLDS]()
+    first = runs[(runs["k"] != 5) | (runs["xi"] >= 0.1)]  # k = 5 (the first) starts inside
+    claim = claims.clustering_onset(first)
+    assert set(claim.numbers) == {"k=15", "k=20", "k=35"} and "k=5: not judged" in claim.ours
+    assert claim.verdict == HOLDS, claim.ours
+
+
 # -- where Theta* is constant ----------------------------------------------------------------
 
 
@@ -1162,6 +1172,9 @@ def test_three_densities_that_every_k_ran_are_enough_to_look_for_a_crossover():
     three = curves_table({5: [0.02, 0.3, 0.9], 20: [0.1, 0.2, 0.8]}, rhos=(3e-3, 1e-2, 3e-2))
     claim = claims.crossover_in_transition(three)
     assert claim.value("pairs", "pairs that cross") == 1, claim.ours
+    two = curves_table({5: [0.02, 0.3], 20: [0.1, 0.2]}, rhos=(3e-3, 1e-2))
+    with pytest.raises(claims.MissingRuns, match=r"\(need 3\)"):
+        claims.crossover_in_transition(two)
 
 
 def test_xi_spanning_exactly_0_to_1_along_k_still_rises_with_k():
@@ -1194,6 +1207,7 @@ def test_theta_s_fall_is_from_the_transition_s_first_density_to_its_last():
 def test_the_claims_texts_name_the_ends_they_read():
     extremes = claims.theta_extremes(WORLDS["theta_extremes"][HOLDS]())
     assert f"for {claims.HIGH_END[0]} <= " in extremes.claim
+    assert "Xi >= 0.8 for 0.08 <= rho <= 1 (N = 50)" in extremes.claim, extremes.claim
     assert "k=5, 0.08 <= rho <= 1: " in extremes.ours, extremes.ours
     falls = claims.k_star_falls_across_the_map(WORLDS["k_star_falls_across_the_map"][HOLDS]())
     # k* at the map's lowest density first, to k* at its highest
@@ -1282,9 +1296,408 @@ def test_the_10_90_percent_range_of_theta_star_takes_half_of_one_outlying_densit
         claim = claims.theta_star_constant_across_the_map(runs[runs["N"] == 20])
         range_ = claim.value("N=20", claims.THETA_STAR_PERCENTILES.quantity)
         assert range_ == pytest.approx(0.145) and claim.verdict == HOLDS, claim.ours
+        assert "6 densities, Theta* " in claim.ours and ", 10-90% range 0.145." in claim.ours
 
 
 def test_a_finding_is_never_changed_once_made():
     finding = claims.Finding("a claim", "our numbers")
     with pytest.raises(dataclasses.FrozenInstanceError):
         finding.ours = "other numbers"
+
+
+def test_k_5_at_xi_0_8_exactly_tracks_well():
+    # k = 5's Xi capped at 0.8: 0.8 exactly throughout the band 0.08..1, Theta 0.5 there.
+    def xi(p):
+        return min(xi_of(p), claims.TRACKS_WELL) if p.k == 5 else xi_of(p)
+
+    world = table(density(**N50_K4), xi, lambda p: 1 - xi_of(p) if p.k == 35 else 0.5)
+    claim = claims.theta_extremes(world)
+    assert claim.verdict == HOLDS, claim.ours
+    assert "9 of 9 densities with Xi >= 0.8, Theta there 0.5..0.5" in claim.ours, claim.ours
+
+
+def test_losses_that_share_one_k_beyond_k_star_have_no_range_to_compare():
+    # N = 20's k* is N - 1 = 19 (no loss beyond it), where the other sizes' losses have begun:
+    # the curves share k = 19 (k/N = 0.95) alone, a point, not a range.
+    world = _peaked(lambda n: 19 if n == 20 else int(0.3 * n), lambda n, k: (k / n - 0.3) ** 2)
+    claim = claims.losses_scale_with_k_over_N(world)
+    assert "against k/N nan, against k nan" in claim.ours, claim.ours
+    assert set(claim.numbers) == {"against k/N"} and claim.verdict == FAILS
+
+
+def test_half_the_pairs_of_k_must_cross_and_one_crossing_inside_is_partly():
+    # k = 5 and 20 cross inside the transition: k = 20 ahead at 3e-3 (Xi 0.1), k = 5 from 1e-2.
+    low, high = [0.0, 0.02, 0.3, 0.6, 0.9, 1.0], [0.0, 0.1, 0.2, 0.5, 0.8, 1.0]
+    # k = 10 ahead of k = 5 only at 3e-3 (Xi 0.06: below the transition), never behind 20.
+    two = claims.crossover_in_transition(
+        curves_table({5: low, 10: [0.0, 0.06, 0.2, 0.5, 0.8, 1.0], 20: high})
+    )
+    assert two.value("pairs", "pairs that cross") == 2
+    assert two.value("pairs", "crossings inside the transition") == 1
+    assert two.verdict == PARTLY, two.ours  # 2 of 3 pairs cross, 1 of the 2 inside
+    # k = 10 never behind either (ahead from 3e-3 to 0.1): one pair of three crosses.
+    one = claims.crossover_in_transition(
+        curves_table({5: low, 10: [0.0, 0.2, 0.35, 0.65, 0.95, 1.0], 20: high})
+    )
+    assert one.value("pairs", "pairs that cross") == 1
+    assert one.value("pairs", "crossings inside the transition") == 1
+    assert one.verdict == FAILS, one.ours
+
+
+def test_theta_star_within_exactly_0_1_is_a_plateau():
+    # From Xi* = 0.3 on Theta* spans 0.2 - 0.1, which is 0.1 exactly.
+    ridge = pd.DataFrame(
+        {"xi_star": [0.2, 0.3, 0.4, 0.6, 0.8], "theta_star": [0.5, 0.2, 0.1, 0.2, 0.1]}
+    )
+    assert claims.theta_star_plateau(ridge)[0] == pytest.approx(0.3)
+
+
+def test_a_density_where_the_best_k_has_xi_0_1_exactly_tracks():
+    # Every k at Xi 0.1 at rho = 3e-3, where Theta rises with k; it falls with k elsewhere.
+    def theta(p):
+        return p.k / 50 if round(p.rho, 6) == 3e-3 else 1 - p.k / 50
+
+    ks = (5, 10, 20, 30, 40)
+    world = curves_table({k: [0.0, 0.1, 0.5, 0.9, 1.0, 1.0] for k in ks}, theta=theta)
+    claim = claims.low_k_explores_more(world)
+    assert "below -0.8 at 4 of 5 densities" in claim.ours, claim.ours
+    assert claim.verdict == PARTLY  # 80 %: short of 90 %
+
+
+def test_a_transition_of_one_density_has_no_fall_of_theta():
+    one = curves_table({k: [0.0, 0.02, 0.5, 0.96, 1.0, 1.0] for k in (5, 15, 20, 35)})
+    claim = claims.theta_falls_as_xi_rises(one)
+    assert math.isnan(claim.value("k=5", claims.THETA_FALLS.quantity))
+    assert "k=5: nan, fall nan (1 densities)" in claim.ours, claim.ours
+
+
+def _fig1_on_one_grid(xi):
+    """Fig. 1's curves, every N at the same 31 densities (1e-3 to 1), Xi ``xi(p)``: on the
+    claims' shared grid of log rho, a row then lies between the same two densities of each N."""
+    rhos = np.geomspace(1e-3, 1, 31)
+    points = [
+        Params(N=n, k=k, L=math.sqrt(n / rho))
+        for n in (20, 30, 40, 50)
+        for k in claims.values("fig1", "k")
+        if k <= n - 1
+        for rho in rhos
+    ]
+    return table(points, xi)
+
+
+def test_a_density_near_the_high_phase_where_every_n_tracks_alike_is_not_left_out():
+    # Every N at the same densities, Xi rising with N, but at k = 10 all at 0.8 exactly for
+    # rho 0.035 .. 0.071: there Spearman(N, Xi) is undefined, and so is k = 10's mean.
+
+    def xi(p):
+        if p.k == 10 and 10**-1.45 < p.rho < 10**-1.15:
+            return 0.8
+        return logistic(p.rho, -1.5) + (p.N - 20) / 1000
+
+    claim = claims.larger_swarms_near_high_phase(_fig1_on_one_grid(xi))
+    assert math.isnan(claim.value("k=10", claims.TRACKS_WITH_N.quantity)), claim.ours
+    assert claim.value("k=15", claims.TRACKS_WITH_N.quantity) == pytest.approx(1.0)
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_a_rank_correlation_of_values_spanning_exactly_1_is_defined():
+    assert claims._spearman([0.0, 0.5, 1.0], [0.1, 0.2, 0.3]) == pytest.approx(1.0)
+
+
+def test_one_curve_of_fig_2_is_enough_to_judge_clustering():
+    world = WORLDS["clustering_onset"][HOLDS]()
+    claim = claims.evaluate(claims.clustering_onset, world[world["k"] == 5])
+    assert claim.verdict == HOLDS, claim.ours
+    assert claim.ours.endswith("; not in the data: N=50 k=15, N=50 k=20, N=50 k=35."), claim.ours
+
+
+def test_a_map_without_transition_densities_says_so_for_the_law():
+    below = _map(_falling, xi_star=lambda rho: 0.05)  # Xi* below the transition everywhere
+    claim = claims.evaluate(claims.k_star_law, below)
+    assert claim.verdict == claims.NO_DATA
+    assert claim.ours == "runs missing: no N with 1 transition densities that have a k sweep"
+
+
+def test_a_weak_trend_of_the_transition_s_start_with_k_is_none():
+    # In log10 rho: starts ranked 3, 5, 4, 1, 2 by k (Spearman -0.6), full tracking later
+    # with every k (+1).
+    start = {5: -2.2, 10: -2.0, 20: -2.1, 30: -2.4, 40: -2.3}
+    full = {5: -1.5, 10: -1.4, 20: -1.3, 30: -1.2, 40: -1.1}
+
+    def xi(p):  # a sigmoid at 0.1 at rho = 10^start and 0.95 at 10^full
+        width = (full[p.k] - start[p.k]) / math.log(9 * 19)
+        return logistic(p.rho, start[p.k] + width * math.log(9), width=width)
+
+    claim = claims.curves_cross(table(density(**N50_K5), xi))
+    assert claim.value("start", claims.EARLIER_START.quantity) == pytest.approx(-0.6)
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_fig_4c_with_all_its_densities_names_them_and_none_missing():
+    claim = claims.theta_star_constant(WORLDS["theta_star_constant"][HOLDS]())
+    assert "across rho = 0.041, 0.056, 0.08 (N = 50)" in claim.claim, claim.claim
+    assert claim.ours.endswith("; range 0.000."), claim.ours
+
+
+def test_larger_swarms_explore_more_needs_three_sizes_of_fig_5():
+    # Two sizes always rank +-1: no rank correlation, so no data rather than "does not hold".
+    world = _explore_by_N({30: 0.5, 40: 0.6, 50: 0.7})
+    claim = claims.evaluate(claims.larger_swarms_explore_more, world[world["N"] != 30])
+    assert claim.verdict == claims.NO_DATA and "(need 3)" in claim.ours, claim.ours
+
+
+def test_a_mean_xi_over_n_of_exactly_0_7_is_near_the_high_phase():
+    # Every N at the same densities; at k = 10 every N flat from rho 0.32 on, at 0.7 - 1/8,
+    # 0.7, 0.7 and 0.7 + 1/8 (their mean 0.7 exactly), at 0 below; the other k hold.
+    edge = {20: -0.125, 30: 0.0, 40: 0.0, 50: 0.125}
+
+    def xi(p):
+        if p.k == 10:
+            return claims.UPPER_TRANSITION + edge[p.N] if p.rho > 0.3 else 0.0
+        return logistic(p.rho, -1.5) + (p.N - 20) / 1000
+
+    claim = claims.larger_swarms_near_high_phase(_fig1_on_one_grid(xi))
+    assert claim.value("k=10", claims.TRACKS_WITH_N.quantity) > claims.TRACKS_WITH_N.holds
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_check_all_reads_a_figure_s_result_only_of_the_same_settings():
+    sweeps = FIGURES["fig7"].panels[0].curve_points(False, Params())
+    world = table(  # the figure's own grid, Xi peaked at k* = 0.3 N and lower at k = N - 1
+        [p for _, points in sweeps for p in points],
+        lambda p: 0.5 + p.N / 200 - abs(p.k - 0.3 * p.N) / 100,
+    )
+    drawn = analysis.analyse("fig7", world, base=Params())
+    panel = drawn.panels[0]  # its optima moved to k = N - 1: no optimum inside
+    moved = dataclasses.replace(panel, optima=panel.optima.assign(k_star=panel.optima["N"] - 1))
+    edited = dataclasses.replace(drawn, panels=(moved, *drawn.panels[1:]))
+    other = dataclasses.replace(edited, base=Params.preset("reference"))
+
+    def optimum_row(result):
+        rows = claims.check_all(world, published=False, figures=["fig7"], results={"fig7": result})
+        return next(row for row in rows if row.quote == claims.optimum_per_size.quote)
+
+    assert Params.preset(FIGURES["fig7"].preset) == Params()  # the runs' settings
+    assert optimum_row(edited).verdict == PARTLY  # the figure's optima, read
+    assert optimum_row(other).verdict == HOLDS  # another preset's: the check's own
+
+
+def test_xi_below_0_7_is_not_near_the_high_phase():
+    # Every N at the same densities: larger N track better where Xi >= 0.55, worse below.
+    def xi(p):
+        base = logistic(p.rho, -1.5)
+        sign = 1 if base >= 0.55 else -1
+        return base + sign * base * (1 - base) * (p.N - 20) / 100
+
+    claim = claims.larger_swarms_near_high_phase(_fig1_on_one_grid(xi))
+    assert claim.verdict == HOLDS, claim.ours
+    assert "(densities where the mean Xi over N is 0.7..0.95)" in claim.claim
+
+
+def test_a_curve_of_fig_2_with_no_density_beyond_its_lowest_5_is_not_judged():
+    # The figure's panel, k = 5 cut to its 5 lowest densities, with its start above them all.
+    runs = WORLDS["clustering_onset"][HOLDS]()
+    panel = claims.Data.of(runs).panel("fig2", 1)
+    points, bounds = panel.points, panel.boundaries
+    lowest = points[points["curve"] == "k=5"].nsmallest(claims.LOW_LEVEL, "rho")
+    cut = pd.concat([points[points["curve"] != "k=5"], lowest], ignore_index=True)
+    above = bounds.assign(
+        rho_transition=np.where(bounds["curve"] == "k=5", 1.0, bounds["rho_transition"])
+    )
+    edited = dataclasses.replace(panel, points=cut, boundaries=above)
+    figure = types.SimpleNamespace(panels=(edited, edited))  # a figure's result, as analyse's
+    claim = claims.clustering_onset(claims.Data(runs, {"fig2": figure}))
+    assert set(claim.numbers) == {"k=15", "k=20", "k=35"} and "k=5: not judged" in claim.ours
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_no_optimum_at_low_density_needs_only_the_two_sizes_it_names():
+    world = WORLDS["no_optimum_at_low_density"][HOLDS]()
+    claim = claims.no_optimum_at_low_density(world[world["N"].isin(claims.NO_OPTIMUM_SIZES)])
+    assert set(claim.numbers) == {"N=20", "N=30"} and claim.verdict == HOLDS, claim.ours
+
+
+def test_a_k_star_that_falls_by_one_k_falls():
+    # From the lowest density up: k* 11, 10, 10, a fall by one and then level.
+    claim = claims.k_star_falls_with_rho(
+        _fig4c(lambda rho: {0.08: 10, 0.056: 10, 0.041: 11}[rho], lambda rho: 0.6)
+    )
+    assert claim.value("densities", claims.K_STAR_FALLS.quantity) == 1
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_lead_of_exactly_0_02_either_way_is_none():
+    # k = 20 ahead by 0.03 at 1e-3, then behind k = 5 by 0.04 - 0.02, which is 0.02 exactly.
+    level = [0.3, 0.6, 0.9, 1.0]
+    behind = curves_table({5: [0.0, 0.04, *level], 20: [0.03, 0.02, *level]})
+    # k = 20 ahead by 0.04 - 0.02 at 1e-3, then behind k = 5 by 0.2.
+    ahead = curves_table({5: [0.02, 0.3, *level], 20: [0.04, 0.1, *level]})
+    for world in (behind, ahead):
+        claim = claims.crossover_in_transition(world)
+        assert claim.value("pairs", "pairs that cross") == 0
+        assert "(5/20: no crossing)" in claim.ours, claim.ours
+
+
+def test_a_held_out_error_beyond_twice_the_bar_is_not_even_partly():
+    # k*/N = c_N (rho N)^-0.5 (times the scatter) with c_N = 0.25, 0.36, 0.25: N = 30's
+    # held-out error is between twice and three times the bar, the others within twice.
+    c = {20: 0.25, 30: 0.36, 40: 0.25}
+    claim = claims.k_star_law(
+        _map(lambda rho, n: round(_scatter(rho) * c[n] * n / (rho * n) ** 0.5))
+    )
+    error = claim.bars[0]
+    assert 2 * error.holds < claim.value("N=30", error.quantity) <= 3 * error.holds
+    assert claim.value("N=20", error.quantity) <= 2 * error.holds
+    assert claim.verdict == FAILS, claim.ours
+
+
+def test_the_optimum_s_text_counts_the_sizes_with_an_interior_optimum():
+    holds = claims.optimum_per_size(WORLDS["optimum_per_size"][HOLDS]())
+    assert holds.ours.endswith("; interior optimum for 4 of 4."), holds.ours
+    at_the_end = claims.optimum_per_size(WORLDS["optimum_per_size"][PARTLY]())  # k* = N - 1
+    assert at_the_end.ours.endswith("; interior optimum for 0 of 4."), at_the_end.ours
+
+
+def test_a_k_star_lower_by_one_at_a_larger_size_is_not_ordered():
+    best = {20: 6, 30: 9, 40: 8, 50: 15}
+    world = _peaked(lambda n: best[n], lambda n, k: (k - best[n]) / 100)
+    claim = claims.optimum_per_size(world)
+    assert claim.value("k_star", claims.K_STAR_RISES.quantity) == -1
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_a_curve_tracking_at_rho_1e_3_exactly_is_not_in_the_low_phase():
+    # N = 40's curves also run at L = 200, a density of 40 / 200^2 = 1e-3 exactly, at Xi 0.5.
+    at = [Params(N=40, k=k, L=200.0) for k in (10, 15, 25)]
+    assert {p.rho for p in at} == {claims.LOW_PHASE_RHO}
+    world = table(density() + at, lambda p: 0.5 if p.L == 200.0 else logistic(p.rho, -1.5))
+    claim = claims.three_phases(world)
+    assert claim.value("k=10, N=40", claims.LOW_PHASE.quantity) == 0.5
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_rho_l_rising_to_twice_its_level_clusters_and_to_1_4_times_does_not():
+    # rho_L / rho = 1 + 4 Xi (as in the worlds above), capped at ``top`` times its level.
+    def capped(top):
+        return table(
+            density(**N50_K4), xi_of, rho_local=lambda p: p.rho * min(1 + 4 * xi_of(p), top)
+        )
+
+    assert claims.clustering_onset(capped(2.0)).verdict == HOLDS
+    assert claims.clustering_onset(capped(1.4)).verdict == FAILS
+
+
+def test_xi_rising_with_k_at_a_rank_correlation_of_0_8_is_not_counted_as_rising():
+    # Below k* = 19 of every N: N = 20's Xi in an order of rank correlation 0.8 with k (19
+    # points), the others' rising; beyond 19 Xi falls.
+    order = [1, 2, 3, 4, 5, 6, 7, 8, 14, 18, 16, 12, 13, 9, 15, 11, 17, 10, 19]
+
+    def xi(p):
+        if p.k > 19:
+            return 0.19 - (p.k - 19) / 200
+        return order[p.k - 1] / 100 if p.N == 20 else p.k / 100
+
+    claim = claims.below_k_star_scales_with_k(table(along_k(0.0444), xi))
+    assert claim.value("rises", claims.RISES_WITH_K.quantity) == pytest.approx(0.8)
+    assert "k <= 19: Xi rises with k for 3 of 4;" in claim.ours, claim.ours
+
+
+def test_the_band_s_lowest_density_0_08_is_in_it():
+    # k = 5 tracks well at rho = 0.08 (L = 25) and 0.3, but explores little at 0.08; k = 35
+    # explores little (0.2) everywhere.
+    xi = {5: [0.0, 0.2, 0.5, 0.8, 0.95], 35: [0.0, 0.3, 0.6, 0.9, 1.0]}
+    world = curves_table(
+        xi | {15: xi[35], 20: xi[35]},
+        rhos=(1e-3, 1e-2, 3e-2, 0.08, 0.3),
+        theta=lambda p: 0.2 if p.k != 5 else 0.1 if p.L == 25.0 else 0.5,
+    )
+    claim = claims.theta_extremes(world)
+    assert "2 of 2 densities with Xi >= 0.8, Theta there 0.1..0.5" in claim.ours, claim.ours
+    assert claim.verdict == PARTLY
+
+
+def test_larger_swarms_near_the_high_phase_needs_three_sizes_in_each_panel():
+    # Fig. 1c (k = 25) with N = 40 and 50 only: two sizes always rank +-1, no rank correlation.
+    world = _larger_near_high(lambda k: 1)
+    two = world[(world["k"] != 25) | (world["N"] != 30)]
+    claim = claims.evaluate(claims.larger_swarms_near_high_phase, two)
+    assert claim.verdict == claims.NO_DATA and "(need 3)" in claim.ours, claim.ours
+
+
+def test_a_k_star_at_n_minus_2_is_inside():
+    world = _peaked(lambda n: n - 2, lambda n, k: (k - n + 2) / 10)  # Xi at N - 1 lower by 0.1
+    claim = claims.optimum_per_size(world)
+    assert claim.value("N=20", claims.INSIDE.quantity) == 1
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_three_k_of_fig_4a_are_enough_to_rank():
+    world = WORLDS["curves_cross"][HOLDS]()
+    claim = claims.curves_cross(world[world["k"].isin((5, 10, 20))])
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_curve_short_of_full_tracking_at_rho_10_to_the_minus_0_5_exactly_fails_there():
+    # N = 30's curves also run at a width where 30 / L^2 is 10^-0.5 exactly, at Xi 0.9.
+    at = [Params(N=30, k=k, L=9.740037464252968) for k in (10, 15, 25)]
+    assert {p.rho for p in at} == {claims.HIGH_PHASE_RHO}
+    world = table(density() + at, lambda p: 0.9 if p in at else logistic(p.rho, -1.5))
+    claim = claims.three_phases(world)
+    assert claim.value("k=10, N=30", claims.HIGH_PHASE.quantity) == 0.9
+    assert claim.verdict == PARTLY, claim.ours
+
+
+def test_the_law_with_one_transition_density_per_n_is_tried():
+    # Xi* in the transition (0.5) at the lowest density of the map only: too few to fit.
+    one = _map(_falling, xi_star=lambda rho: 0.5 if rho < 0.011 else 0.05)
+    assert {len(part) for part in claims._map_ridge(claims.Data.of(one), at_least=1).values()} == {
+        1
+    }
+    claim = claims.evaluate(claims.k_star_law, one)
+    assert claim.ours.startswith("runs missing: no law: "), claim.ours  # the law's own reason
+
+
+def test_theta_star_s_text_says_from_which_xi_star_it_stays_within_the_bar():
+    claim = claims.theta_star_constant_where_it_can_hold(
+        WORLDS["theta_star_constant_where_it_can_hold"][HOLDS]()
+    )
+    assert re.search(
+        r"N=20: range 0\.000 at Xi\* >= 0\.5, .+ below; within 0\.1 from Xi\* = 0\.\d\d on",
+        claim.ours,
+    ), claim.ours
+
+
+def test_a_density_of_exactly_1e_3_is_in_the_low_phase_of_fig_a1():
+    # Fig. A1's curves above 1e-3 only, and at a width where 50 / L^2 is 1e-3 exactly.
+    at = [Params(N=50, k=20, L=223.60679774997897, n_local=m) for m in (3, 4, 6, 10, 16)]
+    assert {p.rho for p in at} == {claims.LOW_PHASE_RHO}
+    excess = {3: 3.0, 4: 2.5, 6: 2.0, 10: 1.5, 16: 1.2}
+    above = [p for p in density(ns=(50,), ks=(20,), n_locals=tuple(excess)) if p.rho > 1e-3]
+    world = table(above + at, xi_of, rho_local=lambda p: p.rho * (1 + excess[p.n_local]))
+    claim = claims.fewer_neighbours_diverge_more(world)
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_a_mean_xi_over_n_of_exactly_0_95_is_past_the_high_phase_s_approach():
+    # Every N at the same densities, Xi rising with N below 0.95; at k = 10 every N flat from
+    # rho 0.32 on, at 0.95 + 1/32, 0.95, 0.95 and 0.95 - 1/32 (their mean 0.95 exactly),
+    # falling with N there.
+    edge = {20: 1 / 32, 30: 0.0, 40: 0.0, 50: -1 / 32}
+
+    def xi(p):
+        if p.k == 10 and p.rho > 0.3:
+            return phases.XI_HIGH + edge[p.N]
+        return logistic(p.rho, -1.5) + (p.N - 20) / 1000
+
+    claim = claims.larger_swarms_near_high_phase(_fig1_on_one_grid(xi))
+    assert claim.value("k=10", claims.TRACKS_WITH_N.quantity) == pytest.approx(1.0)
+    assert claim.verdict == HOLDS, claim.ours
+
+
+def test_an_n_with_one_density_in_the_upper_transition_leaves_the_others_judged():
+    runs = WORLDS["theta_star_constant_where_it_can_hold"][HOLDS]()
+    top = np.sort(runs["rho"].round(9).unique())[-2:]  # N = 20 without its two highest
+    cut = runs[(runs["N"] != 20) | ~runs["rho"].round(9).isin(top)]
+    claim = claims.theta_star_constant_where_it_can_hold(cut)
+    assert "N=20: fewer than 2 densities with Xi* >= 0.5" in claim.ours, claim.ours
+    assert set(claim.numbers) == {"N=30", "N=40"} and claim.verdict == HOLDS
