@@ -61,7 +61,7 @@ RANK = 0.8
 MEAN_RANK = 0.5
 """A trend over many densities: a mean rank correlation above 0.5."""
 LEAD = 0.02
-"""A lead of one curve's Xi over another's (or a loss) smaller than this is none."""
+"""A lead of one curve's Xi over another's (or a loss) of at most this is none."""
 
 _COMPARE = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
 

@@ -160,7 +160,8 @@ def test_the_law_s_k_meets_k_star_on_its_seeds_and_a_miss_is_decided_against_0_0
     assert far["shortfall"].mean == pytest.approx(0.05, abs=0.01)
     near = law.paired(_paired_table(law, ENV, 30, 0.0, 0.002), ENV, 30, stages)
     assert near["verdict"] == "within"
-    straddles = law.paired(_paired_table(law, ENV, 30, 0.01, 0.02), ENV, 30, stages)
+    straddles = law.paired(_paired_table(law, ENV, 30, 0.01, 0.03), ENV, 30, stages)
+    assert straddles["shortfall"].sem > decide.SEM_CAP  # not at the cap: more seeds
     assert (straddles["verdict"], straddles["wanted"]) == ("undecided", 16)
     none = law.paired(pd.DataFrame(columns=["key", "xi"]), ENV, 30, stages)
     assert (none["reason"], none["wanted"]) == ("running", 8)
