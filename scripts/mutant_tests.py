@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import difflib
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -81,7 +82,16 @@ def changed_lines(original: Path, mutant: Path) -> set[int]:
 
 
 def run(module: str, original: Path, map_path: Path, pytest_args: list[str]) -> int:
-    """Run a mutant's covering tests, those that run its lines first."""
+    """Run a mutant's covering tests, those that run its lines first.
+
+    Each mutant starts on the package's data as the session found it (``original-data``
+    beside ORIGINAL, mutants.sh's copy): a mutant of a writer (``landscape.ship``'s default
+    folder) can copy a test's files into it, and every later mutant would fail on them.
+    """
+    pristine = original.parent / "original-data"
+    if pristine.is_dir():
+        shutil.rmtree("swarm_abm/data")
+        shutil.copytree(pristine, "swarm_abm/data")
     pytest = [sys.executable, "-m", "pytest"]
     source = Path(f"swarm_abm/{module}.py")
     first = None

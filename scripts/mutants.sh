@@ -101,6 +101,8 @@ one() {
     tar -C "$ROOT" --exclude=./.venv --exclude=./.git --exclude=./mutants --exclude=./site \
         -cf - . | tar -C "$work" -xf -
     cp "$work/swarm_abm/$m.py" "$work/original.py"
+    # The package's data as found, which scripts/mutant_tests.py puts back before each mutant.
+    cp -a "$work/swarm_abm/data" "$work/original-data"
     cat >"$work/cosmic-ray.toml" <<EOF
 [cosmic-ray]
 module-path = "swarm_abm/$m.py"
