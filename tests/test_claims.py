@@ -1068,13 +1068,19 @@ def test_a_check_judges_the_optima_its_figure_computed_the_same_as_from_its_runs
 # -- the details of the claims' words and numbers --------------------------------------------
 
 
-def test_a_check_reads_a_figure_s_curves_along_their_axis_whatever_their_order():
+def _fig7_peaked():
+    """Runs on Fig. 7's own grid, Xi peaked at k* = 0.3 N and lower at k = N - 1, and the
+    figure's analysis of them."""
     sweeps = FIGURES["fig7"].panels[0].curve_points(False, Params())
-    world = table(  # the figure's own grid, Xi peaked at k* = 0.3 N and lower at k = N - 1
+    world = table(
         [p for _, points in sweeps for p in points],
         lambda p: 0.5 + p.N / 200 - abs(p.k - 0.3 * p.N) / 100,
     )
-    drawn = analysis.analyse("fig7", world, base=Params())
+    return world, analysis.analyse("fig7", world, base=Params())
+
+
+def test_a_check_reads_a_figure_s_curves_along_their_axis_whatever_their_order():
+    world, drawn = _fig7_peaked()
     panel = drawn.panels[0]
     shuffled = dataclasses.replace(panel, points=panel.points.sample(frac=1, random_state=0))
     mixed = dataclasses.replace(drawn, panels=(shuffled, *drawn.panels[1:]))
@@ -1462,12 +1468,7 @@ def test_a_mean_xi_over_n_of_exactly_0_7_is_near_the_high_phase():
 
 
 def test_check_all_reads_a_figure_s_result_only_of_the_same_settings():
-    sweeps = FIGURES["fig7"].panels[0].curve_points(False, Params())
-    world = table(  # the figure's own grid, Xi peaked at k* = 0.3 N and lower at k = N - 1
-        [p for _, points in sweeps for p in points],
-        lambda p: 0.5 + p.N / 200 - abs(p.k - 0.3 * p.N) / 100,
-    )
-    drawn = analysis.analyse("fig7", world, base=Params())
+    world, drawn = _fig7_peaked()
     panel = drawn.panels[0]  # its optima moved to k = N - 1: no optimum inside
     moved = dataclasses.replace(panel, optima=panel.optima.assign(k_star=panel.optima["N"] - 1))
     edited = dataclasses.replace(drawn, panels=(moved, *drawn.panels[1:]))
