@@ -178,18 +178,16 @@ def paired(
     xi = {name: decide.paired(table, p, seeds, STEPS) for name, p in both.items()}
     common = xi[decide.RIDGE].index.intersection(xi[LAW_K].index)
     if common.size == 0:
-        empty = decide.Difference(math.nan, math.nan, 0, -math.inf, math.inf)
         return {
-            "shortfall": empty,
+            "shortfall": decide.Difference.none(),
             "verdict": "undecided",
             "reason": "running",
             "wanted": stages[0],
         }
     shortfall = decide.Difference.of(xi[decide.RIDGE][common], xi[LAW_K][common])
-    side = shortfall.verdict(env.bar)
     return {
         "shortfall": shortfall,
-        "verdict": {"below": "within", "above": "misses"}.get(side, "undecided"),
+        "verdict": shortfall.judged(env.bar),
         "reason": decide.stop_reason(shortfall, env.bar, stages),
         "wanted": decide.seeds_wanted(shortfall, env.bar, stages),
     }

@@ -111,6 +111,11 @@ class Difference:
         return cls.from_moments(float(d.mean()), _sem(d), d.size)
 
     @classmethod
+    def none(cls) -> Difference:
+        """The difference before any seed is run: NaN, its interval unbounded."""
+        return cls(math.nan, math.nan, 0, -math.inf, math.inf)
+
+    @classmethod
     def from_moments(cls, mean: float, sem: float, n: int) -> Difference:
         """The difference of a mean and its standard error over ``n`` seeds."""
         if n < 2 or not math.isfinite(sem):
@@ -125,6 +130,10 @@ class Difference:
         if self.low > bar:
             return "above"
         return "undecided"
+
+    def judged(self, bar: float) -> str:
+        """A shortfall: ``within`` the bar (its interval below), ``misses`` or ``undecided``."""
+        return {"below": "within", "above": "misses"}.get(self.verdict(bar), "undecided")
 
     def capped(self) -> bool:
         """Whether its standard error has reached [`SEM_CAP`][] (no more seeds are added)."""
@@ -486,8 +495,7 @@ class Judged:
     @property
     def verdict(self) -> str:
         """``within`` (the interval below the bar), ``misses`` (above it) or ``undecided``."""
-        side = self.shortfall.verdict(self.environment.bar)
-        return {"below": "within", "above": "misses"}.get(side, "undecided")
+        return self.shortfall.judged(self.environment.bar)
 
 
 def judge(
@@ -510,7 +518,7 @@ def judge(
         common = xi[RIDGE].index.intersection(xi[rule].index).intersection(xi[FIXED].index)
         ridge_, own, fixed = (xi[name][common].to_numpy() for name in (RIDGE, rule, FIXED))
         if common.size == 0:
-            empty = Difference(math.nan, math.nan, 0, -math.inf, math.inf)
+            empty = Difference.none()
             out.append(Judged(env, rule, empty, empty, empty, math.nan, "running", stages[0]))
             continue
         shortfall = Difference.of(ridge_, own)
