@@ -138,6 +138,20 @@ def held_out_best(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return mean, np.where(n > 1, sem, np.nan), n
 
 
+def _resampled_means(
+    by_k: list[tuple[int, np.ndarray]], rng: np.random.Generator, resamples: int
+) -> np.ndarray:
+    """Bootstrap rounds of one point's mean (Xi, Theta) per k: shape (resamples, k, 2).
+
+    In each round every k's replicates are drawn again with replacement.
+    """
+    draws = np.empty((resamples, len(by_k), 2))
+    for j, (_, values) in enumerate(by_k):
+        picks = rng.integers(0, len(values), size=(resamples, len(values)))
+        draws[:, j, :] = values[picks].mean(axis=1)
+    return draws
+
+
 def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.DataFrame:
     """Per N and density, k* = argmax_k Xi, Xi* and Theta* there, with bootstrap intervals.
 
@@ -171,10 +185,7 @@ def ridge(runs: pd.DataFrame, resamples: int = BOOTSTRAP, seed: int = 0) -> pd.D
         means = np.array([values.mean(axis=0) for _, values in by_k])  # (k, 2)
         best = int(phases.argmax_k(means[:, 0]))
         # Each round: every k's replicates drawn again, their means, the argmax over k.
-        draws = np.empty((resamples, len(ks), 2))
-        for j, (_, values) in enumerate(by_k):
-            picks = rng.integers(0, len(values), size=(resamples, len(values)))
-            draws[:, j, :] = values[picks].mean(axis=1)
+        draws = _resampled_means(by_k, rng, resamples)
         winners = phases.argmax_k(draws[:, :, 0])
         k_draws = ks[winners]
         xi_draws = draws[np.arange(resamples), winners, 0]
@@ -233,10 +244,7 @@ def near_band(
     for (n, L), by_k in _replicates(runs).items():
         ks = np.array([k for k, _ in by_k])  # rising
         means = np.array([values[:, 0].mean() for _, values in by_k])
-        draws = np.empty((resamples, len(ks)))
-        for j, (_, values) in enumerate(by_k):
-            picks = rng.integers(0, len(values), size=(resamples, len(values)))
-            draws[:, j] = values[picks, 0].mean(axis=1)
+        draws = _resampled_means(by_k, rng, resamples)[:, :, 0]
         inside = draws >= draws.max(axis=1, keepdims=True) - near
         lowest = ks[np.argmax(inside, axis=1)]
         highest = ks[len(ks) - 1 - np.argmax(inside[:, ::-1], axis=1)]
