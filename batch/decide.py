@@ -2,6 +2,7 @@
 
     python batch/decide.py [--sizes 50 40 30 20 100 150] [--out docs/decide] [--processes P]
         [--most-seeds 128] [--rules-from docs/adaptive_k/across/finalists.csv] [--report-only]
+    python batch/decide.py --drops [--out docs/drops/decide] ...
 
 At every transition density of each size's map (the ridge's densities with 0.1 <= Xi* <
 0.95), four contenders run on the same seeds (``swarm_abm.decide.paired_seed``): the ridge's
@@ -13,6 +14,12 @@ with its 95 % interval; where the interval straddles the bar, every contender of
 density gets more seeds (8, 16, 32, ...), until the interval clears the bar, the
 difference's standard error is at most 0.005 (the cap) or ``--most-seeds`` is reached (the
 ceiling). Xi at k* on those seeds is the unbiased Xi* (fresh seeds: the map's chose k*).
+
+With ``--drops``, the densities are instead those of both density drops of the drops study
+(half of N = 40 lost, or the arena of N = 50 widened by sqrt 2, at T / 2) whose ridge after the
+drop is in the transition: every contender runs through the drop and is judged on Xi after it
+(recovery included), the ridge's k* after the drop against each rule with the bar 0.02, and
+the fixed contender is the ridge's k* before it (the swarm tuned before the drop).
 
 The maps are read from docs/landscape/runs.sqlite (N = 20..50),
 docs/landscape_fit/runs.sqlite (N = 70) and docs/landscape_unfitted/runs.sqlite (N = 100,
@@ -36,7 +43,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from swarm_abm import cli, decide, landscape, paper, sweep
+from swarm_abm import cli, decide, drops, landscape, paper, sweep
 from swarm_abm.params import MODEL_VERSION, PARAMETERS, Params
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -69,6 +76,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
         type=Path,
         help="Also judge the best finalist of each rule in this finalists.csv "
         "(batch/fit_adaptive_k.py), named RULE (learned).",
+    )
+    parser.add_argument(
+        "--drops",
+        action="store_true",
+        help="Judge the rules after both density drops (the drops study's densities), "
+        "not at the sizes' transitions.",
     )
     parser.add_argument("--report-only", action="store_true", help="Run nothing; write the report.")
     parser.add_argument("--no-progress", action="store_true", help="Show no progress bar.")
@@ -116,29 +129,29 @@ def judge_all(
 
 def run(args: argparse.Namespace) -> int:
     """Run the study stage by stage, then write its tables and report."""
-    sizes = tuple(args.sizes)
-    maps = decide.map_runs(MAPS, sizes, STEPS)
-    have = set(maps["N"].unique())
-    for n in sizes:
-        if n not in have:
-            print(f"decide: N = {n}: no map at T = {STEPS:,} under {MAPS}")
-    envs = decide.environments(maps, tuple(n for n in sizes if n in have))
+    if args.drops:
+        maps, envs = None, decide.drop_environments(STEPS)
+    else:
+        sizes = tuple(args.sizes)
+        maps = decide.map_runs(MAPS, sizes, STEPS)
+        have = set(maps["N"].unique())
+        for n in sizes:
+            if n not in have:
+                print(f"decide: N = {n}: no map at T = {STEPS:,} under {MAPS}")
+        envs = decide.environments(maps, tuple(n for n in sizes if n in have))
     if not envs:
         cli.fail("decide", "no transition density to judge: run the maps first")
     store = sweep.Store(args.out / "runs.sqlite")
     start, cpu_start, ran = time.perf_counter(), _cpu(), 0
-    while not args.report_only:
-        judged = judge_all(store.table(), envs, args.rules, args.stages)
-        stored = store.keys()
-        todo = [r for r in decide.wanted_runs(judged, args.rules, STEPS) if r.key not in stored]
-        if not todo:
-            break
-        stage = max(j.wanted for j in judged)
-        print(f"decide: {len(todo)} runs for up to {stage} paired seeds a density")
-        stats = sweep.execute(todo, store, args.processes, progress=not args.no_progress)
-        ran += stats["ran"]
+
+    def wanted(table: pd.DataFrame) -> list[sweep.Run]:
+        judged = judge_all(table, envs, args.rules, args.stages)
+        return decide.wanted_runs(judged, args.rules, STEPS)
+
+    if not args.report_only:
+        ran = decide.run_stages(store, wanted, args.processes, not args.no_progress)
     judged = judge_all(store.table(), envs, args.rules, args.stages)
-    write(args, maps, judged, ran, time.perf_counter() - start, _cpu() - cpu_start)
+    write(args, maps, envs, judged, ran, time.perf_counter() - start, _cpu() - cpu_start)
     print(f"decide: wrote {args.out / 'report.md'}")
     return 0
 
@@ -157,6 +170,7 @@ def comparisons(judged: list[decide.Judged]) -> pd.DataFrame:
         e = j.environment
         rows.append(
             {
+                **({"drop": e.drop} if e.drop else {}),
                 "N": e.N,
                 "L": e.L,
                 "rho": e.rho,
@@ -183,39 +197,43 @@ def comparisons(judged: list[decide.Judged]) -> pd.DataFrame:
 
 def write(
     args: argparse.Namespace,
-    maps: pd.DataFrame,
+    maps: pd.DataFrame | None,
+    envs: list[decide.Environment],
     judged: list[decide.Judged],
     ran: int,
     wall: float,
     cpu: float,
 ) -> None:
-    """comparisons.csv, ridge.csv and report.md in ``args.out``."""
+    """comparisons.csv, ridge.csv (not after drops) and report.md in ``args.out``."""
     args.out.mkdir(parents=True, exist_ok=True)
     table = comparisons(judged)
     table.to_csv(args.out / "comparisons.csv", index=False)
-    fresh = sweep.Store(args.out / "runs.sqlite").table()
-    fresh = fresh[(fresh["strategy"] == Params().strategy) & (fresh["steps"] == STEPS)]
-    ridge_ = decide.unbiased_ridge(landscape.ridge(maps), fresh)
-    ridge_ = ridge_[landscape.in_transition(ridge_)]
-    ridge_.to_csv(args.out / "ridge.csv", index=False)
-    (args.out / "report.md").write_text(report(args, table, ridge_, ran, wall, cpu))
+    ridge_ = None
+    if maps is not None:
+        fresh = sweep.Store(args.out / "runs.sqlite").table()
+        fresh = fresh[(fresh["strategy"] == Params().strategy) & (fresh["steps"] == STEPS)]
+        ridge_ = decide.unbiased_ridge(landscape.ridge(maps), fresh)
+        ridge_ = ridge_[landscape.in_transition(ridge_)]
+        ridge_.to_csv(args.out / "ridge.csv", index=False)
+    (args.out / "report.md").write_text(report(args, envs, table, ridge_, ran, wall, cpu))
 
 
 def report(
     args: argparse.Namespace,
+    envs: list[decide.Environment],
     table: pd.DataFrame,
-    ridge_: pd.DataFrame,
+    ridge_: pd.DataFrame | None,
     ran: int,
     wall: float,
     cpu: float,
 ) -> str:
-    """The study's report in Markdown."""
+    """The study's report in Markdown (``ridge_``: the unbiased ridge, None after drops)."""
     now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     stored = len(sweep.Store(args.out / "runs.sqlite").keys())
     command = "python batch/decide.py " + " ".join(sys.argv[1:])
-    check = decide.synthetic_check()
+    where = "after both density drops" if args.drops else "against the ridge"
     lines = [
-        "# The rules that adapt k against the ridge, on paired seeds: report",
+        f"# The rules that adapt k {where}, on paired seeds: report",
         "",
         f"- command: {command.strip()}",
         f"- date: {now}",
@@ -226,6 +244,40 @@ def report(
         f"- seeds per density: stages {', '.join(map(str, args.stages))}; cap: standard "
         f"error of a difference <= {decide.SEM_CAP}",
         "",
+    ]
+    if args.drops:
+        lines += _drops_lines()
+    else:
+        lines += _ridge_lines(ridge_)
+    lines += _shared(envs[0], args.rules)
+    for rule in args.rules:
+        lines += _rule_section(table[table["rule"] == rule], rule, args.drops)
+    lines += _allocation(table, args.rules)
+    return "\n".join(lines) + "\n"
+
+
+def _drops_lines() -> list[str]:
+    """What the drops' comparisons are."""
+    return [
+        "## The drops",
+        "",
+        "At every density of both drops of the drops study (docs/drops) whose ridge after the "
+        "drop is in the transition: (a) N = 40 loses half its trackers after step 50,000, so "
+        "the 20 that remain are at a point of N = 20's map; (b) the arena of N = 50 widens by "
+        "sqrt 2 after step 50,000, onto a width of N = 50's map. Every contender runs through "
+        "the drop and is judged on Xi' (Xi over the steps after the drop, recovery "
+        "included). The ridge contender is the fixed k* of the ridge after the drop (the "
+        "post-drop ridge, run through the same drop on the same seeds); the fixed one is "
+        f"the k* before it (the swarm tuned before the drop). The bar: within {drops.TOLERANCE} "
+        "of the ridge contender.",
+        "",
+    ]
+
+
+def _ridge_lines(ridge_: pd.DataFrame) -> list[str]:
+    """The unbiased ridge: the synthetic check, and the winner's curse measured."""
+    check = decide.synthetic_check()
+    lines = [
         "## The unbiased ridge",
         "",
         "k* is chosen on the map's 3 seeds; Xi* is measured at that k* on the paired seeds "
@@ -255,26 +307,11 @@ def report(
             f"{lift.max():+.3f}).",
             "",
         ]
-    lines += _shared(table, args.rules)
-    for rule in args.rules:
-        lines += _rule_section(table[table["rule"] == rule], rule)
-    lines += _allocation(table, args.rules)
-    return "\n".join(lines) + "\n"
+    return lines
 
 
-def _shared(table: pd.DataFrame, rules: decide.Rules) -> list[str]:
+def _shared(env: decide.Environment, rules: decide.Rules) -> list[str]:
     """What the contenders share at one seed: the start and the target's first steps."""
-    if table.empty:
-        return []
-    first = table.iloc[0]
-    env = decide.Environment(
-        int(first["N"]),
-        float(first["L"]),
-        float(first["rho"]),
-        int(first["k_star"]),
-        int(first["fixed_k"]),
-        float(first["bar"]),
-    )
     contenders = list(env.contenders(rules).values())
     seed = decide.paired_seed(contenders[0], 0)
     same = decide.shared_start(seed, *contenders, steps=5000)
@@ -291,24 +328,28 @@ def _shared(table: pd.DataFrame, rules: decide.Rules) -> list[str]:
     ]
 
 
-def _rule_section(part: pd.DataFrame, rule: str) -> list[str]:
+def _rule_section(part: pd.DataFrame, rule: str, drops_: bool = False) -> list[str]:
+    """One rule's verdicts, per size (or, with ``drops_``, per drop)."""
+    fixed, rho = ("k* before", "rho'") if drops_ else ("the fixed k", "rho")
     lines = [
-        f"## {rule} against the ridge",
+        f"## {rule} " + ("after the drops" if drops_ else "against the ridge"),
         "",
         "Shortfall: Xi at k* minus the rule's Xi on the same seeds (> 0: below the ridge); over "
-        "the fixed k: the rule's Xi minus the best single fixed k's. A mean over densities "
-        "averages each density's paired difference (its error from theirs; the seeds shown are "
-        "the fewest any density had).",
+        f"{fixed}: the rule's Xi minus "
+        + ("Xi at the k* before the drop" if drops_ else "the best single fixed k's")
+        + ". A mean over densities averages each density's paired difference (its error from "
+        "theirs; the seeds shown are the fewest any density had).",
         "",
     ]
     if part.empty:
         return [*lines, "No densities judged.", ""]
     lines += [
-        "| N | densities | within the bar | misses it | undecided | stopped at the cap / "
-        "ceiling | mean shortfall | worst shortfall (interval) | over the fixed k, mean |",
+        f"| {'drop' if drops_ else 'N'} | densities | within the bar | misses it | undecided | "
+        "stopped at the cap / ceiling | mean shortfall | worst shortfall (interval) | "
+        f"over {fixed}, mean |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    for n, every in part.groupby("N", sort=False):
+    for n, every in part.groupby("drop" if drops_ else "N", sort=False):
         rows = every[every["seeds"] > 1]
         if rows.empty:
             lines.append(f"| {n} | {len(every)} | no paired runs yet | | | | | | |")
@@ -321,7 +362,7 @@ def _rule_section(part: pd.DataFrame, rule: str) -> list[str]:
             f"| {n} | {len(every)} | {counts.get('within', 0)} | {counts.get('misses', 0)} | "
             f"{counts.get('undecided', 0)} | {stops.get('cap', 0)} / {stops.get('ceiling', 0)} | "
             f"{mean.text()} | {worst['shortfall']:+.3f} ({worst['shortfall_low']:+.3f}.."
-            f"{worst['shortfall_high']:+.3f}) at rho = {worst['rho']:.4g} | {over.text()} |"
+            f"{worst['shortfall_high']:+.3f}) at {rho} = {worst['rho']:.4g} | {over.text()} |"
         )
     gain = part["pairing_gain"].dropna()
     if not gain.empty:

@@ -203,24 +203,17 @@ def decide_paired(maps, table, args) -> pd.DataFrame:
     store = sweep.Store(args.out / "runs.sqlite")
     shared = sweep.Store(DECIDED).table() if DECIDED.exists() else None
 
-    def stored() -> pd.DataFrame:
-        return pd.concat([t for t in (shared, store.table()) if t is not None], ignore_index=True)
+    def wanted(have: pd.DataFrame) -> list[sweep.Run]:
+        runs = []
+        for env, k in envs:
+            seeds = paired(have, env, k, args.stages)["wanted"]
+            runs += [decide.paired_run(p, r, STEPS) for p in contenders(env, k).values()
+                     for r in range(seeds)]  # fmt: skip
+        return runs
 
-    while True:
-        have = stored()
-        judged = [paired(have, env, k, args.stages) for env, k in envs]
-        keys = set(have["key"])
-        todo = [
-            decide.paired_run(p, r, STEPS)
-            for (env, k), j in zip(envs, judged, strict=True)
-            for p in contenders(env, k).values()
-            for r in range(j["wanted"])
-        ]
-        todo = [run for run in todo if run.key not in keys]
-        if not todo:
-            break
-        print(f"law: {len(todo)} paired runs for up to {max(j['wanted'] for j in judged)} seeds")
-        sweep.execute(todo, store, args.processes, progress=not args.no_progress)
+    decide.run_stages(store, wanted, args.processes, not args.no_progress, "law", shared)
+    have = store.table() if shared is None else pd.concat([shared, store.table()])
+    judged = [paired(have, env, k, args.stages) for env, k in envs]
     rows = []
     for (env, k), j in zip(envs, judged, strict=True):
         d = j["shortfall"]

@@ -25,7 +25,7 @@ pairing removes is measured by [`pairing_gain`][], not assumed.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -36,7 +36,7 @@ from scipy import stats
 
 from . import landscape, phases
 from .params import STRATEGY, Params
-from .sweep import Run, run_seed
+from .sweep import Run, Store, execute, run_seed
 
 LEVEL = 0.95
 """The confidence level of every interval here."""
@@ -371,13 +371,20 @@ def at_defaults(strategies: Iterable[str]) -> dict[str, dict[str, Any]]:
 class Environment:
     """One density of one N's transition, where the contenders meet on paired seeds.
 
+    Or one density of a density drop ([`drop_environments`][]): every contender runs
+    through the drop, and is judged on Xi after it.
+
     Attributes:
-        N: the swarm size.
-        L: the arena's width (as the map ran it).
-        rho: N / L^2.
-        k_star: the map's k* there (chosen on the map's own seeds).
-        fixed_k: the best single fixed k of this N over its transition.
+        N: the swarm size (before a drop).
+        L: the arena's width (as the map ran it; before a drop).
+        rho: the density judged at: N / L^2, or the density after a drop.
+        k_star: the map's k* there (chosen on the map's own seeds; after a drop, the
+            ridge's k* at the density after it).
+        fixed_k: the best single fixed k of this N over its transition (before a drop,
+            the ridge's k* at the density before it: the swarm tuned before the drop).
         bar: the most a rule may fall short of the ridge ([`swarm_abm.landscape.BAR`][]).
+        drop: ``""``, or the drop (a key of ``swarm_abm.paper.DROPS``).
+        changes: the drop's parameters, as (field, value) pairs (none without a drop).
     """
 
     N: int
@@ -386,6 +393,13 @@ class Environment:
     k_star: int
     fixed_k: int
     bar: float
+    drop: str = ""
+    changes: tuple[tuple[str, Any], ...] = ()
+
+    @property
+    def metric(self) -> str:
+        """What the contenders are judged on: ``xi``, or ``xi_after`` after a drop."""
+        return "xi_after" if self.drop else "xi"
 
     def contenders(self, rules: Rules) -> dict[str, Params]:
         """Every contender's parameters: the ridge's k*, the fixed k, and each rule.
@@ -394,7 +408,7 @@ class Environment:
         """
         from .paper import ADAPTING_START_K, KFAMILY_PRESET  # the catalogue's constants
 
-        base = Params.preset(KFAMILY_PRESET, N=self.N, L=self.L)
+        base = Params.preset(KFAMILY_PRESET, N=self.N, L=self.L, **dict(self.changes))
         out = {RIDGE: base.replace(k=self.k_star), FIXED: base.replace(k=self.fixed_k)}
         return out | {
             name: base.replace(k=ADAPTING_START_K, **changes) for name, changes in rules.items()
@@ -421,6 +435,40 @@ def environments(map_runs: pd.DataFrame, sizes: tuple[int, ...]) -> list[Environ
             bar = BAR.get(row.N, 0.03)
             out.append(Environment(row.N, row.L, row.rho, row.k_star, fixed[row.N].k, bar))
     return sorted(out, key=lambda e: (sizes.index(e.N), e.rho))
+
+
+def drop_environments(steps: int, ridge_: pd.DataFrame | None = None) -> list[Environment]:
+    """The densities of both drops of the ``drops`` study whose ridge after is in the transition.
+
+    At each, the contenders run the drop as the study's figure runs it (``swarm_abm.paper``'s
+    ``drops``, at ``steps``): the ridge's k* after the drop is the ridge contender, the k*
+    before it the fixed one, and each is judged on Xi after the drop against
+    [`swarm_abm.drops.TOLERANCE`][].
+
+    Args:
+        steps: T, which places the drop.
+        ridge_: the ridge to read k* from (default: the shipped map's).
+    """
+    from .drops import TOLERANCE
+    from .paper import FIGURES, drop_points
+    from .params import EXPANSION_FIELDS, FAILURE_FIELDS
+
+    figure = FIGURES["drops"]
+    base = Params.preset(figure.preset)
+    out = []
+    for panel in figure.panels:
+        drop = "loss" if panel.fail_at is not None else "widening"
+        (_, (point, *_)), *_ = panel.curve_points(False, base, steps)
+        changes = tuple(
+            (field, getattr(point, field))
+            for field in (*FAILURE_FIELDS, *EXPANSION_FIELDS)
+            if getattr(point, field) != getattr(base, field)
+        )
+        for p in drop_points(drop, ridge_):
+            if phases.in_transition(p.xi_star):
+                env = (p.N, p.L, p.rho_after, p.k_after, p.k_before, TOLERANCE, drop, changes)
+                out.append(Environment(*env))
+    return out
 
 
 def map_runs(folder: Path, sizes: tuple[int, ...], steps: int = 100_000) -> pd.DataFrame:
@@ -454,18 +502,24 @@ def paired_run(params: Params, replicate: int, steps: int) -> Run:
     return Run(params, replicate, paired_seed(params, replicate), steps, "fast")
 
 
-def paired(table: pd.DataFrame, params: Params, seeds: list[int], steps: int) -> pd.Series:
-    """A contender's Xi on the paired seeds stored, by replicate.
+def paired(
+    table: pd.DataFrame, params: Params, seeds: list[int], steps: int, metric: str = "xi"
+) -> pd.Series:
+    """A contender's Xi (or another ``metric`` of its runs) on the paired seeds stored.
 
     Args:
         table: a store's rows ([`swarm_abm.sweep.Store.table`][]).
         params: the contender.
         seeds: its environment's paired seeds, replicate 0 first ([`paired_seed`][]).
         steps: T.
+        metric: the column read.
+
+    Returns:
+        The values by replicate.
     """
     keys = {Run(params, r, seed, steps, "fast").key: r for r, seed in enumerate(seeds)}
     rows = table[table["key"].isin(keys)]
-    return pd.Series(rows["xi"].to_numpy(float), index=rows["key"].map(keys)).sort_index()
+    return pd.Series(rows[metric].to_numpy(float), index=rows["key"].map(keys)).sort_index()
 
 
 @dataclass(frozen=True)
@@ -512,7 +566,7 @@ def judge(
     """
     contenders = env.contenders(rules)
     seeds = [paired_seed(contenders[RIDGE], r) for r in range(stages[-1])]
-    xi = {name: paired(table, p, seeds, steps) for name, p in contenders.items()}
+    xi = {name: paired(table, p, seeds, steps, env.metric) for name, p in contenders.items()}
     out = []
     for rule in rules:
         common = xi[RIDGE].index.intersection(xi[rule].index).intersection(xi[FIXED].index)
@@ -553,3 +607,37 @@ def wanted_runs(judged: list[Judged], rules: Rules, steps: int) -> list[Run]:
         for params in env.contenders(rules).values()
         for r in range(n)
     ]
+
+
+def run_stages(
+    store: Store,
+    wanted: Callable[[pd.DataFrame], list[Run]],
+    processes: int | None = None,
+    progress: bool = True,
+    name: str = "decide",
+    also: pd.DataFrame | None = None,
+) -> int:
+    """Run the runs the comparisons want, judged again after each stage, until none is new.
+
+    Args:
+        store: where the runs go (a stopped study resumes: stored runs are not run again).
+        wanted: from the stored runs' table to the runs wanted now (e.g. [`wanted_runs`][]
+            of the comparisons judged on it).
+        processes: worker processes (default: one per core).
+        progress: show a progress bar.
+        name: the command, which names each stage's line.
+        also: another store's rows whose runs count as stored.
+
+    Returns:
+        The runs run.
+    """
+    ran = 0
+    while True:
+        table = store.table() if also is None else pd.concat([also, store.table()])
+        have = set(table["key"])
+        todo = list({r.key: r for r in wanted(table) if r.key not in have}.values())
+        if not todo:
+            return ran
+        seeds = max(r.replicate for r in todo) + 1
+        print(f"{name}: {len(todo)} paired runs for up to {seeds} seeds a comparison")
+        ran += execute(todo, store, processes, progress=progress)["ran"]

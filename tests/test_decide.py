@@ -239,3 +239,96 @@ def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
         again.contenders(ADAPTIVE)["adaptive_k"], int(row["replicate"]), 100_000
     )
     assert run.key in store.keys()
+
+
+def test_the_drops_are_judged_on_the_figures_runs_where_the_ridge_after_is_in_transition():
+    envs = decide.drop_environments(100_000)
+    figure = paper.FIGURES["drops"]
+    runs = {
+        p
+        for panel in figure.panels
+        for _, points in panel.curve_points(False, Params.preset(figure.preset), 100_000)
+        for p in points
+    }
+    for drop in paper.DROPS:
+        points = [p for p in paper.drop_points(drop) if paper.in_transition(p.xi_star)]
+        mine = [e for e in envs if e.drop == drop]
+        assert 0 < len(points) < len(paper.drop_points(drop))  # some are outside
+        assert [(e.rho, e.k_star, e.fixed_k) for e in mine] == [
+            (p.rho_after, p.k_after, p.k_before) for p in points
+        ]
+        for env in mine:
+            contenders = env.contenders(ADAPTIVE)
+            # the ridge's k* after the drop and the k* before it are the figure's own runs
+            assert contenders[decide.RIDGE] in runs and contenders[decide.FIXED] in runs
+            assert contenders[decide.RIDGE].drop_step == 50_000
+            assert env.bar == 0.02 and env.metric == "xi_after"
+    assert {e.drop for e in envs} == set(paper.DROPS)
+    assert decide.Environment(50, 40.0, 50 / 1600, 20, 12, 0.02).metric == "xi"
+
+
+def test_after_a_drop_a_rule_is_judged_on_xi_after_the_drop():
+    env = decide.Environment(40, 40.0, 20 / 1600, 19, 26, 0.02, "loss", (("failure_step", 500),))
+    rng = np.random.default_rng(5)
+    noise = rng.normal(0, 0.05, 8)
+    rows = []
+    for name, params in env.contenders(ADAPTIVE).items():
+        after = {decide.RIDGE: 0.30, decide.FIXED: 0.20, "adaptive_k": 0.30}[name]
+        for r in range(8):
+            rows.append(
+                {
+                    "key": decide.paired_run(params, r, 1000).key,
+                    "xi": 0.9 if name == "adaptive_k" else 0.5,  # before and after: not read
+                    "xi_after": after + noise[r] + rng.normal(0, 0.002),
+                }
+            )
+    (judged,) = decide.judge(pd.DataFrame(rows), env, ADAPTIVE, 1000)
+    assert judged.verdict == "within" and judged.shortfall.n == 8
+    assert judged.over_fixed.mean == pytest.approx(0.10, abs=0.01)
+    assert judged.ridge.mean == pytest.approx(0.30 + noise.mean(), abs=0.002)
+
+
+def test_the_stages_run_each_wanted_run_once_and_stop_when_nothing_new_is_wanted(tmp_path):
+    small = Params.preset("kfamily", N=8, L=10.0, k=3)
+    store = sweep.Store(tmp_path / "runs.sqlite")
+    asked = []
+
+    def wanted(table: pd.DataFrame) -> list[sweep.Run]:
+        asked.append(len(table))
+        seeds = 2 if len(table) == 0 else 3  # a second stage once the first is stored
+        runs = [
+            decide.paired_run(small.replace(k=k), r, 50) for k in (3, 3, 4) for r in range(seeds)
+        ]
+        return runs  # k = 3 twice: the same runs, run once
+
+    assert decide.run_stages(store, wanted, processes=1, progress=False, name="t") == 6
+    assert asked == [0, 4, 6] and len(store.table()) == 6
+    assert decide.run_stages(store, wanted, processes=1, progress=False) == 0
+    also = store.table()
+    other = sweep.Store(tmp_path / "other.sqlite")
+    assert decide.run_stages(other, wanted, processes=1, progress=False, also=also) == 0
+    assert len(other.table()) == 0  # what the other store holds is not run again
+
+
+def test_the_drops_study_resumes_and_writes_its_verdicts_per_drop(tmp_path, monkeypatch, capsys):
+    script = _script()
+    env = decide.Environment(12, 12.0, 6 / 144, 5, 4, 0.02, "loss", (("failure_step", 100),))
+    monkeypatch.setattr(script, "STEPS", 200)  # the mechanics, not the science
+    monkeypatch.setattr(decide, "drop_environments", lambda steps: [env])
+    argv = ["--drops", "--most-seeds", "8", "--processes", "1", "--out", str(tmp_path)]
+    assert script.main([*argv, "--no-progress"]) == 0
+    table = pd.read_csv(tmp_path / "comparisons.csv")
+    assert table[["drop", "N", "seeds"]].values.tolist() == [
+        ["loss", 12, 8],
+        ["loss", 12, 8],
+    ]
+    stored = sweep.Store(tmp_path / "runs.sqlite").table()
+    assert len(stored) == 4 * 8 and stored["xi_after"].notna().all()
+    assert not (tmp_path / "ridge.csv").exists()
+    report = (tmp_path / "report.md").read_text()
+    assert "after both density drops" in report and "| loss | 1 |" in report
+    assert "over k* before" in report
+    capsys.readouterr()
+    assert script.main([*argv, "--no-progress"]) == 0
+    assert "paired runs for" not in capsys.readouterr().out  # resumed: nothing run
+    assert "run by this command: 0" in (tmp_path / "report.md").read_text()
