@@ -248,7 +248,9 @@ def unbiased_ridge(ridge_: pd.DataFrame, fresh: pd.DataFrame) -> pd.DataFrame:
     Returns:
         ``ridge_`` with ``xi_star_unbiased`` (the fresh runs' mean Xi at k*),
         ``xi_star_unbiased_sem`` and ``xi_star_unbiased_n`` (NaN and 0 where no fresh run
-        is at k*).
+        is at k*). These replace the held-out estimate of the same name that
+        [`swarm_abm.landscape.ridge`][] gives from the map's own seeds: where no fresh run
+        is at k*, the column is NaN rather than a mix of the two estimates.
     """
     out = ridge_.copy()
     groups = {key: rows["xi"].to_numpy(float) for key, rows in fresh.groupby(["N", "L", "k"])}
