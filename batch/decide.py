@@ -215,7 +215,60 @@ def write(
         ridge_ = decide.unbiased_ridge(landscape.ridge(maps), fresh)
         ridge_ = ridge_[landscape.in_transition(ridge_)]
         ridge_.to_csv(args.out / "ridge.csv", index=False)
+    draw(table, args.out / "shortfalls.png", args.drops)
     (args.out / "report.md").write_text(report(args, envs, table, ridge_, ran, wall, cpu))
+
+
+def draw(table: pd.DataFrame, path: Path, drops_: bool = False) -> None:
+    """Each rule's shortfall with its 95 % interval at every density, the bar drawn.
+
+    One panel per size (or drop), rho (or rho after the drop) on a log axis; a density not
+    yet run on two seeds is left out.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from swarm_abm import figures
+
+    shown = table[table["seeds"] > 1]
+    if shown.empty:
+        path.unlink(missing_ok=True)  # no stale figure beside the report
+        return
+    key = "drop" if drops_ else "N"
+    groups = list(shown.groupby(key, sort=False))
+    columns = min(len(groups), 4)
+    rows = math.ceil(len(groups) / columns)
+    fig, axes = plt.subplots(
+        rows, columns, figsize=(3.6 * columns, 3.0 * rows), squeeze=False, layout="constrained"
+    )
+    rules = list(dict.fromkeys(shown["rule"]))
+    for ax, (name, part) in zip(axes.flat, groups, strict=False):
+        for i, rule in enumerate(rules):
+            mine = part[part["rule"] == rule]
+            shift = 1 + 0.012 * (i - (len(rules) - 1) / 2)  # side by side, in log rho
+            y = mine["shortfall"].to_numpy(float)
+            error = [y - mine["shortfall_low"], mine["shortfall_high"] - y]
+            ax.errorbar(mine["rho"] * shift, y, yerr=error, fmt="o", ms=3, capsize=1.5,
+                        lw=0.8, color=f"C{i}", label=rule)  # fmt: skip
+        ax.axhline(float(part["bar"].iloc[0]), color="k", ls="--", lw=0.8)
+        ax.axhline(0, color="0.6", lw=0.6)
+        ax.set(xscale="log", xlabel="rho after the drop" if drops_ else "rho")
+        ax.set_title(f"{name}" if drops_ else f"N = {name}", fontsize=9)
+    for ax in axes.flat[len(groups) :]:
+        ax.set_visible(False)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("Xi(k*) - Xi(rule)")
+    axes.flat[0].legend(fontsize=6.5, loc="upper left")
+    fig.suptitle(
+        "Each rule's shortfall from the ridge's k* on paired seeds (95 % intervals; dashed: "
+        "the bar)",
+        fontsize=9,
+    )
+    figures.readable_log_axes(fig)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def report(
@@ -249,6 +302,8 @@ def report(
         lines += _drops_lines()
     else:
         lines += _ridge_lines(ridge_)
+    if (args.out / "shortfalls.png").exists():
+        lines += ["![shortfalls](shortfalls.png)", ""]
     lines += _shared(envs[0], args.rules)
     for rule in args.rules:
         lines += _rule_section(table[table["rule"] == rule], rule, args.drops)

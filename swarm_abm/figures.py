@@ -38,10 +38,11 @@ def _tick_label(value: float, _position=None) -> str:
 def readable_log_axes(fig) -> None:
     """Give every log axis of ``fig`` tick labels that do not overlap.
 
-    Labelled ticks at 1, 2 and 5 times a power of ten over at most a decade and a half, 1
-    and 3 over up to three decades, powers of ten beyond; plain numbers (0.02, not
-    2x10^-2); minor ticks unlabelled. Called on the figure once its data are drawn (the
-    limits decide the ticks).
+    Labelled ticks at 1, 2 and 5 times a power of ten over at most a decade and a half
+    (1, 2, 3 and 5 where fewer than two of those fall inside: matplotlib would then fall back
+    to linear ticks, which crowd at the axis's end), 1 and 3 over up to three decades, powers
+    of ten beyond; plain numbers (0.02, not 2x10^-2); minor ticks unlabelled. Called on the
+    figure once its data are drawn (the limits decide the ticks).
     """
     for ax in fig.axes:
         for axis, scale, limits in (
@@ -52,10 +53,19 @@ def readable_log_axes(fig) -> None:
                 continue
             decades = abs(math.log10(limits[1] / limits[0]))
             subs = (1.0, 2.0, 5.0) if decades <= 1.5 else (1.0, 3.0) if decades <= 3 else (1.0,)
+            if len(_ticks_inside(subs, *limits)) < 2:
+                subs = (1.0, 2.0, 3.0, 5.0)
             axis.set_major_locator(matplotlib.ticker.LogLocator(10, subs=subs, numticks=15))
             axis.set_major_formatter(matplotlib.ticker.FuncFormatter(_tick_label))
             axis.set_minor_locator(matplotlib.ticker.LogLocator(10, subs="auto", numticks=15))
             axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+def _ticks_inside(subs: tuple[float, ...], low: float, high: float) -> list[float]:
+    """The ticks at ``subs`` times a power of ten between ``low`` and ``high``."""
+    low, high = min(low, high), max(low, high)
+    powers = range(math.floor(math.log10(low)), math.ceil(math.log10(high)) + 1)
+    return [s * 10.0**p for p in powers for s in subs if low <= s * 10.0**p <= high]
 
 
 @functools.singledispatch

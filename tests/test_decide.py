@@ -325,6 +325,7 @@ def test_the_drops_study_resumes_and_writes_its_verdicts_per_drop(tmp_path, monk
     stored = sweep.Store(tmp_path / "runs.sqlite").table()
     assert len(stored) == 4 * 8 and stored["xi_after"].notna().all()
     assert not (tmp_path / "ridge.csv").exists()
+    assert (tmp_path / "shortfalls.png").stat().st_size > 0
     report = (tmp_path / "report.md").read_text()
     assert "after both density drops" in report and "| loss | 1 |" in report
     assert "over k* before" in report

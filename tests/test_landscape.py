@@ -895,7 +895,9 @@ def _overlapping(boxes):
     return [(a, b) for a, b in itertools.combinations(boxes, 2) if a.overlaps(b)]
 
 
-@pytest.mark.parametrize("limits", [(0.007, 0.08), (0.01, 0.1), (2e-4, 3.0), (0.3, 3.5)], ids=str)
+@pytest.mark.parametrize(
+    "limits", [(0.007, 0.08), (0.01, 0.1), (2e-4, 3.0), (0.3, 3.5), (0.022, 0.09)], ids=str
+)
 def test_log_axes_tick_labels_do_not_overlap(limits):
     import matplotlib.pyplot as plt
 
