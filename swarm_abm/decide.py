@@ -460,7 +460,8 @@ def drop_environments(steps: int, ridge_: pd.DataFrame | None = None) -> list[En
     out = []
     for panel in figure.panels:
         drop = "loss" if panel.fail_at is not None else "widening"
-        (_, (point, *_)), *_ = panel.curve_points(False, base, steps)
+        _, runs = panel.curve_points(False, base, steps)[0]
+        point = runs[0]  # every run of the panel has its drop's fields
         changes = tuple(
             (field, getattr(point, field))
             for field in (*FAILURE_FIELDS, *EXPANSION_FIELDS)
