@@ -124,6 +124,23 @@ def test_points_has_the_documented_columns_means_and_standard_errors():
     assert math.isnan(points.iloc[1]["xi_sem"])
 
 
+def test_the_ridge_and_the_near_band_are_tidy_tables_in_rising_n_and_rho():
+    # two widths of N = 50 and one of N = 20, stored in another order than the tables' own
+    rows = [
+        (n, width, k, xi, 0.5)
+        for n, width in ((50, 10.0), (20, 12.0), (50, 20.0))
+        for k, xi in ((3, 0.2), (5, 0.6))
+        for _ in range(2)
+    ]
+    for table in (
+        landscape.ridge(runs_table(rows), resamples=10),
+        landscape.near_band(runs_table(rows), resamples=10),
+    ):
+        assert table["N"].tolist() == [20, 50, 50]
+        assert table["rho"].tolist() == sorted(table["rho"][:1]) + sorted(table["rho"][1:])
+        assert table.index.equals(pd.RangeIndex(3))  # row i is .loc[i]: a default index
+
+
 def test_ridge_takes_the_best_k_and_a_clear_winner_has_a_point_interval():
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6), (7, 0.3)) for _ in range(3)]
     ridge = landscape.ridge(runs_table(rows), resamples=200)
@@ -437,6 +454,7 @@ def test_an_adapting_strategy_may_fall_short_by_0_02_at_n_50_and_0_03_at_the_oth
     assert all(within(n, 0.015) for n in landscape.BAR)
     assert [n for n in landscape.BAR if within(n, 0.025)] == [40, 30, 20]
     assert not any(within(n, 0.035) for n in landscape.BAR)
+    assert 100 not in landscape.BAR and within(100, 0.025) and not within(100, 0.035)  # 0.03
 
 
 # -- the dashboard's panel ---------------------------------------------------------------------
@@ -513,6 +531,18 @@ def test_the_free_law_finds_the_power_of_n():
     ).assign(xi_star=0.5)
     with pytest.raises(ValueError, match="need two N and four densities"):
         landscape.free_law(three)
+    one = _ridge_of(lambda rho, n: 0.02 * n**0.7 * rho**-0.4).query("N == 30")
+    with pytest.raises(ValueError, match="need two N and four densities"):
+        landscape.free_law(one)  # eight densities, one N: no power of N to find
+
+
+def test_a_law_needs_two_sizes_and_leaving_one_out_needs_three():
+    one = _ridge_of(lambda rho, n: 0.02 * n * rho**-0.5).query("N == 30")
+    with pytest.raises(ValueError, match="1 swarm sizes with 3 densities, need 2"):
+        landscape.law_search(one)
+    two = _bent_ridge().query("N in (20, 30)")
+    with pytest.raises(ValueError, match="judge: 2 swarm sizes, need 3"):
+        landscape.judge(_form("power"), two)
 
 
 # -- the law that predicts a held-out N ----------------------------------------------------------
@@ -548,6 +578,7 @@ def test_a_plateau_and_fall_is_fitted_with_its_break_its_level_and_its_slope():
     assert slope == pytest.approx(-0.8, abs=0.03)
     assert math.exp(fit.log_x0) == pytest.approx(1.0, rel=0.05)  # the grid's resolution
     assert fit.rms < 0.01 and fit.dof == 40 - 3
+    assert "max(1, rho N / " in fit.formula()  # its break at one rho N, not rho N^1
 
 
 def test_a_late_fall_breaks_at_one_rho_n_to_the_third_and_is_adopted_where_the_sizes_say_so():
