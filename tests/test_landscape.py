@@ -263,6 +263,13 @@ def test_a_law_that_holds_for_every_n_is_found_and_one_that_needs_n_is_not(scatt
     assert laws[0].predict(0.04, 30) == pytest.approx(0.02 * 30 * 0.04**-0.5, rel=0.05)
 
 
+def test_a_law_in_rho_n_is_found_in_rho_n():
+    laws = landscape.law_search(_ridge_of(lambda rho, n: 0.02 * n * (rho * n) ** -0.5))
+    by_name = {(law.y, law.x): law for law in laws}
+    assert by_name["k*/N", "rho N"].collapses
+    assert by_name["k*/N", "rho N"].b == pytest.approx(-0.5, abs=1e-6)
+
+
 def test_a_law_collapses_a_scatter_up_to_its_bar_and_not_past_it():
     fitted = dict(y="k*/N", x="rho", a=0.0, b=-0.5, offsets={20: 0.0, 50: 0.0}, count=8)
     assert landscape.Law(rms=0.125, rms_per_n=0.1, **fitted).collapses
@@ -674,6 +681,10 @@ def test_the_band_of_near_optimal_k_holds_every_k_within_a_standard_error_of_xi_
     rows += [(50, 10.0, 7, 0.595, 0.5)] * 3 + [(50, 10.0, 3, 0.5, 0.5)] * 3
     row = landscape.ridge(runs_table(rows), resamples=50).iloc[0]
     assert (row["k_band_low"], row["k_band_high"], row["k_band_count"]) == (5, 7, 2)
+    # Two replicates have a standard error too: 0.01 for 0.59 and 0.61.
+    two = [(50, 10.0, 5, xi, 0.5) for xi in (0.59, 0.61)] + [(50, 10.0, 7, 0.595, 0.5)] * 2
+    row = landscape.ridge(runs_table(two), resamples=50).iloc[0]
+    assert (row["k_band_low"], row["k_band_high"]) == (5, 7)
 
 
 def test_the_near_band_is_every_k_within_0_01_and_its_interval_what_the_seeds_allow():
@@ -729,16 +740,30 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
                 "k_band_low": 1,
                 "k_band_high": 29,
             },  # low phase: not asked
+            {
+                "N": 20,
+                "L": 14.0,
+                "rho": 0.102,
+                "k_star": 2,
+                "xi_star": 0.8,
+                "k_star_low": 1,  # 6 k wide: less than N / 3, placed
+                "k_star_high": 7,
+                "k_band_low": 1,
+                "k_band_high": 3,
+            },
         ]
     )
     table = pd.DataFrame(
         [(20, 20.0, k, 3) for k in (9, 10, 12)]
         + [(20, 20.0, 11, 2)]  # one seed short of SEEDS = 3
-        + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)],
+        + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)]
+        + [(20, 14.0, 2, 3)],
         columns=["N", "L", "k", "n"],
     )
     gaps = landscape.ridge_gaps(table, ridge)
     near = gaps[gaps["why"] == "near"]
+    assert near[near["L"] == 14.0]["k"].tolist() == [1, 3, 4]  # k* = 2: from k = 1 to k* + 2
+    near = near[near["L"] != 14.0]
     assert near[near["N"] == 20]["k"].tolist() == [8, 11]  # within 2 of k* = 10
     assert near[near["N"] == 20]["runs"].tolist() == [3, 1]  # 11 needs one seed more
     assert near[near["N"] == 30]["k"].tolist() == [27]  # 26..29 run but 27 (30 is N)
@@ -754,6 +779,10 @@ def test_every_n_of_the_map_has_its_bar_and_an_analysis_is_never_changed():
     fit, _ = landscape.shipped_law()
     with pytest.raises(dataclasses.FrozenInstanceError):
         fit.sizes = (50,)  # nor is a law fitted
+    at = pd.Series([0.01], index=[0.05])
+    against = landscape.AgainstRidge(50, "adaptive_k", at, at, None, at)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        against.N = 40  # nor a rule's comparison with the ridge
 
 
 def test_a_residual_at_the_low_end_of_a_range_of_rho_n_is_in_that_range():
