@@ -255,7 +255,8 @@ def draw(table: pd.DataFrame, path: Path, drops_: bool = False) -> None:
         ax.axhline(float(part["bar"].iloc[0]), color="k", ls="--", lw=0.8)
         ax.axhline(0, color="0.6", lw=0.6)
         ax.set(xscale="log", xlabel="rho after the drop" if drops_ else "rho")
-        ax.set_title(f"{name}" if drops_ else f"N = {name}", fontsize=9)
+        before = f"{name}, N = {part['N'].iloc[0]} before the drop"
+        ax.set_title(before if drops_ else f"N = {name}", fontsize=9)
     for ax in axes.flat[len(groups) :]:
         ax.set_visible(False)
     for ax in axes[:, 0]:
