@@ -122,6 +122,32 @@ def test_points_has_the_documented_columns_means_and_standard_errors():
     assert (first["k"], first["n"], first["xi"]) == (5, 2, pytest.approx(0.3))
     assert first["xi_sem"] == pytest.approx(0.1) and first["rho"] == pytest.approx(0.5)
     assert math.isnan(points.iloc[1]["xi_sem"])
+    backwards = landscape.points(runs_table([(50, 10.0, 9, 0.5, 0.6), (20, 10.0, 5, 0.2, 0.9)]))
+    assert backwards["N"].tolist() == [20, 50] and backwards.index.equals(pd.RangeIndex(2))
+
+
+def test_the_shipped_map_and_ridge_are_empty_or_unheld_where_the_package_lacks_their_files(
+    tmp_path, monkeypatch
+):
+    def cleared():
+        landscape.shipped_map.cache_clear()
+        landscape.shipped_ridge.cache_clear()
+
+    shipped = landscape.shipped_map()
+    monkeypatch.setattr(landscape, "_data", lambda: tmp_path)
+    cleared()
+    try:
+        assert landscape.shipped_map().empty
+        assert tuple(landscape.shipped_map().columns) == landscape.COLUMNS
+        assert landscape.shipped_ridge().empty
+        shipped.to_csv(tmp_path / landscape.SHIPPED_MAP, index=False)  # the map, no ridge
+        cleared()
+        ridge = landscape.shipped_ridge()
+        assert len(ridge) > 0 and (ridge["xi_star_unbiased_n"] == 0).all()
+        assert ridge["xi_star_unbiased"].isna().all()
+    finally:
+        monkeypatch.undo()
+        cleared()
 
 
 def test_the_ridge_and_the_near_band_are_tidy_tables_in_rising_n_and_rho():
@@ -189,6 +215,9 @@ def test_held_out_xi_star_chooses_k_on_the_other_seeds_and_reads_the_held_out_on
     assert n.tolist() == [3, 3]
     assert sem[0] == pytest.approx(np.std([0.1, 0.1, 0.2], ddof=1) / 3**0.5)
     assert landscape.held_out_best(xi[:1]) == pytest.approx((np.nan, np.nan, 0), nan_ok=True)
+    # A k with none of the other seeds is never chosen, even where every other k reads 0.
+    zeros = np.array([[0.5, 0.0], [np.nan, 0.0], [np.nan, 0.0]])
+    assert landscape.held_out_best(zeros) == pytest.approx((0.0, np.nan, 1), nan_ok=True)
 
 
 def test_the_ridge_carries_xi_star_on_held_out_seeds_from_the_replicate_numbers():
@@ -783,6 +812,9 @@ def test_every_n_of_the_map_has_its_bar_and_an_analysis_is_never_changed():
     against = landscape.AgainstRidge(50, "adaptive_k", at, at, None, at)
     with pytest.raises(dataclasses.FrozenInstanceError):
         against.N = 40  # nor a rule's comparison with the ridge
+    law = landscape.law_search(_ridge_of(lambda rho, n: 0.02 * n * rho**-0.5))[0]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        law.b = 0.0  # nor a candidate law
 
 
 def test_a_residual_at_the_low_end_of_a_range_of_rho_n_is_in_that_range():
@@ -827,6 +859,9 @@ def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n
     fit, _ = landscape.shipped_law()
     for n in (fit.sizes[0], fit.sizes[-1]):  # the fitted sizes' ends are inside
         assert landscape.best_k(n, rho=1.0 / n).inside
+    for end in fit.rho_n:  # and so are the fitted rho N's, where rho N is exactly the end
+        exact = [n for n in fit.sizes if (end / n) * n == end]
+        assert exact and landscape.best_k(exact[0], rho=end / exact[0]).inside
 
 
 @pytest.mark.parametrize(
