@@ -167,6 +167,19 @@ def test_the_ridge_and_the_near_band_are_tidy_tables_in_rising_n_and_rho():
         assert table.index.equals(pd.RangeIndex(3))  # row i is .loc[i]: a default index
 
 
+def test_the_ridge_s_interval_of_xi_star_is_the_bootstrap_s_95_percent():
+    # One k, 40 replicates: the bootstrap mean is close to Normal, its 2.5th and 97.5th
+    # percentiles 1.96 of its standard deviations from the mean (not 1.81: a 93 % interval).
+    values = np.linspace(0.1, 0.9, 40)
+    row = landscape.ridge(runs_table([(50, 10.0, 5, v, 0.5) for v in values]), 20_000).iloc[0]
+    spread = values.std() / math.sqrt(values.size)
+    low, high = (
+        (row["xi_star_low"] - values.mean()) / spread,
+        (row["xi_star_high"] - values.mean()) / spread,
+    )
+    assert low == pytest.approx(-1.96, abs=0.07) and high == pytest.approx(1.96, abs=0.07)
+
+
 def test_ridge_takes_the_best_k_and_a_clear_winner_has_a_point_interval():
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6), (7, 0.3)) for _ in range(3)]
     ridge = landscape.ridge(runs_table(rows), resamples=200)
@@ -217,6 +230,10 @@ def test_held_out_xi_star_chooses_k_on_the_other_seeds_and_reads_the_held_out_on
     assert landscape.held_out_best(xi[:1]) == pytest.approx((np.nan, np.nan, 0), nan_ok=True)
     # A k with none of the other seeds is never chosen, even where every other k reads 0.
     zeros = np.array([[0.5, 0.0], [np.nan, 0.0], [np.nan, 0.0]])
+    # Two seeds: each fold chooses k* on the one other seed (k = 0, then k = 1), reads 0.1.
+    assert landscape.held_out_best(np.array([[0.1, 0.3], [0.2, 0.1]])) == pytest.approx(
+        (0.1, 0.0, 2)
+    )
     assert landscape.held_out_best(zeros) == pytest.approx((0.0, np.nan, 1), nan_ok=True)
 
 
@@ -302,6 +319,10 @@ def test_a_law_in_rho_n_is_found_in_rho_n():
 def test_a_law_collapses_a_scatter_up_to_its_bar_and_not_past_it():
     fitted = dict(y="k*/N", x="rho", a=0.0, b=-0.5, offsets={20: 0.0, 50: 0.0}, count=8)
     assert landscape.Law(rms=0.125, rms_per_n=0.1, **fitted).collapses
+    at_bar = landscape.COLLAPSE * 0.1 + landscape.EXACT  # exactly at the bar: collapses
+    assert landscape.Law(rms=at_bar, rms_per_n=0.1, **fitted).collapses
+    offset = fitted | {"offsets": {20: 0.12 + landscape.EXACT, 50: 0.0}}  # an offset at rms
+    assert landscape.Law(rms=0.12, rms_per_n=0.1, **offset).collapses
     assert not landscape.Law(rms=0.126, rms_per_n=0.1, **fitted).collapses
     off = fitted | {"offsets": {20: 0.13, 50: 0.0}}
     assert not landscape.Law(rms=0.12, rms_per_n=0.1, **off).collapses
@@ -456,6 +477,17 @@ def test_an_adapting_strategy_against_the_ridge_and_the_best_single_fixed_k():
     assert c.shortfall.to_dict() == pytest.approx({50 / 400: 0.05, 50 / 100: 0.01})
     assert not c.within_bar  # 0.05 short at rho = 0.125: more than N = 50's 0.02
     assert c.fixed_xi.mean() == pytest.approx(0.45) and c.xi.mean() == pytest.approx(0.47)
+
+
+def test_without_a_k_run_at_every_transition_density_no_fixed_k_is_compared():
+    # k = 1 at one width only, k = 5 at the other: no single fixed k ran at both.
+    table = runs_table([(50, 10.0, 1, 0.5, 0.5), (50, 20.0, 5, 0.3, 0.5), (50, 20.0, 9, 0.4, 0.5)])
+    table["strategy"] = "adaptive"
+    adapting = runs_table([(50, 10.0, 10, 0.45, 0.5), (50, 20.0, 10, 0.35, 0.5)])
+    adapting["strategy"] = "adaptive_k"
+    ridge = landscape.ridge(table, 10)
+    (c,) = landscape.against_ridge(adapting, landscape.points(table), ridge)
+    assert c.fixed is None and c.fixed_xi.isna().all() and len(c.fixed_xi) == 2
 
 
 def test_the_analysis_holds_the_adapting_strategies_against_its_own_ridge():
@@ -671,6 +703,18 @@ def test_of_the_simplest_forms_near_the_best_adopt_takes_the_lower_held_out_erro
     assert free.mse == pytest.approx((0.01, 0.01)) and plateau.mse[1] == pytest.approx(0.0)
     assert landscape.adopt([free, plateau]) is free
     assert landscape.adopt([plateau, free]) is free
+    assert landscape.adopt([plateau]) is plateau  # its error is its own bar: near itself
+
+
+def test_a_law_s_record_is_strict_json_with_its_break_or_none():
+    import json
+
+    power = landscape.fit_form(_form("power"), _bent_ridge(scatter=0.05))
+    bent = landscape.fit_form(_form("plateau and fall"), _bent_ridge(scatter=0.05))
+    record = landscape.law_record(power, {"by": "test"})
+    assert record["log_x0"] is None  # no break: null, not NaN (which JSON has not)
+    json.dumps(record, allow_nan=False)
+    assert landscape.law_record(bent, {})["log_x0"] == bent.log_x0
 
 
 def test_a_law_s_formula_gives_k_star_over_n_or_k_star_as_its_form_is_fitted():
