@@ -602,6 +602,9 @@ def test_the_free_law_finds_the_power_of_n():
     one = _ridge_of(lambda rho, n: 0.02 * n**0.7 * rho**-0.4).query("N == 30")
     with pytest.raises(ValueError, match="need two N and four densities"):
         landscape.free_law(one)  # eight densities, one N: no power of N to find
+    four = _ridge_of(lambda rho, n: 0.02 * n**0.7 * rho**-0.4).query("N in (20, 30)")
+    _, b, c, _ = landscape.free_law(four.groupby("N").head(2))  # two N, four densities: enough
+    assert (b, c) == pytest.approx((-0.4, 0.7), abs=1e-9)
 
 
 def test_a_law_needs_two_sizes_and_leaving_one_out_needs_three():
