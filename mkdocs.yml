@@ -90,6 +90,7 @@ nav:
       - "Report: both density drops": drops/report.md
       - "The rules on paired seeds": decide/index.md
       - "Report: the rules on paired seeds": decide/report.md
+      - "Report: the rules after the drops, paired": drops/decide/report.md
   - Performance: performance.md
   - API reference:
       - api/index.md
