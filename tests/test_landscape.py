@@ -512,6 +512,8 @@ def test_a_map_too_small_for_a_law_says_so_and_a_check_of_the_law_reads_it():
     assert missing.verdict == claims.NO_DATA and found.no_law in missing.ours
     three = landscape.analyse(_map_runs(lambda rho, n: round(0.02 * n / rho**0.5)), 10)
     assert three.no_law == "" and three.law is not None
+    one = landscape.analyse(two[two["N"] == 20], resamples=10)  # 1 N: not even a search
+    assert one.laws == [] and one.free is None and one.law is None
 
 
 def test_an_adapting_strategy_may_fall_short_by_0_02_at_n_50_and_0_03_at_the_others():
@@ -674,6 +676,32 @@ def test_a_late_fall_breaks_at_one_rho_n_to_the_third_and_is_adopted_where_the_s
     assert plateau.rms() > 2 * landscape.adopt(judged).rms()
 
 
+def test_the_forms_in_k_star_over_n_and_in_k_star_recover_their_constants():
+    # two slopes: k*/N = 0.5 (rho N)^-0.3 max(1, rho N)^-0.8 (a fraction of N)
+    two = _bent_ridge(x0=1.0).assign(
+        k_star=lambda d: (
+            d["N"] * 0.5 * (d["rho"] * d["N"]) ** -0.3 * np.maximum(1.0, d["rho"] * d["N"]) ** -0.8
+        )
+    )
+    fit = landscape.fit_form(_form("two slopes"), two)
+    assert fit.rms < 0.02 and fit.coefficients[1:] == pytest.approx((-0.3, -0.8), abs=0.05)
+    # N free: k* = 0.4 N^0.8 max(1, rho N)^-0.8 (k* itself, its power of N fitted)
+    free = _bent_ridge(x0=1.0).assign(
+        k_star=lambda d: 0.4 * d["N"] ** 0.8 * np.maximum(1.0, d["rho"] * d["N"]) ** -0.8
+    )
+    fit = landscape.fit_form(_form("plateau and fall, N free"), free)
+    assert fit.rms < 0.02 and fit.coefficients[1:] == pytest.approx((0.8, -0.8), abs=0.05)
+    assert math.exp(fit.coefficients[0]) == pytest.approx(0.4, rel=0.05)
+
+
+def test_a_size_with_no_more_densities_than_constants_is_judged_but_not_fitted_alone():
+    data = _bent_ridge(scatter=0.05)
+    few = pd.concat([data[data["N"] != 20], data[data["N"] == 20].iloc[:2]])  # power: 2
+    judged = landscape.judge(_form("power"), few)
+    assert 20 not in judged.own.index.get_level_values("N") and len(judged.own) == 30
+    assert len(judged.held_out) == 32  # N = 20's two densities are still predicted
+
+
 def test_held_out_errors_are_those_of_the_fit_on_the_other_sizes():
     data = _bent_ridge(scatter=0.1)
     judged = landscape.judge(_form("power"), data)
@@ -707,6 +735,11 @@ def test_of_the_simplest_forms_near_the_best_adopt_takes_the_lower_held_out_erro
     assert landscape.adopt([free, plateau]) is free
     assert landscape.adopt([plateau, free]) is free
     assert landscape.adopt([plateau]) is plateau  # its error is its own bar: near itself
+    # The bar is one SE above the lowest error, not above the form with the smallest SE:
+    # power (2 constants, 0.02 +- 0) lies beyond free power's 0.01 + 0.005.
+    free, power = judged("free power", [0.005, 0.015]), judged("power", [0.02] * 2)
+    assert free.mse == pytest.approx((0.01, 0.005))
+    assert landscape.adopt([free, power]) is free
 
 
 def test_a_law_s_record_is_strict_json_with_its_break_or_none():
@@ -845,6 +878,10 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
     assert near[near["N"] == 30]["k"].tolist() == [27]  # 26..29 run but 27 (30 is N)
     seeds = gaps[gaps["why"] == "seeds"]
     assert seeds["k"].tolist() == [20, 26, 28, 29] and (seeds["runs"] == landscape.SEEDS).all()
+    # A width computed another way (sqrt(N / rho)) is the same point to 12 digits.
+    width = 20.0 * (1 + 1e-14)
+    assert landscape.at_point(table, 20, width)["k"].tolist() == [9, 10, 11, 12]
+    assert landscape.at_point(table, 20, 20.0 * (1 + 1e-9)).empty
 
 
 def test_every_n_of_the_map_has_its_bar_and_an_analysis_is_never_changed():
@@ -862,6 +899,11 @@ def test_every_n_of_the_map_has_its_bar_and_an_analysis_is_never_changed():
     law = landscape.law_search(_ridge_of(lambda rho, n: 0.02 * n * rho**-0.5))[0]
     with pytest.raises(dataclasses.FrozenInstanceError):
         law.b = 0.0  # nor a candidate law
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        landscape.FORMS[0].per_n = False  # nor a form of the law
+    fixed = landscape.FixedK(50, 10, at, 0.3, 0.31)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fixed.k = 11  # nor the best fixed k
 
 
 def test_a_residual_at_the_low_end_of_a_range_of_rho_n_is_in_that_range():
@@ -894,6 +936,9 @@ def test_best_k_is_the_shipped_law_s_prediction_rounded_and_its_interval_rounded
     assert (best.k, best.low, best.high) == (round(k), math.floor(low), math.ceil(high))
     assert best.low <= best.k <= best.high and best.inside
     assert landscape.best_k(37, rho=37 / 40**2) == best
+    assert landscape.best_k(N=37, L=40) == best  # by name, as the docs call it
+    with pytest.raises(TypeError):
+        landscape.best_k(37, None, 37 / 40**2)  # rho only by name: never taken for L
 
 
 def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n_minus_1():
@@ -902,6 +947,8 @@ def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n
     for width in (1.0, 3.0):  # k* about 0.44 (below 1) and 1.52 (k*/N 0.76, above N - 1)
         tiny = landscape.best_k(2, width)
         assert (tiny.k, tiny.low, tiny.high) == (1, 1, 1) and not tiny.inside
+    dense = landscape.best_k(10, 1.0)  # k* about 0.10, its interval below 1: all clipped to 1
+    assert (dense.k, dense.low, dense.high) == (1, 1, 1)
     assert not landscape.best_k(30, rho=1.0).inside  # rho N = 30: the high phase
     fit, _ = landscape.shipped_law()
     for n in (fit.sizes[0], fit.sizes[-1]):  # the fitted sizes' ends are inside
@@ -915,13 +962,14 @@ def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n
     "call",
     [
         lambda: landscape.best_k(1, 10.0),
+        lambda: landscape.best_k(30.5, 10.0),
         lambda: landscape.best_k(30, 0.0),
         lambda: landscape.best_k(30, -3.0),
         lambda: landscape.best_k(30, 10.0, rho=0.3),
         lambda: landscape.best_k(30),
         lambda: landscape.best_k(30, rho=float("nan")),
     ],
-    ids=["N<2", "L=0", "L<0", "both", "neither", "rho nan"],
+    ids=["N<2", "N not whole", "L=0", "L<0", "both", "neither", "rho nan"],
 )
 def test_best_k_refuses_a_bad_swarm(call):
     with pytest.raises(ValueError):
