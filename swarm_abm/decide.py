@@ -459,7 +459,6 @@ def drop_environments(steps: int, ridge_: pd.DataFrame | None = None) -> list[En
     base = Params.preset(figure.preset)
     out = []
     for panel in figure.panels:
-        drop = "loss" if panel.fail_at is not None else "widening"
         _, runs = panel.curve_points(False, base, steps)[0]
         point = runs[0]  # every run of the panel has its drop's fields
         changes = tuple(
@@ -467,9 +466,9 @@ def drop_environments(steps: int, ridge_: pd.DataFrame | None = None) -> list[En
             for field in (*FAILURE_FIELDS, *EXPANSION_FIELDS)
             if getattr(point, field) != getattr(base, field)
         )
-        for p in drop_points(drop, ridge_):
+        for p in drop_points(panel.drop, ridge_):
             if phases.in_transition(p.xi_star):
-                env = (p.N, p.L, p.rho_after, p.k_after, p.k_before, TOLERANCE, drop, changes)
+                env = (p.N, p.L, p.rho_after, p.k_after, p.k_before, TOLERANCE, panel.drop, changes)
                 out.append(Environment(*env))
     return out
 

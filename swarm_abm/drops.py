@@ -68,8 +68,7 @@ def study_runs(
     by_point = phases.runs_by_point(table)
     out = []
     for panel in figure.panels:
-        drop = "loss" if panel.fail_at is not None else "widening"
-        points = {p.L: p for p in paper.drop_points(drop)}
+        points = {p.L: p for p in paper.drop_points(panel.drop)}
         for _, curve in panel.curve_points(quick, base, steps):
             for params in curve:
                 rows = by_point.get(phases.point_key(params))

@@ -105,6 +105,13 @@ class Panel:
                     f"Panel {name}: got {value!r}, expected one of {', '.join(allowed)}"
                 )
 
+    @property
+    def drop(self) -> str | None:
+        """The density drop the panel's runs go through: ``"loss"``, ``"widening"`` or None."""
+        if self.fail_at is not None:
+            return "loss"
+        return "widening" if self.expand_at is not None else None
+
     def curve_points(
         self, quick: bool = False, base: Params | None = None, steps: int | None = None
     ) -> list[tuple[dict[str, Any], list[Params]]]:

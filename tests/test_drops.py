@@ -75,6 +75,8 @@ def test_the_drops_figure_compares_both_fixed_k_and_every_adapting_strategy():
             assert fixed in (set(), {p.k_before, p.k_after})  # quick: some densities left out
     assert len({r.params.L for r in runs}) == 2 * 13
     assert "drops" not in paper.DEFAULT_FIGURES
+    assert [panel.drop for panel in paper.FIGURES["drops"].panels] == ["loss", "widening"]
+    assert {panel.drop for panel in paper.FIGURES["landscape"].panels} == {None}
 
 
 def test_recovery_is_the_first_window_from_which_the_running_xi_stays_near_its_level():
