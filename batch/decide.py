@@ -75,7 +75,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
         "--rules-from",
         type=Path,
         help="Also judge the best finalist of each rule in this finalists.csv "
-        "(batch/fit_adaptive_k.py), named RULE (learned).",
+        "(batch/fit_adaptive_k.py), named RULE (learned); not where it is the defaults.",
     )
     parser.add_argument(
         "--drops",
@@ -105,8 +105,11 @@ def parse(argv: list[str]) -> argparse.Namespace:
 def learned_rules(finalists: pd.DataFrame) -> dict[str, dict]:
     """Each rule's best finalist (the lowest score on fresh seeds) as a rule to judge.
 
+    A rule whose best finalist is its defaults (``defaults`` true) is left out: the search
+    learned nothing there, and its defaults are a strategy of their own, judged as such.
+
     ``finalists``: batch/fit_adaptive_k.py's finalists.csv (columns ``rule``, ``score``,
-    ``strategy`` and the rule's constants).
+    ``strategy``, ``defaults`` and the rule's constants).
 
     Raises:
         KeyError: if a column is missing.
@@ -114,6 +117,8 @@ def learned_rules(finalists: pd.DataFrame) -> dict[str, dict]:
     out = {}
     for name, rows in finalists.groupby("rule", sort=False):
         best = rows.sort_values("score").iloc[0]
+        if best["defaults"]:
+            continue
         fields = [c for c in rows.columns if c in PARAMETERS and c != "strategy"]
         constants = {c: best[c].item() for c in fields if pd.notna(best[c])}
         out[f"{name} (learned)"] = {"strategy": best["strategy"], **constants}

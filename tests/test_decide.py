@@ -209,14 +209,17 @@ def test_bad_input_gets_one_line_and_status_2(argv, says, tmp_path, capsys):
 def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
     finalists = pd.DataFrame(
         {
-            "rule": ["law_prior", "law_prior", "adaptive_k"],
-            "strategy": ["law_feedback_k", "law_feedback_k", "adaptive_k"],
-            "score": [0.08, 0.05, 0.04],
-            "law_gain": [0.5, 0.9, float("nan")],
-            "k_gain": [float("nan"), float("nan"), 90.0],
-            "search_score": [0.1, 0.1, 0.1],  # not a parameter: left out
+            "rule": ["law_prior", "law_prior", "adaptive_k", "law_k", "law_k"],
+            "strategy": ["law_feedback_k", "law_feedback_k", "adaptive_k", "law_k", "law_k"],
+            "defaults": [False, False, False, True, False],
+            "score": [0.08, 0.05, 0.04, 0.03, 0.06],
+            "law_gain": [0.5, 0.9, float("nan"), float("nan"), float("nan")],
+            "k_gain": [float("nan"), float("nan"), 90.0, float("nan"), float("nan")],
+            "law_scale": [float("nan")] * 3 + [0.823, 0.7],
+            "search_score": [0.1] * 5,  # not a parameter: left out
         }
     )
+    # law_k's best finalist is its defaults: nothing learned, not judged as learned
     rules = _script().learned_rules(finalists)
     assert rules == {
         "law_prior (learned)": {"strategy": "law_feedback_k", "law_gain": 0.9},
