@@ -113,6 +113,7 @@ def learned_rules(finalists: pd.DataFrame) -> dict[str, dict]:
 
     Raises:
         KeyError: if a column is missing.
+        ValueError: if a constant is not a valid value of its parameter.
     """
     out = {}
     for name, rows in finalists.groupby("rule", sort=False):
@@ -120,9 +121,18 @@ def learned_rules(finalists: pd.DataFrame) -> dict[str, dict]:
         if best["defaults"]:
             continue
         fields = [c for c in rows.columns if c in PARAMETERS and c != "strategy"]
-        constants = {c: best[c].item() for c in fields if pd.notna(best[c])}
-        out[f"{name} (learned)"] = {"strategy": best["strategy"], **constants}
+        constants = {c: _as_kind(c, best[c].item()) for c in fields if pd.notna(best[c])}
+        rule = {"strategy": best["strategy"], **constants}
+        Params(**rule)  # a bad constant: refused here, with its name
+        out[f"{name} (learned)"] = rule
     return out
+
+
+def _as_kind(name: str, value):
+    """A constant read from a CSV, as its parameter's kind (a whole float as an integer)."""
+    if PARAMETERS[name].kind is int and isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
 
 
 def judge_all(

@@ -216,6 +216,7 @@ def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
             "law_gain": [0.5, 0.9, float("nan"), float("nan"), float("nan")],
             "k_gain": [float("nan"), float("nan"), 90.0, float("nan"), float("nan")],
             "law_scale": [float("nan")] * 3 + [0.823, 0.7],
+            "k_window": [float("nan"), float("nan"), 1899.0, float("nan"), float("nan")],
             "search_score": [0.1] * 5,  # not a parameter: left out
         }
     )
@@ -223,8 +224,11 @@ def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
     rules = _script().learned_rules(finalists)
     assert rules == {
         "law_prior (learned)": {"strategy": "law_feedback_k", "law_gain": 0.9},
-        "adaptive_k (learned)": {"strategy": "adaptive_k", "k_gain": 90.0},
+        "adaptive_k (learned)": {"strategy": "adaptive_k", "k_gain": 90.0, "k_window": 1899},
     }
+    assert isinstance(rules["adaptive_k (learned)"]["k_window"], int)  # a CSV's 1899.0
+    with pytest.raises(ValueError, match="k_window"):
+        _script().learned_rules(finalists.assign(k_window=1899.5))
     env = decide.Environment(N=50, L=40.0, rho=50 / 1600, k_star=20, fixed_k=12, bar=0.02)
     learned = env.contenders(rules)["law_prior (learned)"]
     assert learned.strategy == "law_feedback_k" and learned.law_gain == 0.9
