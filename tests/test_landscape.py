@@ -209,6 +209,17 @@ def test_the_bootstrap_draws_every_replicate_alike_an_outlier_first_or_last():
     assert first == pytest.approx((0.0, 0.3)) and last == pytest.approx((0.0, 0.3))
 
 
+def test_the_band_reaches_one_standard_error_of_the_mean_below_xi_star():
+    # k* = 5: mean 0.55, SD 0.05 over 3 seeds, SE 0.029; k = 8's 0.51 lies 0.04 below
+    rows = [(50, 10.0, 5, xi, 0.5) for xi in (0.50, 0.60, 0.55)]
+    rows += [(50, 10.0, 8, 0.51, 0.5)] * 3
+    row = landscape.ridge(runs_table(rows), resamples=10).iloc[0]
+    assert (row["k_band_low"], row["k_band_high"], row["k_band_count"]) == (5, 5, 1)
+    rows[-3:] = [(50, 10.0, 8, 0.53, 0.5)] * 3  # 0.02 below: inside
+    row = landscape.ridge(runs_table(rows), resamples=10).iloc[0]
+    assert (row["k_band_low"], row["k_band_high"], row["k_band_count"]) == (5, 8, 2)
+
+
 def test_one_replicate_has_no_standard_error_so_the_band_is_k_star_alone():
     rows = [(50, 10.0, k, xi, 0.5) for k, xi in ((3, 0.2), (5, 0.6), (7, 0.59))]
     row = landscape.ridge(runs_table(rows), resamples=10).iloc[0]
@@ -469,6 +480,8 @@ def test_an_adapting_strategy_against_the_ridge_and_the_best_single_fixed_k():
     table = runs_table(rows)
     table["strategy"] = "adaptive"
     adapting = runs_table([(50, 10.0, 10, 0.49, 0.5), (50, 20.0, 10, 0.45, 0.5)])
+    off_map = runs_table([(40, 10.0, 10, 0.3, 0.5)])  # no map of N = 40: passed over
+    adapting = pd.concat([off_map, adapting], ignore_index=True)
     adapting["strategy"] = "adaptive_k"
     assert phases.adapts_k(adapting).all() and not phases.adapts_k(table).any()
     ridge = landscape.ridge(table, 10)
@@ -850,6 +863,28 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
                 "k_band_high": 29,
             },  # low phase: not asked
             {
+                "N": 30,
+                "L": 26.0,
+                "rho": 0.044,
+                "k_star": 15,
+                "xi_star": 0.4,
+                "k_star_low": 10,  # exactly N / 3 wide: placed
+                "k_star_high": 20,
+                "k_band_low": 14,
+                "k_band_high": 16,
+            },
+            {
+                "N": 20,
+                "L": 15.0,
+                "rho": 0.089,
+                "k_star": 18,
+                "xi_star": 0.5,
+                "k_star_low": 17,
+                "k_star_high": 19,
+                "k_band_low": 18,
+                "k_band_high": 19,
+            },
+            {
                 "N": 20,
                 "L": 14.0,
                 "rho": 0.102,
@@ -866,13 +901,16 @@ def test_ridge_gaps_are_the_k_near_k_star_not_run_and_more_seeds_where_k_star_is
         [(20, 20.0, k, 3) for k in (9, 10, 12)]
         + [(20, 20.0, 11, 2)]  # one seed short of SEEDS = 3
         + [(30, 25.0, k, 3) for k in (18, 20, 26, 28, 29)]
-        + [(20, 14.0, 2, 3)],
+        + [(20, 14.0, 2, 3)]
+        + [(30, 26.0, k, 3) for k in range(13, 18)]
+        + [(20, 15.0, k, 3) for k in (16, 17, 18)],  # 19 = N - 1 not run
         columns=["N", "L", "k", "n"],
     )
     gaps = landscape.ridge_gaps(table, ridge)
     near = gaps[gaps["why"] == "near"]
     assert near[near["L"] == 14.0]["k"].tolist() == [1, 3, 4]  # k* = 2: from k = 1 to k* + 2
-    near = near[near["L"] != 14.0]
+    assert near[near["L"] == 15.0]["k"].tolist() == [19]  # k* = 18: up to N - 1
+    near = near[~near["L"].isin([14.0, 15.0])]
     assert near[near["N"] == 20]["k"].tolist() == [8, 11]  # within 2 of k* = 10
     assert near[near["N"] == 20]["runs"].tolist() == [3, 1]  # 11 needs one seed more
     assert near[near["N"] == 30]["k"].tolist() == [27]  # 26..29 run but 27 (30 is N)
@@ -892,6 +930,8 @@ def test_every_n_of_the_map_has_its_bar_and_an_analysis_is_never_changed():
     fit, _ = landscape.shipped_law()
     with pytest.raises(dataclasses.FrozenInstanceError):
         fit.sizes = (50,)  # nor is a law fitted
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        landscape.Judged(fit, None, None, None).fit = None  # nor a form's judgement
     at = pd.Series([0.01], index=[0.05])
     against = landscape.AgainstRidge(50, "adaptive_k", at, at, None, at)
     with pytest.raises(dataclasses.FrozenInstanceError):
