@@ -406,6 +406,28 @@ def rank_agreement(study: optuna.Study, finals: pd.DataFrame) -> dict[str, float
     }
 
 
+def pooled_agreement(finals: pd.DataFrame, column: str) -> tuple[float, float, float]:
+    """Spearman's rank correlation of ``column`` with the fresh score over every finalist.
+
+    Every rule's finalists together (a rule has too few to rank on its own), with a 95 %
+    bootstrap interval (finalists resampled in pairs, seed 0). NaN below 3 finalists.
+    """
+    x, y = finals[column].to_numpy(float), finals["score"].to_numpy(float)
+    if len(x) < 3:
+        return math.nan, math.nan, math.nan
+    r = float(stats.spearmanr(x, y).statistic)
+    interval = stats.bootstrap(
+        (x, y),
+        lambda a, b: stats.spearmanr(a, b).statistic,
+        paired=True,
+        vectorized=False,
+        n_resamples=2000,
+        method="percentile",
+        rng=np.random.default_rng(0),
+    ).confidence_interval
+    return r, float(interval.low), float(interval.high)
+
+
 def report(studies, finals: pd.DataFrame, fitting: pd.DataFrame, args, wall: float) -> str:
     """The search's report (Markdown)."""
     sizes = ", ".join(str(n) for n in args.sizes)
@@ -450,6 +472,15 @@ def report(studies, finals: pd.DataFrame, fitting: pd.DataFrame, args, wall: flo
             f"{best['worst_shortfall']:+.3f} | {best['score']:+.3f} | "
             f"{agree['last_stage']:.2f} ({agree['last_stage_n']}) |"
         )
+    first, last = (pooled_agreement(finals, c) for c in ("first_stage_score", "search_score"))
+    lines += [
+        "",
+        f"Over all {len(finals)} finalists, the proxies rank the fresh scores (Spearman, 95 % "
+        f"bootstrap interval): the first stage's scores ({SEED_STAGES[0]} seed a density) "
+        f"{first[0]:.2f} "
+        f"({first[1]:.2f}..{first[2]:.2f}), the search's last scores {last[0]:.2f} "
+        f"({last[1]:.2f}..{last[2]:.2f}).",
+    ]
     for name in studies:
         names = [*RULES[name].fixed, *RULES[name].space]
         mine = finals[finals["rule"] == name]

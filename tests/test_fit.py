@@ -1,5 +1,6 @@
 """batch/fit_adaptive_k.py: rules learned on two sizes at once, seeds in stages, resumable."""
 
+import math
 import sqlite3
 import subprocess
 import sys
@@ -167,3 +168,22 @@ def test_a_bad_option_is_one_line_and_exit_2(tmp_path, args, message):
     assert result.returncode == 2
     assert message in result.stderr and "Traceback" not in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_the_proxies_rank_every_finalist_together_with_an_interval():
+    script = fit_adaptive_k
+    finals = pd.DataFrame(
+        {
+            "first_stage_score": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
+            "search_score": [0.6, 0.5, 0.4, 0.3, 0.2, 0.1],
+            "score": [0.01, 0.02, 0.03, 0.04, 0.05, 0.06],
+        }
+    )
+    r, low, high = script.pooled_agreement(finals, "first_stage_score")
+    assert r == pytest.approx(1.0) and low == pytest.approx(1.0) and high == pytest.approx(1.0)
+    r, low, high = script.pooled_agreement(finals, "search_score")
+    assert r == pytest.approx(-1.0) and low <= r <= high
+    shuffled = finals.assign(first_stage_score=[0.1, 0.4, 0.2, 0.6, 0.3, 0.5])
+    r, low, high = script.pooled_agreement(shuffled, "first_stage_score")
+    assert 0 < r < 1 and low < r < high  # a partial agreement has a spread
+    assert all(math.isnan(v) for v in script.pooled_agreement(finals[:2], "search_score"))
