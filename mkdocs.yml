@@ -84,6 +84,7 @@ nav:
       - "The k-rho landscape": landscape.md
       - "Report: the landscape": landscape/report.md
       - "Report: learning adaptive k": adaptive_k/search/report.md
+      - "Report: learned on two sizes at once": adaptive_k/across/report.md
       - "Report: N = 100 and 150, never fitted on": landscape_unfitted/report.md
       - "Report: N = 70, a fit size": landscape_fit/report.md
       - "Report: the law on every size": law/report.md
