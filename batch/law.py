@@ -212,7 +212,7 @@ def decide_paired(maps, table, args) -> pd.DataFrame:
         return runs
 
     decide.run_stages(store, wanted, args.processes, not args.no_progress, "law", shared)
-    have = store.table() if shared is None else pd.concat([shared, store.table()])
+    have = decide.stored(store, shared)
     judged = [paired(have, env, k, args.stages) for env, k in envs]
     rows = []
     for (env, k), j in zip(envs, judged, strict=True):

@@ -611,6 +611,11 @@ def wanted_runs(judged: list[Judged], rules: Rules, steps: int) -> list[Run]:
     ]
 
 
+def stored(store: Store, also: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The store's runs, and ``also`` another store's rows that count as stored."""
+    return store.table() if also is None else pd.concat([also, store.table()])
+
+
 def run_stages(
     store: Store,
     wanted: Callable[[pd.DataFrame], list[Run]],
@@ -635,7 +640,7 @@ def run_stages(
     """
     ran = 0
     while True:
-        table = store.table() if also is None else pd.concat([also, store.table()])
+        table = stored(store, also)
         have = set(table["key"])
         todo = list({r.key: r for r in wanted(table) if r.key not in have}.values())
         if not todo:
