@@ -429,8 +429,10 @@ def _rule_section(part: pd.DataFrame, rule: str, drops_: bool = False) -> list[s
         over, mean = _average(rows, "over_fixed"), _average(rows, "shortfall")
         counts = rows["verdict"].value_counts()
         stops = rows["stopped"].value_counts()
+        # A study under way: the means are over the densities with runs, so say how many.
+        judged = len(every) if len(rows) == len(every) else f"{len(rows)} of {len(every)}"
         lines.append(
-            f"| {n} | {len(every)} | {counts.get('within', 0)} | {counts.get('misses', 0)} | "
+            f"| {n} | {judged} | {counts.get('within', 0)} | {counts.get('misses', 0)} | "
             f"{counts.get('undecided', 0)} | {stops.get('cap', 0)} / {stops.get('ceiling', 0)} | "
             f"{mean.text()} | {worst['shortfall']:+.3f} ({worst['shortfall_low']:+.3f}.."
             f"{worst['shortfall_high']:+.3f}) at {rho} = {worst['rho']:.4g} | {over.text()} |"

@@ -340,3 +340,25 @@ def test_the_drops_study_resumes_and_writes_its_verdicts_per_drop(tmp_path, monk
     assert script.main([*argv, "--no-progress"]) == 0
     assert "paired runs for" not in capsys.readouterr().out  # resumed: nothing run
     assert "run by this command: 0" in (tmp_path / "report.md").read_text()
+
+
+def test_a_size_part_run_says_over_how_many_of_its_densities_its_means_are():
+    row = {
+        "N": 150,
+        "rho": 0.01,
+        "seeds": 8,
+        "shortfall": 0.01,
+        "shortfall_sem": 0.004,
+        "shortfall_low": 0.002,
+        "shortfall_high": 0.018,
+        "over_fixed": 0.02,
+        "over_fixed_sem": 0.004,
+        "verdict": "within",
+        "stopped": "decided",
+        "pairing_gain": 0.1,
+    }
+    part = pd.DataFrame([row, row | {"rho": 0.02}, row | {"rho": 0.03, "seeds": 0}])
+    lines = _script()._rule_section(part, "bounded (learned)")
+    assert any(line.startswith("| 150 | 2 of 3 | 2 | 0 | 0 |") for line in lines)
+    lines = _script()._rule_section(part[:2], "bounded (learned)")
+    assert any(line.startswith("| 150 | 2 | 2 | 0 | 0 |") for line in lines)
