@@ -384,6 +384,11 @@ def judge(name: str, study: optuna.Study, fitting, store, args) -> pd.DataFrame:
     return pd.DataFrame(rows).sort_values("score", ignore_index=True)
 
 
+def _spearman(a, b) -> float:
+    """Spearman's rank correlation of two samples; NaN below 3 pairs."""
+    return float(stats.spearmanr(a, b).statistic) if len(a) >= 3 else math.nan
+
+
 def rank_agreement(study: optuna.Study, finals: pd.DataFrame) -> dict[str, float]:
     """Spearman's rank correlation of the first stage's scores with later ones.
 
@@ -391,17 +396,13 @@ def rank_agreement(study: optuna.Study, finals: pd.DataFrame) -> dict[str, float
     against their last-stage score; ``finalists``: the finalists' first-stage score against
     their score on fresh seeds. NaN where fewer than 3 candidates.
     """
-
-    def rho(a, b) -> float:
-        return float(stats.spearmanr(a, b).statistic) if len(a) >= 3 else math.nan
-
     done = _complete(study)
     return {
-        "last_stage": rho(
+        "last_stage": _spearman(
             [t.intermediate_values[SEED_STAGES[0]] for t in done], [t.value for t in done]
         ),
         "last_stage_n": len(done),
-        "finalists": rho(finals["first_stage_score"], finals["score"]),
+        "finalists": _spearman(finals["first_stage_score"], finals["score"]),
         "finalists_n": len(finals),
     }
 
@@ -413,9 +414,9 @@ def pooled_agreement(finals: pd.DataFrame, column: str) -> tuple[float, float, f
     bootstrap interval (finalists resampled in pairs, seed 0). NaN below 3 finalists.
     """
     x, y = finals[column].to_numpy(float), finals["score"].to_numpy(float)
-    if len(x) < 3:
-        return math.nan, math.nan, math.nan
-    r = float(stats.spearmanr(x, y).statistic)
+    r = _spearman(x, y)
+    if math.isnan(r):
+        return r, math.nan, math.nan
     interval = stats.bootstrap(
         (x, y),
         lambda a, b: stats.spearmanr(a, b).statistic,
@@ -477,9 +478,8 @@ def report(studies, finals: pd.DataFrame, fitting: pd.DataFrame, args, wall: flo
         "",
         f"Over all {len(finals)} finalists, the proxies rank the fresh scores (Spearman, 95 % "
         f"bootstrap interval): the first stage's scores ({SEED_STAGES[0]} seed a density) "
-        f"{first[0]:.2f} "
-        f"({first[1]:.2f}..{first[2]:.2f}), the search's last scores {last[0]:.2f} "
-        f"({last[1]:.2f}..{last[2]:.2f}).",
+        f"{first[0]:.2f} ({first[1]:.2f}..{first[2]:.2f}), the search's last scores "
+        f"{last[0]:.2f} ({last[1]:.2f}..{last[2]:.2f}).",
     ]
     for name in studies:
         names = [*RULES[name].fixed, *RULES[name].space]
