@@ -172,18 +172,17 @@ def test_a_bad_option_is_one_line_and_exit_2(tmp_path, args, message):
 
 def test_the_proxies_rank_every_finalist_together_with_an_interval():
     script = fit_adaptive_k
+    # 12 finalists: a bootstrap round drawing one finalist 12 times (a constant, whose
+    # Spearman is NaN) is too rare to meet, whatever scipy's resampling.
+    rising = np.arange(1, 13) / 10
     finals = pd.DataFrame(
-        {
-            "first_stage_score": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
-            "search_score": [0.6, 0.5, 0.4, 0.3, 0.2, 0.1],
-            "score": [0.01, 0.02, 0.03, 0.04, 0.05, 0.06],
-        }
+        {"first_stage_score": rising, "search_score": rising[::-1], "score": rising / 10}
     )
     r, low, high = script.pooled_agreement(finals, "first_stage_score")
-    assert r == pytest.approx(1.0) and low == pytest.approx(1.0) and high == pytest.approx(1.0)
+    assert (r, low, high) == pytest.approx((1.0, 1.0, 1.0))
     r, low, high = script.pooled_agreement(finals, "search_score")
-    assert r == pytest.approx(-1.0) and low <= r <= high
-    shuffled = finals.assign(first_stage_score=[0.1, 0.4, 0.2, 0.6, 0.3, 0.5])
+    assert (r, low, high) == pytest.approx((-1.0, -1.0, -1.0))
+    shuffled = finals.assign(first_stage_score=rising[[0, 3, 1, 5, 2, 4, 6, 9, 7, 11, 8, 10]])
     r, low, high = script.pooled_agreement(shuffled, "first_stage_score")
     assert 0 < r < 1 and low < r < high  # a partial agreement has a spread
     assert all(math.isnan(v) for v in script.pooled_agreement(finals[:2], "search_score"))
