@@ -38,14 +38,8 @@ def test_k_star_is_read_off_the_ridge_at_a_point_between_two_and_beyond_the_ends
     with pytest.raises(ValueError, match="N: got 40"):
         landscape.k_star_at(ridge, 40, 0.02)
     one = ridge[ridge["rho"] == 0.02]  # a ridge of one density: its k* either side
-    assert (
-        landscape.k_star_at(one, 30, 0.01)
-        == landscape.k_star_at(one, 30, 0.04)
-        == (
-            10,
-            "nearest end",
-        )
-    )
+    assert landscape.k_star_at(one, 30, 0.01) == (10, "nearest end")
+    assert landscape.k_star_at(one, 30, 0.04) == (10, "nearest end")
 
 
 @pytest.mark.parametrize("drop", paper.DROPS)
