@@ -14,7 +14,10 @@ its transition where k* is placed (``landscape.law_points``) is missed twice ove
   within 0.01 of Xi* (``landscape.NEAR_XI``), widened to the band's 95 % bootstrap interval
   (``landscape.near_band``: each point's seeds resampled) and to the ridge's own band
   (within one standard error of Xi*), whichever reaches further;
-- **interval**: the law's 95 % prediction interval does not hold the ridge's k*.
+- **interval**: the law's 95 % prediction interval does not hold the ridge's k*; the miss
+  is **decided** where k*'s own 95 % bootstrap interval (``landscape.ridge``: each point's
+  seeds resampled) lies wholly outside it too, and undecided where the two meet (with 3
+  seeds a point, k* is placed no better than that).
 
 The bar: at most one of each per left-out size. With ``--paired``, every band miss of the
 adopted form is decided beyond the map's noise: the law's k and the ridge's k* run on the
@@ -98,11 +101,14 @@ def misses(
     """Per form, left-out size and density: the law's k and both misses.
 
     The law's k is that of the form fitted on the other sizes, read off its held-out errors
-    (``landscape.Judged.held_out``: log k* minus that prediction).
+    (``landscape.Judged.held_out``: log k* minus that prediction), with that fit's 95 %
+    prediction interval (``law_low``, ``law_high``). An interval miss is ``decided`` where
+    the ridge's own 95 % interval of k* does not reach the law's interval either.
 
     Args:
         judged: the forms, each judged by leaving one size out.
-        banded: the ridge with its near-optimal band ([`bands`][]).
+        banded: the ridge with its near-optimal band ([`bands`][]) and k*'s interval
+            (``k_star_low``, ``k_star_high``).
         points: the maps' mean Xi per N, L and k (``landscape.points``). Given, the table
             adds ``xi_at_law_k``, the mean Xi at the law's k rounded (linear in k between
             the k run on either side), and ``xi_lost``, Xi* held out minus it: what
@@ -120,6 +126,9 @@ def misses(
         for (n, rho), error in j.held_out.items():
             r = data.loc[(n, rho)]
             law_k = float(r["k_star"] * np.exp(-error))  # error = log k* - the prediction
+            low, high = j.interval.loc[(n, rho)]
+            interval_miss = not bool(j.covered[(n, rho)])
+            apart = r["k_star_high"] < low or r["k_star_low"] > high
             row = {
                 "form": j.form.name,
                 "N": n,
@@ -129,7 +138,12 @@ def misses(
                 "near_high": int(r["near_high"]),
                 "law_k": law_k,
                 "band_miss": not (r["near_low"] <= round(law_k) <= r["near_high"]),
-                "interval_miss": not bool(j.covered[(n, rho)]),
+                "law_low": float(low),
+                "law_high": float(high),
+                "k_star_low": float(r["k_star_low"]),
+                "k_star_high": float(r["k_star_high"]),
+                "interval_miss": interval_miss,
+                "interval_decided": interval_miss and bool(apart),
             }
             if points is not None:
                 on = curves[(n, rho)]
@@ -245,7 +259,10 @@ PAIRED_COLUMNS = (
 def verdicts(table: pd.DataFrame) -> pd.DataFrame:
     """Per form and left-out size: the densities judged, both misses, and the bar."""
     out = table.groupby(["form", "N"], sort=False).agg(
-        densities=("rho", "size"), band=("band_miss", "sum"), interval=("interval_miss", "sum")
+        densities=("rho", "size"),
+        band=("band_miss", "sum"),
+        interval=("interval_miss", "sum"),
+        decided=("interval_decided", "sum"),
     )
     out["clears"] = (out["band"] <= MOST_MISSES) & (out["interval"] <= MOST_MISSES)
     return out.reset_index()
@@ -327,8 +344,9 @@ def report(args, counts, judged, adopted, table, fit, decided=None) -> str:
         "",
         "## Each form, left out one size at a time",
         "",
-        "Per left-out size: band misses / interval misses of its transition densities; a form "
-        "clears the bar at a size with at most one of each.",
+        "Per left-out size: band misses / interval misses (in brackets: those decided, k*'s "
+        "own 95 % interval outside the law's too) of its transition densities; a form clears "
+        "the bar at a size with at most one of each.",
         "",
         "| form | held-out RMS error (log k*) | coverage of the 95 % interval | "
         + " | ".join(f"N = {n}" for n in used)
@@ -339,7 +357,8 @@ def report(args, counts, judged, adopted, table, fit, decided=None) -> str:
     for j in judged:
         mine = per[per["form"] == j.form.name].set_index("N")
         cells = [
-            f"{mine.loc[n, 'band']} / {mine.loc[n, 'interval']} of {mine.loc[n, 'densities']}"
+            f"{mine.loc[n, 'band']} / {mine.loc[n, 'interval']} ({mine.loc[n, 'decided']}) "
+            f"of {mine.loc[n, 'densities']}"
             for n in used
         ]
         every = "yes" if mine["clears"].all() else "no"
@@ -375,9 +394,44 @@ def report(args, counts, judged, adopted, table, fit, decided=None) -> str:
         f"**{adopted.form.text}**, fitted on every size: `{fit.formula()}` (residual s = "
         f"{fit.s:.3f} in log k*, {fit.dof} degrees of freedom). Written to law.json.",
     ]
+    lines += _interval_lines(table[table["form"] == adopted.form.name])
     if decided is not None:
         lines += _paired_lines(decided, args)
     return "\n".join(lines) + "\n"
+
+
+def _interval_lines(adopted: pd.DataFrame) -> list[str]:
+    """The report's section on the adopted form's interval misses, against k*'s interval."""
+    missed = adopted[adopted["interval_miss"]]
+    lines = [
+        "",
+        "## The adopted form's interval misses, against k*'s own interval",
+        "",
+        "At a left-out size, k* outside the law's 95 % prediction interval: **misses** where "
+        "k*'s own 95 % bootstrap interval (each point's 3 seeds resampled, the argmax taken "
+        "anew) lies outside it too, **undecided** where the two intervals meet.",
+        "",
+    ]
+    if missed.empty:
+        return [*lines, "None: the law's interval holds k* at every left-out density."]
+    lines += [
+        "| N | rho | k* (95 %) | the law's k (95 %) | verdict |",
+        "|---|---|---|---|---|",
+    ]
+    for r in missed.itertuples():
+        lines.append(
+            f"| {r.N} | {r.rho:.4g} | {r.k_star} ({r.k_star_low:.0f}..{r.k_star_high:.0f}) | "
+            f"{r.law_k:.1f} ({r.law_low:.1f}..{r.law_high:.1f}) | "
+            f"{'misses' if r.interval_decided else 'undecided'} |"
+        )
+    per = adopted.groupby("N")["interval_decided"].sum()
+    worst = per.max()
+    lines += [
+        "",
+        f"Decided misses a size: at most {worst} (N = "
+        f"{', '.join(str(n) for n in per.index[per == worst])}); the bar allows {MOST_MISSES}.",
+    ]
+    return lines
 
 
 def _paired_lines(decided: pd.DataFrame, args) -> list[str]:

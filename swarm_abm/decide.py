@@ -612,8 +612,15 @@ def wanted_runs(judged: list[Judged], rules: Rules, steps: int) -> list[Run]:
 
 
 def stored(store: Store, also: pd.DataFrame | None = None) -> pd.DataFrame:
-    """The store's runs, and ``also`` another store's rows that count as stored."""
-    return store.table() if also is None else pd.concat([also, store.table()])
+    """The store's runs, and ``also`` another store's rows that count as stored.
+
+    A run in both (run by one study before the other stored it) is one row: a key names
+    one run, whose row is the same wherever it ran, and a comparison must not count its
+    seed twice.
+    """
+    if also is None:
+        return store.table()
+    return pd.concat([also, store.table()]).drop_duplicates("key", ignore_index=True)
 
 
 def run_stages(

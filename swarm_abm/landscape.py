@@ -868,12 +868,15 @@ class Judged:
         covered: per density, whether k* lies in that fit's [`LEVEL`][] prediction interval.
         own: per density, the residual of the form fitted on that N alone (NaN for an N with
             no more densities than constants): the scatter no law in this form can take out.
+        interval: per density, that fit's prediction interval of k* (columns ``low`` and
+            ``high``; index: N and rho).
     """
 
     fit: LawFit
     held_out: pd.Series
     covered: pd.Series
     own: pd.Series
+    interval: pd.DataFrame | None = None
 
     @property
     def form(self) -> Form:
@@ -940,7 +943,7 @@ def judge(form: Form, data: pd.DataFrame) -> Judged:
     sizes = sorted(data["N"].unique())
     if len(sizes) < 3:
         raise ValueError(f"judge: {len(sizes)} swarm sizes, need 3 to leave one out")
-    errors, covered, own = [], [], []
+    errors, covered, own, bounds = [], [], [], []
     for n in sizes:
         mine = data[data["N"] == n]
         if len(mine) > form.parameters:
@@ -954,8 +957,11 @@ def judge(form: Form, data: pd.DataFrame) -> Judged:
         index = pd.MultiIndex.from_arrays([size.astype(int), rho], names=["N", "rho"])
         errors.append(pd.Series(np.log(k) - mean, index=index))
         covered.append(pd.Series((k >= low) & (k <= high), index=index))
+        bounds.append(pd.DataFrame({"low": low, "high": high}, index=index))
     own_ = pd.concat(own) if own else pd.Series(math.nan, index=errors[0].index[:1])
-    return Judged(fit_form(form, data), pd.concat(errors), pd.concat(covered), own_)
+    return Judged(
+        fit_form(form, data), pd.concat(errors), pd.concat(covered), own_, pd.concat(bounds)
+    )
 
 
 def judge_forms(ridge_: pd.DataFrame, forms: tuple[Form, ...] = FORMS) -> list[Judged]:

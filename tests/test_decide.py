@@ -315,6 +315,10 @@ def test_the_stages_run_each_wanted_run_once_and_stop_when_nothing_new_is_wanted
     other = sweep.Store(tmp_path / "other.sqlite")
     assert decide.run_stages(other, wanted, processes=1, progress=False, also=also) == 0
     assert len(other.table()) == 0  # what the other store holds is not run again
+    # a run both stores hold (each study ran it before the other had it) counts once
+    other.add(also.iloc[:2].to_dict("records"))
+    both = decide.stored(other, also)
+    assert len(both) == 6 and both["key"].is_unique
 
 
 def test_the_drops_study_resumes_and_writes_its_verdicts_per_drop(tmp_path, monkeypatch, capsys):

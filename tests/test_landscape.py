@@ -726,6 +726,14 @@ def test_held_out_errors_are_those_of_the_fit_on_the_other_sizes():
         pytest.approx(expected)
     )
     assert judged.rms(30) == pytest.approx(np.sqrt(np.mean(expected**2)))
+    # its prediction interval too (not the fit on every size's)
+    _, low, high = others.interval(mine["rho"], mine["N"])
+    at = judged.interval.loc[30]
+    assert at["low"].to_numpy() == pytest.approx(low) and at["high"].to_numpy() == (
+        pytest.approx(high)
+    )
+    k = mine["k_star"].to_numpy()
+    assert judged.covered.loc[30].to_numpy().tolist() == ((k >= low) & (k <= high)).tolist()
 
 
 def test_the_ridge_that_bends_adopts_the_plateau_and_one_that_does_not_the_power_law():

@@ -52,24 +52,39 @@ def test_a_miss_is_read_off_the_held_out_error_and_the_bar_allows_one_of_each():
             "near_high": [35, 22, 11],
             "xi_star": [0.3, 0.5, 0.8],
             "edge": [False] * 3,
+            # k*'s own interval: 20's reaches the law's interval (23..39), 10's not (11..13)
+            "k_star_low": [28.0, 17.0, 9.0],
+            "k_star_high": [33.0, 23.0, 10.0],
         }
     )
     # held-out errors log k* - log(law's k): the law says 30, 30 and 10
     held_out = pd.Series(np.log([30 / 30, 20 / 30, 10 / 10]), index=index)
     covered = pd.Series([True, False, False], index=index)
+    interval = pd.DataFrame({"low": [23.0, 23.0, 11.0], "high": [39.0, 39.0, 13.0]}, index=index)
 
     class Fake:
         form = landscape.FORMS[0]
 
     judged = Fake()
-    judged.held_out, judged.covered = held_out, covered
+    judged.held_out, judged.covered, judged.interval = held_out, covered, interval
     table = law.misses([judged], banded)
     assert table["law_k"].tolist() == pytest.approx([30, 30, 10])
     assert table["band_miss"].tolist() == [False, True, False]
     assert table["interval_miss"].tolist() == [False, True, True]
+    assert table["interval_decided"].tolist() == [False, False, True]
+    assert table[["law_low", "law_high"]].iloc[2].tolist() == [11.0, 13.0]
     (verdict,) = law.verdicts(table).itertuples()
-    assert (verdict.band, verdict.interval, verdict.densities) == (1, 2, 3)
+    assert (verdict.band, verdict.interval, verdict.decided, verdict.densities) == (1, 2, 1, 3)
     assert not verdict.clears  # two interval misses: one more than the bar allows
+    # k* = 20 at 17..23 meets the law's 23..39 at 23 exactly: undecided, not a miss
+    edge = banded.assign(k_star_high=[33.0, 22.9, 10.0])
+    assert law.misses([judged], edge)["interval_decided"].tolist() == [False, True, True]
+    lines = law._interval_lines(table)
+    assert "| 50 | 0.02 | 20 (17..23) | 30.0 (23.0..39.0) | undecided |" in lines
+    assert "| 50 | 0.04 | 10 (9..10) | 10.0 (11.0..13.0) | misses |" in lines
+    assert lines[-1].startswith("Decided misses a size: at most 1 (N = 50)")
+    none = law._interval_lines(table.assign(interval_miss=False))
+    assert none[-1].startswith("None:")
 
 
 def test_a_size_without_a_map_is_one_line_and_status_2(capsys):
@@ -107,6 +122,8 @@ def test_the_xi_lost_at_the_law_s_k_is_read_between_the_k_run_against_xi_star_he
             "xi_star": [0.52],
             "xi_star_unbiased": [0.50],
             "edge": [False],
+            "k_star_low": [18.0],
+            "k_star_high": [22.0],
         }
     )
     # k run 10, 20, 30 at that width, and 20 at another width that must not be read
@@ -122,6 +139,7 @@ def test_the_xi_lost_at_the_law_s_k_is_read_between_the_k_run_against_xi_star_he
     # the law says 25.2: rounded to 25, halfway between k = 20 (0.52) and k = 30 (0.30)
     judged.held_out = pd.Series(np.log([20 / 25.2]), index=index)
     judged.covered = pd.Series([True], index=index)
+    judged.interval = pd.DataFrame({"low": [20.0], "high": [31.0]}, index=index)
     (row,) = law.misses([judged], banded, points).itertuples()
     assert row.xi_at_law_k == pytest.approx(0.41)
     assert row.xi_lost == pytest.approx(0.50 - 0.41)  # against Xi* held out, not the map's 0.52
