@@ -10,10 +10,11 @@ k* (chosen on the map's own seeds), the best single fixed k of that N, and the r
 ``adaptive_k`` and ``law_k`` at their defaults (from k = 10), and with ``--rules-from`` each
 rule's best finalist of the search across sizes (batch/fit_adaptive_k.py). Each rule's
 shortfall from k* is judged against the bar of its N (0.02 for N = 50, 0.03 for the others)
-with its 95 % interval; where the interval straddles the bar, every contender of that
-density gets more seeds (8, 16, 32, ...), until the interval clears the bar, the
-difference's standard error is at most 0.005 (the cap) or ``--most-seeds`` is reached (the
-ceiling). Xi at k* on those seeds is the unbiased Xi* (fresh seeds: the map's chose k*).
+with its 95 % interval; where the interval straddles the bar, that rule gets more seeds (8,
+16, 32, ...), and the ridge's k* and the fixed k with it, until the interval clears the
+bar, the difference's standard error is at most 0.005 (the cap) or ``--most-seeds`` is
+reached (the ceiling). Xi at k* on those seeds is the unbiased Xi* (fresh seeds: the
+map's chose k*).
 
 With ``--drops``, the densities are instead those of both density drops of the drops study
 (half of N = 40 lost, or the arena of N = 50 widened by sqrt 2, at T / 2) whose ridge after the
@@ -462,18 +463,23 @@ def _allocation(table: pd.DataFrame, rules: decide.Rules) -> list[str]:
     if table.empty:
         return []
     per_density = table.groupby(["N", "L"]).agg(
-        seeds=("seeds", "max"), k_star=("k_star", "first"), fixed_k=("fixed_k", "first")
+        seeds=("seeds", "max"),
+        rules=("seeds", "sum"),
+        k_star=("k_star", "first"),
+        fixed_k=("fixed_k", "first"),
     )
-    # k* and the fixed k are one contender where they are the same k
-    contenders = 2 + len(rules) - (per_density["k_star"] == per_density["fixed_k"])
-    used = int((per_density["seeds"] * contenders).sum())
+    # k* and the fixed k (one contender where they are the same k) run the most seeds any
+    # rule of the density has; each rule its own.
+    shared = 2 - (per_density["k_star"] == per_density["fixed_k"])
+    used = int((per_density["seeds"] * shared + per_density["rules"]).sum())
     most = int(per_density["seeds"].max())
-    equal = int((most * contenders).sum())
+    equal = int((most * (shared + len(rules))).sum())
     return [
         "## Runs used",
         "",
-        f"{used:,} paired runs over {len(per_density)} densities (the ridge's k*, the fixed k "
-        f"where it is another k, and {len(rules)} rules); an equal allocation giving every "
+        f"{used:,} paired runs over {len(per_density)} densities (the ridge's k* and the fixed "
+        f"k where it is another k, on the seeds of the density's most demanding rule; each of "
+        f"{len(rules)} rules on its own); an equal allocation giving every contender of every "
         f"density the {most} seeds the most demanding one got would take {equal:,}.",
         "",
     ]

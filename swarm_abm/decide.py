@@ -597,18 +597,26 @@ def judge(
 def wanted_runs(judged: list[Judged], rules: Rules, steps: int) -> list[Run]:
     """The runs the judged comparisons ask for.
 
-    Every contender of an environment runs on as many paired seeds as its most demanding
-    rule wants, so every pair stays paired.
+    Each rule runs the paired seeds its own comparison wants; the ridge's k* and the fixed k,
+    which every rule of the environment is compared with, run as many as the most demanding
+    rule wants. A rule's seeds are the first of the ridge's, so every pair stays paired,
+    and a rule already decided is not run on seeds another rule needed.
     """
     most: dict[Environment, int] = {}
     for j in judged:
         most[j.environment] = max(most.get(j.environment, 0), j.wanted)
-    return [
-        paired_run(params, r, steps)
+    shared = [
+        paired_run(env.contenders({})[name], r, steps)
         for env, n in most.items()
-        for params in env.contenders(rules).values()
+        for name in (RIDGE, FIXED)
         for r in range(n)
     ]
+    own = [
+        paired_run(j.environment.contenders({j.rule: rules[j.rule]})[j.rule], r, steps)
+        for j in judged
+        for r in range(j.wanted)
+    ]
+    return list({run.key: run for run in shared + own}.values())
 
 
 def stored(store: Store, also: pd.DataFrame | None = None) -> pd.DataFrame:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import math
 from pathlib import Path
@@ -175,6 +176,14 @@ def test_a_rule_is_judged_on_the_seeds_it_shares_with_the_ridge():
     assert {r.seed for r in runs} == {
         decide.paired_seed(env.contenders({})[decide.RIDGE], r) for r in range(16)
     }
+    # a second rule, decided on 8 seeds, is not run on the 16 the first one wants
+    two = ADAPTIVE | {"law_k": {"strategy": "law_k"}}
+    decided = dataclasses.replace(judged, rule="law_k", wanted=8)
+    runs = decide.wanted_runs([judged, decided], two, 1000)
+    by = {name: p for name, p in env.contenders(two).items()}
+    count = {name: sum(r.params == p for r in runs) for name, p in by.items()}
+    assert count == {decide.RIDGE: 16, decide.FIXED: 16, "adaptive_k": 16, "law_k": 8}
+    assert len({r.key for r in runs}) == len(runs) == 56
     (none,) = decide.judge(pd.DataFrame(columns=["key", "xi"]), env, ADAPTIVE, 1000)
     assert none.shortfall.n == 0 and none.wanted == decide.STAGES[0]
 
@@ -366,3 +375,22 @@ def test_a_size_part_run_says_over_how_many_of_its_densities_its_means_are():
     assert any(line.startswith("| 150 | 2 of 3 | 2 | 0 | 0 |") for line in lines)
     lines = _script()._rule_section(part[:2], "bounded (learned)")
     assert any(line.startswith("| 150 | 2 | 2 | 0 | 0 |") for line in lines)
+
+
+def test_the_runs_used_count_the_shared_contenders_once_and_each_rule_on_its_own_seeds():
+    table = pd.DataFrame(
+        {
+            "N": [50] * 4,
+            "L": [40.0, 40.0, 30.0, 30.0],
+            "rule": ["adaptive_k", "law_k"] * 2,
+            "seeds": [16, 8, 8, 8],
+            "k_star": [20, 20, 12, 12],
+            "fixed_k": [12, 12, 12, 12],  # at L = 30 the fixed k is k* itself: one contender
+        }
+    )
+    rules = decide.at_defaults(["adaptive_k", "law_k"])
+    text = "\n".join(_script()._allocation(table, rules))
+    # L = 40: k* and the fixed k on 16 seeds, the rules on 16 and 8; L = 30: 8 + 8 + 8
+    assert "80 paired runs over 2 densities" in text
+    assert "the 16 seeds the most demanding one got would take 112" in text  # 16 x (4 + 3)
+    assert _script()._allocation(table.iloc[:0], rules) == []
