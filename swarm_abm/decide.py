@@ -602,21 +602,18 @@ def wanted_runs(judged: list[Judged], rules: Rules, steps: int) -> list[Run]:
     rule wants. A rule's seeds are the first of the ridge's, so every pair stays paired,
     and a rule already decided is not run on seeds another rule needed.
     """
-    most: dict[Environment, int] = {}
+    seeds: dict[tuple[Environment, str], int] = {}  # (environment, contender) -> seeds
     for j in judged:
-        most[j.environment] = max(most.get(j.environment, 0), j.wanted)
-    shared = [
-        paired_run(env.contenders({})[name], r, steps)
-        for env, n in most.items()
-        for name in (RIDGE, FIXED)
+        seeds[j.environment, j.rule] = j.wanted
+        for name in (RIDGE, FIXED):
+            seeds[j.environment, name] = max(seeds.get((j.environment, name), 0), j.wanted)
+    contenders = {env: env.contenders(rules) for env, _ in seeds}
+    runs = [
+        paired_run(contenders[env][name], r, steps)
+        for (env, name), n in seeds.items()
         for r in range(n)
     ]
-    own = [
-        paired_run(j.environment.contenders({j.rule: rules[j.rule]})[j.rule], r, steps)
-        for j in judged
-        for r in range(j.wanted)
-    ]
-    return list({run.key: run for run in shared + own}.values())
+    return list({run.key: run for run in runs}.values())  # k* and the fixed k may be one k
 
 
 def stored(store: Store, also: pd.DataFrame | None = None) -> pd.DataFrame:
