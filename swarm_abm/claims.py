@@ -279,7 +279,9 @@ def _missing(labels: Sequence[dict[str, Any]], found: Sequence[tuple[dict, ...]]
 
 
 def _name(label: dict[str, Any]) -> str:
-    return " ".join(f"{k}={v}" for k, v in label.items() if k not in ("rho",))
+    """A curve's label as ``N=50 k=20``, a density last as ``rho=0.056`` (four digits)."""
+    others = [f"{k}={v}" for k, v in label.items() if k != "rho"]
+    return " ".join(others + ([f"rho={label['rho']:.4g}"] if "rho" in label else []))
 
 
 def _transition(points: pd.DataFrame) -> pd.DataFrame:
@@ -1544,7 +1546,6 @@ def curve_comparisons(table: pd.DataFrame, figures: Iterable[str] | None = None)
                 ours_label["rho"] = min(rhos, key=lambda r: abs(r - label["rho"]))
             row = {"series": series, "sweep": first["sweep"], "figures": name}
             row |= {"preset": figure.preset, "curve": _name(label)}
-            row["curve"] += f" rho={first['rho']:.4g}" if along_k else ""
             published = curve(theirs_all, **label)
             try:
                 ours = curve(ours_runs, **ours_label)

@@ -462,6 +462,12 @@ def test_theta_must_fall_by_enough_not_only_monotonically():
     assert claims.theta_falls_as_xi_rises(flat).verdict == FAILS
 
 
+def test_a_missing_density_of_a_k_sweep_is_named_with_its_density():
+    world = _fig4c(lambda rho: 10, lambda rho: 0.6)
+    claim = claims.theta_star_constant(world[world["rho"].round(3) != 0.056])
+    assert claim.ours.endswith("; not in the data: N=50 rho=0.056."), claim.ours
+
+
 def test_theta_star_is_read_at_k_star():
     claim = claims.theta_star_constant(_fig4c(lambda rho: 12, lambda rho: 0.625))
     (densities,) = claim.numbers.values()
