@@ -1,7 +1,8 @@
 """The rules that adapt k against the ridge, decided beyond the noise: paired seeds, intervals.
 
     python batch/decide.py [--sizes 50 40 30 20 100 150] [--out docs/decide] [--processes P]
-        [--most-seeds 128] [--rules-from docs/adaptive_k/across/finalists.csv] [--report-only]
+        [--most-seeds 128] [--rules-from docs/adaptive_k/across/finalists.csv]
+        [--only RULE ...] [--report-only]
     python batch/decide.py --drops [--out docs/drops/decide] ...
 
 At every transition density of each size's map (the ridge's densities with 0.1 <= Xi* <
@@ -79,6 +80,13 @@ def parse(argv: list[str]) -> argparse.Namespace:
         "(batch/fit_adaptive_k.py), named RULE (learned); not where it is the defaults.",
     )
     parser.add_argument(
+        "--only",
+        nargs="+",
+        metavar="RULE",
+        help="Judge only these rules, named as the report names them (adaptive_k, law_k, "
+        "'bounded (learned)', ...). Default: every rule.",
+    )
+    parser.add_argument(
         "--drops",
         action="store_true",
         help="Judge the rules after both density drops (the drops study's densities), "
@@ -100,6 +108,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
             args.rules |= learned_rules(pd.read_csv(args.rules_from))
         except (OSError, ValueError, KeyError) as error:
             cli.fail("decide", f"--rules-from: cannot read {args.rules_from}: {error}")
+    if args.only is not None:
+        unknown = [name for name in args.only if name not in args.rules]
+        if unknown:
+            known = ", ".join(repr(name) for name in args.rules)
+            cli.fail("decide", f"--only: no rule {', '.join(map(repr, unknown))}; rules: {known}")
+        args.rules = {name: args.rules[name] for name in args.rules if name in args.only}
     return args
 
 

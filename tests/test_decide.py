@@ -203,6 +203,7 @@ def _script():
         (["--processes", "0"], "--processes: got 0"),
         (["--sizez", "50"], "(did you mean --sizes?)"),
         (["--rules-from", "no/such.csv"], "--rules-from: cannot read no/such.csv"),
+        (["--only", "law_k", "bounded"], "--only: no rule 'bounded'; rules: 'adaptive_k'"),
     ],
 )
 def test_bad_input_gets_one_line_and_status_2(argv, says, tmp_path, capsys):
@@ -213,6 +214,12 @@ def test_bad_input_gets_one_line_and_status_2(argv, says, tmp_path, capsys):
     assert err.count("\n") == 1 and says in err
     assert err.startswith("decide: error:")
     assert not any(tmp_path.iterdir())  # nothing written
+
+
+def test_only_keeps_the_rules_named_in_their_order():
+    args = _script().parse(["--only", "law_k", "adaptive_k"])
+    assert list(args.rules) == ["adaptive_k", "law_k"]
+    assert list(_script().parse(["--only", "law_k"]).rules) == ["law_k"]
 
 
 def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
