@@ -38,6 +38,7 @@ import argparse
 import datetime
 import math
 import resource
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -314,7 +315,7 @@ def report(
     """The study's report in Markdown (``ridge_``: the unbiased ridge, None after drops)."""
     now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     stored = len(sweep.Store(args.out / "runs.sqlite").keys())
-    command = "python batch/decide.py " + " ".join(sys.argv[1:])
+    command = "python batch/decide.py " + shlex.join(args.argv)
     where = "after both density drops" if args.drops else "against the ridge"
     lines = [
         f"# The rules that adapt k {where}, on paired seeds: report",
@@ -501,7 +502,9 @@ def _allocation(table: pd.DataFrame, rules: decide.Rules) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     """The command line's entry point."""
-    args = parse(sys.argv[1:] if argv is None else argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = parse(argv)
+    args.argv = argv
     np.seterr(all="ignore")
     return run(args)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import importlib.util
 import math
+import shlex
 from pathlib import Path
 
 import numpy as np
@@ -360,6 +361,10 @@ def test_the_drops_study_resumes_and_writes_its_verdicts_per_drop(tmp_path, monk
     assert script.main([*argv, "--no-progress"]) == 0
     assert "paired runs for" not in capsys.readouterr().out  # resumed: nothing run
     assert "run by this command: 0" in (tmp_path / "report.md").read_text()
+    # the report's command is the one run (main's argv, not the process's: pytest's here)
+    assert script.main([*argv, "--no-progress", "--only", "law_k", "adaptive_k"]) == 0
+    command = "- command: python batch/decide.py " + shlex.join([*argv, "--no-progress"])
+    assert command + " --only law_k adaptive_k\n" in (tmp_path / "report.md").read_text()
 
 
 def test_a_size_part_run_says_over_how_many_of_its_densities_its_means_are():
