@@ -96,6 +96,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--report-only", action="store_true", help="Run nothing; write the report.")
     parser.add_argument("--no-progress", action="store_true", help="Show no progress bar.")
     args = parser.parse_args(argv)
+    args.argv = list(argv)  # the report's command line
     if args.processes is not None and args.processes < 1:
         cli.fail("decide", f"--processes: got {args.processes}, expected an integer >= 1")
     if args.most_seeds < decide.STAGES[0]:
@@ -502,9 +503,7 @@ def _allocation(table: pd.DataFrame, rules: decide.Rules) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     """The command line's entry point."""
-    argv = sys.argv[1:] if argv is None else argv
-    args = parse(argv)
-    args.argv = argv
+    args = parse(sys.argv[1:] if argv is None else argv)
     np.seterr(all="ignore")
     return run(args)
 

@@ -607,7 +607,7 @@ def wanted_runs(judged: list[Judged], rules: Rules, steps: int) -> list[Run]:
         seeds[j.environment, j.rule] = j.wanted
         for name in (RIDGE, FIXED):
             seeds[j.environment, name] = max(seeds.get((j.environment, name), 0), j.wanted)
-    contenders = {env: env.contenders(rules) for env, _ in seeds}
+    contenders = {env: env.contenders(rules) for env in {env for env, _ in seeds}}
     runs = [
         paired_run(contenders[env][name], r, steps)
         for (env, name), n in seeds.items()
