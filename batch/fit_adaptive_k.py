@@ -10,20 +10,21 @@ landscape's map, N = 70 from its own (``paper.FIT_SIZES``; run ``phase_sweep.py 
 landscape --figure landscape_fit`` first). Every other size mapped (N = 20, 40, 50, 100,
 150) is one the fit never sees: ``batch/decide.py`` judges the rules there.
 
-A rule ([`RULES`][]) is a strategy and which of its constants are learned (the others fixed):
-the two rules of today (``adaptive_k``, ``law_k``) and those of ``law_feedback_k`` (the law
-as a prior with feedback, k a fraction of N, a set point that follows rho_L, a ceiling on
-k). The search is Optuna's CMA-ES over a rule's constants, its first trial the defaults. A
-candidate's score is its mean shortfall from the ridge plus its worst one, over the fitting
-set, from runs at the paper's T = 100,000 (a shorter T ranked candidates backwards: the
-search of docs/adaptive_k/search), on seeds every candidate shares (common random numbers).
-Seeds come in stages, 1, 2, 4 and 8 per density (the multi-fidelity: successive halving,
-[`kept`][], keeps the better half of the candidates at each stage), so a score at one stage
-is the same quantity as at the last, with more noise. The best
-``--finalists`` candidates that reached the last stage, and the rule's defaults, are judged
-again on ``--final-seeds`` seeds of their own (a sweep's seeds), since the best of many
-noisy scores is biased upwards; the report gives each with its standard error, and the rank
-correlation of the first stage's scores with the last's (how well the cheap stage ranks).
+A rule ([`RULES`][]) is a strategy and which of its constants are learned (the others
+fixed): the two rules of today (``adaptive_k``, ``law_k``) and those of ``law_feedback_k``
+(the law as a prior with feedback, k a fraction of N, a set point that follows rho_L, a
+ceiling on k as a fraction of N - 1 or of the law's plateau). The search is Optuna's CMA-ES
+over a rule's constants, its first trial the defaults. A candidate's score is its mean
+shortfall from the ridge plus its worst one, over the fitting set, from runs at the paper's
+T = 100,000 (a shorter T ranked candidates backwards: the search of docs/adaptive_k/search),
+on seeds every candidate shares (common random numbers). Seeds come in stages, 1, 2, 4 and 8
+per density (the multi-fidelity: successive halving, [`kept`][], keeps the better half of
+the candidates at each stage), so a score at one stage is the same quantity as at the last,
+with more noise. The best ``--finalists`` candidates that reached the last stage, and the
+rule's defaults, are judged again on ``--final-seeds`` seeds of their own (a sweep's seeds),
+since the best of many noisy scores is biased upwards; the report gives each with its
+standard error, and the rank correlation of the first stage's scores with the last's (how
+well the cheap stage ranks).
 
 Everything is stored in ``--out``: the Optuna studies (``study.sqlite``, one per rule), every
 run (``runs.sqlite``, a sweep store), ``finalists.csv`` and ``report.md``. Started again, it
@@ -91,10 +92,10 @@ class Rule:
     strategy: str
     doc: str
     space: dict[str, Range]
-    fixed: dict[str, float] = field(default_factory=dict)
+    fixed: dict[str, float | str] = field(default_factory=dict)
     start: dict[str, float] = field(default_factory=dict)
 
-    def constants(self, learned: dict[str, float]) -> dict[str, float]:
+    def constants(self, learned: dict[str, float]) -> dict[str, float | str]:
         """Every constant this rule sets: the fixed ones and the learned ``learned``."""
         return {**self.fixed, **learned}
 
@@ -139,6 +140,12 @@ RULES: dict[str, Rule] = {
         "law_feedback_k",
         "the law with feedback, k at most a fraction k_cap of N - 1",
         {**_LAW, **_FEEDBACK, "k_cap": Range(0.2, 1.0), "law_window": _WINDOW},
+    ),
+    "plateau": Rule(
+        "law_feedback_k",
+        "the law with feedback, k at most a fraction k_cap of the law's plateau A N^c",
+        {**_LAW, **_FEEDBACK, "k_cap": Range(0.2, 1.0), "law_window": _WINDOW},
+        fixed={"k_ceiling": "plateau"},
     ),
 }
 """Every rule the search learns, by name."""
@@ -339,7 +346,11 @@ def _complete(study: optuna.Study) -> list:
 
 
 def _constants(params: dict[str, float]) -> str:
-    return ", ".join(f"{k} = {v:.4g}" for k, v in params.items())
+    return ", ".join(f"{k} = {_value(v)}" for k, v in params.items())
+
+
+def _value(value: float | str) -> str:
+    return value if isinstance(value, str) else f"{value:.4g}"
 
 
 def judge(name: str, study: optuna.Study, fitting, store, args) -> pd.DataFrame:
@@ -497,7 +508,7 @@ def report(studies, finals: pd.DataFrame, fitting: pd.DataFrame, args, wall: flo
             "|---" * (len(names) + 5) + "|",
         ]
         for _, row in mine.iterrows():
-            values = " | ".join(f"{row[n]:.4g}" for n in names)
+            values = " | ".join(_value(row[n]) for n in names)
             mark = " (defaults)" if row["defaults"] else ""
             lines.append(
                 f"| {row['trial']}{mark} | {values} | {row['search_score']:+.3f} "

@@ -92,6 +92,7 @@ _DERIVED: dict[str, tuple[type, Callable[[Params], Any]]] = {
     "k_feedback": (bool, lambda p: p.rules.k_feedback),
     "k_start": (int, lambda p: p.k),
     "k_explorers_only": (bool, lambda p: p.k_adapted_for == "explorers"),
+    "k_highest": (float, lambda p: p.k_highest),
 }
 """What compiled code reads that is not a Params field of the same name: how it is made."""
 
@@ -426,12 +427,11 @@ def connectivity_from_density(i, neighbours, tracking, density, k, k_level, p):
 
         goal = N (a (rho_L N)^b + law_gain (f - theta_target - theta_slope ln(rho_L N)))
 
-    and k_level stays at most k_cap (N - 1): at the lowest densities the feedback of
-    ``adaptive_k`` drives explorers to N - 1, where Xi is about half of the ridge's.
+    and k_level stays at most the ceiling ``Params.k_highest``, k_cap (N - 1) or k_cap times
+    the law's plateau: at the lowest densities the feedback of ``adaptive_k`` drives
+    explorers to N - 1, where Xi is about half of the ridge's.
     """
-    highest = p.N - 1.0
-    if p.k_feedback:
-        highest = max(1.0, p.k_cap * highest)
+    highest = p.k_highest
     rho = density[i]
     if rho > 0.0:
         goal = p.N * p.law_scale * (rho * p.N) ** p.law_exponent

@@ -95,7 +95,11 @@ ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window", "k_adapted_for")
 """The fields ``adaptive_k`` reads and the paper's strategies do not."""
 LAW_K_FIELDS = ("law_scale", "law_exponent", "law_window")
 """The fields ``law_k`` reads and the paper's strategies do not."""
-LAW_FEEDBACK_K_FIELDS = (*LAW_K_FIELDS, "theta_target", "law_gain", "theta_slope", "k_cap")
+LAW_FEEDBACK_K_FIELDS = (
+    *LAW_K_FIELDS,
+    *("theta_target", "law_gain", "theta_slope"),
+    *("k_cap", "k_ceiling", "plateau_scale", "plateau_exponent"),
+)
 """The fields ``law_feedback_k`` reads and the paper's strategies do not."""
 
 STRATEGY: dict[str, Strategy] = {
@@ -220,6 +224,9 @@ _TWO_MARGINS = Bound("2 * wall_margin", lambda p: 2 * p.wall_margin)
 K_ADAPTED_FOR = ("explorers", "all")
 """Under ``adaptive_k``, who listens to its adapted k: trackers in ``explore`` mode (those in
 ``track`` mode to at most the starting k), or every tracker (the first version of the rule)."""
+K_CEILINGS = ("fraction", "plateau")
+"""Under ``law_feedback_k``, what k_cap is a fraction of: N - 1, or the law's plateau
+(``Params.k_highest``)."""
 
 FAILURE_FIELDS = ("failure_step", "failure_fraction")
 """The fields of a failure: they name a run only when it has one."""
@@ -374,11 +381,39 @@ class Params:
     )
     k_cap: float = param(
         1.0,
-        "the largest k a tracker takes, as a fraction of N - 1",
+        "the largest k a tracker takes, as a fraction of k_ceiling's k (N - 1 or the plateau)",
         low=0,
         high=1,
         above=True,
         needs="k_feedback",
+    )
+    k_ceiling: str = param(
+        "fraction",
+        "what k_cap is a fraction of: N - 1 (fraction) or the law's plateau, "
+        "plateau_scale N^plateau_exponent, at most N - 1 (plateau)",
+        choices=K_CEILINGS,
+        needs="k_feedback",
+        kernel=False,
+        before="fraction",
+    )
+    plateau_scale: float = param(
+        1.657,
+        "the plateau's scale A: the best k at low density is A N^c (the best_k law's, "
+        "swarm_abm/data/landscape_law.json)",
+        low=0,
+        above=True,
+        needs="k_feedback",
+        kernel=False,
+        before=1.657,
+    )
+    plateau_exponent: float = param(
+        0.7842,
+        "the plateau's exponent c: the best k at low density is A N^c (the best_k law's)",
+        low=0,
+        high=2,
+        needs="k_feedback",
+        kernel=False,
+        before=0.7842,
     )
     failure_step: int | None = param(
         None,
@@ -482,6 +517,22 @@ class Params:
         if self.failure_step is None:
             return 0
         return math.floor(self.failure_fraction * self.N + 0.5)
+
+    @property
+    def k_highest(self) -> float:
+        """The largest k level a tracker takes: ``law_feedback_k``'s ceiling, else N - 1.
+
+        k_cap of N - 1 (``k_ceiling`` "fraction"), or of the law's plateau A N^c
+        ("plateau", at most N - 1): the best k at low density grows as N^0.78, not as N
+        (docs/landscape), so a fixed fraction of N - 1 that suits one size is too low for a
+        small swarm and too high for a large one. At least 1.
+        """
+        if not self.rules.k_feedback:
+            return self.N - 1.0
+        if self.k_ceiling == "plateau":
+            plateau = min(self.plateau_scale * self.N**self.plateau_exponent, self.N - 1.0)
+            return max(1.0, self.k_cap * plateau)
+        return max(1.0, self.k_cap * (self.N - 1.0))
 
     @property
     def n_local_used(self) -> int:

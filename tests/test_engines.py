@@ -31,6 +31,9 @@ CASES = {
     "law_feedback_k-N30": Params(
         N=30, L=20.0, k=5, strategy="law_feedback_k", law_window=50, theta_slope=0.05, k_cap=0.7
     ),
+    "law_feedback_k-plateau-N30": Params(
+        N=30, L=20.0, k=5, strategy="law_feedback_k", law_window=50, k_ceiling="plateau", k_cap=0.5
+    ),
 }
 
 

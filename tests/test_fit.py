@@ -77,6 +77,16 @@ def test_every_candidate_runs_on_the_same_seeds_and_a_rule_holds_its_fixed_const
     assert {r.key for r in runs[0]} < {r.key for r in more}
 
 
+def test_the_plateau_rule_runs_under_the_plateau_ceiling_and_names_it_in_its_constants():
+    fitting = fit_adaptive_k.fitting_set((20,))
+    rule = fit_adaptive_k.RULES["plateau"]
+    runs = fit_adaptive_k.search_runs(rule, {"k_cap": 0.5}, fitting, 1)
+    assert {(r.params.k_ceiling, r.params.k_cap) for r in runs} == {("plateau", 0.5)}
+    assert {r.params.k_highest for r in runs} == {0.5 * 1.657 * 20**0.7842}
+    text = fit_adaptive_k._constants(rule.constants({"k_cap": 0.5}))
+    assert text == "k_ceiling = plateau, k_cap = 0.5"
+
+
 def _search(out, trials, monkeypatch):
     monkeypatch.setattr(fit_adaptive_k, "STEPS", 3000)  # a short T: the mechanics, not the science
     argv = [

@@ -989,6 +989,17 @@ def test_best_k_is_the_shipped_law_s_prediction_rounded_and_its_interval_rounded
         landscape.best_k(37, None, 37 / 40**2)  # rho only by name: never taken for L
 
 
+def test_the_plateau_ceiling_s_defaults_are_the_shipped_law_s_k_at_low_density():
+    # law_feedback_k's "plateau" ceiling is A N^c, the shipped law below its break (to the
+    # digits Params gives): a law shipped anew should move these defaults with it.
+    fit, _ = landscape.shipped_law()
+    defaults = Params()
+    for n in (20, 50, 150):
+        tiny = 1e-6 / n  # far below the break at any N
+        law = float(fit.interval(tiny, n)[0][0])
+        assert defaults.plateau_scale * n**defaults.plateau_exponent == pytest.approx(law, rel=2e-3)
+
+
 def test_best_k_answers_outside_the_fitted_range_and_says_so_and_clips_to_1_to_n_minus_1():
     far = landscape.best_k(100, rho=0.045)
     assert not far.inside and 1 <= far.low <= far.k <= far.high <= 99

@@ -432,6 +432,24 @@ def test_law_feedback_k_corrects_the_law_by_the_exploring_fraction_it_hears():
     assert _law_connectivity_after(0.04, 400, heard=[False] * 11, **law)[0][-1] == 18
 
 
+def test_law_feedback_k_under_the_plateau_ceiling_holds_k_at_k_cap_of_the_plateau():
+    # All explore, a large gain: k_level rises to the ceiling. Under "plateau" that is
+    # k_cap A N^c (N = 50, A = 2, c = 0.5: 0.5 * 14.14 = 7.07), not k_cap (N - 1) = 24.5;
+    # and A N^c above N - 1 is N - 1 (k_cap = 1: 49).
+    rule = {"law_window": 10, "law_gain": 5.0, "k_ceiling": "plateau", "plateau_scale": 2.0}
+    explore = {"strategy": "law_feedback_k", "heard": [False] * 11}
+    history, level = _law_connectivity_after(
+        0.04, 400, **explore, **rule, plateau_exponent=0.5, k_cap=0.5
+    )
+    assert level == pytest.approx(0.5 * 2.0 * 50**0.5) and history[-1] == 7
+    _, level = _law_connectivity_after(0.04, 400, **explore, **rule, plateau_exponent=1.5)
+    assert level == pytest.approx(49.0)
+    # the plateau's constants name runs under "plateau" only
+    fraction = Params(strategy="law_feedback_k", k_cap=0.5)
+    assert fraction.k_highest == fraction.replace(plateau_scale=3.0).k_highest == 24.5
+    assert Params(strategy="law_k", k_ceiling="plateau", k_cap=0.5).k_highest == 49.0
+
+
 def test_law_feedback_k_runs_the_same_on_both_engines(engine):
     params = Params(N=30, L=20.0, k=10, strategy="law_feedback_k", law_window=50, k_cap=0.6)
     model = SwarmModel.from_params(params, seed=5, engine=engine)
