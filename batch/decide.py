@@ -1,7 +1,7 @@
 """The rules that adapt k against the ridge, decided beyond the noise: paired seeds, intervals.
 
     python batch/decide.py [--sizes 50 40 30 20 100 150] [--out docs/decide] [--processes P]
-        [--most-seeds 128] [--rules-from docs/adaptive_k/across/finalists.csv]
+        [--most-seeds 128] [--rules-from docs/adaptive_k/across/finalists.csv ...]
         [--only RULE ...] [--report-only]
     python batch/decide.py --drops [--out docs/drops/decide] ...
 
@@ -77,7 +77,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument(
         "--rules-from",
         type=Path,
-        help="Also judge the best finalist of each rule in this finalists.csv "
+        nargs="+",
+        metavar="CSV",
+        help="Also judge the best finalist of each rule in these finalists.csv "
         "(batch/fit_adaptive_k.py), named RULE (learned); not where it is the defaults.",
     )
     parser.add_argument(
@@ -105,11 +107,14 @@ def parse(argv: list[str]) -> argparse.Namespace:
         cli.fail("decide", f"--sizes: got {args.sizes}, expected swarm sizes >= 2")
     args.stages = (*(s for s in decide.STAGES if s < args.most_seeds), args.most_seeds)
     args.rules = dict(RULES)
-    if args.rules_from is not None:
+    for path in args.rules_from or ():
         try:
-            args.rules |= learned_rules(pd.read_csv(args.rules_from))
+            learned = learned_rules(pd.read_csv(path))
         except (OSError, ValueError, KeyError) as error:
-            cli.fail("decide", f"--rules-from: cannot read {args.rules_from}: {error}")
+            cli.fail("decide", f"--rules-from: cannot read {path}: {error}")
+        if twice := sorted(set(learned) & set(args.rules)):
+            cli.fail("decide", f"--rules-from: {path} names {', '.join(map(repr, twice))} again")
+        args.rules |= learned
     if args.only is not None:
         unknown = [name for name in args.only if name not in args.rules]
         if unknown:
@@ -138,7 +143,7 @@ def learned_rules(finalists: pd.DataFrame) -> dict[str, dict]:
         if best["defaults"]:
             continue
         fields = [c for c in rows.columns if c in PARAMETERS and c != "strategy"]
-        constants = {c: _as_kind(c, best[c].item()) for c in fields if pd.notna(best[c])}
+        constants = {c: _as_kind(c, best[c]) for c in fields if pd.notna(best[c])}
         rule = {"strategy": best["strategy"], **constants}
         Params(**rule)  # a bad constant: refused here, with its name
         out[f"{name} (learned)"] = rule
@@ -147,6 +152,7 @@ def learned_rules(finalists: pd.DataFrame) -> dict[str, dict]:
 
 def _as_kind(name: str, value):
     """A constant read from a CSV, as its parameter's kind (a whole float as an integer)."""
+    value = value.item() if isinstance(value, np.generic) else value  # a text one is a str
     if PARAMETERS[name].kind is int and isinstance(value, float) and value.is_integer():
         return int(value)
     return value

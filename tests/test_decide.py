@@ -223,6 +223,19 @@ def test_only_keeps_the_rules_named_in_their_order():
     assert list(_script().parse(["--only", "law_k"]).rules) == ["law_k"]
 
 
+def test_rules_come_from_several_files_and_a_name_twice_is_one_line_and_status_2(tmp_path, capsys):
+    rule = {"strategy": "law_feedback_k", "defaults": False, "score": 0.1, "law_gain": 0.9}
+    for name, extra in (("one", {}), ("two", {"k_ceiling": "plateau"})):
+        pd.DataFrame([{"rule": name, **rule, **extra}]).to_csv(tmp_path / f"{name}.csv")
+    args = _script().parse(["--rules-from", str(tmp_path / "one.csv"), str(tmp_path / "two.csv")])
+    assert args.rules["two (learned)"]["k_ceiling"] == "plateau"
+    assert {"one (learned)", "adaptive_k", "law_k"} < set(args.rules)
+    with pytest.raises(SystemExit) as stop:
+        _script().parse(["--rules-from", str(tmp_path / "one.csv"), str(tmp_path / "one.csv")])
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and err.count("\n") == 1 and "names 'one (learned)' again" in err
+
+
 def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
     finalists = pd.DataFrame(
         {
@@ -231,6 +244,7 @@ def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
             "defaults": [False, False, False, True, False],
             "score": [0.08, 0.05, 0.04, 0.03, 0.06],
             "law_gain": [0.5, 0.9, float("nan"), float("nan"), float("nan")],
+            "k_ceiling": [float("nan"), "plateau", float("nan"), float("nan"), float("nan")],
             "k_gain": [float("nan"), float("nan"), 90.0, float("nan"), float("nan")],
             "law_scale": [float("nan")] * 3 + [0.823, 0.7],
             "k_window": [float("nan"), float("nan"), 1899.0, float("nan"), float("nan")],
@@ -240,7 +254,11 @@ def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
     # law_k's best finalist is its defaults: nothing learned, not judged as learned
     rules = _script().learned_rules(finalists)
     assert rules == {
-        "law_prior (learned)": {"strategy": "law_feedback_k", "law_gain": 0.9},
+        "law_prior (learned)": {
+            "strategy": "law_feedback_k",
+            "law_gain": 0.9,
+            "k_ceiling": "plateau",  # a text constant, as read from the CSV
+        },
         "adaptive_k (learned)": {"strategy": "adaptive_k", "k_gain": 90.0, "k_window": 1899},
     }
     assert isinstance(rules["adaptive_k (learned)"]["k_window"], int)  # a CSV's 1899.0
