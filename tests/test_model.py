@@ -448,6 +448,8 @@ def test_law_feedback_k_under_the_plateau_ceiling_holds_k_at_k_cap_of_the_platea
     fraction = Params(strategy="law_feedback_k", k_cap=0.5)
     assert fraction.k_highest == fraction.replace(plateau_scale=3.0).k_highest == 24.5
     assert Params(strategy="law_k", k_ceiling="plateau", k_cap=0.5).k_highest == 49.0
+    # and never below one neighbour, however small k_cap (0.01 of 17.4 at N = 20)
+    assert Params(N=20, strategy="law_feedback_k", k_ceiling="plateau", k_cap=0.01).k_highest == 1
 
 
 def test_law_feedback_k_runs_the_same_on_both_engines(engine):
