@@ -529,10 +529,10 @@ class Params:
         """
         if not self.rules.k_feedback:
             return self.N - 1.0
+        top = self.N - 1.0
         if self.k_ceiling == "plateau":
-            plateau = min(self.plateau_scale * self.N**self.plateau_exponent, self.N - 1.0)
-            return max(1.0, self.k_cap * plateau)
-        return max(1.0, self.k_cap * (self.N - 1.0))
+            top = min(self.plateau_scale * self.N**self.plateau_exponent, top)
+        return max(1.0, self.k_cap * top)
 
     @property
     def n_local_used(self) -> int:
