@@ -6,9 +6,10 @@
     python batch/decide.py --drops [--out docs/drops/decide] ...
 
 At every transition density of each size's map (the ridge's densities with 0.1 <= Xi* <
-0.95), four contenders run on the same seeds (``swarm_abm.decide.paired_seed``): the ridge's
+0.95), five contenders run on the same seeds (``swarm_abm.decide.paired_seed``): the ridge's
 k* (chosen on the map's own seeds), the best single fixed k of that N, and the rules
-``adaptive_k`` and ``law_k`` at their defaults (from k = 10), and with ``--rules-from`` each
+``adaptive_k``, ``law_k`` and ``law_feedback_k`` (the adopted rule) at their defaults (from
+k = 10), and with ``--rules-from`` each
 rule's best finalist of the search across sizes (batch/fit_adaptive_k.py). Each rule's
 shortfall from k* is judged against the bar of its N (0.02 for N = 50, 0.03 for the others)
 with its 95 % interval; where the interval straddles the bar, that rule gets more seeds (8,
@@ -47,15 +48,16 @@ import numpy as np
 import pandas as pd
 
 from swarm_abm import cli, decide, drops, landscape, paper, sweep
-from swarm_abm.params import MODEL_VERSION, PARAMETERS, Params
+from swarm_abm.params import MODEL_VERSION, PARAMETERS, STRATEGY, Params
 
 ROOT = Path(__file__).resolve().parent.parent
 MAPS = ROOT / "docs"
 """Where each map's store is (``<MAPS>/<figure>/runs.sqlite``, ``swarm_abm.paper.MAPS``)."""
 SIZES = (50, 40, 30, 20, *paper.UNFITTED_SIZES)
 """The sizes judged by default, N = 50 first (the strictest bar)."""
-RULES = decide.at_defaults(paper.LANDSCAPE_ADAPTING)
-"""The rules judged by default: the landscape's, at their defaults."""
+RULES = decide.at_defaults((*paper.LANDSCAPE_ADAPTING, "law_feedback_k"))
+"""The rules judged by default, at their defaults: the landscape's and the adopted rule
+(``law_feedback_k``'s own defaults, ``swarm_abm.params.LAW_FEEDBACK_K_DEFAULTS``)."""
 STEPS = paper.PAPER_STEPS
 OUT = Path("runs") / "decide"
 
@@ -144,7 +146,9 @@ def learned_rules(finalists: pd.DataFrame) -> dict[str, dict]:
             continue
         fields = [c for c in rows.columns if c in PARAMETERS and c != "strategy"]
         constants = {c: _as_kind(c, best[c]) for c in fields if pd.notna(best[c])}
-        rule = {"strategy": best["strategy"], **constants}
+        # The search ran from the fields' defaults, not a strategy's own (Strategy.defaults)
+        rule = {"strategy": best["strategy"], **STRATEGY[best["strategy"]].field_defaults()}
+        rule |= constants
         Params(**rule)  # a bad constant: refused here, with its name
         out[f"{name} (learned)"] = rule
     return out

@@ -49,7 +49,7 @@ import pandas as pd
 from scipy import stats
 
 from swarm_abm import Params, cli, decide, landscape, paper, sweep
-from swarm_abm.params import MODEL_VERSION
+from swarm_abm.params import MODEL_VERSION, STRATEGY
 
 STEPS = paper.PAPER_STEPS
 SEED_STAGES = (1, 2, 4, 8)
@@ -173,14 +173,18 @@ def fitting_set(sizes: tuple[int, ...]) -> pd.DataFrame:
 
 
 def candidate(rule: Rule, learned: dict[str, float], n: int, L: float) -> Params:
-    """The rule's strategy with ``learned`` at (N, L), from ``paper.ADAPTING_START_K``."""
+    """The rule's strategy with ``learned`` at (N, L), from ``paper.ADAPTING_START_K``.
+
+    Its other constants are the fields' defaults, not the strategy's own
+    (``Strategy.defaults``, which this search found): the search stays what it was.
+    """
     return Params.preset(
         paper.KFAMILY_PRESET,
         strategy=rule.strategy,
         k=paper.ADAPTING_START_K,
         N=n,
         L=L,
-        **rule.constants(learned),
+        **STRATEGY[rule.strategy].field_defaults() | rule.constants(learned),
     )
 
 

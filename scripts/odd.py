@@ -20,6 +20,7 @@ import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -42,6 +43,11 @@ def _value(value) -> str:
     return str(value)
 
 
+def _short(value: Any) -> str:
+    """A strategy's own default: a float to 4 significant digits (its field has them all)."""
+    return f"{value:.4g}" if isinstance(value, float) else _value(value)
+
+
 def parameters() -> str:
     """Every parameter: its meaning, default, what it may be, the presets' changes, readers."""
     everyone = set(STRATEGY)
@@ -57,9 +63,16 @@ def parameters() -> str:
         )
         readers = set(spec.strategies)
         read_by = "every strategy" if readers == everyone else ", ".join(spec.strategies)
+        default = "; ".join(
+            [_value(spec.default)]
+            + [
+                f"{s.name}: {_short(s.defaults[name])}"
+                for s in STRATEGY.values()
+                if name in s.defaults
+            ]
+        )
         rows.append(
-            f"| `{name}` | {spec.meaning} | {_value(spec.default)} | {changes} | "
-            f"{spec.allowed()} | {read_by} |"
+            f"| `{name}` | {spec.meaning} | {default} | {changes} | {spec.allowed()} | {read_by} |"
         )
     return "\n".join(rows)
 

@@ -314,17 +314,27 @@ paired study (swarm_abm.decide)."""
 UNFITTED_SIZES = (100, 150)
 """Swarm sizes that nothing was fitted on, larger than the map's: the strategies that adapt
 k are judged there against a ridge of their own (the ``landscape_unfitted`` figure)."""
+HELDOUT_SIZES = (200,)
+"""A swarm size mapped after the adopted rule (``law_feedback_k``'s defaults) was fixed:
+nothing was fitted on it and no choice was made after seeing it, so the rule is judged
+there on a size it never saw in any way (the ``landscape_heldout`` figure, then
+batch/decide.py ``--sizes 200``)."""
 FIT_SIZES = (30, 70)
 """The sizes the strategies that adapt k are fitted on together (batch/fit_adaptive_k.py):
 N = 30 from the landscape's map, N = 70 from a map of its own (the ``landscape_fit``
 figure). Every other size mapped (N = 20, 40, 50 and the unfitted ones) is one the fit
 never saw."""
-SIZE_TRANSITION = {70: (0.005, 0.07), 100: (0.005, 0.065), 150: (0.0035, 0.06)}
+SIZE_TRANSITION = {
+    70: (0.005, 0.07),
+    100: (0.005, 0.065),
+    150: (0.0035, 0.06),
+    200: (0.003, 0.055),
+}
 """The transitions of the sizes mapped one by one, outside the landscape: extrapolated (not
 a pilot): the ends of N = 20..50's transitions ([`LANDSCAPE_TRANSITION`][]) move as
 N^-0.49 (low) and N^-0.26 (high); the low ends of N = 70 and 150 are moved lower still,
-since at N = 100 the low end's Xi* was already 0.10."""
-SIZE_DENSITIES = {70: 8, 100: 8, 150: 9}
+since at N = 100 the low end's Xi* was already 0.10 (N = 200's as 150's)."""
+SIZE_DENSITIES = {70: 8, 100: 8, 150: 9, 200: 7}
 """Densities per size mapped one by one, log-spaced across its transition, ends included."""
 SIZE_BASE_K = {
     # every part of 1..N-1 at once (at most 40 % apart), as for N = 150
@@ -333,6 +343,9 @@ SIZE_BASE_K = {
     # every part of 1..N-1 at once (at most 36 % apart): at N = 100 the law's guess was low
     # where k* is large, so the ridge of N = 150 is not looked for round the guess alone.
     150: (1, 2, 4, 7, 10, 14, 19, 25, 32, 40, 50, 60, 72, 85, 100, 115, 130, 149),
+    # as for N = 150, at most 36 % apart over 1..N-1, one k fewer per density: it costs
+    # about twice as much a run
+    200: (1, 2, 4, 7, 10, 14, 19, 25, 33, 44, 58, 76, 100, 125, 155, 199),
 }
 """The coarse k run at every density of a size mapped one by one."""
 SIZE_GUESS = (0.555, -0.527)
@@ -347,6 +360,7 @@ MAPS = {
     "landscape": LANDSCAPE_SIZES,
     "landscape_unfitted": UNFITTED_SIZES,
     "landscape_fit": FIT_MAPPED,
+    "landscape_heldout": HELDOUT_SIZES,
 }
 """Each figure that maps the k-rho landscape, and the sizes it maps (its store is
 ``<folder>/<figure>/runs.sqlite``, e.g. docs/landscape/runs.sqlite)."""
@@ -678,6 +692,12 @@ _FIGURES: dict[str, Figure | Callable[[], Figure]] = {
         "The map of N = 70, the second size the strategies that adapt k are fitted on, and "
         "those strategies against its ridge",
         _size_maps(FIT_MAPPED),
+        KFAMILY_PRESET,
+    ),
+    "landscape_heldout": Figure(
+        "The map of N = 200, a size mapped after the adopted rule was fixed, and the "
+        "strategies that adapt k against its ridge",
+        _size_maps(HELDOUT_SIZES),
         KFAMILY_PRESET,
     ),
     "drops": lambda: Figure(

@@ -7,8 +7,9 @@ compiled code's ``swarm_abm.algorithms.KernelParams``, the command lines
 all derived from these fields, so a new numeric parameter is one line here (and its use).
 
 Every strategy is one [`Strategy`][] record in [`STRATEGY`][]: which of the paper's
-mechanisms it switches on, and the fields only it reads. The rest of the package asks the
-record (``params.rules.memory``), never compares the strategy's name.
+mechanisms it switches on, the fields only it reads and its own defaults for them. The
+rest of the package asks the record (``params.rules.memory``), never compares the
+strategy's name.
 
 A run's identity (what makes a stored run the same run) is [`Params.identity`][], with
 the one table of how rows stored by older versions read ([`LATER_FIELDS`][]).
@@ -21,6 +22,7 @@ plot (docs/fidelity.md). [`Params.preset`][] gives the others.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import numbers
 import types
@@ -75,6 +77,8 @@ class Strategy:
             the law's k, as it steers ``adaptive_k``'s, and k has a ceiling below N - 1.
         fields: the Params fields this strategy reads and some strategies do not: they name
             the runs of every strategy that reads them, and no other's.
+        defaults: its own defaults, for some of its ``fields``: a Params of this strategy
+            takes them where it is not given the field (``Params(strategy=...)``).
     """
 
     name: str
@@ -85,10 +89,23 @@ class Strategy:
     k_from_density: bool = False
     k_feedback: bool = False
     fields: tuple[str, ...] = ()
+    defaults: dict[str, Any] = dataclasses.field(default_factory=dict, hash=False)
 
     def uses(self, feature: str | None) -> bool:
         """Whether this strategy has ``feature`` (a flag's name; None: every strategy has it)."""
         return feature is None or bool(getattr(self, feature))
+
+    def default_of(self, name: str) -> Any:
+        """The default of field ``name`` under this strategy: its own, else the field's."""
+        return self.defaults.get(name, PARAMETERS[name].default)
+
+    def field_defaults(self) -> dict[str, Any]:
+        """The fields it has defaults of its own for, at the fields' defaults instead.
+
+        What a rule searched or judged before the strategy had defaults of its own ran
+        with: passed explicitly, a stored run of it keeps its key.
+        """
+        return {name: PARAMETERS[name].default for name in self.defaults}
 
 
 ADAPTIVE_K_FIELDS = ("theta_target", "k_gain", "k_window", "k_adapted_for")
@@ -101,6 +118,20 @@ LAW_FEEDBACK_K_FIELDS = (
     *("k_cap", "k_ceiling", "plateau_scale", "plateau_exponent"),
 )
 """The fields ``law_feedback_k`` reads and the paper's strategies do not."""
+LAW_FEEDBACK_K_DEFAULTS = {
+    # The adopted rule (docs/beyond.md, "The adopted rule"): bounded's best finalist of the
+    # search across sizes (trial 27 of docs/adaptive_k/across/finalists.csv, learned on
+    # N = 30 and 70), its ceiling the law's plateau at k_cap 1, chosen after bounded's own,
+    # a fraction of N - 1, missed at N = 20. Unrounded: the constants its judged runs ran.
+    "law_scale": 1.4251462041230223,
+    "law_exponent": -0.44503720817971404,
+    "law_window": 4179,
+    "theta_target": 0.7719724271580142,
+    "law_gain": 1.4545168219833084,
+    "k_ceiling": "plateau",
+}
+"""``law_feedback_k``'s own defaults: where they differ from the fields' (which are
+``adaptive_k``'s and ``law_k``'s, and what the search across sizes started from)."""
 
 STRATEGY: dict[str, Strategy] = {
     s.name: s
@@ -134,6 +165,7 @@ STRATEGY: dict[str, Strategy] = {
             k_from_density=True,
             k_feedback=True,
             fields=LAW_FEEDBACK_K_FIELDS,
+            defaults=LAW_FEEDBACK_K_DEFAULTS,
         ),
     )
 }
@@ -149,13 +181,20 @@ def add_strategy(strategy: Strategy) -> Strategy:
     """Add a strategy to [`STRATEGY`][] (its fields must be fields of [`Params`][]).
 
     Raises:
-        ValueError: if the name is taken or a field is not a parameter.
+        ValueError: if the name is taken, a field is not a parameter or a default of its
+            own is not one of its fields.
     """
     if strategy.name in STRATEGY:
         raise ValueError(f"strategy: {strategy.name!r} exists already")
     unknown = set(strategy.fields) - set(PARAMETERS)
     if unknown:
         raise ValueError(f"strategy {strategy.name!r}: not parameters: {', '.join(unknown)}")
+    # a default of its own for a field it does not read would name no run and change none
+    foreign = sorted(set(strategy.defaults) - set(strategy.fields))
+    if foreign:
+        raise ValueError(
+            f"strategy {strategy.name!r}: defaults not its fields: {', '.join(foreign)}"
+        )
     STRATEGY[strategy.name] = strategy
     return strategy
 
@@ -235,7 +274,7 @@ EXPANSION_FIELDS = ("expand_step", "expand_factor")
 """The fields of a widening of the arena: they name a run only when it has one."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Params:
     """Every parameter of the model, validated on construction.
 
@@ -250,6 +289,10 @@ class Params:
     (law_scale, law_exponent, law_window); a failure of failure_fraction of the trackers
     after failure_step steps, or a widening of the arena by expand_factor after expand_step
     steps (docs/model.md, "Density drops"; a run has at most one of the two).
+
+    Fields are given by keyword. A field not given takes its default: its strategy's own
+    where it has one ([`Strategy`][] ``defaults``: ``law_feedback_k``'s are the adopted
+    rule's, [`LAW_FEEDBACK_K_DEFAULTS`][]), else the field's.
 
     Raises:
         ValueError: naming the parameter, the value given and what is allowed.
@@ -457,7 +500,17 @@ class Params:
         return cls(**{**PRESET_CHANGES[name], **changes})
 
     def replace(self, **changes: Any) -> Params:
-        """A copy with some fields changed, validated again."""
+        """A copy with some fields changed, validated again.
+
+        A new strategy brings its own defaults ([`Strategy`][] ``defaults``) for the
+        fields not changed that are at the old strategy's default: Params's own defaults
+        do the same.
+        """
+        new = STRATEGY.get(changes.get("strategy", self.strategy))
+        if new is not None and new is not self.rules:
+            for name in {*self.rules.defaults, *new.defaults} - changes.keys():
+                if getattr(self, name) == self.rules.default_of(name):
+                    changes[name] = new.default_of(name)
         return dataclasses.replace(self, **changes)
 
     def identity(self, version: int = MODEL_VERSION) -> dict[str, Any]:
@@ -632,6 +685,22 @@ class Params:
                     "a widening), expected none with a failure"
                 )
             self.widening(self.expand_factor)  # the walls can hold the new width
+
+
+_FIELDS_INIT = Params.__init__
+
+
+@functools.wraps(_FIELDS_INIT)
+def _init(self: Params, **fields: Any) -> None:
+    # A field not given takes its strategy's own default where it has one, so that
+    # Params(strategy="law_feedback_k") is the adopted rule; a dataclass default cannot
+    # depend on another field.
+    rules = STRATEGY.get(fields.get("strategy", PARAMETERS["strategy"].default))
+    own = {} if rules is None else rules.defaults
+    _FIELDS_INIT(self, **{**own, **fields})
+
+
+Params.__init__ = _init
 
 
 class Spec(NamedTuple):

@@ -14,6 +14,7 @@ import pytest
 from scipy import stats
 
 from swarm_abm import Params, decide, paper, sweep
+from swarm_abm.params import LAW_FEEDBACK_K_DEFAULTS, PARAMETERS
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE = Params.preset("kfamily", N=50, L=40.0, k=20)
@@ -256,6 +257,8 @@ def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
     assert rules == {
         "law_prior (learned)": {
             "strategy": "law_feedback_k",
+            # what the search ran from: the fields' defaults, not law_feedback_k's own
+            **{name: PARAMETERS[name].default for name in LAW_FEEDBACK_K_DEFAULTS},
             "law_gain": 0.9,
             "k_ceiling": "plateau",  # a text constant, as read from the CSV
         },
@@ -281,6 +284,9 @@ def test_a_learned_rule_is_its_best_finalist_and_the_defaults_keep_their_runs():
         again.contenders(ADAPTIVE)["adaptive_k"], int(row["replicate"]), 100_000
     )
     assert run.key in store.keys()
+    # law_feedback_k at its defaults is the adopted rule whose runs judged it
+    adopted = decide.paired_run(again.contenders(_script().RULES)["law_feedback_k"], 0, 100_000)
+    assert adopted.key in store.keys()
 
 
 def test_the_drops_are_judged_on_the_figures_runs_where_the_ridge_after_is_in_transition():
@@ -364,12 +370,9 @@ def test_the_drops_study_resumes_and_writes_its_verdicts_per_drop(tmp_path, monk
     argv = ["--drops", "--most-seeds", "8", "--processes", "1", "--out", str(tmp_path)]
     assert script.main([*argv, "--no-progress"]) == 0
     table = pd.read_csv(tmp_path / "comparisons.csv")
-    assert table[["drop", "N", "seeds"]].values.tolist() == [
-        ["loss", 12, 8],
-        ["loss", 12, 8],
-    ]
+    assert table[["drop", "N", "seeds"]].values.tolist() == [["loss", 12, 8]] * 3  # 3 rules
     stored = sweep.Store(tmp_path / "runs.sqlite").table()
-    assert len(stored) == 4 * 8 and stored["xi_after"].notna().all()
+    assert len(stored) == 5 * 8 and stored["xi_after"].notna().all()
     assert not (tmp_path / "ridge.csv").exists()
     assert (tmp_path / "shortfalls.png").stat().st_size > 0
     report = (tmp_path / "report.md").read_text()

@@ -111,6 +111,26 @@ def test_the_fit_sizes_are_one_of_the_landscapes_and_one_mapped_on_its_own():
     assert len(paper.figure_runs(["landscape_unfitted"])) == 1101
 
 
+def test_the_held_out_size_is_mapped_over_all_of_k_apart_from_every_other_map():
+    # N = 200: no other map has it, it spans 1..N-1 at every one of its 7 densities (no two
+    # neighbouring k more than 36 % or 4 apart) and is not run by default.
+    mapped = {
+        n for figure, sizes in paper.MAPS.items() if figure != "landscape_heldout" for n in sizes
+    }
+    assert paper.HELDOUT_SIZES == (200,) and not set(paper.HELDOUT_SIZES) & mapped
+    runs = paper.figure_runs(["landscape_heldout"])
+    assert {r.params.N for r in runs} == {200}
+    densities = paper.size_densities(200)
+    assert len(densities) == 7 >= 6 and (densities[0], densities[-1]) == (0.003, 0.055)
+    for rho in densities:
+        ks = paper.size_k(200, rho)
+        assert ks[0] == 1 and ks[-1] == 199
+        assert all(b <= max(1.36 * a, a + 4) for a, b in itertools.pairwise(ks))
+    adapting = [r for r in runs if r.params.strategy != "adaptive"]
+    assert len(adapting) == 3 * 7 * len(paper.LANDSCAPE_ADAPTING)
+    assert "landscape_heldout" not in paper.DEFAULT_FIGURES
+
+
 # -- the analysis ------------------------------------------------------------------------------
 
 

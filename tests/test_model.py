@@ -408,7 +408,14 @@ def test_law_feedback_k_corrects_the_law_by_the_exploring_fraction_it_hears():
     # neighbours 8 explore: f = 8 / 11; set point 0.5 + 0.1 ln(2): the goal rises by
     # 50 * 0.4 * (f - set point).
     law = {"law_scale": 0.5, "law_exponent": -0.5, "law_window": 10}
-    rule = {**law, "law_gain": 0.4, "theta_target": 0.5, "theta_slope": 0.1}
+    # k_cap of N - 1 (not law_feedback_k's own plateau ceiling), as the last case reads
+    rule = {
+        **law,
+        "law_gain": 0.4,
+        "theta_target": 0.5,
+        "theta_slope": 0.1,
+        "k_ceiling": "fraction",
+    }
     heard = [False] * 8 + [True] * 3
     f = 8 / 11
     goal = 50 * 0.5 * 2**-0.5 + 50 * 0.4 * (f - 0.5 - 0.1 * math.log(2))
@@ -445,7 +452,7 @@ def test_law_feedback_k_under_the_plateau_ceiling_holds_k_at_k_cap_of_the_platea
     _, level = _law_connectivity_after(0.04, 400, **explore, **rule, plateau_exponent=1.5)
     assert level == pytest.approx(49.0)
     # the plateau's constants name runs under "plateau" only
-    fraction = Params(strategy="law_feedback_k", k_cap=0.5)
+    fraction = Params(strategy="law_feedback_k", k_ceiling="fraction", k_cap=0.5)
     assert fraction.k_highest == fraction.replace(plateau_scale=3.0).k_highest == 24.5
     assert Params(strategy="law_k", k_ceiling="plateau", k_cap=0.5).k_highest == 49.0
     # and never below one neighbour, however small k_cap (0.01 of 17.4 at N = 20)

@@ -4,7 +4,13 @@ import numpy as np
 import pytest
 
 from swarm_abm import Params, SwarmModel, simulate
-from swarm_abm.params import STRATEGY, Strategy, add_strategy
+from swarm_abm.params import (
+    LAW_FEEDBACK_K_DEFAULTS,
+    PARAMETERS,
+    STRATEGY,
+    Strategy,
+    add_strategy,
+)
 
 
 @pytest.fixture
@@ -50,6 +56,31 @@ def test_a_strategy_name_is_taken_once_and_its_fields_must_be_parameters():
         add_strategy(Strategy("adaptive", "again"))
     with pytest.raises(ValueError, match="not parameters: gain"):
         add_strategy(Strategy("other", "a field that is none", fields=("gain",)))
+
+
+def test_a_strategys_own_defaults_are_taken_where_a_field_is_not_given():
+    adopted = Params(strategy="law_feedback_k")
+    assert {name: getattr(adopted, name) for name in LAW_FEEDBACK_K_DEFAULTS} == (
+        LAW_FEEDBACK_K_DEFAULTS
+    )
+    assert Params(strategy="law_feedback_k", theta_target=0.3).theta_target == 0.3
+    assert (
+        Params.preset("reference", strategy="law_feedback_k").law_gain
+        == (LAW_FEEDBACK_K_DEFAULTS["law_gain"])
+    )
+    for strategy in ("adaptive", "adaptive_k", "law_k"):  # the fields' own defaults
+        p = Params(strategy=strategy)
+        assert all(getattr(p, n) == PARAMETERS[n].default for n in LAW_FEEDBACK_K_DEFAULTS)
+    # a new strategy brings its defaults to the fields at the old one's; a changed one stays
+    switched = adopted.replace(theta_target=0.3).replace(strategy="adaptive_k")
+    assert switched.theta_target == 0.3
+    assert switched.law_scale == PARAMETERS["law_scale"].default
+    assert switched.replace(strategy="law_feedback_k") == adopted.replace(theta_target=0.3)
+    assert adopted.replace(strategy="law_k").replace(strategy="law_feedback_k") == adopted
+    with pytest.raises(ValueError, match="defaults not its fields: k_gain"):
+        add_strategy(
+            Strategy("other", "own k_gain", fields=("law_gain",), defaults={"k_gain": 9.0})
+        )
 
 
 def test_under_baseline_r_stays_at_r_max(engine):

@@ -198,6 +198,7 @@ def test_every_figure_of_the_paper_is_defined():
         "landscape",
         "landscape_unfitted",
         "landscape_fit",
+        "landscape_heldout",
         "drops",
     }
     assert set(paper.FIGURES) == papers | beyond
