@@ -96,7 +96,6 @@ TEACHING_PRESETS: dict[str, dict[str, Any]] = {
         "High density": {"N": 50, "L": 15.0, "strategy": "adaptive"},
         "Adaptive (L = 20)": {"N": 50, "L": 20.0, "strategy": "adaptive"},
         "Baseline (L = 20)": {"N": 50, "L": 20.0, "strategy": "baseline"},
-        "Adapting k (L = 40)": {"N": 50, "L": 40.0, "strategy": "law_feedback_k"},
     }.items()
 }
 """The settings each teaching button sets: the defaults (``DEFAULTS``: the ``kfamily``
@@ -104,8 +103,7 @@ preset, k = 10, seed 1) with its own N, L and strategy. On them (20,000 steps, o
 with a sweep's seed, replicate 0 of base seeds 0, 1 and 2, as the dashboard's curves run) Xi
 is 0.01 to 0.02 at L = 100, 0.33 to 0.36 at L = 40 and 1.0 at L = 15; at L = 20 the adaptive
 strategy tracks all the time (Xi 1.0) and the baseline about a third of it (Xi 0.33 to
-0.35); at L = 40 the adopted rule that adapts k (``law_feedback_k`` at its defaults, from
-k = 10) tracks about half of it (Xi 0.49 to 0.57, measured 2026-12-21)."""
+0.35)."""
 
 
 def slider_position(spec: Input, value: float) -> float:
