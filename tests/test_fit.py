@@ -12,7 +12,7 @@ import optuna
 import pandas as pd
 import pytest
 
-from swarm_abm import paper
+from swarm_abm import paper, sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "batch" / "fit_adaptive_k.py"
@@ -85,6 +85,18 @@ def test_the_plateau_rule_runs_under_the_plateau_ceiling_and_names_it_in_its_con
     assert {r.params.k_highest for r in runs} == {0.5 * 1.657 * 20**0.7842}
     text = fit_adaptive_k._constants(rule.constants({"k_cap": 0.5}))
     assert text == "k_ceiling = plateau, k_cap = 0.5"
+
+
+def test_the_searchs_candidates_run_from_the_fields_defaults_as_its_stored_runs_did():
+    # law_feedback_k's own defaults (the adopted rule) came out of this search: its rules
+    # still start from the fields' defaults, so each rule's trial 0 is found in its store.
+    fitting = fit_adaptive_k.fitting_set(paper.FIT_SIZES)
+    stored = sweep.Store(ROOT / "docs" / "adaptive_k" / "across" / "runs.sqlite").keys()
+    for name in ("bounded", "law_prior"):
+        rule = fit_adaptive_k.RULES[name]
+        runs = fit_adaptive_k.search_runs(rule, rule.first(), fitting, 1)
+        assert {r.params.k_ceiling for r in runs} == {"fraction"}, name
+        assert {r.key for r in runs} <= stored, name
 
 
 def _search(out, trials, monkeypatch):
