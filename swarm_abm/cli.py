@@ -13,7 +13,7 @@ import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, NoReturn
 
-from .params import PRESETS, Params, Spec, describe
+from .params import PRESETS, STRATEGY, Params, Spec, describe
 
 
 class Parser(argparse.ArgumentParser):
@@ -143,9 +143,22 @@ def add_parameters(
 
 
 def help_text(spec: Spec, default: Any, example: str | None = None) -> str:
-    """A parameter's help: ``Meaning. What it may be (EXAMPLE). Default: VALUE.``."""
+    """A parameter's help: ``Meaning. What it may be (EXAMPLE). Default: VALUE.``.
+
+    A strategy's own default of the parameter follows the value (``Strategy.defaults``):
+    ``Default: 0.55 (law_feedback_k: 0.771972).``
+    """
+
+    def shown(value: Any) -> str:
+        return "none" if value is None else f"{value:g}" if spec.kind is float else str(value)
+
     allowed = spec.allowed() + (f" ({example})" if example else "")
-    value = "none" if default is None else f"{default:g}" if spec.kind is float else default
+    own = [
+        f"{s.name}: {shown(s.defaults[spec.name])}"
+        for s in STRATEGY.values()
+        if spec.name in s.defaults
+    ]
+    value = shown(default) + (f" ({'; '.join(own)})" if own else "")
     text = f"{spec.meaning[0].upper()}{spec.meaning[1:]}. {allowed[0].upper()}{allowed[1:]}."
     return f"{text} Default: {value}.".replace("%", "%%")
 

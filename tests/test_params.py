@@ -212,3 +212,8 @@ def test_every_help_line_is_sentences_with_the_preset_in_uses_values():
             assert " = " not in text and "None" not in text, text
     memory = PARAMETERS["memory"]
     assert help_text(memory, Params.preset("reference").memory).endswith("Default: 20.")
+    # a strategy's own default follows the field's (law_feedback_k's are the adopted rule's)
+    theta = help_text(PARAMETERS["theta_target"], Params().theta_target)
+    assert theta.endswith("Default: 0.55 (law_feedback_k: 0.771972).")
+    ceiling = help_text(PARAMETERS["k_ceiling"], Params().k_ceiling)
+    assert ceiling.endswith("Default: fraction (law_feedback_k: plateau).")
