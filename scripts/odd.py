@@ -63,14 +63,8 @@ def parameters() -> str:
         )
         readers = set(spec.strategies)
         read_by = "every strategy" if readers == everyone else ", ".join(spec.strategies)
-        default = "; ".join(
-            [_value(spec.default)]
-            + [
-                f"{s.name}: {_short(s.defaults[name])}"
-                for s in STRATEGY.values()
-                if name in s.defaults
-            ]
-        )
+        own = [f"{strategy}: {_short(value)}" for strategy, value in spec.own_defaults.items()]
+        default = "; ".join([_value(spec.default), *own])
         rows.append(
             f"| `{name}` | {spec.meaning} | {default} | {changes} | {spec.allowed()} | {read_by} |"
         )

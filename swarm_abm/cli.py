@@ -13,7 +13,7 @@ import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, NoReturn
 
-from .params import PRESETS, STRATEGY, Params, Spec, describe
+from .params import PRESETS, Params, Spec, describe
 
 
 class Parser(argparse.ArgumentParser):
@@ -153,11 +153,7 @@ def help_text(spec: Spec, default: Any, example: str | None = None) -> str:
         return "none" if value is None else f"{value:g}" if spec.kind is float else str(value)
 
     allowed = spec.allowed() + (f" ({example})" if example else "")
-    own = [
-        f"{s.name}: {shown(s.defaults[spec.name])}"
-        for s in STRATEGY.values()
-        if spec.name in s.defaults
-    ]
+    own = [f"{name}: {shown(value)}" for name, value in spec.own_defaults.items()]
     value = shown(default) + (f" ({'; '.join(own)})" if own else "")
     text = f"{spec.meaning[0].upper()}{spec.meaning[1:]}. {allowed[0].upper()}{allowed[1:]}."
     return f"{text} Default: {value}.".replace("%", "%%")

@@ -725,6 +725,11 @@ class Spec(NamedTuple):
         return self.kind in (int, float)
 
     @property
+    def own_defaults(self) -> dict[str, Any]:
+        """Each strategy's own default of this parameter ([`Strategy`][] ``defaults``), by name."""
+        return {s.name: s.defaults[self.name] for s in STRATEGY.values() if self.name in s.defaults}
+
+    @property
     def strategies(self) -> tuple[str, ...]:
         """The strategies that read this parameter.
 

@@ -66,6 +66,15 @@ def test_the_landscape_is_a_catalogue_figure_of_the_grid_and_not_run_by_default(
     assert "landscape" in paper.FIGURES and "landscape" not in paper.DEFAULT_FIGURES
 
 
+def _spans_every_k(n, densities, ratio):
+    """At every density, N = n's map runs k = 1 and N - 1, no two neighbours further apart
+    than ``ratio`` (or 4)."""
+    for rho in densities:
+        ks = paper.size_k(n, rho)
+        assert ks[0] == 1 and ks[-1] == n - 1, rho
+        assert all(b <= max(ratio * a, a + 4) for a, b in itertools.pairwise(ks)), rho
+
+
 def test_the_unfitted_sizes_are_mapped_round_the_laws_k_and_not_run_by_default():
     runs = paper.figure_runs(["landscape_unfitted"])
     assert {r.params.N for r in runs} == set(paper.UNFITTED_SIZES) == {100, 150}
@@ -79,10 +88,7 @@ def test_the_unfitted_sizes_are_mapped_round_the_laws_k_and_not_run_by_default()
     # no two neighbouring k run there are more than 36 % (or 4) apart.
     wide = paper.size_densities(150)
     assert len(wide) == 9 >= 6
-    for rho in wide:
-        ks = paper.size_k(150, rho)
-        assert ks[0] == 1 and ks[-1] == 149
-        assert all(b <= max(1.36 * a, a + 4) for a, b in itertools.pairwise(ks))
+    _spans_every_k(150, wide, 1.36)
     adapting = [r for r in runs if r.params.strategy != "adaptive"]
     assert {r.params.strategy for r in adapting} == set(paper.LANDSCAPE_ADAPTING)
     assert len(adapting) == 3 * (8 + 9) * len(paper.LANDSCAPE_ADAPTING)
@@ -99,10 +105,7 @@ def test_the_fit_sizes_are_one_of_the_landscapes_and_one_mapped_on_its_own():
     assert {r.params.N for r in runs} == {70}
     densities = paper.size_densities(70)
     assert len(densities) == 8 and densities[0] == 0.005 and densities[-1] == 0.07
-    for rho in densities:
-        ks = paper.size_k(70, rho)
-        assert ks[0] == 1 and ks[-1] == 69
-        assert all(b <= max(1.4 * a, a + 4) for a, b in itertools.pairwise(ks))
+    _spans_every_k(70, densities, 1.4)
     adapting = [r for r in runs if r.params.strategy != "adaptive"]
     assert len(adapting) == 3 * 8 * len(paper.LANDSCAPE_ADAPTING)
     assert {r.params.k for r in adapting} == {paper.ADAPTING_START_K}
@@ -122,10 +125,7 @@ def test_the_held_out_size_is_mapped_over_all_of_k_apart_from_every_other_map():
     assert {r.params.N for r in runs} == {200}
     densities = paper.size_densities(200)
     assert len(densities) == 7 >= 6 and (densities[0], densities[-1]) == (0.003, 0.055)
-    for rho in densities:
-        ks = paper.size_k(200, rho)
-        assert ks[0] == 1 and ks[-1] == 199
-        assert all(b <= max(1.36 * a, a + 4) for a, b in itertools.pairwise(ks))
+    _spans_every_k(200, densities, 1.36)
     adapting = [r for r in runs if r.params.strategy != "adaptive"]
     assert len(adapting) == 3 * 7 * len(paper.LANDSCAPE_ADAPTING)
     assert "landscape_heldout" not in paper.DEFAULT_FIGURES
