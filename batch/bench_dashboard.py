@@ -150,9 +150,18 @@ def screenshots(page, folder: Path) -> None:
         page.wait_for_selector("svg#phase-diagram", state="attached", timeout=120_000)
         path = folder / name
         page.screenshot(path=str(path), full_page=True)
-        # 128 colours keep the pictures sharp at a third of the size in git
-        Image.open(path).convert("RGB").quantize(128).save(path, optimize=True)
+        shrink(Image.open(path)).save(path, optimize=True)
         print(f"wrote {path}")
+
+
+def shrink(picture: Image.Image) -> Image.Image:
+    """A screenshot in 128 colours: sharp at a third of the size in git.
+
+    An octree, not the default median cut: median cut gives its colours to the many pixels,
+    so a colour few pixels have (the orange of the few tracking robots) came out yellow or
+    maroon; an octree keeps each distinct colour its own leaf.
+    """
+    return picture.convert("RGB").quantize(128, method=Image.Quantize.FASTOCTREE)
 
 
 def set_n(tab, n: int) -> None:

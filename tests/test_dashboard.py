@@ -669,3 +669,36 @@ def test_the_app_entry_point_sets_the_server_up_and_starts_the_warm_up():
     effects = import_effects("swarm_abm.dashboard.app")["swarm_abm.dashboard.app"]
     assert effects["changed"] == ["telemetry", "theme"]
     assert "warm-up" in effects["new_threads"]
+
+
+def test_the_teaching_pictures_keep_a_colour_few_pixels_have():
+    # Median cut gave the few tracking robots' orange away to the many greys and blues.
+    import importlib.util
+
+    from PIL import Image, ImageDraw, ImageFilter
+
+    from swarm_abm.dashboard.drawing import TRACK_COLOUR
+
+    path = Path(__file__).resolve().parent.parent / "batch" / "bench_dashboard.py"
+    spec = importlib.util.spec_from_file_location("bench_dashboard", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    rng = np.random.default_rng(1)
+    picture = Image.new("RGB", (600, 400), "white")
+    draw = ImageDraw.Draw(picture)
+    for grey in rng.integers(0, 256, 300):  # text and axes in every shade
+        x, y = rng.integers(0, 580), rng.integers(0, 390)
+        draw.rectangle((x, y, x + 20, y + 2), fill=(int(grey),) * 3)
+    for x, y in rng.integers(0, 590, (300, 2)):  # the many exploring robots
+        draw.ellipse((x, y % 390, x + 6, y % 390 + 6), fill="#1f77b4")
+    for x, y in ((100, 100), (300, 200), (500, 300)):  # three tracking robots
+        draw.ellipse((x, y, x + 6, y + 6), fill=TRACK_COLOUR)
+    picture = picture.filter(ImageFilter.SMOOTH)  # a browser's antialiasing: many colours
+    orange = np.array(Image.new("RGB", (1, 1), TRACK_COLOUR)).reshape(3).astype(int)
+
+    def oranges(image):
+        pixels = np.asarray(image.convert("RGB")).astype(int)
+        return int((np.abs(pixels - orange).sum(axis=-1) <= 24).sum())
+
+    assert oranges(picture) > 0
+    assert oranges(bench.shrink(picture)) >= oranges(picture) // 2  # mostly kept, not lost
