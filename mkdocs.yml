@@ -87,6 +87,7 @@ nav:
       - "Report: learned on two sizes at once": adaptive_k/across/report.md
       - "Report: N = 100 and 150, never fitted on": landscape_unfitted/report.md
       - "Report: N = 70, a fit size": landscape_fit/report.md
+      - "Report: N = 200, held out": landscape_heldout/report.md
       - "Report: the law on every size": law/report.md
       - "Report: both density drops": drops/report.md
       - "The rules on paired seeds": decide/index.md
