@@ -1,7 +1,7 @@
 """The rules that adapt k against the ridge, decided beyond the noise: paired seeds, intervals.
 
-    python batch/decide.py [--sizes 50 40 30 20 100 150] [--out docs/decide] [--processes P]
-        [--most-seeds 128] [--rules-from docs/adaptive_k/across/finalists.csv ...]
+    python batch/decide.py [--sizes 50 40 30 20 70 100 150 200] [--out docs/decide]
+        [--processes P] [--most-seeds 128] [--rules-from docs/adaptive_k/across/finalists.csv ...]
         [--only RULE ...] [--report-only]
     python batch/decide.py --drops [--out docs/drops/decide] ...
 
@@ -25,8 +25,9 @@ drop is in the transition: every contender runs through the drop and is judged o
 the fixed contender is the ridge's k* before it (the swarm tuned before the drop).
 
 The maps are read from docs/landscape/runs.sqlite (N = 20..50),
-docs/landscape_fit/runs.sqlite (N = 70) and docs/landscape_unfitted/runs.sqlite (N = 100,
-150); a size with no map there is skipped with a line saying so. Everything is stored in
+docs/landscape_fit/runs.sqlite (N = 70), docs/landscape_unfitted/runs.sqlite (N = 100,
+150) and docs/landscape_heldout/runs.sqlite (N = 200); a size with no map there is skipped
+with a line saying so. Everything is stored in
 ``--out``: the runs (``runs.sqlite``, a sweep store: started again, the study resumes and
 reruns nothing), ``comparisons.csv``,
 ``ridge.csv`` (the ridge with ``xi_star_unbiased`` and ``xi_star_unbiased_sem``) and
@@ -53,8 +54,8 @@ from swarm_abm.params import MODEL_VERSION, PARAMETERS, STRATEGY, Params
 ROOT = Path(__file__).resolve().parent.parent
 MAPS = ROOT / "docs"
 """Where each map's store is (``<MAPS>/<figure>/runs.sqlite``, ``swarm_abm.paper.MAPS``)."""
-SIZES = (50, 40, 30, 20, *paper.UNFITTED_SIZES)
-"""The sizes judged by default, N = 50 first (the strictest bar)."""
+SIZES = (50, 40, 30, 20, *paper.FIT_MAPPED, *paper.UNFITTED_SIZES, *paper.HELDOUT_SIZES)
+"""The sizes judged by default: every size mapped, N = 50 first (the strictest bar)."""
 RULES = decide.at_defaults((*paper.LANDSCAPE_ADAPTING, "law_feedback_k"))
 """The rules judged by default, at their defaults: the landscape's and the adopted rule
 (``law_feedback_k``'s own defaults, ``swarm_abm.params.LAW_FEEDBACK_K_DEFAULTS``)."""
