@@ -159,7 +159,8 @@ def shrink(picture: Image.Image) -> Image.Image:
 
     An octree, not the default median cut: median cut gives its colours to the many pixels,
     so a colour few pixels have (the orange of the few tracking robots) came out yellow or
-    maroon; an octree keeps each distinct colour its own leaf.
+    maroon; an octree splits colour space by position, so a colour far from the others keeps
+    a leaf of its own.
     """
     return picture.convert("RGB").quantize(128, method=Image.Quantize.FASTOCTREE)
 
