@@ -1,3 +1,6 @@
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -19,6 +22,20 @@ def strict_numerics():
 def engine(request):
     """Each spec test that takes this runs on both engines (test ids ``mesa`` and ``fast``)."""
     return request.param
+
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def script(path, name):
+    """A script of the repository (``batch/law.py``, ...) imported from its file as ``name``.
+
+    A fresh module each call, not put in ``sys.modules``: the scripts are not a package.
+    """
+    spec = importlib.util.spec_from_file_location(name, ROOT / path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def hand_built(positions, k, engine, L=20.0, **changes):

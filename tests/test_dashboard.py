@@ -14,6 +14,7 @@ from xml.etree import ElementTree
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import script
 
 from swarm_abm import Params, SwarmModel, simulate, sweep
 from swarm_abm.dashboard import curves
@@ -673,16 +674,11 @@ def test_the_app_entry_point_sets_the_server_up_and_starts_the_warm_up():
 
 def test_the_teaching_pictures_keep_a_colour_few_pixels_have():
     # Median cut gave the few tracking robots' orange away to the many greys and blues.
-    import importlib.util
-
     from PIL import Image, ImageDraw, ImageFilter
 
     from swarm_abm.dashboard.drawing import TRACK_COLOUR
 
-    path = Path(__file__).resolve().parent.parent / "batch" / "bench_dashboard.py"
-    spec = importlib.util.spec_from_file_location("bench_dashboard", path)
-    bench = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench)
+    bench = script("batch/bench_dashboard.py", "bench_dashboard")
     rng = np.random.default_rng(1)
     picture = Image.new("RGB", (600, 400), "white")
     draw = ImageDraw.Draw(picture)

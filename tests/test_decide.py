@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import math
 import shlex
 from pathlib import Path
@@ -11,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import script
 from scipy import stats
 
 from swarm_abm import Params, decide, paper, sweep
@@ -191,10 +191,7 @@ def test_a_rule_is_judged_on_the_seeds_it_shares_with_the_ridge():
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location("decide_script", ROOT / "batch" / "decide.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return script("batch/decide.py", "decide_script")
 
 
 @pytest.mark.parametrize(

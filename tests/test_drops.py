@@ -1,7 +1,6 @@
 """The density-drops study: its points on the map, its numbers, its figure and report."""
 
 import dataclasses
-import importlib.util
 import math
 import os
 import warnings
@@ -10,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import script
 
 from swarm_abm import Params, analysis, drops, figures, landscape, model, paper, report, sweep
 
@@ -239,11 +239,7 @@ def test_the_drops_study_runs_at_small_scale_and_writes_its_figures_and_report(
 
 
 def _phase_sweep():
-    path = ROOT / "batch" / "phase_sweep.py"
-    spec = importlib.util.spec_from_file_location("phase_sweep", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return script("batch/phase_sweep.py", "phase_sweep")
 
 
 def test_the_recovery_runs_are_planned_once_each_at_a_few_densities_per_drop():

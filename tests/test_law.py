@@ -1,13 +1,13 @@
 """batch/law.py: the law refitted on every size mapped, judged on the sizes it left out."""
 
 import dataclasses
-import importlib.util
 import json
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import script
 
 from swarm_abm import decide, landscape, sweep
 
@@ -15,10 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location("law_script", ROOT / "batch" / "law.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return script("batch/law.py", "law_script")
 
 
 def test_the_near_optimal_band_is_every_k_within_0_01_its_interval_or_the_ridges_band():

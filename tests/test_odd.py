@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import script
 
 from swarm_abm import kernel, params
 
@@ -51,10 +52,7 @@ API_LINK = re.compile(r"\]\(api/\w+\.md#(swarm_abm[\w.]*)\)")
 
 def writer():
     """scripts/odd.py, imported from its file."""
-    spec = importlib.util.spec_from_file_location("odd_tables", ROOT / "scripts" / "odd.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return script("scripts/odd.py", "odd_tables")
 
 
 def sections(text: str, level: str) -> dict[str, str]:

@@ -4,13 +4,13 @@ The toy figure is added from outside the package, as docs/contributing.md's "Add
 figure" says: one entry in the catalogue, and the sweep runs, draws and reports it.
 """
 
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
+from conftest import script
 
 from swarm_abm import analysis, figures, paper, phases, report, sweep
 
@@ -49,10 +49,7 @@ def toy():
 
 
 def _phase_sweep():
-    spec = importlib.util.spec_from_file_location("phase_sweep", ROOT / "batch" / "phase_sweep.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return script("batch/phase_sweep.py", "phase_sweep")
 
 
 def test_a_toy_figure_added_to_the_catalogue_is_run_drawn_and_reported(toy, tmp_path):

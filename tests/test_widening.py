@@ -1,12 +1,11 @@
 """The arena that widens part-way (the second density drop the paper names), on both engines."""
 
-import importlib.util
 import math
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import script
 
 from swarm_abm import Params, SwarmModel, sweep, trajectory
 from swarm_abm.metrics import FAILURE_METRICS
@@ -148,11 +147,7 @@ def test_runs_without_a_widening_keep_their_names_in_the_store():
 
 
 def _phase_sweep():
-    path = Path(__file__).resolve().parents[1] / "batch" / "phase_sweep.py"
-    spec = importlib.util.spec_from_file_location("phase_sweep", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return script("batch/phase_sweep.py", "phase_sweep")
 
 
 @pytest.mark.parametrize(
