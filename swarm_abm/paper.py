@@ -319,6 +319,11 @@ HELDOUT_SIZES = (200,)
 nothing was fitted on it and no choice was made after seeing it, so the rule is judged
 there on a size it never saw in any way (the ``landscape_heldout`` figure, then
 batch/decide.py ``--sizes 200``)."""
+UNSEEN_SIZES = (300,)
+"""A swarm size mapped after ``law_feedback_k`` missed at N = 200 (docs/beyond.md), and
+before the rule that is to mend that miss is fixed: the next rule is judged there on a size
+it never saw (the ``landscape_unseen`` figure). Larger than every other size, since the
+miss grows with N."""
 FIT_SIZES = (30, 70)
 """The sizes the strategies that adapt k are fitted on together (batch/fit_adaptive_k.py):
 N = 30 from the landscape's map, N = 70 from a map of its own (the ``landscape_fit``
@@ -329,12 +334,13 @@ SIZE_TRANSITION = {
     100: (0.005, 0.065),
     150: (0.0035, 0.06),
     200: (0.003, 0.055),
+    300: (0.0025, 0.05),
 }
 """The transitions of the sizes mapped one by one, outside the landscape: extrapolated (not
 a pilot): the ends of N = 20..50's transitions ([`LANDSCAPE_TRANSITION`][]) move as
 N^-0.49 (low) and N^-0.26 (high); the low ends of N = 70 and 150 are moved lower still,
 since at N = 100 the low end's Xi* was already 0.10 (N = 200's as 150's)."""
-SIZE_DENSITIES = {70: 8, 100: 8, 150: 9, 200: 7}
+SIZE_DENSITIES = {70: 8, 100: 8, 150: 9, 200: 7, 300: 7}
 """Densities per size mapped one by one, log-spaced across its transition, ends included."""
 SIZE_BASE_K = {
     # every part of 1..N-1 at once (at most 40 % apart), as for N = 150
@@ -346,6 +352,8 @@ SIZE_BASE_K = {
     # as for N = 150, at most 36 % apart over 1..N-1, one k fewer per density: it costs
     # about twice as much a run
     200: (1, 2, 4, 7, 10, 14, 19, 25, 33, 44, 58, 76, 100, 125, 155, 199),
+    # as for N = 200, at most 36 % apart over 1..N-1
+    300: (1, 2, 4, 7, 10, 14, 19, 25, 33, 44, 58, 76, 100, 130, 170, 230, 299),
 }
 """The coarse k run at every density of a size mapped one by one."""
 SIZE_GUESS = (0.555, -0.527)
@@ -361,6 +369,7 @@ MAPS = {
     "landscape_unfitted": UNFITTED_SIZES,
     "landscape_fit": FIT_MAPPED,
     "landscape_heldout": HELDOUT_SIZES,
+    "landscape_unseen": UNSEEN_SIZES,
 }
 """Each figure that maps the k-rho landscape, and the sizes it maps (its store is
 ``<folder>/<figure>/runs.sqlite``, e.g. docs/landscape/runs.sqlite)."""
@@ -698,6 +707,12 @@ _FIGURES: dict[str, Figure | Callable[[], Figure]] = {
         "The map of N = 200, a size mapped after the adopted rule was fixed, and the "
         "strategies that adapt k against its ridge",
         _size_maps(HELDOUT_SIZES),
+        KFAMILY_PRESET,
+    ),
+    "landscape_unseen": Figure(
+        "The map of N = 300, a size mapped after the adopted rule missed at N = 200, and the "
+        "strategies that adapt k against its ridge",
+        _size_maps(UNSEEN_SIZES),
         KFAMILY_PRESET,
     ),
     "drops": lambda: Figure(

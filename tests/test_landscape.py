@@ -131,6 +131,22 @@ def test_the_held_out_size_is_mapped_over_all_of_k_apart_from_every_other_map():
     assert "landscape_heldout" not in paper.DEFAULT_FIGURES
 
 
+def test_the_unseen_size_is_larger_than_every_other_map_and_spans_all_of_k():
+    # N = 300: mapped for the rule after law_feedback_k, so no other map may hold it.
+    mapped = {
+        n for figure, sizes in paper.MAPS.items() if figure != "landscape_unseen" for n in sizes
+    }
+    assert paper.UNSEEN_SIZES == (300,) and min(paper.UNSEEN_SIZES) > max(mapped)
+    runs = paper.figure_runs(["landscape_unseen"])
+    assert {r.params.N for r in runs} == {300}
+    densities = paper.size_densities(300)
+    assert len(densities) == 7 and (densities[0], densities[-1]) == (0.0025, 0.05)
+    _spans_every_k(300, densities, 1.36)
+    adapting = [r for r in runs if r.params.strategy != "adaptive"]
+    assert len(adapting) == 3 * 7 * len(paper.LANDSCAPE_ADAPTING)
+    assert "landscape_unseen" not in paper.DEFAULT_FIGURES
+
+
 # -- the analysis ------------------------------------------------------------------------------
 
 

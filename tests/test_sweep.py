@@ -199,6 +199,7 @@ def test_every_figure_of_the_paper_is_defined():
         "landscape_unfitted",
         "landscape_fit",
         "landscape_heldout",
+        "landscape_unseen",
         "drops",
     }
     assert set(paper.FIGURES) == papers | beyond
