@@ -116,6 +116,7 @@ LAW_FEEDBACK_K_FIELDS = (
     *LAW_K_FIELDS,
     *("theta_target", "law_gain", "theta_slope"),
     *("k_cap", "k_ceiling", "plateau_scale", "plateau_exponent"),
+    *("count_cap", "count_exponent"),
 )
 """The fields ``law_feedback_k`` reads and the paper's strategies do not."""
 LAW_FEEDBACK_K_DEFAULTS = {
@@ -263,6 +264,9 @@ _TWO_MARGINS = Bound("2 * wall_margin", lambda p: 2 * p.wall_margin)
 K_ADAPTED_FOR = ("explorers", "all")
 """Under ``adaptive_k``, who listens to its adapted k: trackers in ``explore`` mode (those in
 ``track`` mode to at most the starting k), or every tracker (the first version of the rule)."""
+COUNT_DENSITY = 0.05
+"""The local density at which ``law_feedback_k``'s count ceiling is ``count_cap`` (near the
+top of the transitions of N >= 100, where the best k was 14-19 at every size)."""
 K_CEILINGS = ("fraction", "plateau")
 """Under ``law_feedback_k``, what k_cap is a fraction of: N - 1, or the law's plateau
 (``Params.k_highest``)."""
@@ -457,6 +461,24 @@ class Params:
         needs="k_feedback",
         kernel=False,
         before=0.7842,
+    )
+    count_cap: float | None = param(
+        None,
+        "a ceiling that is a count: a tracker listens to at most count_cap "
+        f"(rho_L / {COUNT_DENSITY:g})^-count_exponent (none: no such ceiling)",
+        low=0,
+        above=True,
+        needs="k_feedback",
+        kernel=False,
+        before=None,
+    )
+    count_exponent: float = param(
+        1.0,
+        "how fast the count ceiling falls with the tracker's rho_L (count_cap's exponent)",
+        low=0,
+        high=5,
+        needs="k_feedback",
+        before=1.0,
     )
     failure_step: int | None = param(
         None,
