@@ -600,7 +600,9 @@ class Params:
         k_cap of N - 1 (``k_ceiling`` "fraction"), or of the law's plateau A N^c
         ("plateau", at most N - 1): the best k at low density grows as N^0.78, not as N
         (docs/landscape), so a fixed fraction of N - 1 that suits one size is too low for a
-        small swarm and too high for a large one. At least 1.
+        small swarm and too high for a large one. At least 1. The count ceiling
+        (``count_cap``) depends on a tracker's own rho_L, so the compiled rule applies it
+        (``swarm_abm.algorithms.connectivity_from_density``).
         """
         if not self.rules.k_feedback:
             return self.N - 1.0
