@@ -49,7 +49,7 @@ import pandas as pd
 from scipy import stats
 
 from swarm_abm import Params, cli, decide, landscape, paper, sweep
-from swarm_abm.params import LAW_FEEDBACK_K_DEFAULTS, MODEL_VERSION, STRATEGY
+from swarm_abm.params import MODEL_VERSION, STRATEGY
 
 STEPS = paper.PAPER_STEPS
 SEED_STAGES = (1, 2, 4, 8)
@@ -146,15 +146,6 @@ RULES: dict[str, Rule] = {
         "the law with feedback, k at most a fraction k_cap of the law's plateau A N^c",
         {**_LAW, **_FEEDBACK, "k_cap": Range(0.2, 1.0), "law_window": _WINDOW},
         fixed={"k_ceiling": "plateau"},
-    ),
-    "count": Rule(
-        "law_feedback_k",
-        "the adopted rule with a ceiling that is a count, falling with rho_L whatever N",
-        {"count_cap": Range(8.0, 300.0, log=True), "count_exponent": Range(0.3, 2.5)},
-        fixed=dict(LAW_FEEDBACK_K_DEFAULTS),
-        # The maps' densest k*: 14-21 at rho 0.045-0.055 for N >= 100, read at rho_L of
-        # about twice rho (law_k's law against the map's).
-        start={"count_cap": 50.0, "count_exponent": 1.3},
     ),
 }
 """Every rule the search learns, by name."""

@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit
 
 from .metrics import local_density
-from .params import COUNT_DENSITY, Params, describe
+from .params import Params, describe
 
 
 class Swarm(NamedTuple):
@@ -93,8 +93,6 @@ _DERIVED: dict[str, tuple[type, Callable[[Params], Any]]] = {
     "k_start": (int, lambda p: p.k),
     "k_explorers_only": (bool, lambda p: p.k_adapted_for == "explorers"),
     "k_highest": (float, lambda p: p.k_highest),
-    "count_cap": (float, lambda p: math.inf if p.count_cap is None else p.count_cap),
-    "count_density": (float, lambda p: COUNT_DENSITY),
 }
 """What compiled code reads that is not a Params field of the same name: how it is made."""
 
@@ -431,21 +429,11 @@ def connectivity_from_density(i, neighbours, tracking, density, k, k_level, p):
 
     and k_level stays at most the ceiling ``Params.k_highest``, k_cap (N - 1) or k_cap times
     the law's plateau: at the lowest densities the feedback of ``adaptive_k`` drives
-    explorers to N - 1, where Xi is about half of the ridge's. With ``count_cap``, it also
-    stays at most a count that falls with rho_L, whatever N:
-
-        k_level <= count_cap (rho_L / 0.05)^-count_exponent
-
-    since near the top of the transition the best k of N = 100, 150 and 200 is 14-19, nearly
-    the same count at every size, while a law in fractions of N asks a large swarm for more
-    (at N = 200 the feedback held k at 46-55 where the best k was 14).
+    explorers to N - 1, where Xi is about half of the ridge's.
     """
     highest = p.k_highest
     rho = density[i]
     if rho > 0.0:
-        if p.count_cap < math.inf:
-            count = p.count_cap * (rho / p.count_density) ** -p.count_exponent
-            highest = min(highest, max(1.0, count))
         goal = p.N * p.law_scale * (rho * p.N) ** p.law_exponent
         if p.k_feedback:
             set_point = p.theta_target + p.theta_slope * math.log(rho * p.N)

@@ -116,7 +116,6 @@ LAW_FEEDBACK_K_FIELDS = (
     *LAW_K_FIELDS,
     *("theta_target", "law_gain", "theta_slope"),
     *("k_cap", "k_ceiling", "plateau_scale", "plateau_exponent"),
-    *("count_cap", "count_exponent"),
 )
 """The fields ``law_feedback_k`` reads and the paper's strategies do not."""
 LAW_FEEDBACK_K_DEFAULTS = {
@@ -264,9 +263,6 @@ _TWO_MARGINS = Bound("2 * wall_margin", lambda p: 2 * p.wall_margin)
 K_ADAPTED_FOR = ("explorers", "all")
 """Under ``adaptive_k``, who listens to its adapted k: trackers in ``explore`` mode (those in
 ``track`` mode to at most the starting k), or every tracker (the first version of the rule)."""
-COUNT_DENSITY = 0.05
-"""The local density at which ``law_feedback_k``'s count ceiling is ``count_cap`` (near the
-top of the transitions of N >= 100, where the best k was 14-19 at every size)."""
 K_CEILINGS = ("fraction", "plateau")
 """Under ``law_feedback_k``, what k_cap is a fraction of: N - 1, or the law's plateau
 (``Params.k_highest``)."""
@@ -462,24 +458,6 @@ class Params:
         kernel=False,
         before=0.7842,
     )
-    count_cap: float | None = param(
-        None,
-        "a ceiling that is a count: a tracker listens to at most count_cap "
-        f"(rho_L / {COUNT_DENSITY:g})^-count_exponent (none: no such ceiling)",
-        low=0,
-        above=True,
-        needs="k_feedback",
-        kernel=False,
-        before=None,
-    )
-    count_exponent: float = param(
-        1.0,
-        "how fast the count ceiling falls with the tracker's rho_L (count_cap's exponent)",
-        low=0,
-        high=5,
-        needs="k_feedback",
-        before=1.0,
-    )
     failure_step: int | None = param(
         None,
         "the step after which failure_fraction of the trackers fail (none: no failure)",
@@ -600,9 +578,7 @@ class Params:
         k_cap of N - 1 (``k_ceiling`` "fraction"), or of the law's plateau A N^c
         ("plateau", at most N - 1): the best k at low density grows as N^0.78, not as N
         (docs/landscape), so a fixed fraction of N - 1 that suits one size is too low for a
-        small swarm and too high for a large one. At least 1. The count ceiling
-        (``count_cap``) depends on a tracker's own rho_L, so the compiled rule applies it
-        (``swarm_abm.algorithms.connectivity_from_density``).
+        small swarm and too high for a large one. At least 1.
         """
         if not self.rules.k_feedback:
             return self.N - 1.0

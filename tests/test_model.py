@@ -459,27 +459,6 @@ def test_law_feedback_k_under_the_plateau_ceiling_holds_k_at_k_cap_of_the_platea
     assert Params(N=20, strategy="law_feedback_k", k_ceiling="plateau", k_cap=0.01).k_highest == 1
 
 
-def test_law_feedback_k_under_a_count_ceiling_listens_to_fewer_the_denser_it_is():
-    # All explore, a large gain: k_level rises to the ceiling. With count_cap 12 and
-    # count_exponent 2 the ceiling at rho_L is 12 (rho_L / 0.05)^-2: 12 at 0.05, 3 at 0.1,
-    # 48 at 0.025; where that is above the plateau's (k_cap N - 1 = 49) the plateau holds,
-    # and it is never below one neighbour.
-    rule = {"law_window": 10, "law_gain": 5.0, "k_ceiling": "fraction", "count_cap": 12.0}
-    explore = {"strategy": "law_feedback_k", "heard": [False] * 11, **rule, "count_exponent": 2.0}
-    levels = [_law_connectivity_after(rho, 400, **explore)[1] for rho in (0.05, 0.1, 0.025, 0.01)]
-    assert levels == pytest.approx([12.0, 3.0, 48.0, 49.0])
-    assert _law_connectivity_after(1.0, 400, **explore)[1] == pytest.approx(1.0)
-    # Below the ceiling it changes nothing: the law's k alone, step for step.
-    law = {"law_scale": 0.5, "law_exponent": -0.5, "law_window": 10, "law_gain": 0.0}
-    plain = _law_connectivity_after(0.04, 50, strategy="law_feedback_k", **law)
-    assert (
-        _law_connectivity_after(0.04, 50, strategy="law_feedback_k", **law, count_cap=40.0) == plain
-    )
-    # It names runs only where it is set: the adopted rule's stored runs keep their keys.
-    assert "count_cap" not in Params(strategy="law_feedback_k").identity()
-    assert Params(strategy="law_feedback_k", count_cap=12.0).identity()["count_cap"] == 12.0
-
-
 def test_law_feedback_k_runs_the_same_on_both_engines(engine):
     params = Params(N=30, L=20.0, k=10, strategy="law_feedback_k", law_window=50, k_cap=0.6)
     model = SwarmModel.from_params(params, seed=5, engine=engine)
