@@ -1,10 +1,11 @@
 """The law of k* refitted on every size mapped, each form judged on the sizes it left out.
 
-    python batch/law.py [--sizes 20 30 40 50 70 100 150] [--out runs/law] [--partial]
+    python batch/law.py [--sizes 20 30 40 50 70 100 150 200] [--out runs/law] [--partial]
         [--paired] [--most-seeds 32] [--processes P] [--no-progress]
 
 Reads every k-rho map under docs/ (``swarm_abm.paper.MAPS``: the landscape's N = 20..50,
-N = 70's and the unfitted sizes'); a size whose map is not complete (fewer of its runs
+N = 70's, the unfitted sizes' and the held-out N = 200's; the unseen N = 300's only where
+``--sizes`` names it, [`SIZES`][]); a size whose map is not complete (fewer of its runs
 stored than its figure plans) is left out with a line saying so, unless ``--partial``.
 Every form of the law (``swarm_abm.landscape.FORMS``) is fitted on every size but one and
 predicts the one left out (``swarm_abm.landscape.judge``). At a left-out size, a density of
@@ -51,7 +52,11 @@ from swarm_abm.params import MODEL_VERSION, Params
 
 ROOT = Path(__file__).resolve().parent.parent
 MAPS = ROOT / "docs"
-SIZES = tuple(sorted(n for sizes in paper.MAPS.values() for n in sizes))
+MAPPED = tuple(sorted(n for sizes in paper.MAPS.values() for n in sizes))
+"""Every size with a map (``swarm_abm.paper.MAPS``)."""
+SIZES = tuple(n for n in MAPPED if n not in paper.UNSEEN_SIZES)
+"""The sizes fitted by default: every size mapped but the unseen one (N = 300, held back
+until the rule after ``law_feedback_k`` is fixed; ``--sizes`` names it to take it in)."""
 OUT = Path("runs") / "law"
 MOST_MISSES = 1
 """Misses of each kind a left-out size may have (the bar)."""
@@ -494,9 +499,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     if args.most_seeds < decide.STAGES[0]:
         cli.fail("law", f"--most-seeds: got {args.most_seeds}, expected >= {decide.STAGES[0]}")
     args.stages = (*(n for n in decide.STAGES if n < args.most_seeds), args.most_seeds)
-    unknown = sorted(set(args.sizes) - set(SIZES))
+    unknown = sorted(set(args.sizes) - set(MAPPED))
     if unknown:
-        cli.fail("law", f"--sizes: no map of N = {unknown[0]} (mapped: {SIZES})")
+        cli.fail("law", f"--sizes: no map of N = {unknown[0]} (mapped: {MAPPED})")
     args.argv = argv
     return args
 

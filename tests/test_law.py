@@ -92,6 +92,13 @@ def test_a_size_without_a_map_is_one_line_and_status_2(capsys):
     assert err.count("\n") == 1 and "--sizes: no map of N = 33" in err
 
 
+def test_the_unseen_size_is_fitted_only_when_named():
+    law = _script()
+    assert 300 in law.MAPPED and 300 not in law.SIZES
+    assert set(law.SIZES) | {300} == set(law.MAPPED)
+    assert law.parse(["--sizes", "300"]).sizes == [300]
+
+
 @pytest.mark.slow
 def test_on_three_mapped_sizes_it_writes_the_law_in_the_shipped_format(tmp_path, capsys):
     assert _script().main(["--sizes", "20", "30", "40", "--out", str(tmp_path)]) == 0
