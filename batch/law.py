@@ -5,7 +5,7 @@
 
 Reads every k-rho map under docs/ (``swarm_abm.paper.MAPS``: the landscape's N = 20..50,
 N = 70's, the unfitted sizes' and the held-out N = 200's; the unseen N = 300's only where
-``--sizes`` names it, [`SIZES`][]); a size whose map is not complete (fewer of its runs
+``--sizes`` names it, ``SIZES``); a size whose map is not complete (fewer of its runs
 stored than its figure plans) is left out with a line saying so, unless ``--partial``.
 Every form of the law (``swarm_abm.landscape.FORMS``) is fitted on every size but one and
 predicts the one left out (``swarm_abm.landscape.judge``). At a left-out size, a density of
