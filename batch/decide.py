@@ -26,7 +26,8 @@ the fixed contender is the ridge's k* before it (the swarm tuned before the drop
 
 The maps are read from docs/landscape/runs.sqlite (N = 20..50),
 docs/landscape_fit/runs.sqlite (N = 70), docs/landscape_unfitted/runs.sqlite (N = 100,
-150) and docs/landscape_heldout/runs.sqlite (N = 200); a size with no map there is skipped
+150), docs/landscape_heldout/runs.sqlite (N = 200) and docs/landscape_unseen/runs.sqlite
+(N = 300, judged only where ``--sizes`` names it); a size with no map there is skipped
 with a line saying so. Everything is stored in
 ``--out``: the runs (``runs.sqlite``, a sweep store: started again, the study resumes and
 reruns nothing), ``comparisons.csv``,
