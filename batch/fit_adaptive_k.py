@@ -49,7 +49,7 @@ import pandas as pd
 from scipy import stats
 
 from swarm_abm import Params, cli, decide, landscape, paper, sweep
-from swarm_abm.params import MODEL_VERSION, STRATEGY
+from swarm_abm.params import LAW_FEEDBACK_K_DEFAULTS, MODEL_VERSION, STRATEGY
 
 STEPS = paper.PAPER_STEPS
 SEED_STAGES = (1, 2, 4, 8)
@@ -146,6 +146,19 @@ RULES: dict[str, Rule] = {
         "the law with feedback, k at most a fraction k_cap of the law's plateau A N^c",
         {**_LAW, **_FEEDBACK, "k_cap": Range(0.2, 1.0), "law_window": _WINDOW},
         fixed={"k_ceiling": "plateau"},
+    ),
+    "count": Rule(
+        "law_feedback_k",
+        "the adopted rule, its law's k at most a count falling with rho_L, k at least a floor",
+        {
+            "count_cap": Range(8.0, 300.0, log=True),
+            "count_exponent": Range(0.3, 3.0),
+            "k_floor": Range(1.0, 15.0),
+        },
+        fixed=dict(LAW_FEEDBACK_K_DEFAULTS),
+        # Probes at N = 200, rho = 0.055 (2 seeds, 20,000 steps): 38 (rho_L / 0.05)^-1.5
+        # with a floor of 10 held k near 29 and Xi near 0.92, the adopted rule 52 and 0.83.
+        start={"count_cap": 38.0, "count_exponent": 1.5, "k_floor": 10.0},
     ),
 }
 """Every rule the search learns, by name."""

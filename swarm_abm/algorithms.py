@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit
 
 from .metrics import local_density
-from .params import Params, describe
+from .params import COUNT_DENSITY, Params, describe
 
 
 class Swarm(NamedTuple):
@@ -93,6 +93,9 @@ _DERIVED: dict[str, tuple[type, Callable[[Params], Any]]] = {
     "k_start": (int, lambda p: p.k),
     "k_explorers_only": (bool, lambda p: p.k_adapted_for == "explorers"),
     "k_highest": (float, lambda p: p.k_highest),
+    "count_cap": (float, lambda p: math.inf if p.count_cap is None else p.count_cap),
+    "k_lowest": (float, lambda p: p.k_lowest),
+    "count_density": (float, lambda p: COUNT_DENSITY),
 }
 """What compiled code reads that is not a Params field of the same name: how it is made."""
 
@@ -429,17 +432,31 @@ def connectivity_from_density(i, neighbours, tracking, density, k, k_level, p):
 
     and k_level stays at most the ceiling ``Params.k_highest``, k_cap (N - 1) or k_cap times
     the law's plateau: at the lowest densities the feedback of ``adaptive_k`` drives
-    explorers to N - 1, where Xi is about half of the ridge's.
+    explorers to N - 1, where Xi is about half of the ridge's. With ``count_cap``, the law's
+    term is at most a count that falls with rho_L, whatever N, before the feedback is added:
+
+        N a (rho_L N)^b  ->  min(N a (rho_L N)^b, count_cap (rho_L / 0.05)^-count_exponent)
+
+    since near the top of the transition the best k of N = 100, 150 and 200 is 14-19, nearly
+    the same count at every size, while a law in fractions of N asks a large swarm for more
+    (at N = 200 the feedback held k at 46-55 where the best k was 14). On the law's term,
+    not on k_level: the relaxation then averages rho_L's swings as before, whereas a clamp
+    read at each step's rho_L gives the cluster round the target (whose rho_L is several
+    times the swarm's) a k of a few and the sparse parts a large one. And k_level stays at
+    least ``k_floor``: a tracker whose feedback sends its k near 1 is pushed from its
+    neighbours as k^-3 (Eq. 11 with d = 6).
     """
     highest = p.k_highest
     rho = density[i]
     if rho > 0.0:
         goal = p.N * p.law_scale * (rho * p.N) ** p.law_exponent
+        if p.count_cap < math.inf:
+            goal = min(goal, p.count_cap * (rho / p.count_density) ** -p.count_exponent)
         if p.k_feedback:
             set_point = p.theta_target + p.theta_slope * math.log(rho * p.N)
             goal += p.N * p.law_gain * (exploring_heard(i, neighbours, tracking) - set_point)
         level = k_level[i] + (goal - k_level[i]) / p.law_window
-        k_level[i] = min(max(level, 1.0), highest)
+        k_level[i] = min(max(level, p.k_lowest), highest)
     k[i] = int(k_level[i] + 0.5)
 
 

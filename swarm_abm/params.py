@@ -116,6 +116,7 @@ LAW_FEEDBACK_K_FIELDS = (
     *LAW_K_FIELDS,
     *("theta_target", "law_gain", "theta_slope"),
     *("k_cap", "k_ceiling", "plateau_scale", "plateau_exponent"),
+    *("count_cap", "count_exponent", "k_floor"),
 )
 """The fields ``law_feedback_k`` reads and the paper's strategies do not."""
 LAW_FEEDBACK_K_DEFAULTS = {
@@ -263,6 +264,9 @@ _TWO_MARGINS = Bound("2 * wall_margin", lambda p: 2 * p.wall_margin)
 K_ADAPTED_FOR = ("explorers", "all")
 """Under ``adaptive_k``, who listens to its adapted k: trackers in ``explore`` mode (those in
 ``track`` mode to at most the starting k), or every tracker (the first version of the rule)."""
+COUNT_DENSITY = 0.05
+"""The local density at which ``law_feedback_k``'s count is ``count_cap`` (near the top of
+the transitions of N >= 100, where the best k was 14-19 at every size)."""
 K_CEILINGS = ("fraction", "plateau")
 """Under ``law_feedback_k``, what k_cap is a fraction of: N - 1, or the law's plateau
 (``Params.k_highest``)."""
@@ -458,6 +462,32 @@ class Params:
         kernel=False,
         before=0.7842,
     )
+    count_cap: float | None = param(
+        None,
+        "a count the law's k is at most: count_cap (rho_L / "
+        f"{COUNT_DENSITY:g})^-count_exponent, before the feedback (none: no such count)",
+        low=0,
+        above=True,
+        needs="k_feedback",
+        kernel=False,
+        before=None,
+    )
+    count_exponent: float = param(
+        1.0,
+        "how fast that count falls with the tracker's rho_L (count_cap's exponent)",
+        low=0,
+        high=5,
+        needs="k_feedback",
+        before=1.0,
+    )
+    k_floor: float = param(
+        1.0,
+        "the least k level a tracker takes (at most the ceiling)",
+        low=1,
+        needs="k_feedback",
+        kernel=False,
+        before=1.0,
+    )
     failure_step: int | None = param(
         None,
         "the step after which failure_fraction of the trackers fail (none: no failure)",
@@ -586,6 +616,17 @@ class Params:
         if self.k_ceiling == "plateau":
             top = min(self.plateau_scale * self.N**self.plateau_exponent, top)
         return max(1.0, self.k_cap * top)
+
+    @property
+    def k_lowest(self) -> float:
+        """The least k level a tracker takes: ``law_feedback_k``'s ``k_floor``, else 1.
+
+        At most [`k_highest`][Params.k_highest], so that a floor above a small swarm's
+        ceiling leaves k at the ceiling.
+        """
+        if not self.rules.k_feedback:
+            return 1.0
+        return min(self.k_floor, self.k_highest)
 
     @property
     def n_local_used(self) -> int:

@@ -12,7 +12,7 @@ import optuna
 import pandas as pd
 import pytest
 
-from swarm_abm import paper, sweep
+from swarm_abm import Params, paper, sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "batch" / "fit_adaptive_k.py"
@@ -85,6 +85,20 @@ def test_the_plateau_rule_runs_under_the_plateau_ceiling_and_names_it_in_its_con
     assert {r.params.k_highest for r in runs} == {0.5 * 1.657 * 20**0.7842}
     text = fit_adaptive_k._constants(rule.constants({"k_cap": 0.5}))
     assert text == "k_ceiling = plateau, k_cap = 0.5"
+
+
+def test_the_count_rule_is_the_adopted_rule_with_a_count_and_a_floor_and_nothing_else():
+    fitting = fit_adaptive_k.fitting_set((20,))
+    rule = fit_adaptive_k.RULES["count"]
+    assert rule.first() == {"count_cap": 38.0, "count_exponent": 1.5, "k_floor": 10.0}
+    learned = {"count_cap": 30.0, "count_exponent": 2.0, "k_floor": 4.0}
+    for run in fit_adaptive_k.search_runs(rule, learned, fitting, 1):
+        p = run.params
+        assert (p.count_cap, p.count_exponent, p.k_floor) == (30.0, 2.0, 4.0)
+        adopted = Params.preset(
+            paper.KFAMILY_PRESET, strategy="law_feedback_k", k=10, N=20, L=run.params.L
+        )
+        assert p.replace(count_cap=None, count_exponent=1.0, k_floor=1.0) == adopted
 
 
 def test_the_searchs_candidates_run_from_the_fields_defaults_as_its_stored_runs_did():

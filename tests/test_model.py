@@ -459,6 +459,41 @@ def test_law_feedback_k_under_the_plateau_ceiling_holds_k_at_k_cap_of_the_platea
     assert Params(N=20, strategy="law_feedback_k", k_ceiling="plateau", k_cap=0.01).k_highest == 1
 
 
+def test_law_feedback_k_caps_the_laws_term_by_a_count_then_adds_its_feedback():
+    # The law 50 * 0.5 (50 rho_L)^-0.5; the count 12 (rho_L / 0.05)^-2: at 0.05 the law
+    # says 15.8 and the count 12; at 0.1, 11.2 and 3; at 0.01, 35.4 and 300 (the law's).
+    law = {"law_scale": 0.5, "law_exponent": -0.5, "law_window": 10, "k_ceiling": "fraction"}
+    count = {"strategy": "law_feedback_k", **law, "count_cap": 12.0, "count_exponent": 2.0}
+    quiet = {**count, "law_gain": 0.0}
+    levels = [_law_connectivity_after(rho, 400, **quiet)[1] for rho in (0.05, 0.1, 0.01)]
+    assert levels == pytest.approx([12.0, 3.0, 50 * 0.5 * 0.5**-0.5])
+    # The feedback is added to the capped term: all 11 explore, set point 0.5, gain 0.1:
+    # + 50 * 0.1 * (1 - 0.5) = 2.5.
+    heard = {"heard": [False] * 11, "law_gain": 0.1, "theta_target": 0.5}
+    assert _law_connectivity_after(0.1, 400, **count, **heard)[1] == pytest.approx(5.5)
+    # Above the count it changes nothing: the law's k alone, step for step.
+    plain = _law_connectivity_after(0.04, 50, strategy="law_feedback_k", **law, law_gain=0.0)
+    assert _law_connectivity_after(0.04, 50, **quiet | {"count_cap": 40.0}) == plain
+    # It names runs only where it is set: the adopted rule's stored runs keep their keys.
+    assert "count_cap" not in Params(strategy="law_feedback_k").identity()
+    assert Params(strategy="law_feedback_k", count_cap=12.0).identity()["count_cap"] == 12.0
+
+
+def test_law_feedback_k_holds_k_at_least_at_its_floor_and_at_most_at_its_ceiling():
+    # The count sends the law's k to 3 at rho_L = 0.1 (above): a floor of 5 holds it at 5;
+    # a floor above the ceiling (k_cap 0.5 of N - 1: 24.5) leaves it at the ceiling.
+    law = {"law_scale": 0.5, "law_exponent": -0.5, "law_window": 10, "law_gain": 0.0}
+    count = {"strategy": "law_feedback_k", **law, "count_cap": 12.0, "count_exponent": 2.0}
+    fraction = {"k_ceiling": "fraction", "k_cap": 0.5}
+    assert _law_connectivity_after(0.1, 400, **count, **fraction, k_floor=5.0)[1] == 5.0
+    assert _law_connectivity_after(0.1, 400, **count, **fraction, k_floor=30.0)[1] == 24.5
+    assert Params(strategy="law_feedback_k", k_floor=30.0, **fraction).k_lowest == 24.5
+    assert Params(strategy="law_k", k_floor=30.0).k_lowest == 1.0  # law_k has no floor
+    assert "k_floor" not in Params(strategy="law_feedback_k").identity()
+    with pytest.raises(ValueError, match=r"k_floor: got 0\.5"):
+        Params(strategy="law_feedback_k", k_floor=0.5)
+
+
 def test_law_feedback_k_runs_the_same_on_both_engines(engine):
     params = Params(N=30, L=20.0, k=10, strategy="law_feedback_k", law_window=50, k_cap=0.6)
     model = SwarmModel.from_params(params, seed=5, engine=engine)
