@@ -93,7 +93,11 @@ _DERIVED: dict[str, tuple[type, Callable[[Params], Any]]] = {
     "k_start": (int, lambda p: p.k),
     "k_explorers_only": (bool, lambda p: p.k_adapted_for == "explorers"),
     "k_highest": (float, lambda p: p.k_highest),
-    "count_cap": (float, lambda p: math.inf if p.count_cap is None else p.count_cap),
+    # read under law_feedback_k only, as its identity has it (law_k's keys do not name it)
+    "count_cap": (
+        float,
+        lambda p: p.count_cap if p.rules.k_feedback and p.count_cap is not None else math.inf,
+    ),
     "k_lowest": (float, lambda p: p.k_lowest),
     "count_density": (float, lambda p: COUNT_DENSITY),
 }

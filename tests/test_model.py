@@ -474,6 +474,9 @@ def test_law_feedback_k_caps_the_laws_term_by_a_count_then_adds_its_feedback():
     # Above the count it changes nothing: the law's k alone, step for step.
     plain = _law_connectivity_after(0.04, 50, strategy="law_feedback_k", **law, law_gain=0.0)
     assert _law_connectivity_after(0.04, 50, **quiet | {"count_cap": 40.0}) == plain
+    # law_k does not read it (its keys do not name it), so it changes nothing there.
+    law_k = _law_connectivity_after(0.1, 50, **law)
+    assert _law_connectivity_after(0.1, 50, **law, count_cap=12.0, count_exponent=2.0) == law_k
     # It names runs only where it is set: the adopted rule's stored runs keep their keys.
     assert "count_cap" not in Params(strategy="law_feedback_k").identity()
     assert Params(strategy="law_feedback_k", count_cap=12.0).identity()["count_cap"] == 12.0
